@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.18)
+project(osom LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(OSOM_SANITIZE "build with -fsanitize=address,undefined" OFF)
+option(OSOM_C_TESTS "build the C unit tests" OFF)
+
+# SUNDIALS: link the few libraries osom needs directly (Debian's CMake config
+# also declares MPI, PETSc and hypre targets that we do not want).
+find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h)
+find_library(SUNDIALS_CVODE sundials_cvode)
+find_library(SUNDIALS_NVECSERIAL sundials_nvecserial)
+find_library(SUNDIALS_SUNMATDENSE sundials_sunmatrixdense)
+find_library(SUNDIALS_SUNLSDENSE sundials_sunlinsoldense)
+find_library(SUNDIALS_CORE sundials_core)   # SUNDIALS >= 7 only
+foreach(v SUNDIALS_INCLUDE_DIR SUNDIALS_CVODE SUNDIALS_NVECSERIAL SUNDIALS_SUNMATDENSE SUNDIALS_SUNLSDENSE)
+  if(NOT ${v})
+    message(FATAL_ERROR
+      "\nosom needs SUNDIALS (CVODE) and could not find ${v}.\n"
+      "Install it first:  apt-get install libsundials-dev   (Debian/Ubuntu)\n"
+      "                   or set CMAKE_PREFIX_PATH to a SUNDIALS 6.4+/7.x install.\n")
+  endif()
+endforeach()
+set(SUNDIALS_LIBS ${SUNDIALS_CVODE} ${SUNDIALS_SUNLSDENSE} ${SUNDIALS_SUNMATDENSE} ${SUNDIALS_NVECSERIAL})
+if(SUNDIALS_CORE)
+  list(APPEND SUNDIALS_LIBS ${SUNDIALS_CORE})
+endif()
+
+file(GLOB OSOM_CORE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/csrc/*.c ${CMAKE_CURRENT_SOURCE_DIR}/csrc/hydraulics/*.c)
+list(REMOVE_ITEM OSOM_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/csrc/module.c)
+
+set(OSOM_WARN -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
+set(OSOM_SAN_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+
+add_library(osom_core STATIC ${OSOM_CORE_SOURCES})
+target_include_directories(osom_core PUBLIC ${SUNDIALS_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/csrc)
+target_compile_options(osom_core PRIVATE ${OSOM_WARN})
+set_target_properties(osom_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(osom_core PUBLIC ${SUNDIALS_LIBS} m)
+if(OSOM_SANITIZE)
+  target_compile_options(osom_core PUBLIC ${OSOM_SAN_FLAGS} -O1 -g)
+  target_link_options(osom_core PUBLIC -fsanitize=address,undefined)
+endif()
+
+if(OSOM_C_TESTS)
+  add_executable(test_core csrc/tests/test_core.c)
+  target_compile_options(test_core PRIVATE ${OSOM_WARN})
+  target_link_libraries(test_core osom_core)
+endif()
+
+if(SKBUILD OR OSOM_PYTHON)
+  find_package(Python COMPONENTS Interpreter Development.Module NumPy REQUIRED)
+  Python_add_library(_core MODULE csrc/module.c WITH_SOABI)
+  target_link_libraries(_core PRIVATE osom_core Python::NumPy)
+  target_compile_options(_core PRIVATE ${OSOM_WARN})
+  install(TARGETS _core DESTINATION osom)
+endif()

@@ -1,0 +1,111 @@
+/* comp.h - the interface every physical component implements.
+ *
+ * A component is a small pure function of (const parameters, its own state,
+ * the pressures of the hydraulic nodes on its ports, signals from linked
+ * components, external inputs).  It returns the flows it draws from each port
+ * node, the chamber volumes it adds to those nodes, its state derivatives and
+ * the output signals that linked components read.  It allocates nothing and
+ * keeps no globals; sim.c owns the state vector and connects the ports.
+ *
+ * Sign convention: q[i] > 0 is flow LEAVING port node i INTO the component.
+ * Pressures are absolute (Pa); the tank is usually 1e5 Pa.
+ */
+#ifndef OSOM_COMP_H
+#define OSOM_COMP_H
+
+#include <stddef.h>
+
+#define OSOM_MAX_PORTS   4
+#define OSOM_MAX_LINKS   8
+#define OSOM_MAX_ARRAY   16     /* longest array parameter (schedules)        */
+#define OSOM_ERRLEN      512
+
+/* One parameter of a component type.  Array parameters (len > 1) occupy
+ * 1 + len doubles in the parameter vector: [count, v0, v1, ...].           */
+typedef struct {
+    const char *name;      /* parameter name, lower_snake                    */
+    const char *unit;      /* SI unit, "-" if none                           */
+    double      def;       /* default value (scalar params)                  */
+    double      lo, hi;    /* allowed range                                  */
+    int         lo_open;   /* 1: lo excluded (value must be > lo)            */
+    int         len;       /* 1 scalar, >1 array of at most len entries      */
+    const char *doc;       /* one line                                       */
+} osom_param_spec;
+
+/* One named variable (state, recorded signal, output or input). */
+typedef struct {
+    const char *name;      /* local name, e.g. "x", "p_a"                    */
+    const char *unit;      /* SI unit                                        */
+    double      scale;     /* typical magnitude: absolute tolerance = rtol*scale */
+} osom_var_spec;
+
+/* Fluid properties shared by all nodes of a simulator. */
+typedef struct {
+    double rho;            /* density (kg/m^3)                               */
+    double nu;             /* kinematic viscosity (m^2/s)                    */
+    double p_tank;         /* tank / reference pressure (Pa, absolute)       */
+    int    variable_beta;  /* 0: constant beta, 1: eq. 6.4                   */
+    double beta;           /* constant bulk modulus (Pa)                     */
+    double beta_f;         /* fluid bulk modulus in eq. 6.4 (Pa)             */
+    double beta_wall;      /* pipe/wall bulk modulus in eq. 6.4 (Pa)         */
+    double air_ratio;      /* n = V_gas / V_fluid                            */
+    double p_min;          /* pressure floor of the compliance laws (Pa)     */
+    double p_cav;          /* below it the constant modulus collapses (Pa)   */
+    double dp_lam;         /* orifice laminar transition pressure (Pa)       */
+} osom_fluid;
+
+/* Everything a component sees during one evaluation. */
+typedef struct {
+    double            t;     /* time (s)                                     */
+    const double     *p;     /* parameters                                   */
+    const double     *x;     /* own states (nx)                              */
+    double           *dx;    /* own state derivatives (nx)                   */
+    const double     *pn;    /* absolute pressures of the port nodes (nports)*/
+    double           *q;     /* flow leaving each port node into it (nports) */
+    double           *vol;   /* chamber volume added to each port node       */
+    double           *dvol;  /* rate of that volume (m^3/s)                  */
+    double           *cap;   /* extra capacitance dV/dp on each port (m^3/Pa)*/
+    const double     *in;    /* signals gathered from links (nin)            */
+    int               nin;   /* number of linked signals                     */
+    const double     *u;     /* external inputs (set_input)                  */
+    double           *out;   /* outputs read by linked components (nout)     */
+    double           *sig;   /* recorded signals (nsig) or NULL              */
+    const osom_fluid *fluid;
+} osom_io;
+
+/* A component type: its name table and its functions. */
+typedef struct {
+    const char *name;                    /* type name, e.g. "cylinder"       */
+    const char *doc;                     /* one line                          */
+    int level;                           /* outputs evaluated in level order  */
+    int nports;  const char *const *ports;
+    int np;      const osom_param_spec *params;
+    int nx;      const osom_var_spec *states;
+    int nsig;    const osom_var_spec *signals;
+    int nout;    const osom_var_spec *outs;
+    int nu;      const osom_var_spec *inputs;
+    int min_links, max_links;            /* how many links it takes          */
+    const char *link_out;                /* which output of linked comps it reads */
+    /* cross-parameter checks; returns 0 or writes a message and returns -1 */
+    int  (*check)(const double *p, char *err, size_t n);
+    /* initial state from parameters */
+    void (*init)(const double *p, double *x0);
+    /* outputs for linked components (may read io->in of lower levels) */
+    void (*outputs)(osom_io *io);
+    /* flows, volumes, capacitances, derivatives, signals */
+    void (*eval)(osom_io *io);
+    /* times at which its inputs jump (schedules); returns how many (<= max) */
+    int  (*breaks)(const double *p, double *tb, int max);
+} osom_comp_type;
+
+/* The registry: one table of every component type (names.c). */
+extern const osom_comp_type *const osom_comp_types[];
+extern const int osom_n_comp_types;
+const osom_comp_type *osom_comp_find(const char *name);
+
+/* Offset of parameter i within a parameter vector, and total length. */
+int osom_param_offset(const osom_comp_type *T, int i);
+int osom_param_size(const osom_comp_type *T);
+int osom_param_index(const osom_comp_type *T, const char *name);
+
+#endif

@@ -1,0 +1,157 @@
+/* control.c - position controller of thesis 5.1.9 (Figure 5.17).
+ *
+ * reference schedule -> rate-limited first-order filter (eqs. 5.15, 5.17)
+ * measurement        -> first-order filter (eq. 5.15)
+ * error = r_f - y_f  -> P or PID (eq. 5.16) with a first-order filtered
+ *                       derivative and conditional integration
+ * output             -> signed valve opening command (m^2 of orifice area for
+ *                       a 4/3 valve, as the thesis's gains imply), saturated.
+ *
+ * States: r_f (filtered reference), y_f (filtered measurement),
+ *         ie  (integral of the error), d_f (filtered derivative state).
+ * Links:  exactly one actuator; it reads that actuator's "position" output.
+ */
+#include <math.h>
+#include <string.h>
+#include <stdio.h>
+#include "physics.h"
+
+double osom_schedule(int n, const double *t, const double *x, int mode, double time)
+{
+    if (n <= 0) return 0.0;
+    if (time <= t[0]) return mode ? x[0] : (time < t[0] ? 0.0 : x[0]);
+    for (int i = 0; i + 1 < n; i++) {
+        if (time < t[i + 1]) {
+            if (!mode) return x[i];
+            double w = (time - t[i]) / (t[i + 1] - t[i]);
+            return x[i] + w * (x[i + 1] - x[i]);
+        }
+    }
+    return x[n - 1];
+}
+
+double osom_rate_filter(double r_in, double r, double tau, double vmax)
+{
+    if (!(vmax > 0.0) || isinf(vmax))
+        return (r_in - r) / tau;
+    return vmax * tanh((r_in - r) / (tau * vmax));
+}
+
+/* parameter indices (scalar offsets; the two arrays come last) */
+enum { C_KP, C_KI, C_KD, C_TD, C_TAU_REF, C_VMAX, C_TAU_MEAS, C_UMAX,
+       C_MODE, C_X0, C_SCALE, C_T, C_X = C_T + 1 + OSOM_MAX_ARRAY };
+
+static const osom_param_spec ctrl_params[] = {
+    {"kp", "-", 0.01, 0, 1e12, 0, 1, "proportional gain (valve opening per unit error)"},
+    {"ki", "-", 0.0, 0, 1e12, 0, 1, "integral gain (1/s times kp units)"},
+    {"kd", "-", 0.0, 0, 1e12, 0, 1, "derivative gain (s times kp units)"},
+    {"td", "s", 0.01, 0, 1e3, 1, 1, "time constant of the derivative filter"},
+    {"tau_ref", "s", 1.0, 0, 1e4, 1, 1, "reference filter time constant (eq. 5.15)"},
+    {"v_max", "m/s", INFINITY, 0, INFINITY, 1, 1, "velocity limit on the filtered reference (eq. 5.17)"},
+    {"tau_meas", "s", 0.01, 0, 1e4, 1, 1, "measurement filter time constant"},
+    {"u_max", "m^2", 5e-3, 0, 1e3, 1, 1, "saturation of the output command"},
+    {"mode", "-", 0, 0, 1, 0, 1, "schedule: 0 steps, 1 linear ramps"},
+    {"x_init", "m", 0.0, -1e9, 1e9, 0, 1, "initial reference and measurement"},
+    {"scale", "-", 1.0, -1e9, 1e9, 0, 1, "factor applied to the measured position"},
+    {"schedule_t", "s", 0.0, 0, 1e9, 0, OSOM_MAX_ARRAY, "breakpoint times, increasing"},
+    {"schedule_x", "m", 0.0, -1e9, 1e9, 0, OSOM_MAX_ARRAY, "breakpoint targets"},
+};
+
+static const osom_var_spec ctrl_states[] = {
+    {"r_f", "m", 1.0}, {"y_f", "m", 1.0}, {"ie", "m s", 1.0}, {"d_f", "m", 1.0},
+};
+static const osom_var_spec ctrl_signals[] = {
+    {"ref", "m", 1.0}, {"ref_f", "m", 1.0}, {"meas_f", "m", 1.0},
+    {"error", "m", 1.0}, {"u", "m^2", 1e-3},
+};
+static const osom_var_spec ctrl_outs[] = { {"u", "m^2", 1e-3} };
+static const osom_var_spec ctrl_inputs[] = { {"ref_offset", "m", 1.0} };
+
+static int ctrl_check(const double *p, char *err, size_t n)
+{
+    int nt = (int)p[C_T], nx = (int)p[C_X];
+    if (nt != nx) {
+        snprintf(err, n, "schedule_t has %d entries but schedule_x has %d: they must match", nt, nx);
+        return -1;
+    }
+    for (int i = 1; i < nt; i++)
+        if (!(p[C_T + 1 + i] > p[C_T + i])) {
+            snprintf(err, n, "schedule_t must be strictly increasing (entry %d = %g after %g)",
+                     i, p[C_T + 1 + i], p[C_T + i]);
+            return -1;
+        }
+    return 0;
+}
+
+static void ctrl_init(const double *p, double *x)
+{
+    x[0] = p[C_X0]; x[1] = p[C_X0]; x[2] = 0.0; x[3] = 0.0;
+}
+
+static double ctrl_reference(const osom_io *io)
+{
+    const double *p = io->p;
+    return osom_schedule((int)p[C_T], p + C_T + 1, p + C_X + 1, (int)p[C_MODE], io->t)
+           + io->u[0];
+}
+
+/* u = kp e + ki ie + kd de/dt, de/dt from the filter state d_f:
+ * d_f' = (e - d_f)/td, de/dt ~ (e - d_f)/td.                               */
+static double ctrl_command(const osom_io *io, double *e_out)
+{
+    const double *p = io->p, *x = io->x;
+    double e = x[0] - x[1];
+    double de = (e - x[3]) / p[C_TD];
+    double u = p[C_KP] * e + p[C_KI] * x[2] + p[C_KD] * de;
+    double um = p[C_UMAX];
+    if (u > um) u = um;
+    if (u < -um) u = -um;
+    if (e_out) *e_out = e;
+    return u;
+}
+
+static void ctrl_outputs(osom_io *io) { io->out[0] = ctrl_command(io, NULL); }
+
+static void ctrl_eval(osom_io *io)
+{
+    const double *p = io->p, *x = io->x;
+    double ref = ctrl_reference(io);
+    double meas = io->nin > 0 ? p[C_SCALE] * io->in[0] : 0.0;
+    double e;
+    double u = ctrl_command(io, &e);
+    io->dx[0] = osom_rate_filter(ref, x[0], p[C_TAU_REF], p[C_VMAX]);
+    io->dx[1] = (meas - x[1]) / p[C_TAU_MEAS];
+    /* conditional integration: stop integrating into a saturated output */
+    double um = p[C_UMAX];
+    int sat = (u >= um && e > 0) || (u <= -um && e < 0);
+    io->dx[2] = (p[C_KI] > 0 && !sat) ? e : 0.0;
+    io->dx[3] = (e - x[3]) / p[C_TD];
+    if (io->sig) {
+        io->sig[0] = ref; io->sig[1] = x[0]; io->sig[2] = x[1];
+        io->sig[3] = e;   io->sig[4] = u;
+    }
+}
+
+static int ctrl_breaks(const double *p, double *tb, int max)
+{
+    /* steps jump and ramps kink at every breakpoint */
+    int n = (int)p[C_T];
+    if (n > max) n = max;
+    for (int i = 0; i < n; i++) tb[i] = p[C_T + 1 + i];
+    return n;
+}
+
+const osom_comp_type osom_type_controller = {
+    .name = "controller",
+    .doc = "position controller: schedule, filters, velocity limit, P/PID to a valve",
+    .level = 1,
+    .nports = 0, .ports = NULL,
+    .np = sizeof ctrl_params / sizeof ctrl_params[0], .params = ctrl_params,
+    .nx = 4, .states = ctrl_states,
+    .nsig = 5, .signals = ctrl_signals,
+    .nout = 1, .outs = ctrl_outs,
+    .nu = 1, .inputs = ctrl_inputs,
+    .min_links = 1, .max_links = 1, .link_out = "position",
+    .check = ctrl_check, .init = ctrl_init,
+    .outputs = ctrl_outputs, .eval = ctrl_eval, .breaks = ctrl_breaks,
+};

@@ -1,0 +1,61 @@
+/* fluid.c - bulk modulus, orifice flow and end stops. */
+#include <math.h>
+#include "../physics.h"
+
+/* Smooth positive stand-in for an absolute pressure: softplus with width
+ * p_min, equal to p for p >> p_min and falling as p_min e^(p/p_min) below
+ * zero, so the compliances below grow without bound there.                 */
+static double positive_pressure(double p, double w)
+{
+    double r = p / w;
+    return r > 30.0 ? p : w * log1p(exp(r));
+}
+
+/* 1/beta.  Eq. 6.4 has its own low-pressure collapse through the air term;
+ * the constant modulus gets one below p_cav (released air and vapour), where
+ * 1/beta grows as p_cav/p, so an absolute pressure cannot fall below zero.  */
+double osom_fluid_compliance(const osom_fluid *f, double p)
+{
+    double pp = positive_pressure(p, f->p_min);
+    if (f->variable_beta)
+        return 1.0 / f->beta_wall + 1.0 / f->beta_f + f->air_ratio / (1.4 * pp);
+    if (pp < f->p_cav)
+        return f->p_cav / (pp * f->beta);
+    return 1.0 / f->beta;
+}
+
+double osom_fluid_beta(const osom_fluid *f, double p) { return 1.0 / osom_fluid_compliance(f, p); }
+
+/* Q = cd A sqrt(2/rho) * dp / (dp^2 + dp_lam^2)^(1/4).  For |dp| >> dp_lam it
+ * is the square-root law; near zero it is linear with slope
+ * cd A sqrt(2/rho) / sqrt(dp_lam).                                          */
+double osom_orifice_q(double cd, double area, double dp, double rho, double dp_lam)
+{
+    if (area <= 0.0)
+        return 0.0;
+    double s = sqrt(sqrt(dp * dp + dp_lam * dp_lam));
+    return cd * area * sqrt(2.0 / rho) * dp / s;
+}
+
+double osom_orifice_dq(double cd, double area, double dp, double rho, double dp_lam)
+{
+    if (area <= 0.0)
+        return 0.0;
+    double r2 = dp * dp + dp_lam * dp_lam;
+    double s = sqrt(sqrt(r2));
+    /* d/ddp [dp r2^-1/4] = r2^-1/4 - dp^2/2 r2^-5/4 */
+    return cd * area * sqrt(2.0 / rho) * (1.0 / s - 0.5 * dp * dp / (s * r2));
+}
+
+double osom_end_stop(double x, double v, double lo, double hi, double k, double c)
+{
+    double f = 0.0;
+    if (x < lo) {
+        f = k * (lo - x) - c * v;       /* pushes towards +x */
+        if (f < 0.0) f = 0.0;
+    } else if (x > hi) {
+        f = -k * (x - hi) - c * v;      /* pushes towards -x */
+        if (f > 0.0) f = 0.0;
+    }
+    return f;
+}

@@ -1,0 +1,85 @@
+/* motor.c - hydraulic motor with leakage and gearbox (thesis 5.1.7).
+ *
+ * Displacement D (m^3/rad) at the motor shaft, gearbox ratio n (motor turns
+ * per load turn), load inertia J on the output side (plus the rotor inertia
+ * reflected, n^2 J_m):
+ *   J_eff w' = n D (p_a - p_b) - T_fric(w) + T_ext,   theta' = w
+ *   flows: Q_a = D n w + c (p_a - p_b) drawn from A, returned into B
+ * The chamber volumes V0_a, V0_b are fixed (no bumper: the slew turns freely).
+ * Ports: A, B.  States: theta, w (output side), z (LuGre), leak volume.     */
+#include <math.h>
+#include "../physics.h"
+
+enum { M_D, M_N, M_J, M_JM, M_LEAK, M_V0A, M_V0B, M_TH0, M_FRIC };
+
+static const osom_param_spec mot_params[] = {
+    {"displacement", "m^3/rad", 0.005, 0, 10, 1, 1, "volume displacement per radian (Appendix E)"},
+    {"gear_ratio", "-", 40.0, 0, 1e6, 1, 1, "motor turns per output turn (40:1)"},
+    {"inertia", "kg m^2", 1e6, 0, 1e12, 1, 1, "load inertia on the output side"},
+    {"j_motor", "kg m^2", 0.0, 0, 1e9, 0, 1, "rotor inertia on the motor side"},
+    {"leakage", "m^3/(s Pa)", 5e-12, 0, 1e-3, 0, 1, "inner leakage coefficient A <-> B"},
+    {"v0_a", "m^3", 0.01, 0, 100, 1, 1, "volume of chamber A with its line"},
+    {"v0_b", "m^3", 0.01, 0, 100, 1, 1, "volume of chamber B with its line"},
+    {"theta_init", "rad", 0.0, -1e6, 1e6, 0, 1, "initial output angle"},
+    OSOM_FRICTION_PARAMS(0.0, 1e5),
+};
+static const char *const mot_ports[] = {"A", "B"};
+static const osom_var_spec mot_states[] = {
+    {"theta", "rad", 1e-2}, {"omega", "rad/s", 1e-2}, {"z", "rad", 1e-6}, {"leak_volume", "m^3", 1e-3},
+};
+static const osom_var_spec mot_signals[] = {
+    {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"torque", "N m", 1e3}, {"t_friction", "N m", 1e3},
+    {"q_leak", "m^3/s", 1e-3}, {"omega_motor", "rad/s", 1.0},
+};
+static const osom_var_spec mot_outs[] = {
+    {"position", "rad", 1.0}, {"velocity", "rad/s", 1.0}, {"load_pressure", "Pa", 1e5},
+};
+static const osom_var_spec mot_inputs[] = { {"t_ext", "N m", 1e3} };
+
+static void mot_init(const double *p, double *x)
+{
+    x[0] = p[M_TH0]; x[1] = 0.0; x[2] = 0.0; x[3] = 0.0;
+}
+
+static void mot_outputs(osom_io *io)
+{
+    io->out[0] = io->x[0];
+    io->out[1] = io->x[1];
+    io->out[2] = fabs(io->pn[0] - io->pn[1]);
+}
+
+static void mot_eval(osom_io *io)
+{
+    const double *p = io->p, *x = io->x;
+    double pa = io->pn[0], pb = io->pn[1];
+    double n = p[M_N], D = p[M_D];
+    double jeff = p[M_J] + n * n * p[M_JM];
+    double dz;
+    double tfr = osom_friction_at(p + M_FRIC, x[1], x[2], &dz);
+    double tq = n * D * (pa - pb);
+    double ql = p[M_LEAK] * (pa - pb);
+    double qm = D * n * x[1];
+    io->dx[0] = x[1];
+    io->dx[1] = (tq - tfr + io->u[0]) / jeff;
+    io->dx[2] = dz;
+    io->dx[3] = ql;
+    io->q[0] = qm + ql;
+    io->q[1] = -(qm + ql);
+    io->vol[0] = p[M_V0A];
+    io->vol[1] = p[M_V0B];
+    if (io->sig) {
+        double *s = io->sig;
+        s[0] = pa; s[1] = pb; s[2] = tq; s[3] = tfr; s[4] = ql; s[5] = n * x[1];
+    }
+}
+
+const osom_comp_type osom_type_motor = {
+    .name = "motor", .doc = "hydraulic motor with displacement, leakage and gearbox",
+    .nports = 2, .ports = mot_ports,
+    .np = M_FRIC + OSOM_FRICTION_NP, .params = mot_params,
+    .nx = 4, .states = mot_states,
+    .nsig = 6, .signals = mot_signals,
+    .nout = 3, .outs = mot_outs,
+    .nu = 1, .inputs = mot_inputs,
+    .init = mot_init, .outputs = mot_outputs, .eval = mot_eval,
+};

@@ -1,0 +1,128 @@
+/* poppet.c - dynamic poppet valves: pressure relief valve (thesis 5.1.4) and
+ * bypass pressure compensator (5.1.5).
+ *
+ * The disc of radius r (area A = pi r^2) sits on a spring of stiffness k,
+ * pre-compressed by x0.  With lift x in [0, x_max] (end-stop bumpers) the
+ * curtain area A_op = 2 pi r x passes Q by the orifice law (eq. 5.5), and the
+ * jet pushes the disc closed with the flow force F = k_flow rho Q^2 / A_op
+ * (eq. 5.6).  The disc moves by
+ *   m x'' = A (p_in - p_ref) - k (x0 + x) - c x' - F_flow + F_stop
+ * where p_ref is the outlet pressure (relief valve) or the pilot pressure
+ * (compensator): p_pilot = p_tank + max over the linked actuators of their
+ * load pressure |p_a - p_b| - the logic box.  The relief valve opens at
+ * k x0 / A (eq. 6.2); the compensator holds its inlet dp_set above the pilot.
+ * Ports: in, out (tank).  States: x, v, volume discharged.                  */
+#include <math.h>
+#include <stdio.h>
+#include "../physics.h"
+
+enum { R_RDISC, R_K, R_X0, R_MASS, R_DAMP, R_CD, R_KFLOW, R_XMAX, R_KSTOP, R_CSTOP, R_NP };
+
+#define POPPET_COMMON(r_def, k_def, x0_def) \
+    {"r_disc", "m", r_def, 0, 10, 1, 1, "disc (seat) radius"}, \
+    {"k_spring", "N/m", k_def, 0, 1e12, 1, 1, "spring stiffness"}, \
+    {"x0", "m", x0_def, 0, 100, 1, 1, "spring pre-compression"}, \
+    {"mass", "kg", 0.5, 0, 1e4, 1, 1, "moving mass of disc and spring"}, \
+    {"damping", "N s/m", 2000.0, 0, 1e9, 0, 1, "viscous damping of the disc motion"}, \
+    {"cd", "-", 0.9, 0, 1, 1, 1, "discharge coefficient (Appendix E)"}, \
+    {"k_flow", "-", 0.4, 0, 10, 0, 1, "flow-force coefficient of eq. 5.6 (cos 69 deg / cd)"}, \
+    {"x_max", "m", 0.1, 0, 10, 1, 1, "lift at the upper bumper (Appendix E: 0.1 m)"}, \
+    {"k_stop", "N/m", 1e8, 0, 1e14, 1, 1, "bumper stiffness"}, \
+    {"c_stop", "N s/m", 1e4, 0, 1e12, 0, 1, "bumper damping"}
+
+static const osom_param_spec relief_params[] = {
+    /* opens at 150 bar: k x0 = 150e5 pi 0.08^2 (eq. 6.2, case 6.2.2) */
+    POPPET_COMMON(0.08, 3015000.0, 0.1),
+};
+static const osom_param_spec comp_params[] = {
+    /* a soft spring: 3 bar at x0 = 0.3 m on a 0.05 m disc, +1 bar at full lift */
+    POPPET_COMMON(0.05, 7854.0, 0.3),
+};
+static const char *const poppet_ports[] = {"in", "out"};
+static const osom_var_spec poppet_states[] = {
+    {"x", "m", 1e-3}, {"v", "m/s", 1e-2}, {"volume", "m^3", 1e-3},
+};
+static const osom_var_spec relief_signals[] = {
+    {"q", "m^3/s", 1e-3}, {"p_in", "Pa", 1e5}, {"f_flow", "N", 1e3}, {"p_crack", "Pa", 1e5},
+};
+static const osom_var_spec comp_signals[] = {
+    {"q", "m^3/s", 1e-3}, {"p_in", "Pa", 1e5}, {"f_flow", "N", 1e3}, {"p_pilot", "Pa", 1e5},
+};
+
+double osom_poppet_area(double r, double x) { return x > 0.0 ? 2.0 * M_PI * r * x : 0.0; }
+
+/* Flow and flow force through the curtain; F = k_flow rho Q (Q / A_op), with
+ * Q / A_op taken from the orifice law so that it stays finite at x = 0.  */
+static double poppet_flow(const double *p, const osom_fluid *f, double x, double dp, double *fflow)
+{
+    double a = osom_poppet_area(p[R_RDISC], x);
+    double q = osom_orifice_q(p[R_CD], a, dp, f->rho, f->dp_lam);
+    double vel = osom_orifice_q(p[R_CD], 1.0, dp, f->rho, f->dp_lam);   /* Q / A_op */
+    *fflow = a > 0.0 ? p[R_KFLOW] * f->rho * q * vel : 0.0;
+    if (q < 0.0) *fflow = -*fflow;   /* sign(Q) rho Q^2/A: closing for forward flow */
+    return q;
+}
+
+static void poppet_motion(osom_io *io, double p_ref, double *q_out, double *ff_out)
+{
+    const double *p = io->p, *x = io->x;
+    double area = M_PI * p[R_RDISC] * p[R_RDISC];
+    double ff;
+    double q = poppet_flow(p, io->fluid, x[0], io->pn[0] - io->pn[1], &ff);
+    double f = area * (io->pn[0] - p_ref) - p[R_K] * (p[R_X0] + x[0]) - p[R_DAMP] * x[1] - ff
+             + osom_end_stop(x[0], x[1], 0.0, p[R_XMAX], p[R_KSTOP], p[R_CSTOP]);
+    io->dx[0] = x[1];
+    io->dx[1] = f / p[R_MASS];
+    io->dx[2] = q;
+    io->q[0] = q; io->q[1] = -q;
+    *q_out = q; *ff_out = ff;
+}
+
+static void poppet_init(const double *p, double *x) { (void)p; x[0] = 0.0; x[1] = 0.0; x[2] = 0.0; }
+
+static void relief_eval(osom_io *io)
+{
+    double q, ff;
+    poppet_motion(io, io->pn[1], &q, &ff);
+    if (io->sig) {
+        const double *p = io->p;
+        io->sig[0] = q; io->sig[1] = io->pn[0]; io->sig[2] = ff;
+        io->sig[3] = io->pn[1] + p[R_K] * p[R_X0] / (M_PI * p[R_RDISC] * p[R_RDISC]);
+    }
+}
+
+/* the logic box: the largest load pressure among the linked actuators */
+double osom_logic_box(int n, const double *load_pressures)
+{
+    double m = 0.0;
+    for (int i = 0; i < n; i++)
+        if (load_pressures[i] > m) m = load_pressures[i];
+    return m;
+}
+
+static void comp_eval(osom_io *io)
+{
+    double pilot = io->fluid->p_tank + osom_logic_box(io->nin, io->in);
+    double q, ff;
+    poppet_motion(io, pilot, &q, &ff);
+    if (io->sig) { io->sig[0] = q; io->sig[1] = io->pn[0]; io->sig[2] = ff; io->sig[3] = pilot; }
+}
+
+const osom_comp_type osom_type_relief_valve = {
+    .name = "relief_valve", .doc = "pressure relief valve as a dynamic poppet with flow force",
+    .nports = 2, .ports = poppet_ports,
+    .np = R_NP, .params = relief_params,
+    .nx = 3, .states = poppet_states,
+    .nsig = 4, .signals = relief_signals,
+    .init = poppet_init, .eval = relief_eval,
+};
+
+const osom_comp_type osom_type_compensator = {
+    .name = "compensator", .doc = "bypass pressure compensator piloted by the logic box",
+    .nports = 2, .ports = poppet_ports,
+    .np = R_NP, .params = comp_params,
+    .nx = 3, .states = poppet_states,
+    .nsig = 4, .signals = comp_signals,
+    .min_links = 1, .max_links = OSOM_MAX_LINKS, .link_out = "load_pressure",
+    .init = poppet_init, .eval = comp_eval,
+};

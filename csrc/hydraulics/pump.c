@@ -1,0 +1,57 @@
+/* pump.c - hydraulic power unit (thesis 5.1.1 and eq. 6.1).
+ *
+ * mode 0: constant flow q_nom (eq. 5.1 at fixed speed) less a laminar
+ *         leakage c_leak (p_out - p_in) (the MR element of Figure 5.4);
+ * mode 1: pressure-compensated variable pump, eq. 6.1:
+ *         Q = q_nom (p_set - p_out) / dp_reg, limited to [0, q_nom],
+ *         less the same leakage.
+ * Ports: in (tank side), out.  States: delivered and leaked volumes.        */
+#include "../physics.h"
+
+enum { P_MODE, P_QNOM, P_LEAK, P_PSET, P_DPREG };
+
+static const osom_param_spec pump_params[] = {
+    {"mode", "-", 0, 0, 1, 0, 1, "0 constant flow, 1 pressure compensated (eq. 6.1)"},
+    {"q_nom", "m^3/s", 0.03, 0, 1e3, 0, 1, "nominal (maximum) displacement flow"},
+    {"leakage", "m^3/(s Pa)", 5e-12, 0, 1e-3, 0, 1, "leakage coefficient"},
+    {"p_set", "Pa", 150e5, 0, 1e10, 1, 1, "controlled pressure of the compensated pump"},
+    {"dp_reg", "Pa", 5e5, 0, 1e10, 1, 1, "pressure band over which the compensated pump regulates"},
+};
+static const char *const pump_ports[] = {"in", "out"};
+static const osom_var_spec pump_states[] = { {"volume", "m^3", 1e-3}, {"leak_volume", "m^3", 1e-3} };
+static const osom_var_spec pump_signals[] = {
+    {"q", "m^3/s", 1e-3}, {"q_leak", "m^3/s", 1e-3}, {"power", "W", 1e3}, {"p_out", "Pa", 1e5},
+};
+
+static void pump_init(const double *p, double *x) { (void)p; x[0] = 0.0; x[1] = 0.0; }
+
+static void pump_eval(osom_io *io)
+{
+    const double *p = io->p;
+    double pin = io->pn[0], pout = io->pn[1];
+    double qd = p[P_QNOM];
+    if (p[P_MODE] != 0.0) {
+        double r = (p[P_PSET] - pout) / p[P_DPREG];
+        if (r < 0.0) r = 0.0;
+        if (r > 1.0) r = 1.0;
+        qd *= r;
+    }
+    double ql = p[P_LEAK] * (pout - pin);
+    double q = qd - ql;
+    io->q[0] = q;
+    io->q[1] = -q;
+    io->dx[0] = q;
+    io->dx[1] = ql;
+    if (io->sig) {
+        io->sig[0] = q; io->sig[1] = ql; io->sig[2] = q * (pout - pin); io->sig[3] = pout;
+    }
+}
+
+const osom_comp_type osom_type_pump = {
+    .name = "pump", .doc = "constant-flow or pressure-compensated pump with leakage",
+    .nports = 2, .ports = pump_ports,
+    .np = 5, .params = pump_params,
+    .nx = 2, .states = pump_states,
+    .nsig = 4, .signals = pump_signals,
+    .init = pump_init, .eval = pump_eval,
+};

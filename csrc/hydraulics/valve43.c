@@ -1,0 +1,79 @@
+/* valve43.c - 4/3 directional control valve (thesis 5.1.6, eq. 5.8).
+ *
+ * Signed command u (m^2 of opening, from a linked controller plus the input
+ * "u"): u > 0 opens P->A and B->T, u < 0 opens P->B and A->T, each with area
+ * min(|u|, area_max) (the spool stroke limit); closed paths pass the leakage
+ * area.  The valve dynamics are taken as instantaneous (as in the thesis).
+ * Ports: P, T, A, B.  States: volume in at P, volume out at T.              */
+#include <math.h>
+#include <stdio.h>
+#include "../physics.h"
+
+enum { V_CD, V_AMAX, V_LEAK };
+
+static const osom_param_spec v43_params[] = {
+    {"cd", "-", 0.9, 0, 1, 1, 1, "discharge coefficient (Appendix E)"},
+    {"area_max", "m^2", 5e-3, 0, 10, 1, 1, "largest opening, set by the spool stroke"},
+    {"area_leak", "m^2", 1e-8, 0, 10, 0, 1, "leakage area of a closed path"},
+};
+static const char *const v43_ports[] = {"P", "T", "A", "B"};
+static const osom_var_spec v43_states[] = { {"volume_p", "m^3", 1e-3}, {"volume_t", "m^3", 1e-3} };
+static const osom_var_spec v43_signals[] = {
+    {"u", "m^2", 1e-3}, {"q_pa", "m^3/s", 1e-3}, {"q_bt", "m^3/s", 1e-3},
+    {"q_pb", "m^3/s", 1e-3}, {"q_at", "m^3/s", 1e-3},
+};
+static const osom_var_spec v43_inputs[] = { {"u", "m^2", 1e-3} };
+
+static int v43_check(const double *p, char *err, size_t n)
+{
+    if (p[V_LEAK] > p[V_AMAX]) {
+        snprintf(err, n, "area_leak (%g m^2) must not exceed area_max (%g m^2)", p[V_LEAK], p[V_AMAX]);
+        return -1;
+    }
+    return 0;
+}
+
+/* opening of the path pair selected by the sign of u */
+void osom_valve43_areas(double u, double amax, double leak, double a[4])
+{
+    double open = fabs(u) < amax ? fabs(u) : amax;
+    if (open < leak) open = leak;
+    /* a = {P->A, B->T, P->B, A->T} */
+    a[0] = a[1] = u > 0 ? open : leak;
+    a[2] = a[3] = u < 0 ? open : leak;
+}
+
+static void v43_eval(osom_io *io)
+{
+    const double *p = io->p;
+    const osom_fluid *f = io->fluid;
+    double u = io->u[0];
+    for (int i = 0; i < io->nin; i++) u += io->in[i];
+    double a[4];
+    osom_valve43_areas(u, p[V_AMAX], p[V_LEAK], a);
+    double pP = io->pn[0], pT = io->pn[1], pA = io->pn[2], pB = io->pn[3];
+    double qpa = osom_orifice_q(p[V_CD], a[0], pP - pA, f->rho, f->dp_lam);
+    double qbt = osom_orifice_q(p[V_CD], a[1], pB - pT, f->rho, f->dp_lam);
+    double qpb = osom_orifice_q(p[V_CD], a[2], pP - pB, f->rho, f->dp_lam);
+    double qat = osom_orifice_q(p[V_CD], a[3], pA - pT, f->rho, f->dp_lam);
+    io->q[0] = qpa + qpb;
+    io->q[1] = -(qbt + qat);
+    io->q[2] = qat - qpa;
+    io->q[3] = qbt - qpb;
+    io->dx[0] = qpa + qpb;
+    io->dx[1] = qbt + qat;
+    if (io->sig) {
+        io->sig[0] = u; io->sig[1] = qpa; io->sig[2] = qbt; io->sig[3] = qpb; io->sig[4] = qat;
+    }
+}
+
+const osom_comp_type osom_type_valve43 = {
+    .name = "valve43", .doc = "4/3 directional valve with four orifice paths",
+    .nports = 4, .ports = v43_ports,
+    .np = 3, .params = v43_params,
+    .nx = 2, .states = v43_states,
+    .nsig = 5, .signals = v43_signals,
+    .nu = 1, .inputs = v43_inputs,
+    .min_links = 0, .max_links = 1, .link_out = "u",
+    .check = v43_check, .eval = v43_eval,
+};

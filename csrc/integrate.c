@@ -1,0 +1,387 @@
+/* integrate.c - data lifetime, SUNDIALS CVODE (BDF, Adams) and fixed-step
+ * explicit loops (Euler, RK4), and the recording run loop.
+ * Compatible with SUNDIALS 6.x and 7.x.                                     */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sundials/sundials_types.h>
+
+#include "sim.h"
+#include "sim_internal.h"
+
+#if SUNDIALS_VERSION_MAJOR >= 7
+#define OSOM_COMM_NULL SUN_COMM_NULL
+#else
+#define OSOM_COMM_NULL NULL
+#endif
+
+typedef struct {
+    SUNContext      ctx;
+    void           *mem;
+    N_Vector        y, atol;
+    SUNMatrix       A;
+    SUNLinearSolver LS;
+    int             method;      /* method the memory was made for          */
+    int             rhs_fail;    /* a non-finite derivative was seen        */
+} cvode_block;
+
+void osom_solver_defaults(osom_solver_opts *o)
+{
+    o->method = OSOM_BDF;
+    o->rtol = 1e-6;
+    o->atol_scale = 1.0;
+    o->h = 0.0;
+    o->max_steps = 500000;
+}
+
+static void cvode_free(cvode_block *b)
+{
+    if (!b) return;
+    if (b->mem) CVodeFree(&b->mem);
+    if (b->LS) SUNLinSolFree(b->LS);
+    if (b->A) SUNMatDestroy(b->A);
+    if (b->y) N_VDestroy(b->y);
+    if (b->atol) N_VDestroy(b->atol);
+    if (b->ctx) SUNContext_Free(&b->ctx);
+    free(b);
+}
+
+osom_data *osom_data_new(const osom_model *m, char *err)
+{
+    if (!m->finalized) {
+        if (err) snprintf(err, OSOM_ERRLEN, "model is not finalized");
+        return NULL;
+    }
+    osom_data *d = calloc(1, sizeof *d);
+    if (!d) goto oom;
+    d->m = m;
+    size_t ns = (size_t)m->nstate + 1, nn = (size_t)m->nnode + 1;
+    d->y = calloc(ns, sizeof(double));
+    d->u = calloc((size_t)m->ninput + 1, sizeof(double));
+    d->pn = calloc(nn, sizeof(double)); d->qn = calloc(nn, sizeof(double));
+    d->vn = calloc(nn, sizeof(double)); d->dvn = calloc(nn, sizeof(double));
+    d->cn = calloc(nn, sizeof(double));
+    d->out = calloc((size_t)m->nout + 1, sizeof(double));
+    d->in = calloc((size_t)m->nin + 1, sizeof(double));
+    int maxnx = 1;
+    for (int c = 0; c < m->ncomp; c++)
+        if (m->comp[c].type->nx > maxnx) maxnx = m->comp[c].type->nx;
+    d->dx_scratch = calloc((size_t)maxnx, sizeof(double));
+    d->k1 = calloc(ns, sizeof(double)); d->k2 = calloc(ns, sizeof(double));
+    d->k3 = calloc(ns, sizeof(double)); d->k4 = calloc(ns, sizeof(double));
+    d->ytmp = calloc(ns, sizeof(double));
+    if (!d->y || !d->u || !d->pn || !d->qn || !d->vn || !d->dvn || !d->cn || !d->out ||
+        !d->in || !d->dx_scratch || !d->k1 || !d->k2 || !d->k3 || !d->k4 || !d->ytmp) {
+        osom_data_free(d);
+        goto oom;
+    }
+    memcpy(d->y, m->y0, (size_t)m->nstate * sizeof(double));
+    d->t = 0.0;
+    osom_solver_defaults(&d->opts);
+    d->need_init = 1;
+    return d;
+oom:
+    if (err) snprintf(err, OSOM_ERRLEN, "out of memory creating simulator data");
+    return NULL;
+}
+
+void osom_data_free(osom_data *d)
+{
+    if (!d) return;
+    cvode_free(d->solver);
+    free(d->y); free(d->u); free(d->pn); free(d->qn); free(d->vn); free(d->dvn); free(d->cn);
+    free(d->out); free(d->in); free(d->dx_scratch);
+    free(d->k1); free(d->k2); free(d->k3); free(d->k4); free(d->ytmp);
+    free(d);
+}
+
+double osom_data_time(const osom_data *d) { return d->t; }
+const double *osom_data_state(const osom_data *d) { return d->y; }
+
+void osom_data_set_state(osom_data *d, double t, const double *y)
+{
+    d->t = t;
+    memcpy(d->y, y, (size_t)d->m->nstate * sizeof(double));
+    d->need_init = 1;
+}
+
+void osom_data_set_input(osom_data *d, int i, double v)
+{
+    if (d->u[i] != v) d->need_init = 1;   /* an input jump restarts the solver */
+    d->u[i] = v;
+}
+
+double osom_data_get_input(const osom_data *d, int i) { return d->u[i]; }
+
+int osom_data_set_solver(osom_data *d, const osom_solver_opts *o, char *err)
+{
+    if (o->method < OSOM_BDF || o->method > OSOM_RK4) {
+        if (err) snprintf(err, OSOM_ERRLEN, "solver method %d unknown", o->method);
+        return -1;
+    }
+    if (!(o->rtol > 0 && o->rtol < 1)) {
+        if (err) snprintf(err, OSOM_ERRLEN, "rtol = %g is out of range: allowed (0, 1)", o->rtol);
+        return -1;
+    }
+    if (!(o->atol_scale > 0 && isfinite(o->atol_scale))) {
+        if (err) snprintf(err, OSOM_ERRLEN, "atol_scale = %g is out of range: allowed (0, inf)", o->atol_scale);
+        return -1;
+    }
+    if (!(o->h >= 0 && isfinite(o->h)) || ((o->method == OSOM_EULER || o->method == OSOM_RK4) && !(o->h > 0))) {
+        if (err) snprintf(err, OSOM_ERRLEN, "h = %g is out of range: a fixed-step method needs h > 0 (s)", o->h);
+        return -1;
+    }
+    if (o->max_steps < 1) {
+        if (err) snprintf(err, OSOM_ERRLEN, "max_steps = %ld is out of range: allowed >= 1", o->max_steps);
+        return -1;
+    }
+    d->opts = *o;
+    cvode_free(d->solver);
+    d->solver = NULL;
+    d->need_init = 1;
+    return 0;
+}
+
+void osom_data_stats(const osom_data *d, long stats[5])
+{
+    for (int i = 0; i < 5; i++) stats[i] = d->stats[i];
+    const cvode_block *b = d->solver;
+    if (b && b->mem) {
+        long v;
+        if (CVodeGetNumSteps(b->mem, &v) == 0) stats[0] += v;
+        if (CVodeGetNumRhsEvals(b->mem, &v) == 0) stats[1] += v;
+        if (CVodeGetNumJacEvals(b->mem, &v) == 0) stats[2] += v;
+        if (CVodeGetNumErrTestFails(b->mem, &v) == 0) stats[3] += v;
+        if (CVodeGetNumNonlinSolvConvFails(b->mem, &v) == 0) stats[4] += v;
+    }
+}
+
+/* ---- CVODE -------------------------------------------------------------- */
+
+static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
+{
+    osom_data *d = ud;
+    double *dy = N_VGetArrayPointer(ydot);
+    osom_rhs(d, t, N_VGetArrayPointer(y), dy, NULL);
+    for (int i = 0; i < d->m->nstate; i++)
+        if (!isfinite(dy[i])) {
+            ((cvode_block *)d->solver)->rhs_fail = 1;
+            return 1;                        /* recoverable: CVODE cuts the step */
+        }
+    return 0;
+}
+
+#if SUNDIALS_VERSION_MAJOR < 7
+static void cv_silent(int code, const char *mod, const char *fn, char *msg, void *ud)
+{
+    (void)code; (void)mod; (void)fn; (void)msg; (void)ud;
+}
+#endif
+
+/* keep the counters of a solver memory that is about to be freed */
+static void bank_stats(osom_data *d)
+{
+    long s[5];
+    for (int i = 0; i < 5; i++) s[i] = 0;
+    osom_data_stats(d, s);
+    for (int i = 0; i < 5; i++) d->stats[i] = s[i];
+}
+
+static int cvode_start(osom_data *d, char *err)
+{
+    cvode_block *b = d->solver;
+    int n = d->m->nstate;
+    if (b && b->mem && b->method == d->opts.method) {
+        memcpy(N_VGetArrayPointer(b->y), d->y, (size_t)n * sizeof(double));
+        if (CVodeReInit(b->mem, d->t, b->y) != CV_SUCCESS) goto fail;
+        b->rhs_fail = 0;
+        d->need_init = 0;
+        return 0;
+    }
+    if (b) { bank_stats(d); cvode_free(b); d->solver = NULL; }
+    b = calloc(1, sizeof *b);
+    if (!b) goto oom;
+    d->solver = b;
+    b->method = d->opts.method;
+    if (SUNContext_Create(OSOM_COMM_NULL, &b->ctx)) goto fail;
+#if SUNDIALS_VERSION_MAJOR >= 7
+    SUNContext_ClearErrHandlers(b->ctx);
+#endif
+    b->y = N_VNew_Serial(n, b->ctx);
+    b->atol = N_VNew_Serial(n, b->ctx);
+    if (!b->y || !b->atol) goto oom;
+    memcpy(N_VGetArrayPointer(b->y), d->y, (size_t)n * sizeof(double));
+    double *at = N_VGetArrayPointer(b->atol);
+    for (int i = 0; i < n; i++) at[i] = d->opts.rtol * d->opts.atol_scale * d->m->state_scale[i];
+    b->mem = CVodeCreate(d->opts.method == OSOM_ADAMS ? CV_ADAMS : CV_BDF, b->ctx);
+    if (!b->mem) goto oom;
+#if SUNDIALS_VERSION_MAJOR < 7
+    CVodeSetErrHandlerFn(b->mem, cv_silent, NULL);
+#endif
+    if (CVodeInit(b->mem, cv_rhs, d->t, b->y) != CV_SUCCESS) goto fail;
+    if (CVodeSetUserData(b->mem, d) != CV_SUCCESS) goto fail;
+    if (CVodeSVtolerances(b->mem, d->opts.rtol, b->atol) != CV_SUCCESS) goto fail;
+    if (CVodeSetMaxNumSteps(b->mem, d->opts.max_steps) != CV_SUCCESS) goto fail;
+    if (d->opts.h > 0 && CVodeSetMaxStep(b->mem, d->opts.h) != CV_SUCCESS) goto fail;
+    b->A = SUNDenseMatrix(n, n, b->ctx);
+    if (!b->A) goto oom;
+    b->LS = SUNLinSol_Dense(b->y, b->A, b->ctx);
+    if (!b->LS) goto oom;
+    if (CVodeSetLinearSolver(b->mem, b->LS, b->A) != CV_SUCCESS) goto fail;
+    d->need_init = 0;
+    return 0;
+oom:
+    if (err) snprintf(err, OSOM_ERRLEN, "out of memory creating the CVODE solver");
+    return -1;
+fail:
+    if (err) snprintf(err, OSOM_ERRLEN, "could not set up CVODE");
+    return -1;
+}
+
+static double next_break(const osom_data *d, double t)
+{
+    const osom_model *m = d->m;
+    for (int i = 0; i < m->nbreak; i++)
+        if (m->breaks[i] > t * (1.0 + 1e-14) + 1e-14) return m->breaks[i];
+    return INFINITY;
+}
+
+/* integrate from d->t to tout with CVODE, restarting at breakpoints */
+static int cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
+{
+    while (d->t < tout) {
+        if (d->need_init && cvode_start(d, err)) { *t_fail = d->t; return -1; }
+        cvode_block *b = d->solver;
+        double tb = next_break(d, d->t);
+        double target = tout < tb ? tout : tb;
+        /* a stop time stays set across CVodeReInit in SUNDIALS 6: always set one */
+        CVodeSetStopTime(b->mem, isfinite(tb) ? tb : 1e300);
+        sunrealtype tret = d->t;
+        N_Vector yout = N_VMake_Serial(d->m->nstate, d->y, b->ctx);
+        if (!yout) { if (err) snprintf(err, OSOM_ERRLEN, "out of memory"); *t_fail = d->t; return -1; }
+        int flag = CVode(b->mem, target, yout, &tret, CV_NORMAL);
+        N_VDestroy(yout);
+        if (flag < 0) {
+            *t_fail = tret;
+            d->t = tret;
+            if (err) {
+                const char *name = CVodeGetReturnFlagName(flag);
+                snprintf(err, OSOM_ERRLEN, "CVODE failed at t = %.9g s: %s%s", (double)tret, name,
+                         b->rhs_fail ? " (the right-hand side returned non-finite values)" : "");
+                free((void *)name);
+            }
+            d->need_init = 1;
+            return -1;
+        }
+        d->t = tret;
+        if (tret >= tb * (1.0 - 1e-14)) { d->t = tb; d->need_init = 1; }
+    }
+    return 0;
+}
+
+/* ---- fixed-step explicit methods ---------------------------------------- */
+
+static int finite_vec(const double *v, int n)
+{
+    for (int i = 0; i < n; i++) if (!isfinite(v[i])) return 0;
+    return 1;
+}
+
+static int fixed_advance(osom_data *d, double tout, double *t_fail, char *err)
+{
+    int n = d->m->nstate;
+    double h0 = d->opts.h;
+    while (d->t < tout) {
+        double h = h0;
+        if (d->t + h > tout - 1e-12 * h0) h = tout - d->t;
+        double tb = next_break(d, d->t);
+        if (d->t + h > tb) h = tb - d->t;
+        double t = d->t, *y = d->y;
+        osom_rhs(d, t, y, d->k1, NULL);
+        if (d->opts.method == OSOM_EULER) {
+            for (int i = 0; i < n; i++) y[i] += h * d->k1[i];
+        } else {
+            for (int i = 0; i < n; i++) d->ytmp[i] = y[i] + 0.5 * h * d->k1[i];
+            osom_rhs(d, t + 0.5 * h, d->ytmp, d->k2, NULL);
+            for (int i = 0; i < n; i++) d->ytmp[i] = y[i] + 0.5 * h * d->k2[i];
+            osom_rhs(d, t + 0.5 * h, d->ytmp, d->k3, NULL);
+            for (int i = 0; i < n; i++) d->ytmp[i] = y[i] + h * d->k3[i];
+            osom_rhs(d, t + h, d->ytmp, d->k4, NULL);
+            for (int i = 0; i < n; i++)
+                y[i] += h / 6.0 * (d->k1[i] + 2 * d->k2[i] + 2 * d->k3[i] + d->k4[i]);
+            d->stats[1] += 3;
+        }
+        d->stats[0] += 1;
+        d->stats[1] += 1;
+        d->t = (h == tb - t) ? tb : t + h;
+        if (!finite_vec(y, n)) {
+            *t_fail = d->t;
+            if (err) snprintf(err, OSOM_ERRLEN,
+                              "fixed-step %s diverged at t = %.9g s (h = %g s is too large for this model)",
+                              d->opts.method == OSOM_EULER ? "Euler" : "RK4", d->t, h0);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* ---- recording run ------------------------------------------------------ */
+
+long osom_run_rows(const osom_data *d, double t_end, double dt_out)
+{
+    if (!(t_end >= d->t) || !(dt_out > 0)) return -1;
+    double span = t_end - d->t;
+    long n = (long)floor(span / dt_out * (1.0 + 1e-12) + 1e-9);
+    double last = d->t + n * dt_out;
+    if (t_end - last > 1e-9 * dt_out) n += 1;   /* a short last interval */
+    return n + 1;
+}
+
+static void write_row(osom_data *d, double *row)
+{
+    int ns = d->m->nstate;
+    row[0] = d->t;
+    memcpy(row + 1, d->y, (size_t)ns * sizeof(double));
+    osom_rhs(d, d->t, d->y, NULL, row + 1 + ns);
+}
+
+int osom_run(osom_data *d, double t_end, double dt_out, double *rec, long max_rows,
+             long *nrows, double *t_fail, char *err)
+{
+    *nrows = 0;
+    *t_fail = d->t;
+    if (!isfinite(t_end) || t_end < d->t) {
+        if (err) snprintf(err, OSOM_ERRLEN, "t_end = %g is out of range: allowed [t = %g, inf) s", t_end, d->t);
+        return -1;
+    }
+    if (!(dt_out > 0) || !isfinite(dt_out)) {
+        if (err) snprintf(err, OSOM_ERRLEN, "dt_out = %g is out of range: allowed (0, inf) s", dt_out);
+        return -1;
+    }
+    long n = osom_run_rows(d, t_end, dt_out);
+    if (n > max_rows) {
+        if (err) snprintf(err, OSOM_ERRLEN, "record buffer holds %ld rows, the run needs %ld", max_rows, n);
+        return -1;
+    }
+    long w = 1 + d->m->nstate + d->m->nsignal;
+    double t0 = d->t;
+    if (rec) write_row(d, rec);
+    *nrows = 1;
+    for (long k = 1; k < n; k++) {
+        double tout = (k == n - 1) ? t_end : t0 + k * dt_out;
+        int rc = (d->opts.method == OSOM_EULER || d->opts.method == OSOM_RK4)
+                     ? fixed_advance(d, tout, t_fail, err)
+                     : cvode_advance(d, tout, t_fail, err);
+        if (rc) return -1;
+        d->t = tout;
+        if (rec) write_row(d, rec + k * w);
+        *nrows = k + 1;
+    }
+    return 0;
+}

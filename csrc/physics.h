@@ -1,0 +1,84 @@
+/* physics.h - pure constitutive laws shared by the component files.
+ * Every function here is a function of its arguments only.                 */
+#ifndef OSOM_PHYSICS_H
+#define OSOM_PHYSICS_H
+
+#include "comp.h"
+
+#define OSOM_G 9.81            /* gravity used by the rigs (m/s^2)           */
+
+/* fluid.c ---------------------------------------------------------------- */
+
+/* Effective bulk modulus at absolute pressure p (Pa): the constant beta, or
+ * eq. 6.4 with its air term written in full: 1/b = 1/b_wall + 1/b_f + n/(1.4 p). */
+double osom_fluid_beta(const osom_fluid *f, double p);
+
+/* 1 / osom_fluid_beta: the compliance per unit volume (1/Pa). */
+double osom_fluid_compliance(const osom_fluid *f, double p);
+
+/* Turbulent orifice flow Q = cd A sign(dp) sqrt(2|dp|/rho) (eqs. 5.5, 5.7,
+ * 5.8), made smooth at dp = 0: below |dp| ~ dp_lam it turns laminar
+ * (linear in dp), which keeps the Jacobian finite.                         */
+double osom_orifice_q(double cd, double area, double dp, double rho, double dp_lam);
+
+/* d Q / d dp of osom_orifice_q (for tests and analytic Jacobians). */
+double osom_orifice_dq(double cd, double area, double dp, double rho, double dp_lam);
+
+/* Stiff one-sided end stop: force pushing back into [lo, hi] when x leaves it,
+ * k * penetration + c * penetration rate, never pulling.                   */
+double osom_end_stop(double x, double v, double lo, double hi, double k, double c);
+
+/* friction.c ------------------------------------------------------------- */
+
+enum { OSOM_FRIC_NONE = 0, OSOM_FRIC_COULOMB = 1, OSOM_FRIC_VISCOUS = 2,
+       OSOM_FRIC_STRIBECK = 3, OSOM_FRIC_LUGRE = 4 };
+
+/* Friction parameters as they sit, in this order, in an actuator's
+ * parameter vector (see OSOM_FRICTION_PARAMS).                              */
+typedef struct {
+    double model;      /* one of OSOM_FRIC_*                                 */
+    double fc;         /* Coulomb level (N or N m)                           */
+    double fs;         /* static / breakaway level                           */
+    double vs;         /* Stribeck velocity                                  */
+    double b;          /* viscous coefficient k_v (eq. 5.19)                 */
+    double delta;      /* viscous exponent delta_v (eq. 5.19)                */
+    double v_eps;      /* smoothing velocity of sign(v)                      */
+    double sigma0;     /* LuGre bristle stiffness                            */
+    double sigma1;     /* LuGre bristle damping                              */
+} osom_friction_par;
+
+/* Friction force opposing velocity v.  z is the LuGre bristle state; *dz
+ * receives its derivative (0 for the static models).                       */
+double osom_friction(const osom_friction_par *fp, double v, double z, double *dz);
+
+/* The same, reading the block from an actuator's parameter vector. */
+double osom_friction_at(const double *block, double v, double z, double *dz);
+
+/* Number of parameter slots the friction block takes. */
+#define OSOM_FRICTION_NP 9
+
+/* The friction block of an actuator's parameter table (names prefixed
+ * friction_ in the case: "cylinder.friction_model", ...).                   */
+#define OSOM_FRICTION_PARAMS(fc_def, b_def) \
+    {"friction_model", "-", 2, 0, 4, 0, 1, "0 none, 1 Coulomb, 2 viscous, 3 Stribeck, 4 LuGre"}, \
+    {"friction_fc", "N", fc_def, 0, 1e12, 0, 1, "Coulomb friction level (N, or N m for rotation)"}, \
+    {"friction_fs", "N", 1.5 * (fc_def), 0, 1e12, 0, 1, "static (breakaway) friction level"}, \
+    {"friction_vs", "m/s", 0.01, 0, 1e6, 1, 1, "Stribeck velocity"}, \
+    {"friction_b", "N s/m", b_def, 0, 1e12, 0, 1, "viscous coefficient k_v (eq. 5.19)"}, \
+    {"friction_delta", "-", 1.0, 0, 5, 1, 1, "viscous exponent delta_v (eq. 5.19)"}, \
+    {"friction_v_eps", "m/s", 1e-3, 0, 1e3, 1, 1, "velocity that smooths sign(v)"}, \
+    {"friction_sigma0", "N/m", 1e8, 0, 1e15, 1, 1, "LuGre bristle stiffness"}, \
+    {"friction_sigma1", "N s/m", 1e4, 0, 1e12, 0, 1, "LuGre bristle damping"}
+
+/* control.c -------------------------------------------------------------- */
+
+/* Piecewise reference schedule: n breakpoints (t_i, x_i); mode 0 holds x_i
+ * from t_i (steps), mode 1 interpolates linearly (ramps).                  */
+double osom_schedule(int n, const double *t, const double *x, int mode, double time);
+
+/* Rate-limited first-order filter: dr/dt = vmax tanh((r_in - r)/(tau vmax)),
+ * which is (r_in - r)/tau for small errors (eq. 5.15 with k = 1) and never
+ * faster than vmax (eq. 5.17).                                             */
+double osom_rate_filter(double r_in, double r, double tau, double vmax);
+
+#endif

@@ -1,0 +1,518 @@
+/* sim.c - model build, state layout and names, and the one right-hand side.
+ *
+ * State vector: for every non-tank node its pressure p and its compression
+ * volume v_comp (the oil stored by compressibility, for bookkeeping), then
+ * every component's own states in the order they were added.
+ * Node equation (no algebraic loop, the thesis needed one):
+ *   (V/beta(p) + C_acc(p)) dp/dt = sum Q_in - dV/dt,   dv_comp/dt = V/beta dp/dt
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "sim.h"
+#include "physics.h"
+#include "sim_internal.h"
+
+#define NAMELEN 64
+
+static int fail(char *err, const char *fmt, const char *a, const char *b)
+{
+    if (err) snprintf(err, OSOM_ERRLEN, fmt, a, b);
+    return -1;
+}
+
+static void *grow(void *p, int n, size_t sz)
+{
+    /* grow to hold n elements, in steps of 16 */
+    if (n % 16) return p;
+    return realloc(p, (size_t)(n + 16) * sz);
+}
+
+osom_model *osom_model_new(void)
+{
+    osom_model *m = calloc(1, sizeof *m);
+    if (!m) return NULL;
+    m->fluid.rho = 870.0;
+    m->fluid.nu = 4.6e-5;          /* ISO VG 46 at 40 C */
+    m->fluid.p_tank = 1.0e5;
+    m->fluid.variable_beta = 0;
+    m->fluid.beta = 1.6e9;
+    m->fluid.beta_f = 1.6e9;
+    m->fluid.beta_wall = 200e9;
+    m->fluid.air_ratio = 3e-4;
+    m->fluid.p_min = 100.0;
+    m->fluid.p_cav = 0.5e5;
+    m->fluid.dp_lam = 1e3;
+    return m;
+}
+
+static void free_names(char **v, int n)
+{
+    if (!v) return;
+    for (int i = 0; i < n; i++) free(v[i]);
+    free(v);
+}
+
+void osom_model_free(osom_model *m)
+{
+    if (!m) return;
+    for (int c = 0; c < m->ncomp; c++) { free(m->comp[c].p); free(m->comp[c].x0); }
+    free(m->comp);
+    free(m->node);
+    free_names(m->state_name, m->nstate);
+    free_names(m->signal_name, m->nsignal);
+    free_names(m->input_name, m->ninput);
+    free(m->state_unit); free(m->signal_unit); free(m->state_scale);
+    free(m->y0); free(m->order); free(m->breaks);
+    free(m);
+}
+
+static const struct { const char *key; size_t off; int is_int; double lo, hi; int lo_open; } fluid_keys[] = {
+    {"rho", offsetof(osom_fluid, rho), 0, 0, 1e5, 1},
+    {"nu", offsetof(osom_fluid, nu), 0, 0, 1, 1},
+    {"p_tank", offsetof(osom_fluid, p_tank), 0, 0, 1e9, 0},
+    {"variable_beta", offsetof(osom_fluid, variable_beta), 1, 0, 1, 0},
+    {"beta", offsetof(osom_fluid, beta), 0, 0, 1e13, 1},
+    {"beta_f", offsetof(osom_fluid, beta_f), 0, 0, 1e13, 1},
+    {"beta_wall", offsetof(osom_fluid, beta_wall), 0, 0, 1e15, 1},
+    {"air_ratio", offsetof(osom_fluid, air_ratio), 0, 0, 1, 0},
+    {"p_min", offsetof(osom_fluid, p_min), 0, 0, 1e9, 1},
+    {"p_cav", offsetof(osom_fluid, p_cav), 0, 0, 1e9, 1},
+    {"dp_lam", offsetof(osom_fluid, dp_lam), 0, 0, 1e8, 1},
+};
+
+static int range_msg(char *err, const char *what, double v, double lo, double hi, int lo_open, const char *unit)
+{
+    if (err)
+        snprintf(err, OSOM_ERRLEN, "%s = %g is out of range: allowed %s%g, %g] %s", what, v,
+                 lo_open ? "(" : "[", lo, hi, unit ? unit : "");
+    return -1;
+}
+
+int osom_model_set_fluid(osom_model *m, const char *key, double v, char *err)
+{
+    char what[128];
+    for (size_t i = 0; i < sizeof fluid_keys / sizeof fluid_keys[0]; i++) {
+        if (strcmp(fluid_keys[i].key, key)) continue;
+        snprintf(what, sizeof what, "fluid.%s", key);
+        if (!isfinite(v) || v < fluid_keys[i].lo || v > fluid_keys[i].hi ||
+            (fluid_keys[i].lo_open && v == fluid_keys[i].lo))
+            return range_msg(err, what, v, fluid_keys[i].lo, fluid_keys[i].hi, fluid_keys[i].lo_open, "");
+        char *base = (char *)&m->fluid + fluid_keys[i].off;
+        if (fluid_keys[i].is_int) *(int *)base = (int)v;
+        else *(double *)base = v;
+        return 0;
+    }
+    return fail(err, "unknown fluid property '%s'%s", key,
+                " (rho, nu, p_tank, variable_beta, beta, beta_f, beta_wall, air_ratio, p_min, p_cav, dp_lam)");
+}
+
+static int find_node(const osom_model *m, const char *name)
+{
+    for (int i = 0; i < m->nnode; i++)
+        if (!strcmp(m->node[i].name, name)) return i;
+    return -1;
+}
+
+static int find_comp(const osom_model *m, const char *name)
+{
+    for (int i = 0; i < m->ncomp; i++)
+        if (!strcmp(m->comp[i].name, name)) return i;
+    return -1;
+}
+
+static int check_name(const char *name, char *err)
+{
+    size_t n = strlen(name);
+    if (n == 0 || n >= NAMELEN) return fail(err, "name '%s' must have 1 to 63 characters%s", name, "");
+    for (size_t i = 0; i < n; i++) {
+        char ch = name[i];
+        if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_'))
+            return fail(err, "name '%s' may hold only letters, digits and '_'%s", name, "");
+    }
+    return 0;
+}
+
+int osom_model_add_node(osom_model *m, const char *name, int tank, double volume, double p0, char *err)
+{
+    char what[128];
+    if (m->finalized) return fail(err, "model is finalized; cannot add node '%s'%s", name, "");
+    if (check_name(name, err)) return -1;
+    if (find_node(m, name) >= 0 || find_comp(m, name) >= 0)
+        return fail(err, "name '%s' is used twice%s", name, "");
+    snprintf(what, sizeof what, "node '%s' volume", name);
+    if (!tank && (!isfinite(volume) || volume <= 0.0 || volume > 1e6))
+        return range_msg(err, what, volume, 0, 1e6, 1, "m^3");
+    snprintf(what, sizeof what, "node '%s' p0", name);
+    if (!isfinite(p0) || p0 < 0.0 || p0 > 1e10)
+        return range_msg(err, what, p0, 0, 1e10, 0, "Pa");
+    m->node = grow(m->node, m->nnode, sizeof *m->node);
+    if (!m->node) return fail(err, "out of memory%s%s", "", "");
+    osom_node *nd = &m->node[m->nnode];
+    memset(nd, 0, sizeof *nd);
+    snprintf(nd->name, sizeof nd->name, "%s", name);
+    nd->tank = tank ? 1 : 0;
+    nd->volume = tank ? 0.0 : volume;
+    nd->p0 = p0;
+    return m->nnode++;
+}
+
+int osom_model_add_comp(osom_model *m, const char *type, const char *name,
+                        const int *ports, int nports, const int *links, int nlinks, char *err)
+{
+    if (m->finalized) return fail(err, "model is finalized; cannot add component '%s'%s", name, "");
+    const osom_comp_type *T = osom_comp_find(type);
+    if (!T) {
+        char known[400] = "";
+        for (int i = 0; i < osom_n_comp_types; i++) {
+            strncat(known, osom_comp_types[i]->name, sizeof known - strlen(known) - 3);
+            if (i + 1 < osom_n_comp_types) strncat(known, ", ", sizeof known - strlen(known) - 1);
+        }
+        return fail(err, "unknown component type '%s' (known: %s)", type, known);
+    }
+    if (check_name(name, err)) return -1;
+    if (find_node(m, name) >= 0 || find_comp(m, name) >= 0)
+        return fail(err, "name '%s' is used twice%s", name, "");
+    if (nports != T->nports) {
+        char b[96];
+        snprintf(b, sizeof b, "%d ports but got %d", T->nports, nports);
+        return fail(err, "component '%s' needs %s", name, b);
+    }
+    for (int i = 0; i < nports; i++)
+        if (ports[i] < 0 || ports[i] >= m->nnode) {
+            char b[96];
+            snprintf(b, sizeof b, "port %s: node index %d does not exist", T->ports[i], ports[i]);
+            return fail(err, "component '%s' %s", name, b);
+        }
+    if (nlinks < T->min_links || nlinks > T->max_links) {
+        char b[96];
+        snprintf(b, sizeof b, "%d to %d links but got %d", T->min_links, T->max_links, nlinks);
+        return fail(err, "component '%s' takes %s", name, b);
+    }
+    for (int i = 0; i < nlinks; i++)
+        if (links[i] < 0 || links[i] >= m->ncomp) {
+            char b[96];
+            snprintf(b, sizeof b, "link %d: component index %d does not exist (link to components added before)", i, links[i]);
+            return fail(err, "component '%s' %s", name, b);
+        }
+    m->comp = grow(m->comp, m->ncomp, sizeof *m->comp);
+    if (!m->comp) return fail(err, "out of memory%s%s", "", "");
+    osom_comp *c = &m->comp[m->ncomp];
+    memset(c, 0, sizeof *c);
+    c->type = T;
+    snprintf(c->name, sizeof c->name, "%s", name);
+    for (int i = 0; i < nports; i++) c->ports[i] = ports[i];
+    c->nlinks = nlinks;
+    for (int i = 0; i < nlinks; i++) c->links[i] = links[i];
+    int np = osom_param_size(T);
+    c->p = calloc((size_t)(np ? np : 1), sizeof(double));
+    c->x0 = calloc((size_t)(T->nx ? T->nx : 1), sizeof(double));
+    c->x0_set = 0;
+    if (!c->p || !c->x0) { free(c->p); free(c->x0); return fail(err, "out of memory%s%s", "", ""); }
+    for (int i = 0; i < T->np; i++) {
+        int off = osom_param_offset(T, i);
+        if (T->params[i].len > 1) c->p[off] = 0.0;     /* empty array */
+        else c->p[off] = T->params[i].def;
+    }
+    return m->ncomp++;
+}
+
+int osom_model_set_param(osom_model *m, int ci, const char *pname, const double *vals, int n, char *err)
+{
+    if (m->finalized) return fail(err, "model is finalized; cannot set '%s'%s", pname, "");
+    if (ci < 0 || ci >= m->ncomp) return fail(err, "no component with that index (%s)%s", pname, "");
+    osom_comp *c = &m->comp[ci];
+    const osom_comp_type *T = c->type;
+    int i = osom_param_index(T, pname);
+    if (i < 0) {
+        char known[1024] = "";
+        for (int k = 0; k < T->np; k++) {
+            strncat(known, T->params[k].name, sizeof known - strlen(known) - 3);
+            if (k + 1 < T->np) strncat(known, ", ", sizeof known - strlen(known) - 1);
+        }
+        if (err) snprintf(err, OSOM_ERRLEN, "%s '%s' has no parameter '%s' (known: %s)", T->name, c->name, pname, known);
+        return -1;
+    }
+    const osom_param_spec *ps = &T->params[i];
+    char what[192];
+    snprintf(what, sizeof what, "%s.%s", c->name, pname);
+    if (ps->len == 1 && n != 1) {
+        if (err) snprintf(err, OSOM_ERRLEN, "%s takes one number, got %d", what, n);
+        return -1;
+    }
+    if (ps->len > 1 && (n < 0 || n > ps->len)) {
+        if (err) snprintf(err, OSOM_ERRLEN, "%s takes at most %d numbers, got %d", what, ps->len, n);
+        return -1;
+    }
+    for (int k = 0; k < n; k++) {
+        double v = vals[k];
+        if (!isfinite(v) && !(isinf(v) && v > 0 && isinf(ps->hi))) {
+            if (err) snprintf(err, OSOM_ERRLEN, "%s = %g is not a finite number: allowed %s%g, %g] %s",
+                              what, v, ps->lo_open ? "(" : "[", ps->lo, ps->hi, ps->unit);
+            return -1;
+        }
+        if (v < ps->lo || v > ps->hi || (ps->lo_open && v == ps->lo))
+            return range_msg(err, what, v, ps->lo, ps->hi, ps->lo_open, ps->unit);
+    }
+    int off = osom_param_offset(T, i);
+    if (ps->len > 1) {
+        c->p[off] = n;
+        for (int k = 0; k < n; k++) c->p[off + 1 + k] = vals[k];
+    } else {
+        c->p[off] = vals[0];
+    }
+    return 0;
+}
+
+int osom_model_set_init(osom_model *m, int ci, const char *sname, double v, char *err)
+{
+    if (ci < 0 || ci >= m->ncomp) return fail(err, "no component with that index (%s)%s", sname, "");
+    osom_comp *c = &m->comp[ci];
+    if (!isfinite(v)) return fail(err, "initial %s of '%s' is not finite", sname, c->name);
+    for (int k = 0; k < c->type->nx; k++)
+        if (!strcmp(c->type->states[k].name, sname)) {
+            c->x0_set |= 1u << k;
+            c->x0[k] = v;
+            return 0;
+        }
+    return fail(err, "component '%s' has no state '%s'", c->name, sname);
+}
+
+static char *join(const char *a, const char *b)
+{
+    size_t n = strlen(a) + strlen(b) + 2;
+    char *s = malloc(n);
+    if (s) snprintf(s, n, "%s.%s", a, b);
+    return s;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static int out_index(const osom_comp_type *T, const char *name)
+{
+    for (int k = 0; k < T->nout; k++)
+        if (!strcmp(T->outs[k].name, name)) return k;
+    return -1;
+}
+
+int osom_model_finalize(osom_model *m, char *err)
+{
+    if (m->finalized) return 0;
+    if (m->fluid.variable_beta && m->fluid.beta_f <= 0) return fail(err, "fluid.beta_f must be > 0%s%s", "", "");
+    /* component checks */
+    for (int c = 0; c < m->ncomp; c++) {
+        osom_comp *C = &m->comp[c];
+        if (C->type->check) {
+            char msg[OSOM_ERRLEN];
+            if (C->type->check(C->p, msg, sizeof msg)) {
+                if (err) snprintf(err, OSOM_ERRLEN, "%s '%s': %s", C->type->name, C->name, msg);
+                return -1;
+            }
+        }
+        for (int j = 0; j < C->nlinks; j++) {
+            const osom_comp *L = &m->comp[C->links[j]];
+            int k = out_index(L->type, C->type->link_out);
+            if (k < 0) {
+                if (err) snprintf(err, OSOM_ERRLEN, "%s '%s' links to %s '%s', which has no output '%s'",
+                                  C->type->name, C->name, L->type->name, L->name, C->type->link_out);
+                return -1;
+            }
+            C->link_out[j] = k;
+        }
+    }
+    /* counts and offsets */
+    int ns = 0, nsig = 0, nout = 0, nin = 0, nu = 0;
+    for (int i = 0; i < m->nnode; i++) {
+        osom_node *nd = &m->node[i];
+        if (nd->tank) { nd->state = -1; continue; }
+        nd->state = ns; ns += 2;
+        nd->sig = nsig; nsig += 2;
+    }
+    for (int c = 0; c < m->ncomp; c++) {
+        osom_comp *C = &m->comp[c];
+        C->xoff = ns; ns += C->type->nx;
+        C->sigoff = nsig; nsig += C->type->nsig;
+        C->outoff = nout; nout += C->type->nout;
+        C->inoff = nin; nin += C->nlinks;
+        C->uoff = nu; nu += C->type->nu;
+    }
+    m->nstate = ns; m->nsignal = nsig; m->nout = nout; m->nin = nin; m->ninput = nu;
+    m->state_name = calloc((size_t)ns + 1, sizeof(char *));
+    m->state_unit = calloc((size_t)ns + 1, sizeof(char *));
+    m->state_scale = calloc((size_t)ns + 1, sizeof(double));
+    m->y0 = calloc((size_t)ns + 1, sizeof(double));
+    m->signal_name = calloc((size_t)nsig + 1, sizeof(char *));
+    m->signal_unit = calloc((size_t)nsig + 1, sizeof(char *));
+    m->input_name = calloc((size_t)nu + 1, sizeof(char *));
+    m->order = calloc((size_t)m->ncomp + 1, sizeof(int));
+    if (!m->state_name || !m->state_unit || !m->state_scale || !m->y0 || !m->signal_name ||
+        !m->signal_unit || !m->input_name || !m->order)
+        return fail(err, "out of memory%s%s", "", "");
+    int nameok = 1;
+    for (int i = 0; i < m->nnode; i++) {
+        osom_node *nd = &m->node[i];
+        if (nd->tank) continue;
+        m->state_name[nd->state] = join(nd->name, "p");
+        m->state_unit[nd->state] = "Pa";
+        m->state_scale[nd->state] = 1e5;
+        m->y0[nd->state] = nd->p0;
+        m->state_name[nd->state + 1] = join(nd->name, "v_comp");
+        m->state_unit[nd->state + 1] = "m^3";
+        m->state_scale[nd->state + 1] = 1e-3;
+        m->y0[nd->state + 1] = 0.0;
+        m->signal_name[nd->sig] = join(nd->name, "beta");
+        m->signal_unit[nd->sig] = "Pa";
+        m->signal_name[nd->sig + 1] = join(nd->name, "volume");
+        m->signal_unit[nd->sig + 1] = "m^3";
+        nameok &= m->state_name[nd->state] && m->state_name[nd->state + 1] &&
+                  m->signal_name[nd->sig] && m->signal_name[nd->sig + 1];
+    }
+    for (int c = 0; c < m->ncomp; c++) {
+        osom_comp *C = &m->comp[c];
+        const osom_comp_type *T = C->type;
+        double *x0 = m->y0 + C->xoff;
+        if (T->init) T->init(C->p, x0);
+        for (int k = 0; k < T->nx; k++) {
+            if (C->x0_set & (1u << k)) x0[k] = C->x0[k];
+            m->state_name[C->xoff + k] = join(C->name, T->states[k].name);
+            m->state_unit[C->xoff + k] = T->states[k].unit;
+            m->state_scale[C->xoff + k] = T->states[k].scale;
+            nameok &= m->state_name[C->xoff + k] != NULL;
+        }
+        for (int k = 0; k < T->nsig; k++) {
+            m->signal_name[C->sigoff + k] = join(C->name, T->signals[k].name);
+            m->signal_unit[C->sigoff + k] = T->signals[k].unit;
+            nameok &= m->signal_name[C->sigoff + k] != NULL;
+        }
+        for (int k = 0; k < T->nu; k++) {
+            m->input_name[C->uoff + k] = join(C->name, T->inputs[k].name);
+            nameok &= m->input_name[C->uoff + k] != NULL;
+        }
+    }
+    if (!nameok) return fail(err, "out of memory%s%s", "", "");
+    /* outputs are evaluated level by level */
+    int k = 0;
+    for (int lev = 0; lev <= 4; lev++)
+        for (int c = 0; c < m->ncomp; c++)
+            if (m->comp[c].type->level == lev) m->order[k++] = c;
+    if (k != m->ncomp) return fail(err, "component level out of range%s%s", "", "");
+    /* sorted unique breakpoints (times where inputs jump) */
+    int nb = 0;
+    double tmp[OSOM_MAX_ARRAY];
+    for (int c = 0; c < m->ncomp; c++)
+        if (m->comp[c].type->breaks) nb += m->comp[c].type->breaks(m->comp[c].p, tmp, OSOM_MAX_ARRAY);
+    m->breaks = calloc((size_t)nb + 1, sizeof(double));
+    if (!m->breaks) return fail(err, "out of memory%s%s", "", "");
+    nb = 0;
+    for (int c = 0; c < m->ncomp; c++)
+        if (m->comp[c].type->breaks) nb += m->comp[c].type->breaks(m->comp[c].p, m->breaks + nb, OSOM_MAX_ARRAY);
+    qsort(m->breaks, (size_t)nb, sizeof(double), cmp_double);
+    int u = 0;
+    for (int i = 0; i < nb; i++)
+        if (u == 0 || m->breaks[i] > m->breaks[u - 1]) m->breaks[u++] = m->breaks[i];
+    m->nbreak = u;
+    m->finalized = 1;
+    return 0;
+}
+
+int osom_model_nstate(const osom_model *m) { return m->nstate; }
+int osom_model_nsignal(const osom_model *m) { return m->nsignal; }
+int osom_model_ninput(const osom_model *m) { return m->ninput; }
+const char *osom_model_state_name(const osom_model *m, int i) { return m->state_name[i]; }
+const char *osom_model_state_unit(const osom_model *m, int i) { return m->state_unit[i]; }
+const char *osom_model_signal_name(const osom_model *m, int i) { return m->signal_name[i]; }
+const char *osom_model_signal_unit(const osom_model *m, int i) { return m->signal_unit[i]; }
+const char *osom_model_input_name(const osom_model *m, int i) { return m->input_name[i]; }
+void osom_model_initial_state(const osom_model *m, double *y0) { memcpy(y0, m->y0, (size_t)m->nstate * sizeof(double)); }
+void osom_model_state_scale(const osom_model *m, double *s) { memcpy(s, m->state_scale, (size_t)m->nstate * sizeof(double)); }
+
+int osom_model_find_input(const osom_model *m, const char *name)
+{
+    for (int i = 0; i < m->ninput; i++)
+        if (!strcmp(m->input_name[i], name)) return i;
+    return -1;
+}
+
+/* ---- the right-hand side ------------------------------------------------ */
+
+static void node_pressures(osom_data *d, const double *y)
+{
+    const osom_model *m = d->m;
+    for (int i = 0; i < m->nnode; i++) {
+        const osom_node *nd = &m->node[i];
+        d->pn[i] = nd->tank ? nd->p0 : y[nd->state];
+        d->qn[i] = d->vn[i] = d->dvn[i] = d->cn[i] = 0.0;
+    }
+}
+
+static void setup_io(osom_data *d, int c, double t, const double *y, double *dy, double *sig)
+{
+    const osom_model *m = d->m;
+    const osom_comp *C = &m->comp[c];
+    osom_io *io = &d->io;
+    for (int j = 0; j < C->type->nports; j++) {
+        d->port_p[j] = d->pn[C->ports[j]];
+        d->port_q[j] = d->port_v[j] = d->port_dv[j] = d->port_c[j] = 0.0;
+    }
+    for (int j = 0; j < C->nlinks; j++)
+        d->in[C->inoff + j] = d->out[m->comp[C->links[j]].outoff + C->link_out[j]];
+    io->t = t;
+    io->p = C->p;
+    io->x = y + C->xoff;
+    io->dx = dy ? dy + C->xoff : d->dx_scratch;
+    io->pn = d->port_p;
+    io->q = d->port_q; io->vol = d->port_v; io->dvol = d->port_dv; io->cap = d->port_c;
+    io->in = d->in + C->inoff;
+    io->nin = C->nlinks;
+    io->u = d->u + C->uoff;
+    io->out = d->out + C->outoff;
+    io->sig = sig ? sig + C->sigoff : NULL;
+    io->fluid = &m->fluid;
+}
+
+void osom_rhs(osom_data *d, double t, const double *y, double *dy, double *sig)
+{
+    const osom_model *m = d->m;
+    node_pressures(d, y);
+    /* pass 1: outputs read by linked components, level by level */
+    for (int k = 0; k < m->ncomp; k++) {
+        int c = m->order[k];
+        if (!m->comp[c].type->outputs) continue;
+        setup_io(d, c, t, y, NULL, NULL);
+        m->comp[c].type->outputs(&d->io);
+    }
+    /* pass 2: flows, volumes, capacitances and state derivatives */
+    for (int c = 0; c < m->ncomp; c++) {
+        const osom_comp *C = &m->comp[c];
+        setup_io(d, c, t, y, dy, sig);
+        C->type->eval(&d->io);
+        for (int j = 0; j < C->type->nports; j++) {
+            int n = C->ports[j];
+            d->qn[n] -= d->port_q[j];
+            d->vn[n] += d->port_v[j];
+            d->dvn[n] += d->port_dv[j];
+            d->cn[n] += d->port_c[j];
+        }
+    }
+    /* nodes */
+    for (int i = 0; i < m->nnode; i++) {
+        const osom_node *nd = &m->node[i];
+        if (nd->tank) continue;
+        double V = nd->volume + d->vn[i];
+        double cf = V * osom_fluid_compliance(&m->fluid, d->pn[i]);
+        double dp = (d->qn[i] - d->dvn[i]) / (cf + d->cn[i]);
+        if (dy) {
+            dy[nd->state] = dp;
+            dy[nd->state + 1] = cf * dp;
+        }
+        if (sig) {
+            sig[nd->sig] = V / cf;
+            sig[nd->sig + 1] = V;
+        }
+    }
+}

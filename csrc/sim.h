@@ -1,0 +1,114 @@
+/* sim.h - osom's C API: build a model from nodes and components, create data,
+ * evaluate the right-hand side, integrate and record.
+ *
+ * Model vs data (as in MuJoCo): osom_model holds the immutable network and
+ * parameters, built once; osom_data holds time, state, inputs, scratch and the
+ * solver.  Several data may share one model, in several threads.
+ * Every function returning int returns 0 on success and -1 on error, with a
+ * message in err (at least OSOM_ERRLEN bytes).  Nothing here aborts.        */
+#ifndef OSOM_SIM_H
+#define OSOM_SIM_H
+
+#include "comp.h"
+
+typedef struct osom_model osom_model;
+typedef struct osom_data  osom_data;
+
+/* ---- model building ---------------------------------------------------- */
+
+/* Create an empty model with the default fluid. */
+osom_model *osom_model_new(void);
+/* Free a model (NULL is fine). */
+void osom_model_free(osom_model *m);
+
+/* Set a fluid property: rho, nu, p_tank, variable_beta, beta, beta_f,
+ * beta_wall, air_ratio, p_min, dp_lam. */
+int osom_model_set_fluid(osom_model *m, const char *key, double value, char *err);
+
+/* Add a hydraulic node.  tank = 1: fixed pressure p0 (no state); otherwise a
+ * control volume of fixed volume (m^3, > 0) and initial pressure p0 (Pa).
+ * Returns the node index or -1. */
+int osom_model_add_node(osom_model *m, const char *name, int tank,
+                        double volume, double p0, char *err);
+
+/* Add a component of a registered type with its port nodes and links to
+ * other components (by index).  Parameters start at their defaults.
+ * Returns the component index or -1. */
+int osom_model_add_comp(osom_model *m, const char *type, const char *name,
+                        const int *ports, int nports, const int *links, int nlinks,
+                        char *err);
+
+/* Set one parameter (n = 1 for scalars, n entries for array parameters);
+ * checks the name, finiteness and the allowed range. */
+int osom_model_set_param(osom_model *m, int comp, const char *pname,
+                         const double *vals, int n, char *err);
+
+/* Override one initial state value of a component ("x", "v", ...). */
+int osom_model_set_init(osom_model *m, int comp, const char *sname, double v, char *err);
+
+/* Check cross-parameter rules and lay out the state vector. */
+int osom_model_finalize(osom_model *m, char *err);
+
+/* ---- introspection ----------------------------------------------------- */
+
+int osom_model_nstate(const osom_model *m);          /* state vector length   */
+int osom_model_nsignal(const osom_model *m);         /* recorded signals      */
+int osom_model_ninput(const osom_model *m);          /* external inputs       */
+/* name and unit of state i / signal i / input i (full dotted names) */
+const char *osom_model_state_name(const osom_model *m, int i);
+const char *osom_model_state_unit(const osom_model *m, int i);
+const char *osom_model_signal_name(const osom_model *m, int i);
+const char *osom_model_signal_unit(const osom_model *m, int i);
+const char *osom_model_input_name(const osom_model *m, int i);
+/* initial state (nstate) and absolute tolerance scale of each state */
+void osom_model_initial_state(const osom_model *m, double *y0);
+void osom_model_state_scale(const osom_model *m, double *scale);
+/* index of a parameter value inside the model: comp.param (scalars only) */
+int osom_model_find_input(const osom_model *m, const char *name);
+
+/* ---- data and evaluation ----------------------------------------------- */
+
+enum { OSOM_BDF = 0, OSOM_ADAMS = 1, OSOM_EULER = 2, OSOM_RK4 = 3 };
+
+typedef struct {
+    int    method;      /* OSOM_BDF (default), OSOM_ADAMS, OSOM_EULER, OSOM_RK4 */
+    double rtol;        /* relative tolerance (CVODE)                            */
+    double atol_scale;  /* absolute tolerance = rtol * atol_scale * state scale  */
+    double h;           /* fixed step (Euler, RK4); max step for CVODE if > 0    */
+    long   max_steps;   /* CVODE internal steps between outputs                  */
+} osom_solver_opts;
+
+void osom_solver_defaults(osom_solver_opts *o);
+
+/* Create data for a finalized model, at t = 0 and the initial state. */
+osom_data *osom_data_new(const osom_model *m, char *err);
+void osom_data_free(osom_data *d);
+
+double        osom_data_time(const osom_data *d);
+const double *osom_data_state(const osom_data *d);
+/* Set time and state (restarts the solver). */
+void osom_data_set_state(osom_data *d, double t, const double *y);
+/* Set external input i. */
+void osom_data_set_input(osom_data *d, int i, double v);
+double osom_data_get_input(const osom_data *d, int i);
+int  osom_data_set_solver(osom_data *d, const osom_solver_opts *o, char *err);
+
+/* Right-hand side dy = f(t, y); sig (nsignal) may be NULL.  Pure: uses only
+ * the model, the inputs and d's scratch. */
+void osom_rhs(osom_data *d, double t, const double *y, double *dy, double *sig);
+
+/* Integrate from the current time to t_end, writing a row of
+ * [t, states..., signals...] every dt_out into rec (room for max_rows rows,
+ * the first row at the current time).  *nrows receives the rows written,
+ * also on failure.  Returns 0, or -1 with err and *t_fail set.            */
+int osom_run(osom_data *d, double t_end, double dt_out, double *rec, long max_rows,
+             long *nrows, double *t_fail, char *err);
+
+/* Number of rows osom_run will write for (t_end, dt_out). */
+long osom_run_rows(const osom_data *d, double t_end, double dt_out);
+
+/* Solver statistics since the data was created: steps, rhs calls, Jacobian
+ * evaluations, error test failures, nonlinear failures. */
+void osom_data_stats(const osom_data *d, long stats[5]);
+
+#endif

@@ -1,0 +1,67 @@
+/* sim_internal.h - layouts of osom_model and osom_data (sim.c, integrate.c). */
+#ifndef OSOM_SIM_INTERNAL_H
+#define OSOM_SIM_INTERNAL_H
+
+#include <stddef.h>
+#include "comp.h"
+#include "sim.h"
+
+typedef struct {
+    char   name[64];
+    int    tank;          /* 1: fixed pressure, no state                     */
+    double volume;        /* fixed fluid volume (m^3)                        */
+    double p0;            /* initial (or fixed) pressure (Pa)                */
+    int    state;         /* index of p in the state vector, -1 for a tank   */
+    int    sig;           /* index of its first signal                       */
+} osom_node;
+
+typedef struct {
+    const osom_comp_type *type;
+    char     name[64];
+    int      ports[OSOM_MAX_PORTS];
+    int      nlinks;
+    int      links[OSOM_MAX_LINKS];     /* linked component indices         */
+    int      link_out[OSOM_MAX_LINKS];  /* which output of each is read     */
+    double  *p;                         /* parameter vector                 */
+    double  *x0;                        /* initial-state overrides          */
+    unsigned x0_set;                    /* bit k: x0[k] given               */
+    int      xoff, sigoff, outoff, inoff, uoff;
+} osom_comp;
+
+struct osom_model {
+    osom_fluid fluid;
+    int        nnode, ncomp;
+    osom_node *node;
+    osom_comp *comp;
+    int        finalized;
+    int        nstate, nsignal, nout, nin, ninput;
+    char     **state_name, **signal_name, **input_name;
+    const char **state_unit, **signal_unit;
+    double    *state_scale;        /* typical magnitude of each state        */
+    double    *y0;                 /* initial state                          */
+    int       *order;              /* components in output (level) order     */
+    double    *breaks;             /* sorted times where inputs jump         */
+    int        nbreak;
+};
+
+struct osom_data {
+    const osom_model *m;
+    double   t;
+    double  *y;                    /* state (nstate)                          */
+    double  *u;                    /* external inputs (ninput)                */
+    /* scratch, allocated once */
+    double  *pn, *qn, *vn, *dvn, *cn;   /* per node: p, net inflow, V, dV, C  */
+    double  *out, *in;             /* component outputs and gathered inputs  */
+    double   port_p[OSOM_MAX_PORTS], port_q[OSOM_MAX_PORTS], port_v[OSOM_MAX_PORTS],
+             port_dv[OSOM_MAX_PORTS], port_c[OSOM_MAX_PORTS];
+    double  *dx_scratch;           /* dx sink when only outputs are wanted   */
+    double  *k1, *k2, *k3, *k4, *ytmp;  /* fixed-step work vectors           */
+    osom_io  io;
+    /* solver */
+    osom_solver_opts opts;
+    void    *solver;               /* integrate.c's CVODE block              */
+    int      need_init;            /* restart the solver before next step    */
+    long     stats[5];
+};
+
+#endif

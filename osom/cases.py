@@ -1,0 +1,177 @@
+"""Case factories: every thesis rig and study has one.
+
+All values in SI units; pressures absolute (the tank is at 1 bar).  Where the
+thesis gives a number it is used and cited; where it is silent the choice is
+stated next to it.
+"""
+from __future__ import annotations
+
+import math
+
+from .model import Case, Component, Fluid, Node, SolverSettings
+
+__all__ = ["relief_valve", "single_cylinder", "swing_motor", "variable_pump", "list_cases", "get"]
+
+G = 9.81
+P_TANK = 1e5
+
+
+def list_cases() -> dict:
+    """Case name -> one-line description."""
+    return {name: (globals()[name].__doc__ or "").strip().splitlines()[0] for name in __all__[:4]}
+
+
+def get(name: str, **kw) -> Case:
+    if name not in __all__[:4]:
+        import difflib
+        close = difflib.get_close_matches(name, __all__[:4], n=2)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise ValueError(f"unknown case {name!r} (known: {', '.join(__all__[:4])}){hint}")
+    return globals()[name](**kw)
+
+
+def _fluid(variable_beta: bool) -> Fluid:
+    return Fluid(variable_beta=bool(variable_beta))
+
+
+def relief_valve(r_disc: float = 0.08, k_spring: float | None = None, x0: float = 0.1,
+                 p_set: float = 150e5, q_pump: float = 0.1, volume: float = 0.02,
+                 t_end: float = 1.0) -> Case:
+    """Relief valve rig of Table 6.1: a 0.1 m^3/s pump into a volume guarded by the valve.
+
+    The spring follows eq. 6.2, k x0 = p_set pi r^2, unless k_spring is given
+    (Table 6.1's final design keeps the 0.08 m disc's spring on a 0.082 m disc).
+    The 0.02 m^3 line volume is our choice (the thesis does not state it)."""
+    if k_spring is None:
+        k_spring = p_set * math.pi * r_disc ** 2 / x0
+    nodes = [Node("tank", tank=True, p0=P_TANK), Node("line", volume=volume, p0=P_TANK)]
+    comps = [
+        Component("pump", "pump", ("tank", "line"), params={"q_nom": q_pump, "leakage": 0.0}),
+        Component("relief_valve", "relief", ("line", "tank"),
+                  params={"r_disc": r_disc, "k_spring": k_spring, "x0": x0}),
+    ]
+    return Case("relief_valve", nodes, comps, Fluid(), SolverSettings(), t_end=t_end, dt_out=1e-3,
+                description="pump into a relief valve (thesis 6.2, Table 6.1)",
+                factory="relief_valve",
+                args=dict(r_disc=r_disc, k_spring=k_spring, x0=x0, p_set=p_set, q_pump=q_pump,
+                          volume=volume, t_end=t_end))
+
+
+def _hpu(nodes, comps, q_pump, accumulator_volume, p_work, p_pre, relief_r, relief_k, actuators,
+         pump_mode=0):
+    """Pump -> check valve -> supply node with accumulator, relief valve and
+    the bypass compensator fed by the logic box over ``actuators`` (Figure 5.2)."""
+    nodes += [Node("pump_out", volume=1e-3, p0=p_work + 1e5), Node("supply", volume=5e-3, p0=p_work)]
+    comps += [
+        Component("pump", "pump", ("tank", "pump_out"),
+                  params={"q_nom": q_pump, "leakage": 5e-12, "mode": pump_mode}),
+        Component("check_valve", "check", ("pump_out", "supply")),
+        Component("accumulator", "accumulator", ("supply",),
+                  params={"volume": accumulator_volume, "p_pre": p_pre}),
+        Component("relief_valve", "relief", ("supply", "tank"),
+                  params={"r_disc": relief_r, "k_spring": relief_k, "x0": 0.1}),
+    ]
+    return Component("compensator", "compensator", ("supply", "tank"), links=tuple(actuators))
+
+
+def single_cylinder(load: float = 30e3, kp: float = 0.01, v_max: float = 1.0, tau_ref: float | None = None,
+                    variable_beta: bool = False, accumulator_volume: float = 0.2, q_pump: float = 0.03,
+                    target: float = 2.0, t_lift: float = 10.0, t_lower: float = 20.0,
+                    stroke: float = 2.5, d_piston: float = 0.4, p_pre: float = 10e5,
+                    t_end: float = 30.0) -> Case:
+    """Single vertical cylinder of Table 6.2: lift `load` to `target` at t_lift, hold, lower at t_lower.
+
+    Table 6.2: pump 0.03 m^3/s, piston 0.4 m, stroke 2.5 m, piston 50 kg,
+    accumulator 0.2 m^3, 150 bar limit, beta 1.6 GPa, 30 t.  The reference
+    steps at t_lift and t_lower and passes the rate-limited filter of eq. 5.17
+    with tau = 1/v_max (the thesis's 'speed limitation'), so v_max = 1 and 0.5
+    m/s are its two cases.  The accumulator pre-charge (10 bar) is our choice.
+    The run starts in equilibrium: the load held at x = 0 by chamber A."""
+    if target > stroke:
+        raise ValueError(f"target = {target} m is out of range: allowed [0, stroke = {stroke}] m "
+                         "(the schedule asks for more stroke than the cylinder has)")
+    if target < 0:
+        raise ValueError(f"target = {target} m is out of range: allowed [0, stroke = {stroke}] m")
+    if not (v_max > 0):
+        raise ValueError(f"v_max = {v_max} is out of range: allowed (0, inf) m/s")
+    tau = 1.0 / v_max if tau_ref is None else tau_ref
+    area = math.pi * d_piston ** 2 / 4
+    m = load + 50.0
+    p_a = P_TANK + m * G / area
+    # compensator equilibrium: supply ~ load pressure + 3 bar + flow-force margin
+    p_work = p_a + 4e5
+    nodes = [Node("tank", tank=True, p0=P_TANK)]
+    comps: list = []
+    comp = _hpu(nodes, comps, q_pump, accumulator_volume, p_work, p_pre,
+                relief_r=0.082, relief_k=3015000.0, actuators=("cylinder",))
+    nodes += [Node("cyl_a", volume=1e-3, p0=p_a), Node("cyl_b", volume=1e-3, p0=P_TANK)]
+    comps += [
+        Component("cylinder", "cylinder", ("cyl_a", "cyl_b"),
+                  params={"d_piston": d_piston, "stroke": stroke, "m_piston": 50.0, "load": load,
+                          "v0_a": 0.005, "v0_b": 0.005}),
+        Component("controller", "controller", links=("cylinder",),
+                  params={"kp": kp, "tau_ref": tau, "v_max": v_max, "u_max": 5e-3,
+                          "schedule_t": [t_lift, t_lower], "schedule_x": [target, 0.0]}),
+        Component("valve43", "valve", ("supply", "tank", "cyl_a", "cyl_b"), links=("controller",)),
+        comp,
+    ]
+    return Case("single_cylinder", nodes, comps, _fluid(variable_beta), SolverSettings(),
+                t_end=t_end, dt_out=0.01,
+                description="single hydraulic cylinder lifting a load (thesis 6.3-6.5, Table 6.2)",
+                factory="single_cylinder",
+                args=dict(load=load, kp=kp, v_max=v_max, tau_ref=tau_ref, variable_beta=variable_beta,
+                          accumulator_volume=accumulator_volume, q_pump=q_pump, target=target,
+                          t_lift=t_lift, t_lower=t_lower, stroke=stroke, d_piston=d_piston,
+                          p_pre=p_pre, t_end=t_end))
+
+
+def swing_motor(variable_beta: bool = False, target: float = 1.0, kp: float = 0.01, v_max: float = 0.5,
+                inertia: float = 1e6, q_pump: float = 0.3, accumulator_volume: float = 0.15,
+                displacement: float = 0.005, gear_ratio: float = 40.0, p_pre: float = 5e5,
+                t_lift: float = 10.0, t_lower: float = 20.0, t_end: float = 30.0) -> Case:
+    """Swing motor rig of Table 6.3: turn the crane base to `target` rad at 10 s, back at 20 s.
+
+    Table 6.3: pump 0.3 m^3/s, displacement 0.005 m^3/rad, accumulator
+    0.15 m^3, leakage factor 5e-9, beta 1.6 GPa, 150 bar.  The 40:1 gearbox is
+    Table 6.4's.  The load inertia (1e6 kg m^2, about the slewing crane with a
+    20 t load at 7 m) and the 5 bar pre-charge are our choices."""
+    p_work = P_TANK + 5e5
+    nodes = [Node("tank", tank=True, p0=P_TANK)]
+    comps: list = []
+    comp = _hpu(nodes, comps, q_pump, accumulator_volume, p_work, p_pre,
+                relief_r=0.082, relief_k=3015000.0, actuators=("motor",))
+    nodes += [Node("mot_a", volume=1e-3, p0=P_TANK), Node("mot_b", volume=1e-3, p0=P_TANK)]
+    comps += [
+        Component("motor", "motor", ("mot_a", "mot_b"),
+                  params={"displacement": displacement, "gear_ratio": gear_ratio, "inertia": inertia,
+                          "leakage": 5e-12}),
+        Component("controller", "controller", links=("motor",),
+                  params={"kp": kp, "tau_ref": 1.0 / v_max, "v_max": v_max, "u_max": 5e-3,
+                          "schedule_t": [t_lift, t_lower], "schedule_x": [target, 0.0]}),
+        Component("valve43", "valve", ("supply", "tank", "mot_a", "mot_b"), links=("controller",)),
+        comp,
+    ]
+    return Case("swing_motor", nodes, comps, _fluid(variable_beta), SolverSettings(), t_end=t_end,
+                dt_out=0.01, description="hydraulic swing motor with gearbox (thesis 6.4, Table 6.3)",
+                factory="swing_motor",
+                args=dict(variable_beta=variable_beta, target=target, kp=kp, v_max=v_max, inertia=inertia,
+                          q_pump=q_pump, accumulator_volume=accumulator_volume, displacement=displacement,
+                          gear_ratio=gear_ratio, p_pre=p_pre, t_lift=t_lift, t_lower=t_lower, t_end=t_end))
+
+
+def variable_pump(p_set: float = 150e5, dp_reg: float = 10e5, q_max: float = 0.04, volume: float = 0.05,
+                  leak_area: float = 0.0, t_end: float = 2.0) -> Case:
+    """Pressure-compensated pump of eq. 6.1 building up pressure in a closed volume (Figure 6.1).
+
+    Optional orifice to tank (leak_area) loads the pump; with none the pressure
+    rises exponentially to p_set with time constant V dp_reg / (beta q_max)."""
+    nodes = [Node("tank", tank=True, p0=P_TANK), Node("line", volume=volume, p0=P_TANK)]
+    comps = [Component("pump", "pump", ("tank", "line"),
+                       params={"mode": 1, "q_nom": q_max, "p_set": p_set, "dp_reg": dp_reg, "leakage": 0.0})]
+    if leak_area > 0:
+        comps.append(Component("orifice", "load_orifice", ("line", "tank"), params={"area": leak_area, "cd": 0.7}))
+    return Case("variable_pump", nodes, comps, Fluid(), SolverSettings(), t_end=t_end, dt_out=1e-3,
+                description="pressure-compensated pump build-up (thesis 6.1, eq. 6.1)",
+                factory="variable_pump",
+                args=dict(p_set=p_set, dp_reg=dp_reg, q_max=q_max, volume=volume, leak_area=leak_area,
+                          t_end=t_end))

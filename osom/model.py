@@ -1,0 +1,235 @@
+"""Case definitions: nodes, components, fluid and solver settings as dataclasses.
+
+A :class:`Case` is plain data (SI units throughout) that pickles, so it can be
+sent to process pools and Dask workers.  It is turned into the compiled model
+by :class:`osom.Simulator`; every parameter name, unit, default and allowed
+range comes from the C name table (``osom._core.component_types()``).
+"""
+from __future__ import annotations
+
+import copy
+import difflib
+import math
+from dataclasses import dataclass, field, fields, replace
+from functools import lru_cache
+from typing import Any, Callable, Mapping, Sequence
+
+from . import _core
+
+__all__ = ["Node", "Component", "Fluid", "SolverSettings", "Case", "component_types"]
+
+
+@lru_cache(maxsize=1)
+def component_types() -> dict:
+    """The C name table: type -> ports, params (name, unit, default, range), states, signals."""
+    return _core.component_types()
+
+
+@dataclass
+class Node:
+    """A hydraulic node: a control volume (pressure is a state) or a tank."""
+
+    name: str
+    volume: float = 1e-3        # m^3, fluid volume of lines and fittings
+    p0: float = 1e5             # Pa (absolute), initial pressure
+    tank: bool = False          # fixed pressure p0, no state
+
+
+@dataclass
+class Component:
+    """One component: its type, port nodes (by name) and links (component names)."""
+
+    type: str
+    name: str
+    ports: tuple = ()
+    links: tuple = ()
+    params: dict = field(default_factory=dict)
+    init: dict = field(default_factory=dict)
+
+
+@dataclass
+class Fluid:
+    """Hydraulic oil.  variable_beta selects eq. 6.4 of the thesis."""
+
+    rho: float = 870.0          # kg/m^3
+    nu: float = 4.6e-5          # m^2/s (ISO VG 46 at 40 C)
+    p_tank: float = 1e5         # Pa (absolute)
+    variable_beta: bool = False
+    beta: float = 1.6e9         # Pa, constant bulk modulus (Table 6.2)
+    beta_f: float = 1.6e9       # Pa, fluid modulus in eq. 6.4
+    beta_wall: float = 200e9    # Pa, pipe modulus in eq. 6.4
+    air_ratio: float = 3e-4     # n = V_gas / V_fluid (thesis default)
+    p_min: float = 100.0        # Pa, width of the zero-pressure barrier in the compliance laws
+    p_cav: float = 0.5e5        # Pa, below it the constant modulus collapses (cavitation)
+    dp_lam: float = 1e3         # Pa, laminar transition of the orifice law
+
+    def as_dict(self) -> dict:
+        return {f.name: float(getattr(self, f.name)) for f in fields(self)}
+
+
+@dataclass
+class SolverSettings:
+    """Integrator: 'bdf' (CVODE, default), 'adams', or fixed-step 'euler' / 'rk4' with step h."""
+
+    method: str = "bdf"
+    rtol: float = 1e-6
+    atol_scale: float = 1.0
+    h: float = 0.0              # fixed step (euler/rk4) or max step (CVODE) if > 0
+    max_steps: int = 500000
+
+
+_CASE_KEYS = ("t_end", "dt_out")
+
+
+@dataclass
+class Case:
+    """A complete simulation case.
+
+    Parameters are addressed by dotted names: ``"cylinder.load"`` (component
+    parameter), ``"supply.volume"`` (node), ``"fluid.beta"``, ``"solver.rtol"``,
+    ``"t_end"``, or a factory argument such as ``"load"`` for cases made by a
+    factory in :mod:`osom.cases`.
+    """
+
+    name: str
+    nodes: list
+    components: list
+    fluid: Fluid = field(default_factory=Fluid)
+    solver: SolverSettings = field(default_factory=SolverSettings)
+    t_end: float = 30.0
+    dt_out: float = 0.01
+    description: str = ""
+    factory: str | None = None          # name of the osom.cases factory
+    args: dict = field(default_factory=dict)       # its arguments
+    overrides: dict = field(default_factory=dict)  # dotted params set after the factory
+
+    # -- lookup ----------------------------------------------------------------
+    def node(self, name: str) -> Node:
+        for n in self.nodes:
+            if n.name == name:
+                return n
+        raise KeyError(f"case {self.name!r} has no node {name!r}")
+
+    def component(self, name: str) -> Component:
+        for c in self.components:
+            if c.name == name:
+                return c
+        raise KeyError(f"case {self.name!r} has no component {name!r}")
+
+    def param_names(self) -> list[str]:
+        """Every dotted parameter name this case accepts."""
+        names = list(self.args) + list(_CASE_KEYS)
+        names += [f"fluid.{f.name}" for f in fields(Fluid)]
+        names += [f"solver.{f.name}" for f in fields(SolverSettings)]
+        for n in self.nodes:
+            names += [f"{n.name}.volume", f"{n.name}.p0"]
+        types = component_types()
+        for c in self.components:
+            names += [f"{c.name}.{p['name']}" for p in types[c.type]["params"]]
+            names += [f"{c.name}.init.{s[0]}" for s in types[c.type]["states"]]
+        return names
+
+    def params(self) -> dict:
+        """Every scalar parameter with its current value (defaults filled in)."""
+        out: dict[str, Any] = dict(self.args)
+        out["t_end"], out["dt_out"] = self.t_end, self.dt_out
+        out.update({f"fluid.{k}": v for k, v in self.fluid.as_dict().items()})
+        for n in self.nodes:
+            if not n.tank:
+                out[f"{n.name}.volume"] = n.volume
+            out[f"{n.name}.p0"] = n.p0
+        types = component_types()
+        for c in self.components:
+            for p in types[c.type]["params"]:
+                out[f"{c.name}.{p['name']}"] = c.params.get(p["name"], p["default"] if p["len"] == 1 else [])
+        return out
+
+    # -- modification ------------------------------------------------------------
+    def with_params(self, params: Mapping[str, Any] | None = None, **kw) -> "Case":
+        """A copy with parameters changed; unknown names raise ValueError with a suggestion,
+        values out of range raise ValueError naming the parameter and its range."""
+        changes = dict(params or {})
+        changes.update(kw)
+        known = set(self.param_names())
+        for key in changes:
+            if key not in known:
+                close = difflib.get_close_matches(key, sorted(known), n=3, cutoff=0.5)
+                hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+                raise ValueError(f"unknown parameter {key!r} for case {self.name!r}{hint}")
+        arg_changes = {k: v for k, v in changes.items() if k in self.args}
+        new = self
+        if arg_changes and self.factory:
+            from . import cases as _cases
+            args = dict(self.args)
+            args.update(arg_changes)
+            new = getattr(_cases, self.factory)(**args)
+            new.overrides = dict(self.overrides)
+            new = new._apply(self.overrides)
+        else:
+            new = copy.deepcopy(self)
+        rest = {k: v for k, v in changes.items() if k not in self.args}
+        new = new._apply(rest)
+        new.overrides.update(rest)
+        new.validate()
+        return new
+
+    def _apply(self, changes: Mapping[str, Any]) -> "Case":
+        new = copy.deepcopy(self)
+        for key, value in changes.items():
+            head, _, tail = key.partition(".")
+            if key in _CASE_KEYS:
+                setattr(new, key, _positive(key, value))
+            elif head == "fluid":
+                setattr(new.fluid, tail, value)
+            elif head == "solver":
+                setattr(new.solver, tail, value)
+            elif any(n.name == head for n in new.nodes):
+                setattr(new.node(head), tail, value)
+            else:
+                comp = new.component(head)
+                if tail.startswith("init."):
+                    comp.init[tail[5:]] = value
+                else:
+                    comp.params[tail] = value
+        return new
+
+    def validate(self) -> None:
+        """Build the compiled model once; raises ValueError on any bad parameter."""
+        _core.Simulator(*self.to_core())
+
+    # -- compiled form -----------------------------------------------------------
+    def to_core(self):
+        """(nodes, components, fluid) in the form osom._core.Simulator takes."""
+        index = {n.name: i for i, n in enumerate(self.nodes)}
+        cindex = {c.name: i for i, c in enumerate(self.components)}
+        nodes = []
+        for n in self.nodes:
+            nodes.append((n.name, bool(n.tank), float(n.volume if not n.tank else 0.0), _num(f"{n.name}.p0", n.p0)))
+        comps = []
+        for c in self.components:
+            try:
+                ports = [index[p] for p in c.ports]
+            except KeyError as e:
+                raise ValueError(f"component {c.name!r}: port node {e.args[0]!r} is not a node of the case") from None
+            try:
+                links = [cindex[l] for l in c.links]
+            except KeyError as e:
+                raise ValueError(f"component {c.name!r}: linked component {e.args[0]!r} is not in the case") from None
+            comps.append((c.type, c.name, ports, links, dict(c.params), dict(c.init)))
+        fluid = self.fluid.as_dict()
+        return nodes, comps, fluid
+
+
+def _num(name, v) -> float:
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {v!r} is not a number") from None
+    return x
+
+
+def _positive(name, v) -> float:
+    x = _num(name, v)
+    if not (x > 0 and math.isfinite(x)):
+        raise ValueError(f"{name} = {v!r} is out of range: allowed (0, inf) s")
+    return x

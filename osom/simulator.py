@@ -1,0 +1,127 @@
+"""The Simulator: a compiled case with its state, and the Results of a run."""
+from __future__ import annotations
+
+import time as _time
+
+import numpy as np
+
+from . import _core
+from .model import Case
+from .results import Results
+
+__all__ = ["Simulator", "SolverError"]
+
+
+class SolverError(RuntimeError):
+    """The integrator failed.  ``t`` is where, ``results`` holds what was computed before."""
+
+    def __init__(self, message: str, t: float, results: Results | None):
+        super().__init__(message)
+        self.t = t
+        self.results = results
+
+
+class Simulator:
+    """Compile a :class:`osom.Case` and integrate it.
+
+    >>> sim = Simulator(osom.cases.single_cylinder())
+    >>> res = sim.run(30.0, dt_out=0.01)
+    """
+
+    def __init__(self, case: Case):
+        if not isinstance(case, Case):
+            raise TypeError(f"Simulator needs an osom.Case, got {type(case).__name__}")
+        self.case = case
+        self._core = _core.Simulator(*case.to_core())
+        s = case.solver
+        self._core.set_solver(s.method, float(s.rtol), float(s.atol_scale), float(s.h), int(s.max_steps))
+
+    # -- state --------------------------------------------------------------------
+    @property
+    def t(self) -> float:
+        return self._core.t
+
+    @property
+    def state(self) -> np.ndarray:
+        return self._core.state
+
+    @property
+    def state_names(self) -> tuple:
+        return self._core.state_names
+
+    @property
+    def state_units(self) -> tuple:
+        return self._core.state_units
+
+    @property
+    def signal_names(self) -> tuple:
+        return self._core.signal_names
+
+    @property
+    def input_names(self) -> tuple:
+        return self._core.input_names
+
+    def set_state(self, y, t: float | None = None) -> None:
+        """Set the state vector (and optionally the time); restarts the solver."""
+        self._core.set_state(self.t if t is None else float(t), np.asarray(y, dtype=float))
+
+    def set_input(self, name: str, value: float) -> None:
+        """Set an external input, e.g. ``"valve.u"`` or ``"cylinder.f_ext"``."""
+        self._core.set_input(name, float(value))
+
+    def get_input(self, name: str) -> float:
+        return self._core.get_input(name)
+
+    def rhs(self, t: float, y) -> np.ndarray:
+        """The compiled right-hand side dy/dt = f(t, y), for other integrators."""
+        return self._core.rhs(float(t), np.asarray(y, dtype=float))
+
+    def signals(self, t: float, y) -> dict:
+        """Recorded signals at (t, y), by name."""
+        v = self._core.signals(float(t), np.asarray(y, dtype=float))
+        return dict(zip(self._core.signal_names, v))
+
+    def initial_state(self) -> np.ndarray:
+        return self._core.initial_state()
+
+    def stats(self) -> dict:
+        return self._core.stats()
+
+    # -- integration ----------------------------------------------------------------
+    def run(self, t_end: float | None = None, dt_out: float | None = None) -> Results:
+        """Integrate to ``t_end`` (default the case's), recording every ``dt_out``.
+
+        Raises :class:`SolverError` (with the results so far) if the solver fails."""
+        t_end = self.case.t_end if t_end is None else float(t_end)
+        dt_out = self.case.dt_out if dt_out is None else float(dt_out)
+        wall = _time.perf_counter()
+        rec, err, t_fail = self._core.run(t_end, dt_out)
+        wall = _time.perf_counter() - wall
+        res = Results(rec, self._core.state_names, self._core.state_units,
+                      self._core.signal_names, self._core.signal_units,
+                      case=self.case.name, wall_time=wall, stats=self.stats())
+        if err is not None:
+            raise SolverError(f"{err} (case {self.case.name!r})", t_fail, res)
+        return res
+
+    def step(self, dt: float) -> None:
+        """Advance by dt without recording."""
+        rec, err, t_fail = self._core.run(self.t + float(dt), float(dt))
+        if err is not None:
+            raise SolverError(err, t_fail, None)
+
+    # -- pickling: the case and the current state ---------------------------------------
+    def __reduce__(self):
+        inputs = {n: self.get_input(n) for n in self.input_names}
+        return (_restore, (self.case, self.t, self.state, inputs))
+
+    def __repr__(self) -> str:
+        return f"<osom.Simulator case={self.case.name!r} t={self.t:g} s, {len(self.state_names)} states>"
+
+
+def _restore(case, t, y, inputs):
+    sim = Simulator(case)
+    sim.set_state(y, t)
+    for k, v in inputs.items():
+        sim.set_input(k, v)
+    return sim
