@@ -61,17 +61,24 @@ def _hpu(nodes, comps, q_pump, accumulator_volume, p_work, p_pre, relief_r, reli
          pump_mode=0):
     """Pump -> check valve -> supply node with accumulator, relief valve and
     the bypass compensator fed by the logic box over ``actuators`` (Figure 5.2)."""
+    # check valve sized for 1 bar at the rated flow (Appendix E's 2e-4 m^2 would
+    # drop about 150 bar at 0.03 m^3/s); the compensator starts at the lift that
+    # passes the whole pump flow, so the run starts near equilibrium.
+    rho = 870.0
+    check_area = q_pump / (0.8 * math.sqrt(2 * 1e5 / rho))
+    comp_lift = q_pump / (0.9 * 2 * math.pi * 0.05 * math.sqrt(2 * max(p_work - P_TANK, 1e5) / rho))
     nodes += [Node("pump_out", volume=1e-3, p0=p_work + 1e5), Node("supply", volume=5e-3, p0=p_work)]
     comps += [
         Component("pump", "pump", ("tank", "pump_out"),
                   params={"q_nom": q_pump, "leakage": 5e-12, "mode": pump_mode}),
-        Component("check_valve", "check", ("pump_out", "supply")),
+        Component("check_valve", "check", ("pump_out", "supply"), params={"area": check_area}),
         Component("accumulator", "accumulator", ("supply",),
                   params={"volume": accumulator_volume, "p_pre": p_pre}),
         Component("relief_valve", "relief", ("supply", "tank"),
                   params={"r_disc": relief_r, "k_spring": relief_k, "x0": 0.1}),
     ]
-    return Component("compensator", "compensator", ("supply", "tank"), links=tuple(actuators))
+    return Component("compensator", "compensator", ("supply", "tank"), links=tuple(actuators),
+                     init={"x": comp_lift})
 
 
 def single_cylinder(load: float = 30e3, kp: float = 0.01, v_max: float = 1.0, tau_ref: float | None = None,
@@ -160,18 +167,24 @@ def swing_motor(variable_beta: bool = False, target: float = 1.0, kp: float = 0.
 
 
 def variable_pump(p_set: float = 150e5, dp_reg: float = 10e5, q_max: float = 0.04, volume: float = 0.05,
-                  leak_area: float = 0.0, t_end: float = 2.0) -> Case:
-    """Pressure-compensated pump of eq. 6.1 building up pressure in a closed volume (Figure 6.1).
+                  accumulator_volume: float = 0.1, p_pre: float = 50e5, leak_area: float = 0.0,
+                  t_end: float = 10.0) -> Case:
+    """Pressure-compensated pump of eq. 6.1 building up pressure in a closed circuit (Figure 6.1).
 
-    Optional orifice to tank (leak_area) loads the pump; with none the pressure
-    rises exponentially to p_set with time constant V dp_reg / (beta q_max)."""
+    Pressures absolute.  With accumulator_volume = 0 and no leak the pressure
+    rises at beta q_max / V to p_set - dp_reg, then exponentially to p_set with
+    time constant V dp_reg / (beta q_max).  An optional orifice to tank
+    (leak_area) loads the pump, which then settles below p_set."""
     nodes = [Node("tank", tank=True, p0=P_TANK), Node("line", volume=volume, p0=P_TANK)]
     comps = [Component("pump", "pump", ("tank", "line"),
                        params={"mode": 1, "q_nom": q_max, "p_set": p_set, "dp_reg": dp_reg, "leakage": 0.0})]
+    if accumulator_volume > 0:
+        comps.append(Component("accumulator", "accumulator", ("line",),
+                               params={"volume": accumulator_volume, "p_pre": p_pre}))
     if leak_area > 0:
         comps.append(Component("orifice", "load_orifice", ("line", "tank"), params={"area": leak_area, "cd": 0.7}))
     return Case("variable_pump", nodes, comps, Fluid(), SolverSettings(), t_end=t_end, dt_out=1e-3,
                 description="pressure-compensated pump build-up (thesis 6.1, eq. 6.1)",
                 factory="variable_pump",
-                args=dict(p_set=p_set, dp_reg=dp_reg, q_max=q_max, volume=volume, leak_area=leak_area,
-                          t_end=t_end))
+                args=dict(p_set=p_set, dp_reg=dp_reg, q_max=q_max, volume=volume,
+                          accumulator_volume=accumulator_volume, p_pre=p_pre, leak_area=leak_area, t_end=t_end))

@@ -18,12 +18,12 @@
 
 enum { R_RDISC, R_K, R_X0, R_MASS, R_DAMP, R_CD, R_KFLOW, R_XMAX, R_KSTOP, R_CSTOP, R_NP };
 
-#define POPPET_COMMON(r_def, k_def, x0_def) \
+#define POPPET_COMMON(r_def, k_def, x0_def, c_def) \
     {"r_disc", "m", r_def, 0, 10, 1, 1, "disc (seat) radius"}, \
     {"k_spring", "N/m", k_def, 0, 1e12, 1, 1, "spring stiffness"}, \
     {"x0", "m", x0_def, 0, 100, 1, 1, "spring pre-compression"}, \
     {"mass", "kg", 0.5, 0, 1e4, 1, 1, "moving mass of disc and spring"}, \
-    {"damping", "N s/m", 2000.0, 0, 1e9, 0, 1, "viscous damping of the disc motion"}, \
+    {"damping", "N s/m", c_def, 0, 1e9, 0, 1, "viscous damping of the disc motion"}, \
     {"cd", "-", 0.9, 0, 1, 1, 1, "discharge coefficient (Appendix E)"}, \
     {"k_flow", "-", 0.4, 0, 10, 0, 1, "flow-force coefficient of eq. 5.6 (cos 69 deg / cd)"}, \
     {"x_max", "m", 0.1, 0, 10, 1, 1, "lift at the upper bumper (Appendix E: 0.1 m)"}, \
@@ -32,11 +32,12 @@ enum { R_RDISC, R_K, R_X0, R_MASS, R_DAMP, R_CD, R_KFLOW, R_XMAX, R_KSTOP, R_CST
 
 static const osom_param_spec relief_params[] = {
     /* opens at 150 bar: k x0 = 150e5 pi 0.08^2 (eq. 6.2, case 6.2.2) */
-    POPPET_COMMON(0.08, 3015000.0, 0.1),
+    /* damping 1e4 N s/m: below ~5e3 the disc chatters against the line volume */
+    POPPET_COMMON(0.08, 3015000.0, 0.1, 1e4),
 };
 static const osom_param_spec comp_params[] = {
     /* a soft spring: 3 bar at x0 = 0.3 m on a 0.05 m disc, +1 bar at full lift */
-    POPPET_COMMON(0.05, 7854.0, 0.3),
+    POPPET_COMMON(0.05, 7854.0, 0.3, 2000.0),
 };
 static const char *const poppet_ports[] = {"in", "out"};
 static const osom_var_spec poppet_states[] = {

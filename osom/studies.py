@@ -1,0 +1,212 @@
+"""The thesis's hydraulic studies (Chapter 6) as functions returning tables.
+
+Each study runs the rigs of :mod:`osom.cases`, computes its metrics from the
+results and puts the thesis's figure beside osom's.  Pressures in the tables
+are gauge (above the 1 bar tank), in bar, as the thesis reports them.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import cases
+from .simulator import Simulator
+
+__all__ = ["THESIS", "relief_study", "speed_limit_study", "gain_study", "bulk_modulus_study",
+           "payload_study", "max_load", "pump_buildup", "lag", "gauge_bar", "tracking_metrics"]
+
+P_TANK = 1e5
+
+#: figures the thesis reports (Tables 6.1-6.3, sections 6.3-6.5)
+THESIS = {
+    "relief_maintained_bar": {0.02: 281.6, 0.08: 152.7, 0.082: 149.7},
+    "relief_opening_bar": {0.02: 150.0, 0.08: 150.0, 0.082: 144.2},
+    "peak_speed": {1.0: (0.585, 0.633), 0.5: (0.451, 0.476)},   # (lift, lower) m/s
+    "gain_lag_s": {0.001: 11.0, 0.01: 0.3},
+    "bulk_modulus_rel_diff": {"cylinder": 0.0821, "motor": 0.1791},
+    "bulk_modulus_mean_diff_bar": {"cylinder": 3.0, "motor": 2.4},
+    "max_load_t": 170.0,
+    "max_load_theory_t": 192.3,
+}
+
+
+def gauge_bar(p):
+    return (np.asarray(p) - P_TANK) / 1e5
+
+
+def lag(t, ref, x, levels=np.linspace(0.1, 0.9, 9), t0: float = 0.0, t1: float = np.inf) -> float:
+    """Largest delay between the reference reaching a level and x reaching it, over
+    levels given as fractions of the reference's range in [t0, t1] (rising phase)."""
+    m = (t >= t0) & (t <= t1)
+    t, ref, x = t[m], ref[m], x[m]
+    lo, hi = ref.min(), ref.max()
+    if hi - lo <= 0:
+        return 0.0
+    worst = 0.0
+    for f in levels:
+        level = lo + f * (hi - lo)
+        ir = np.argmax(ref >= level)
+        if ref[ir] < level:
+            continue
+        ix = np.argmax(x >= level)
+        if x[ix] < level:
+            return math.inf            # never reached within the window
+        worst = max(worst, t[ix] - t[ir])
+    return worst
+
+
+def tracking_metrics(res, target: float, t_lift: float = 10.0, t_lower: float = 20.0) -> dict:
+    """Metrics of one single-cylinder run: speeds, lag, pressures, time to 95 % of target."""
+    t, x, v = res.t, res["cylinder.x"], res["cylinder.v"]
+    lift = (t >= t_lift) & (t < t_lower)
+    lower = t >= t_lower
+    reached = np.nonzero(lift & (x >= 0.95 * target))[0]
+    pa = res["cylinder.p_a"]
+    hold = (t >= t_lower - 2.0) & (t < t_lower)
+    # pressure oscillation: std of p_a about its 0.5 s moving mean during the lift
+    win = max(1, int(round(0.5 / max(t[1] - t[0], 1e-9))))
+    kern = np.ones(win) / win
+    pa_l = pa[lift]
+    osc = float(np.std(pa_l - np.convolve(pa_l, kern, mode="same"))[()] / 1e5) if pa_l.size > 2 * win else 0.0
+    return {
+        "peak_speed_lift": float(v[lift].max()) if lift.any() else 0.0,
+        "peak_speed_lower": float(-v[lower].min()) if lower.any() else 0.0,
+        "lag_s": lag(t, res["controller.ref_f"], x, t0=t_lift, t1=t_lower),
+        "t95_s": float(t[reached[0]] - t_lift) if reached.size else math.inf,
+        "x_max": float(x.max()),
+        "p_a_peak_bar": float(gauge_bar(pa.max())),
+        "p_a_hold_bar": float(gauge_bar(pa[hold].mean())) if hold.any() else float("nan"),
+        "p_acc_mean_bar": float(gauge_bar(res["accumulator.p"][lift].mean())) if lift.any() else float("nan"),
+        "p_acc_peak_bar": float(gauge_bar(res["accumulator.p"].max())),
+        "p_osc_bar": osc,
+    }
+
+
+def _df(rows):
+    import pandas as pd
+    return pd.DataFrame(rows)
+
+
+def relief_study(t_end: float = 1.0):
+    """Table 6.1: three relief valve designs under a 0.1 m^3/s pump."""
+    rows = []
+    for r, k in [(0.02, None), (0.08, None), (0.082, 3015000.0)]:
+        case = cases.relief_valve(r_disc=r, k_spring=k, t_end=t_end)
+        res = Simulator(case).run(t_end, 1e-3)
+        p = res["relief.p_in"]
+        rows.append({
+            "r_disc": r, "k_spring": case.args["k_spring"],
+            "opening_bar": float(gauge_bar(res["relief.p_crack"][0])),
+            "maintained_bar": float(gauge_bar(res.window("relief.p_in", 0.5 * t_end, t_end).mean())),
+            "peak_bar": float(gauge_bar(p.max())),
+            "thesis_opening_bar": THESIS["relief_opening_bar"][r],
+            "thesis_maintained_bar": THESIS["relief_maintained_bar"][r],
+        })
+    return _df(rows)
+
+
+def relief_steady_pressure(r_disc, k_spring, x0=0.1, q=0.1, cd=0.9, k_flow=0.4, rho=870.0):
+    """Independent steady state of the relief poppet (gauge Pa): solve
+    p A = k (x0 + x) + k_flow rho Q^2 / A_op with Q = cd A_op sqrt(2 p / rho), A_op = 2 pi r x."""
+    from scipy.optimize import brentq
+    area = math.pi * r_disc ** 2
+
+    def residual(p):
+        aop = q / (cd * math.sqrt(2 * p / rho))
+        x = aop / (2 * math.pi * r_disc)
+        return p * area - k_spring * (x0 + x) - k_flow * rho * q * q / aop
+
+    return brentq(residual, 1e5, 1e9)
+
+
+def speed_limit_study(v_max_values=(1.0, 0.5), **kw):
+    """Section 6.3: speed limitation 1 and 0.5 m/s on the 30 t single cylinder."""
+    rows = []
+    for vm in v_max_values:
+        res = Simulator(cases.single_cylinder(v_max=vm, **kw)).run()
+        m = tracking_metrics(res, 2.0)
+        thesis = THESIS["peak_speed"].get(vm, (math.nan, math.nan))
+        rows.append({"v_max": vm, **m, "thesis_peak_lift": thesis[0], "thesis_peak_lower": thesis[1]})
+    return _df(rows)
+
+
+def gain_study(gains=(0.001, 0.005, 0.01, 0.1), **kw):
+    """Section 6.3: P gains 0.001 ... 0.1."""
+    rows = []
+    for kp in gains:
+        res = Simulator(cases.single_cylinder(kp=kp, **kw)).run()
+        m = tracking_metrics(res, 2.0)
+        # velocity oscillation during the lift: std of v about its moving mean
+        rows.append({"kp": kp, **m, "thesis_lag_s": THESIS["gain_lag_s"].get(kp, math.nan)})
+    return _df(rows)
+
+
+def _motion_pressures(res, pa_name, t0=10.0, t1=25.0):
+    m = (res.t >= t0) & (res.t <= t1)
+    pa = gauge_bar(res[pa_name][m])
+    return float(pa.mean()), float(pa.max())
+
+
+def bulk_modulus_study(**kw):
+    """Section 6.4: constant vs variable (eq. 6.4) bulk modulus on the cylinder and the swing motor."""
+    rows = []
+    for rig, make, pname in (("cylinder", cases.single_cylinder, "cylinder.p_a"),
+                             ("motor", cases.swing_motor, "motor.p_a")):
+        r_c = Simulator(make(variable_beta=False)).run()
+        r_v = Simulator(make(variable_beta=True)).run()
+        mc, pc = _motion_pressures(r_c, pname)
+        mv, pv = _motion_pressures(r_v, pname)
+        node = "cyl_a" if rig == "cylinder" else "mot_a"
+        m = (r_v.t >= 10) & (r_v.t <= 25)
+        rows.append({
+            "rig": rig, "mean_const_bar": mc, "mean_var_bar": mv, "peak_const_bar": pc, "peak_var_bar": pv,
+            "mean_diff_bar": mv - mc, "rel_diff": (mv - mc) / mc if mc else math.nan,
+            "peak_rel_diff": (pv - pc) / pc if pc else math.nan,
+            "beta_var_min_GPa": float(r_v[f"{node}.beta"][m].min() / 1e9),
+            "beta_var_mean_GPa": float(r_v[f"{node}.beta"][m].mean() / 1e9),
+            "thesis_rel_diff": THESIS["bulk_modulus_rel_diff"][rig],
+            "thesis_mean_diff_bar": THESIS["bulk_modulus_mean_diff_bar"][rig],
+        })
+    return _df(rows)
+
+
+def payload_study(loads=(10e3, 20e3, 30e3, 35e3), variable_beta=True, doubled_at=35e3):
+    """Section 6.5: payloads with the variable bulk modulus; the last load again with the
+    accumulator doubled (0.4 m^3)."""
+    rows = []
+    runs = [(l, 0.2) for l in loads] + ([(doubled_at, 0.4)] if doubled_at else [])
+    for load, acc in runs:
+        res = Simulator(cases.single_cylinder(load=load, variable_beta=variable_beta,
+                                              accumulator_volume=acc)).run()
+        rows.append({"load_t": load / 1e3, "accumulator_m3": acc, **tracking_metrics(res, 2.0)})
+    return _df(rows)
+
+
+def liftable(load, t_end=20.0, **kw) -> bool:
+    """A load is liftable if the piston reaches 95 % of the 2 m target before t = t_end."""
+    res = Simulator(cases.single_cylinder(load=load, t_end=t_end, **kw)).run(t_end, 0.05)
+    x = res["cylinder.x"]
+    return bool(x.max() >= 0.95 * 2.0)
+
+
+def max_load(lo=100e3, hi=250e3, tol=2e3, **kw) -> float:
+    """Largest liftable load (kg) by bisection (thesis: about 170 t; theory A p_max / g = 192.3 t)."""
+    if not liftable(lo, **kw):
+        raise ValueError(f"lo = {lo} kg is not liftable; choose a lower bracket")
+    if liftable(hi, **kw):
+        return hi
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        if liftable(mid, **kw):
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def pump_buildup(**kw):
+    """Section 6.1: pressure build-up of the pressure-compensated pump (eq. 6.1)."""
+    case = cases.variable_pump(**kw)
+    res = Simulator(case).run()
+    return case, res
