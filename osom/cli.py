@@ -1,0 +1,153 @@
+"""Command line: ``osom cases`` and ``osom run NAME [--t-end T] [--set key=value ...] [--plots DIR]``.
+
+The run prints a short summary table, and writes the results (CSV), the
+summary (JSON) and plots of the thesis's figure types.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+from pathlib import Path
+
+from . import cases as _cases
+from .simulator import Simulator, SolverError
+
+
+def _parse_value(text: str):
+    text = text.strip()
+    if text.lower() in ("true", "false"):
+        return text.lower() == "true"
+    if text.startswith("[") and text.endswith("]"):
+        return [float(v) for v in text[1:-1].split(",") if v.strip()]
+    try:
+        return float(text)
+    except ValueError:
+        raise ValueError(f"value {text!r} is not a number, a boolean or a [list] of numbers") from None
+
+
+def parse_sets(items) -> dict:
+    out = {}
+    for item in items or ():
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ValueError(f"--set {item!r}: expected key=value, e.g. --set load=20e3")
+        try:
+            out[key.strip()] = _parse_value(value)
+        except ValueError as e:
+            raise ValueError(f"--set {key.strip()}: {e}") from None
+    return out
+
+
+def _summary(case, res) -> dict:
+    def g(name, f):
+        return float(f(res[name])) if name in res else float("nan")
+
+    s = {"case": case.name, "t_end_s": float(res.t[-1]), "rows": len(res),
+         "wall_time_s": res.wall_time, "realtime_factor": res.realtime_factor,
+         "solver_steps": res.stats.get("steps", 0)}
+    for name in res.names:
+        unit = res.units.get(name, "")
+        if name.endswith((".x", ".theta")) and ("cylinder" in name or "motor" in name):
+            s[f"{name} max [{unit}]"] = g(name, lambda v: v.max())
+        if name.endswith((".v", ".omega")) and ("cylinder" in name or "motor" in name):
+            s[f"{name} peak |.| [{unit}]"] = g(name, lambda v: abs(v).max())
+        if name.endswith((".p_a", ".p_b", "accumulator.p", "relief.p_in")) or name == "line.p":
+            s[f"{name} max [bar g]"] = g(name, lambda v: (v.max() - 1e5) / 1e5)
+        if name.endswith(("relief.volume", "pump.volume")):
+            s[f"{name} [m^3]"] = g(name, lambda v: v[-1])
+    return s
+
+
+def _plots(case, res, folder: Path) -> list:
+    import matplotlib
+    matplotlib.use("Agg")
+    from . import viz
+    files = []
+    if "cylinder.x" in res:
+        files.append(viz.save(viz.plot_cylinder(res, title=case.description), folder / f"{case.name}_cylinder.png"))
+    if "motor.theta" in res:
+        files.append(viz.save(viz.plot_motor(res, title=case.description), folder / f"{case.name}_motor.png"))
+    if "relief.p_in" in res and "cylinder.x" not in res and "motor.theta" not in res:
+        files.append(viz.save(viz.plot_relief({case.name: res}, title=case.description),
+                              folder / f"{case.name}_relief.png"))
+    if "line.p" in res and "relief.p_in" not in res:
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(7, 3.5))
+        ax.plot(res.t, (res["line.p"] - 1e5) / 1e5)
+        ax.set_xlabel("t [s]"); ax.set_ylabel("pressure [bar g]"); ax.grid(True)
+        ax.set_title(case.description)
+        files.append(viz.save(fig, folder / f"{case.name}_pressure.png"))
+    return files
+
+
+def cmd_cases(args) -> int:
+    for name, doc in _cases.list_cases().items():
+        print(f"{name:18s} {doc}")
+    return 0
+
+
+def cmd_run(args) -> int:
+    try:
+        sets = parse_sets(args.set)
+        case = _cases.get(args.name)
+        if sets:
+            case = case.with_params(sets)          # every error before the run starts
+        t_end = case.t_end if args.t_end is None else args.t_end
+        if not (t_end > 0 and math.isfinite(t_end)):
+            raise ValueError(f"--t-end = {t_end} is out of range: allowed (0, inf) s")
+    except ValueError as e:
+        print(f"osom: error: {e}", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    failed = None
+    try:
+        res = Simulator(case).run(t_end, args.dt_out or case.dt_out)
+    except SolverError as e:
+        res, failed = e.results, str(e)
+    csv = out / f"{case.name}.csv"
+    res.to_dataframe().to_csv(csv.with_suffix(".csv.tmp"))
+    os.replace(csv.with_suffix(".csv.tmp"), csv)
+    summary = _summary(case, res)
+    summary["parameters_set"] = sets
+    if failed:
+        summary["error"] = failed
+    plots = _plots(case, res, Path(args.plots) if args.plots else out / "plots")
+    summary["files"] = [str(csv)] + [str(p) for p in plots]
+    with open(out / f"{case.name}_summary.json.tmp", "w") as f:
+        json.dump(summary, f, indent=2, default=str)
+    os.replace(out / f"{case.name}_summary.json.tmp", out / f"{case.name}_summary.json")
+    width = max(len(k) for k in summary)
+    print(f"osom run {case.name}: {case.description}")
+    for k, v in summary.items():
+        if k in ("files", "parameters_set"):
+            continue
+        print(f"  {k:<{width}}  {v:.6g}" if isinstance(v, float) else f"  {k:<{width}}  {v}")
+    print("  wrote: " + ", ".join(summary["files"] + [str(out / f'{case.name}_summary.json')]))
+    if failed:
+        print(f"osom: solver failed: {failed}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="osom", description="Offshore Ship Operation Model")
+    sub = p.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("cases", help="list the cases").set_defaults(fn=cmd_cases)
+    r = sub.add_parser("run", help="run a case, print a summary, write results and plots")
+    r.add_argument("name")
+    r.add_argument("--t-end", type=float, default=None, help="end time (s)")
+    r.add_argument("--dt-out", type=float, default=None, help="output interval (s)")
+    r.add_argument("--set", action="append", metavar="KEY=VALUE", help="set a parameter (repeatable)")
+    r.add_argument("--out", default="out", help="folder for results and summary (default out/)")
+    r.add_argument("--plots", default=None, help="folder for plots (default OUT/plots)")
+    r.set_defaults(fn=cmd_run)
+    args = p.parse_args(argv)
+    return args.fn(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
