@@ -198,6 +198,7 @@ static int cvode_start(osom_data *d, char *err)
     cvode_block *b = d->solver;
     int n = d->m->nstate;
     if (b && b->mem && b->method == d->opts.method) {
+        bank_stats(d);                   /* CVodeReInit zeroes the counters */
         memcpy(N_VGetArrayPointer(b->y), d->y, (size_t)n * sizeof(double));
         if (CVodeReInit(b->mem, d->t, b->y) != CV_SUCCESS) goto fail;
         b->rhs_fail = 0;
