@@ -91,8 +91,11 @@ static void ctrl_init(const double *p, double *x)
 static double ctrl_reference(const osom_io *io)
 {
     const double *p = io->p;
-    return osom_schedule((int)p[C_T], p + C_T + 1, p + C_X + 1, (int)p[C_MODE], io->t)
-           + io->u[0];
+    int n = (int)p[C_T];
+    /* before the first breakpoint the reference stays where the run started */
+    double r = (n == 0 || io->t < p[C_T + 1]) ? p[C_X0]
+             : osom_schedule(n, p + C_T + 1, p + C_X + 1, (int)p[C_MODE], io->t);
+    return r + io->u[0];
 }
 
 /* u = kp e + ki ie + kd de/dt, de/dt from the filter state d_f:

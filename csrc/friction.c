@@ -42,7 +42,7 @@ double osom_friction(const osom_friction_par *fp, double v, double z, double *dz
             return viscous(fp, v);
         }
         *dz = v - fp->sigma0 * fabs(v) * z / g;
-        return fp->sigma0 * z + fp->sigma1 * (*dz) + fp->b * v;
+        return fp->sigma0 * z + fp->sigma1 * (*dz) + viscous(fp, v);
     }
     default:
         return 0.0;

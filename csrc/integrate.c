@@ -266,6 +266,7 @@ static int cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
         sunrealtype tret = d->t;
         N_Vector yout = N_VMake_Serial(d->m->nstate, d->y, b->ctx);
         if (!yout) { if (err) snprintf(err, OSOM_ERRLEN, "out of memory"); *t_fail = d->t; return -1; }
+        b->rhs_fail = 0;
         int flag = CVode(b->mem, target, yout, &tret, CV_NORMAL);
         N_VDestroy(yout);
         if (flag < 0) {

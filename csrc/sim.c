@@ -267,6 +267,7 @@ int osom_model_set_param(osom_model *m, int ci, const char *pname, const double 
 
 int osom_model_set_init(osom_model *m, int ci, const char *sname, double v, char *err)
 {
+    if (m->finalized) return fail(err, "model is finalized; cannot set initial '%s'%s", sname, "");
     if (ci < 0 || ci >= m->ncomp) return fail(err, "no component with that index (%s)%s", sname, "");
     osom_comp *c = &m->comp[ci];
     if (!isfinite(v)) return fail(err, "initial %s of '%s' is not finite", sname, c->name);

@@ -8,7 +8,7 @@
 static double positive_pressure(double p, double w)
 {
     double r = p / w;
-    return r > 30.0 ? p : w * log1p(exp(r));
+    return r > 30.0 ? p : w * log1p(exp(r > -600.0 ? r : -600.0));   /* no underflow to 0 */
 }
 
 /* 1/beta.  Eq. 6.4 has its own low-pressure collapse through the air term;

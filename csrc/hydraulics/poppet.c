@@ -79,7 +79,13 @@ static void poppet_motion(osom_io *io, double p_ref, double *q_out, double *ff_o
     *q_out = q; *ff_out = ff;
 }
 
-static void poppet_init(const double *p, double *x) { (void)p; x[0] = 0.0; x[1] = 0.0; x[2] = 0.0; }
+/* start pressed into the seat bumper by the spring preload (no pressure yet),
+ * so a run does not open with a stiff settling transient */
+static void poppet_init(const double *p, double *x)
+{
+    x[0] = -p[R_K] * p[R_X0] / (p[R_K] + p[R_KSTOP]);
+    x[1] = 0.0; x[2] = 0.0;
+}
 
 static void relief_eval(osom_io *io)
 {
