@@ -84,7 +84,7 @@ def _hpu(nodes, comps, q_pump, accumulator_volume, p_work, p_pre, relief_r, reli
 def single_cylinder(load: float = 30e3, kp: float = 0.01, v_max: float = 1.0, tau_ref: float | None = None,
                     variable_beta: bool = False, accumulator_volume: float = 0.2, q_pump: float = 0.03,
                     target: float = 2.0, t_lift: float = 10.0, t_lower: float = 20.0,
-                    stroke: float = 2.5, d_piston: float = 0.4, p_pre: float = 10e5,
+                    stroke: float = 2.5, d_piston: float = 0.4, p_pre: float | None = None,
                     t_end: float = 30.0) -> Case:
     """Single vertical cylinder of Table 6.2: lift `load` to `target` at t_lift, hold, lower at t_lower.
 
@@ -92,8 +92,9 @@ def single_cylinder(load: float = 30e3, kp: float = 0.01, v_max: float = 1.0, ta
     accumulator 0.2 m^3, 150 bar limit, beta 1.6 GPa, 30 t.  The reference
     steps at t_lift and t_lower and passes the rate-limited filter of eq. 5.17
     with tau = 1/v_max (the thesis's 'speed limitation'), so v_max = 1 and 0.5
-    m/s are its two cases.  The accumulator pre-charge (10 bar) is our choice.
-    The run starts in equilibrium: the load held at x = 0 by chamber A."""
+    m/s are its two cases.  The thesis gives no pre-charge: by default it is 0.6
+    of the working (supply) pressure, absolute, so the accumulator holds oil at
+    every load.  The run starts in equilibrium: the load held at x = 0 by chamber A."""
     if target > stroke:
         raise ValueError(f"target = {target} m is out of range: allowed [0, stroke = {stroke}] m "
                          "(the schedule asks for more stroke than the cylinder has)")
@@ -107,6 +108,8 @@ def single_cylinder(load: float = 30e3, kp: float = 0.01, v_max: float = 1.0, ta
     p_a = P_TANK + m * G / area
     # compensator equilibrium: supply ~ load pressure + 3 bar + flow-force margin
     p_work = p_a + 4e5
+    if p_pre is None:
+        p_pre = 0.6 * p_work
     nodes = [Node("tank", tank=True, p0=P_TANK)]
     comps: list = []
     comp = _hpu(nodes, comps, q_pump, accumulator_volume, p_work, p_pre,

@@ -17,9 +17,11 @@ def test_oil_volume_conservation_single_cylinder():
     the relief and compensator flows, the leakage, the returns to tank and the
     compression of the oil.  Flows are integrated as independent states, the
     accumulator's oil comes from its gas law and the chambers from the piston
-    position, so a sign error or a flow counted twice breaks the balance."""
+    position, so a sign error or a flow counted twice breaks the balance.  The
+    residual is integration error (6e-7 at rtol 1e-6, 6e-11 at 1e-10, 2e-12 at
+    1e-12), so the test runs at rtol 1e-10 and asks for 1e-6."""
     case = osom.cases.single_cylinder()
-    sim = Simulator(case.with_params({"solver.rtol": 1e-8}))
+    sim = Simulator(case.with_params({"solver.rtol": 1e-10}))
     res = sim.run(30.0, 0.05)
     end, start = -1, 0
 
