@@ -1,0 +1,423 @@
+"""The extension osom._core driven hard: many simulators, bad arguments of every
+kind, forced solver failure, pickling.  Fast enough for the ordinary test run;
+.ci/asan.sh runs this file again against an AddressSanitizer/UBSan build of
+the extension (OSOM_ASAN_CORE then names the package directory it must load)."""
+import gc
+import math
+import os
+import pickle
+import threading
+
+import numpy as np
+import pytest
+
+import osom
+from osom import Simulator, _core
+
+CASES = {
+    "single_cylinder": lambda: osom.cases.single_cylinder(),
+    "relief_valve": lambda: osom.cases.relief_valve(),
+    "swing_motor": lambda: osom.cases.swing_motor(),
+}
+
+
+@pytest.fixture(scope="module", params=sorted(CASES))
+def case(request):
+    return CASES[request.param]()
+
+
+def test_loads_the_expected_extension():
+    """Under .ci/asan.sh the sanitized build must be the one imported."""
+    want = os.environ.get("OSOM_ASAN_CORE")
+    if not want:
+        pytest.skip("not running under .ci/asan.sh")
+    assert os.path.realpath(_core.__file__).startswith(os.path.realpath(want)), _core.__file__
+
+
+# -- many simulators ------------------------------------------------------------------
+
+def test_many_simulators_built_run_and_dropped(case):
+    ref = None
+    for k in range(25):
+        sim = Simulator(case)
+        res = sim.run(0.02, 0.01)
+        assert len(res) == 3 and np.all(np.isfinite(res.data))
+        if ref is None:
+            ref = res.data
+        else:
+            assert np.array_equal(res.data, ref)      # independent, deterministic
+        if k % 5 == 0:
+            sim.step(0.01)                             # run again, continuing
+            assert sim.t == pytest.approx(0.03)
+        del sim
+    gc.collect()
+
+
+def test_many_simulators_alive_at_once(case):
+    sims = [Simulator(case) for _ in range(20)]
+    for i, s in enumerate(sims):
+        s.run(0.005 * (1 + i % 3), 0.005)
+    t = [s.t for s in sims]
+    assert t[:3] == pytest.approx([0.005, 0.01, 0.015])
+    del sims
+    gc.collect()
+
+
+def test_raw_core_simulators_and_name_tables():
+    case = osom.cases.relief_valve()
+    args = case.to_core()
+    for _ in range(50):
+        c = _core.Simulator(*args)
+        assert len(c.state_names) == len(c.state) == len(c.state_units)
+        assert len(c.signal_names) == len(c.signal_units)
+        assert c.initial_state().shape == c.state.shape
+        assert c.state_scale().shape == c.state.shape
+        stats = c.stats()
+        assert set(stats) == {"steps", "rhs_evals", "jac_evals", "err_test_fails", "nonlin_fails"}
+    for _ in range(20):
+        types = _core.component_types()
+        assert "cylinder" in types and types["controller"]["link_out"] == "position"
+
+
+def test_simulators_in_threads(case):
+    ref = Simulator(case).run(0.02, 0.01).data
+    out = [None] * 4
+
+    def work(i):
+        out[i] = Simulator(case).run(0.02, 0.01).data
+
+    th = [threading.Thread(target=work, args=(i,)) for i in range(4)]
+    for t in th:
+        t.start()
+    for t in th:
+        t.join()
+    for o in out:
+        assert np.array_equal(o, ref)
+
+
+# -- rhs / signals / set_state: shapes and values --------------------------------------
+
+def _bad_states(n):
+    return [
+        np.zeros(n - 1),
+        np.zeros(n + 1),
+        np.zeros(0),
+        np.zeros((n, 1)),
+        np.zeros((1, n)),
+        np.zeros((2, n)),
+        np.float64(1.0),
+        [],
+    ]
+
+
+def test_rhs_and_signals_wrong_shapes_raise(case):
+    sim = Simulator(case)
+    n = len(sim.state)
+    for y in _bad_states(n):
+        with pytest.raises(ValueError, match="shape"):
+            sim.rhs(0.0, y)
+        with pytest.raises(ValueError, match="shape"):
+            sim.signals(0.0, y)
+        with pytest.raises(ValueError, match="shape"):
+            sim._core.rhs(0.0, y)
+        with pytest.raises(ValueError, match="shape"):
+            sim.set_state(y)
+    # non-numeric content
+    with pytest.raises((ValueError, TypeError)):
+        sim._core.rhs(0.0, ["a"] * n)
+    with pytest.raises((ValueError, TypeError)):
+        sim._core.rhs(0.0, None)
+    with pytest.raises(TypeError):
+        sim._core.rhs("zero", sim.state)
+    with pytest.raises(TypeError):
+        sim._core.rhs(0.0)
+
+
+def test_rhs_and_signals_non_finite_raise(case):
+    sim = Simulator(case)
+    y0 = sim.state
+    for bad in (np.nan, np.inf, -np.inf):
+        for i in (0, len(y0) // 2, len(y0) - 1):
+            y = y0.copy()
+            y[i] = bad
+            with pytest.raises(ValueError, match="not finite") as e:
+                sim.rhs(0.0, y)
+            assert sim.state_names[i] in str(e.value)
+            with pytest.raises(ValueError, match="not finite"):
+                sim.signals(0.0, y)
+            with pytest.raises(ValueError, match="not finite"):
+                sim.set_state(y)
+    with pytest.raises(ValueError, match="not finite"):
+        sim.set_state(y0, t=float("nan"))
+    # the failed calls left the simulator alone
+    assert np.array_equal(sim.state, y0) and sim.t == 0.0
+
+
+def test_rhs_accepts_any_layout_and_dtype(case):
+    sim = Simulator(case)
+    y0 = sim.state
+    f = sim.rhs(0.0, y0)
+    assert f.shape == y0.shape and np.all(np.isfinite(f))
+    strided = np.empty(2 * len(y0))
+    strided[::2] = y0
+    assert np.array_equal(sim._core.rhs(0.0, strided[::2]), f)
+    assert np.array_equal(sim._core.rhs(0.0, list(y0)), f)
+    assert np.array_equal(sim._core.rhs(0.0, y0.astype(np.float32).astype(np.float64)),
+                          sim._core.rhs(0.0, y0.astype(np.float32)))
+    s = sim.signals(0.0, y0)
+    assert set(s) == set(sim.signal_names) and all(math.isfinite(v) for v in s.values())
+    # pure: rhs leaves the state and time alone
+    assert np.array_equal(sim.state, y0) and sim.t == 0.0
+
+
+def test_set_state_round_trip(case):
+    sim = Simulator(case)
+    y = sim.state * 1.0
+    y[0] *= 1.01
+    sim.set_state(y, t=0.5)
+    assert sim.t == 0.5 and np.array_equal(sim.state, y)
+    state = sim.state
+    state[0] = -123.0                 # a copy: changing it does not touch the simulator
+    assert sim.state[0] == y[0]
+    with pytest.raises(TypeError):
+        sim._core.set_state(0.0)
+    with pytest.raises(TypeError):
+        sim._core.set_state("t", y)
+
+
+# -- inputs -----------------------------------------------------------------------------
+
+def test_set_input_bad_names_and_values(case):
+    sim = Simulator(case)
+    names = sim.input_names
+    for bad in ("nope", "", "valve.", ".u", "valve.u.x", "VALVE.U", "valve.u " ):
+        with pytest.raises(ValueError, match="unknown input"):
+            sim.set_input(bad, 1.0)
+        with pytest.raises(ValueError, match="unknown input"):
+            sim.get_input(bad)
+    with pytest.raises(TypeError):
+        sim._core.set_input(1, 1.0)
+    with pytest.raises(TypeError):
+        sim._core.set_input("x")
+    for name in names:
+        with pytest.raises(ValueError, match="not finite"):
+            sim.set_input(name, float("nan"))
+        with pytest.raises(ValueError, match="not finite"):
+            sim.set_input(name, float("inf"))
+        sim.set_input(name, 1e-6)
+        assert sim.get_input(name) == 1e-6
+        sim.set_input(name, 0.0)
+    with pytest.raises((TypeError, ValueError)):
+        sim.set_input(names[0] if names else "x", "abc")
+
+
+# -- solver settings and run arguments --------------------------------------------------
+
+def test_set_solver_arguments():
+    sim = Simulator(osom.cases.relief_valve())
+    with pytest.raises(ValueError, match="method"):
+        sim._core.set_solver("magic")
+    with pytest.raises(ValueError, match="rtol"):
+        sim._core.set_solver("bdf", 0.0)
+    with pytest.raises(ValueError, match="rtol"):
+        sim._core.set_solver("bdf", float("nan"))
+    with pytest.raises(ValueError, match="atol_scale"):
+        sim._core.set_solver("bdf", 1e-6, -1.0)
+    with pytest.raises(ValueError, match="h"):
+        sim._core.set_solver("rk4", 1e-6, 1.0, 0.0)
+    with pytest.raises(ValueError, match="h"):
+        sim._core.set_solver("bdf", 1e-6, 1.0, float("inf"))
+    with pytest.raises(ValueError, match="max_steps"):
+        sim._core.set_solver("bdf", 1e-6, 1.0, 0.0, 0)
+    for method, h in (("bdf", 0.0), ("adams", 0.0), ("rk4", 2e-6), ("euler", 1e-6), ("bdf", 1e-4)):
+        sim._core.set_solver(method, 1e-6, 1.0, h, 100000)
+        res = sim.run(sim.t + 2e-4, 1e-4)
+        assert len(res) == 3 and np.all(np.isfinite(res.data))
+
+
+def test_bad_run_arguments(case):
+    sim = Simulator(case)
+    with pytest.raises(ValueError, match="dt_out"):
+        sim.run(0.1, 0.0)
+    with pytest.raises(ValueError, match="dt_out"):
+        sim.run(0.1, -1.0)
+    with pytest.raises(ValueError, match="dt_out"):
+        sim.run(0.1, float("nan"))
+    with pytest.raises(ValueError, match="t_end"):
+        sim.run(float("inf"), 0.1)
+    with pytest.raises(ValueError, match="t_end"):
+        sim.run(-1.0, 0.1)
+    with pytest.raises(ValueError, match="rows"):
+        sim.run(1e6, 1e-6)
+    sim.step(0.01)
+    with pytest.raises(ValueError, match="t_end"):
+        sim.run(0.005, 0.001)                  # before the current time
+    res = sim.run(0.01, 0.001)                 # zero span: one row
+    assert len(res) == 1 and res.t[0] == pytest.approx(0.01)
+
+
+# -- forced solver failure ----------------------------------------------------------------
+
+def test_forced_solver_failure_keeps_rows(case):
+    bad = case.with_params({"solver.max_steps": 5})
+    sim = Simulator(bad)
+    with pytest.raises(osom.SolverError) as e:
+        sim.run(0.5, 0.01)
+    err = e.value
+    assert isinstance(err, RuntimeError)
+    res = err.results
+    assert res is not None and len(res) >= 1
+    assert res.data.shape[1] == 1 + len(sim.state_names) + len(sim.signal_names)
+    assert np.all(np.isfinite(res.data))
+    assert res.t[0] == 0.0 and res.t[-1] <= err.t + 1e-12
+    assert 0.0 <= err.t < 0.5 and sim.t == pytest.approx(err.t)
+    assert "TOO_MUCH_WORK" in str(err) and "t =" in str(err)
+    # the simulator survives: again with the same settings, then with sane ones
+    with pytest.raises(osom.SolverError):
+        sim.run(0.5, 0.01)
+    sim._core.set_solver("bdf", 1e-6, 1.0, 0.0, 500000)
+    t0 = sim.t
+    res2 = sim.run(t0 + 0.02, 0.01)
+    assert res2.t[0] == pytest.approx(t0) and np.all(np.isfinite(res2.data))
+
+
+def test_forced_failure_many_times():
+    bad = osom.cases.single_cylinder().with_params({"solver.max_steps": 5})
+    for _ in range(20):
+        with pytest.raises(osom.SolverError) as e:
+            Simulator(bad).run(1.0, 0.1)
+        assert len(e.value.results) >= 1
+    with pytest.raises(osom.SolverError):
+        Simulator(bad).step(0.1)
+
+
+def test_fixed_step_divergence_is_a_solver_error():
+    case = osom.cases.relief_valve().with_params({"solver.method": "euler", "solver.h": 1e-2})
+    sim = Simulator(case)
+    with pytest.raises(osom.SolverError, match="Euler") as e:
+        sim.run(5.0, 0.05)
+    assert len(e.value.results) >= 1
+
+
+# -- pickling ---------------------------------------------------------------------------------
+
+def test_pickle_simulator(case):
+    sim = Simulator(case)
+    sim.step(0.01)
+    for name in sim.input_names[:1]:
+        sim.set_input(name, 1e-5)
+    for proto in range(2, pickle.HIGHEST_PROTOCOL + 1):
+        blob = pickle.dumps(sim, protocol=proto)
+        clone = pickle.loads(blob)
+        assert isinstance(clone, Simulator) and clone is not sim
+        assert clone.t == sim.t
+        assert np.array_equal(clone.state, sim.state)
+        assert clone.state_names == sim.state_names
+        for name in sim.input_names:
+            assert clone.get_input(name) == sim.get_input(name)
+        a = clone.run(clone.t + 0.01, 0.005)
+        assert np.all(np.isfinite(a.data))
+    # the original is untouched by its clones
+    assert sim.t == pytest.approx(0.01)
+    # pickles of pickles
+    c2 = pickle.loads(pickle.dumps(pickle.loads(pickle.dumps(sim))))
+    assert np.array_equal(c2.state, sim.state)
+
+
+def test_raw_core_simulator_is_not_picklable_silently():
+    """The raw extension object has no pickle support of its own: it must refuse, not
+    produce a broken object."""
+    c = _core.Simulator(*osom.cases.relief_valve().to_core())
+    with pytest.raises(TypeError):
+        pickle.dumps(c)
+
+
+# -- the raw constructor ----------------------------------------------------------------------
+
+def _args():
+    return osom.cases.relief_valve().to_core()
+
+
+def test_core_constructor_bad_input():
+    nodes, comps, fluid = _args()
+    bad_calls = [
+        ((), TypeError),
+        ((nodes,), TypeError),
+        ((5, comps, fluid), TypeError),
+        ((nodes, 5, fluid), TypeError),
+        ((nodes, comps, 5), TypeError),
+        ((nodes, comps, {"rho": "heavy"}), ValueError),
+        ((nodes, comps, {"density": 870.0}), ValueError),
+        ((nodes, comps, {"rho": float("nan")}), ValueError),
+        ((nodes, comps, {1: 2.0}), TypeError),
+        (([("tank", True, 0.0)], comps, fluid), TypeError),
+        (([("tank", True, 0.0, "p")], comps, fluid), TypeError),
+        (([(1, True, 0.0, 1e5)], comps, fluid), TypeError),
+        ((nodes + [nodes[0]], comps, fluid), ValueError),                      # duplicate node
+        ((nodes, comps + [comps[0]], fluid), ValueError),                      # duplicate component
+        ((nodes, [("pump", "p", [0, 1], [], {}, {}, "extra")], fluid), TypeError),
+        ((nodes, [("pump", "p", [0, 1], [], [], {})], fluid), TypeError),      # params not a dict
+        ((nodes, [("nosuch", "p", [0, 1], [], {}, {})], fluid), ValueError),
+        ((nodes, [("pump", "p", [0], [], {}, {})], fluid), ValueError),        # port count
+        ((nodes, [("pump", "p", [0, 1, 0, 1, 0], [], {}, {})], fluid), ValueError),  # too many
+        ((nodes, [("pump", "p", [0, 7], [], {}, {})], fluid), ValueError),     # no such node
+        ((nodes, [("pump", "p", [0, -1], [], {}, {})], fluid), ValueError),
+        ((nodes, [("pump", "p", ["a", 1], [], {}, {})], fluid), ValueError),
+        ((nodes, [("pump", "p", 3, [], {}, {})], fluid), ValueError),
+        ((nodes, [("pump", "p", [0, 1], [0], {}, {})], fluid), ValueError),    # pump takes no links
+        ((nodes, [("pump", "p", [0, 1], list(range(9)), {}, {})], fluid), ValueError),
+        ((nodes, [("pump", "p", [0, 1], [], {"q_nom": "x"}, {})], fluid), ValueError),
+        ((nodes, [("pump", "p", [0, 1], [], {"q_nom": [1.0, 2.0]}, {})], fluid), ValueError),
+        ((nodes, [("pump", "p", [0, 1], [], {"q_nom": None}, {})], fluid), ValueError),
+        ((nodes, [("pump", "p", [0, 1], [], {"q_nom": float("nan")}, {})], fluid), ValueError),
+        ((nodes, [("pump", "p", [0, 1], [], {"nope": 1.0}, {})], fluid), ValueError),
+        ((nodes, [("pump", "p", [0, 1], [], {}, {"nope": 1.0})], fluid), ValueError),
+        ((nodes, [("pump", "p", [0, 1], [], {}, {"volume": "x"})], fluid), (ValueError, TypeError)),
+        ((nodes, [("controller", "c", [], [], {"schedule_t": list(range(17))}, {})], fluid), ValueError),
+        ((nodes, [("controller", "c", [], [], {"schedule_t": [1.0, "a"]}, {})], fluid), ValueError),
+    ]
+    for args, exc in bad_calls:
+        with pytest.raises(exc):
+            _core.Simulator(*args)
+    # messages name the parameter
+    with pytest.raises(ValueError, match=r"p\.q_nom"):
+        _core.Simulator(nodes, [("pump", "p", [0, 1], [], {"q_nom": -1.0}, {})], fluid)
+    with pytest.raises(ValueError, match="nope"):
+        _core.Simulator(nodes, [("pump", "p", [0, 1], [], {"nope": 1.0}, {})], fluid)
+    with pytest.raises(ValueError, match="fluid.rho"):
+        _core.Simulator(nodes, comps, {"rho": -1.0})
+
+
+def test_core_double_init_and_uninitialised():
+    nodes, comps, fluid = _args()
+    c = _core.Simulator(nodes, comps, fluid)
+    with pytest.raises(RuntimeError, match="already"):
+        c.__init__(nodes, comps, fluid)
+    assert len(c.state) == len(c.state_names)    # still intact
+    raw = _core.Simulator.__new__(_core.Simulator)
+    for call in (lambda: raw.state, lambda: raw.t, lambda: raw.state_names,
+                 lambda: raw.run(1.0, 0.1), lambda: raw.rhs(0.0, [0.0]), lambda: raw.stats(),
+                 lambda: raw.set_input("x", 1.0), lambda: raw.initial_state()):
+        with pytest.raises(RuntimeError, match="not initialised"):
+            call()
+    del raw
+    # a failed __init__ leaves an unusable but safe object
+    broken = _core.Simulator.__new__(_core.Simulator)
+    with pytest.raises(ValueError):
+        broken.__init__(nodes, [("nosuch", "p", [0, 1], [], {}, {})], fluid)
+    with pytest.raises(RuntimeError):
+        broken.state
+    broken.__init__(nodes, comps, fluid)          # and can then be initialised properly
+    assert len(broken.state) == len(broken.state_names)
+
+
+def test_core_run_return_value():
+    c = _core.Simulator(*_args())
+    rec, err, t_fail = c.run(0.01, 0.005)
+    assert err is None and rec.shape == (3, 1 + len(c.state_names) + len(c.signal_names))
+    assert rec.flags["C_CONTIGUOUS"] and rec.dtype == np.float64
+    c.set_solver("bdf", 1e-6, 1.0, 0.0, 5)
+    c.set_state(0.0, c.initial_state())
+    rec, err, t_fail = c.run(0.5, 0.01)
+    assert isinstance(err, str) and "CVODE" in err
+    assert 1 <= rec.shape[0] < 51 and 0.0 <= t_fail < 0.5
