@@ -1,0 +1,302 @@
+"""Plots of the thesis's chapter-6 figure types, drawn from :class:`osom.Results`.
+
+    from osom import viz
+    fig = viz.plot_cylinder(res, title="30 t, constant bulk modulus")
+    viz.save(fig, "out/fig_6_11.png")
+
+matplotlib is imported only when a plot is drawn, so ``import osom`` (and
+``import osom.viz``) never pulls it in.  Every function returns the
+:class:`matplotlib.figure.Figure` and never calls ``plt.show()``.  Without
+``axes`` the figure is a bare ``matplotlib.figure.Figure`` (not registered
+with pyplot, so nothing accumulates in pyplot's global state and a notebook
+shows it once, as the cell's value or through ``display(fig)``); pass axes
+from ``plt.subplots`` to draw into a figure of your own.
+
+Axes use seconds and bar (pressures in osom are absolute Pa; they are shown
+as absolute bar), with a grid and a legend on every panel.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
+
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from .results import Results
+
+__all__ = ["plot_cylinder", "plot_motor", "plot_relief", "plot_payload", "plot_bulk_modulus",
+           "plot_bulk_modulus_curve", "bulk_modulus", "beta_from_run", "save",
+           "P_LIMIT", "AIR_RATIOS"]
+
+BAR = 1e5                       # Pa per bar
+P_LIMIT = 150e5                 # Pa, the thesis's system pressure limit
+AIR_RATIOS = (0.0, 1e-4, 3e-4, 1e-3)   # n = V_gas / V_fluid of Figure 6.10
+
+# signal names of the two actuator rigs: (motion, velocity, chamber A, chamber B)
+_ACTUATORS = {
+    "cylinder": dict(x="cylinder.x", v="cylinder.v", p_a="cylinder.p_a", p_b="cylinder.p_b",
+                     x_label="piston position [m]", v_label="piston velocity [m/s]",
+                     what="piston"),
+    "motor": dict(x="motor.theta", v="motor.omega", p_a="motor.p_a", p_b="motor.p_b",
+                  x_label="swing angle [rad]", v_label="angular velocity [rad/s]",
+                  what="motor"),
+}
+
+
+# -- helpers --------------------------------------------------------------------------------
+def _figure(nrows: int, figsize=None, sharex: bool = True):
+    from matplotlib.figure import Figure
+
+    if figsize is None:
+        figsize = (8.0, 2.3 * nrows + 0.8)
+    fig = Figure(figsize=figsize, layout="constrained")
+    axes = fig.subplots(nrows, 1, sharex=sharex, squeeze=False)[:, 0]
+    return fig, list(axes)
+
+
+def _axes(axes, n: int, figsize=None):
+    """(fig, list of n axes): new ones, or the caller's (one Axes or a sequence of n)."""
+    if axes is None:
+        return _figure(n, figsize)
+    if hasattr(axes, "plot"):           # a single Axes
+        axes = [axes]
+    axes = list(np.ravel(np.asarray(axes, dtype=object)))
+    if len(axes) != n:
+        raise ValueError(f"axes has {len(axes)} Axes: this plot needs {n}")
+    return axes[0].figure, axes
+
+
+def _bar(res: "Results", name: str) -> np.ndarray:
+    """Signal in bar; refuses a signal that is not a pressure in Pa."""
+    unit = res.units.get(name)
+    if unit != "Pa":
+        raise ValueError(f"signal {name!r} has unit {unit!r}, not Pa: it is not a pressure")
+    return np.asarray(res[name]) / BAR
+
+
+def _finish(ax: "Axes", ylabel: str, legend: bool = True, **legend_kw) -> None:
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.35)
+    if legend and ax.get_legend_handles_labels()[0]:
+        legend_kw.setdefault("fontsize", "small")
+        legend_kw.setdefault("loc", "best")
+        ax.legend(**legend_kw)
+
+
+def _title(fig: "Figure", title: str | None) -> None:
+    if title:
+        fig.suptitle(title)
+
+
+def _kind(res: "Results") -> str:
+    for kind, sig in _ACTUATORS.items():
+        if sig["x"] in res:
+            return kind
+    raise ValueError(f"results of case {res.case!r} have neither {_ACTUATORS['cylinder']['x']!r} "
+                     f"nor {_ACTUATORS['motor']['x']!r}: not an actuator rig")
+
+
+def _labelled(results) -> dict:
+    """A label -> Results mapping from a mapping, a sequence or one Results."""
+    if isinstance(results, Mapping):
+        out = dict(results)
+    elif hasattr(results, "names") and hasattr(results, "t"):     # one Results
+        out = {results.case or "run": results}
+    else:
+        out = {}
+        for i, r in enumerate(results):
+            out[f"{r.case or 'run'} #{i}"] = r
+    if not out:
+        raise ValueError("no results to plot")
+    return out
+
+
+def _ref_lines(ax, res, t, color=None, schedule=True):
+    if schedule and "controller.ref" in res:
+        ax.plot(t, res["controller.ref"], color="0.55", lw=1.0, ls=":", drawstyle="steps-post",
+                label="reference (schedule)")
+    if "controller.ref_f" in res:
+        ax.plot(t, res["controller.ref_f"], color=color or "k", lw=1.2, ls="--",
+                label="reference (filtered)")
+
+
+# -- actuator rigs (Figures 6.4-6.9, 6.11-6.19) -------------------------------------------------
+def _plot_actuator(res, kind, title, axes):
+    sig = _ACTUATORS[kind]
+    fig, (ax_x, ax_v, ax_p) = _axes(axes, 3)
+    t = res.t
+    _ref_lines(ax_x, res, t)
+    ax_x.plot(t, res[sig["x"]], color="C0", lw=1.6, label=f"measured {sig['what']}")
+    _finish(ax_x, sig["x_label"])
+    ax_v.plot(t, res[sig["v"]], color="C0", lw=1.4, label=sig["v_label"].split(" [")[0])
+    _finish(ax_v, sig["v_label"])
+    if "accumulator.p" in res:
+        ax_p.plot(t, _bar(res, "accumulator.p"), color="C2", lw=1.4, label="accumulator")
+    ax_p.plot(t, _bar(res, sig["p_a"]), color="C3", lw=1.4, label="chamber A")
+    ax_p.plot(t, _bar(res, sig["p_b"]), color="C1", lw=1.4, label="chamber B")
+    _finish(ax_p, "pressure [bar]")
+    ax_p.set_xlabel("time [s]")
+    _title(fig, title)
+    return fig
+
+
+def plot_cylinder(res: "Results", title: str | None = None, axes=None) -> "Figure":
+    """Single-cylinder rig (Figures 6.4-6.9, 6.11-6.12, 6.15-6.20), three stacked panels:
+    reference (schedule and filtered) and measured piston position [m]; piston
+    velocity [m/s]; accumulator and chamber A/B pressures [bar]."""
+    if "cylinder.x" not in res:
+        raise ValueError(f"results of case {res.case!r} have no 'cylinder.x': not a cylinder rig")
+    return _plot_actuator(res, "cylinder", title, axes)
+
+
+def plot_motor(res: "Results", title: str | None = None, axes=None) -> "Figure":
+    """Swing-motor rig (Figures 6.13-6.14), three stacked panels: reference and
+    measured swing angle [rad]; angular velocity [rad/s]; accumulator and
+    motor chamber A/B pressures [bar]."""
+    if "motor.theta" not in res:
+        raise ValueError(f"results of case {res.case!r} have no 'motor.theta': not a motor rig")
+    return _plot_actuator(res, "motor", title, axes)
+
+
+# -- relief valve (Figures 6.2-6.3) -----------------------------------------------------------
+def plot_relief(results_by_label, title: str | None = None, ax=None, p_limit: float = P_LIMIT,
+                signal: str = "relief.p_in") -> "Figure":
+    """Relief-valve inlet pressure [bar] against time [s] for each labelled run,
+    with the pressure limit (150 bar) as a dashed line."""
+    runs = _labelled(results_by_label)
+    fig, (ax,) = _axes(ax, 1, figsize=(8.0, 4.0))
+    for i, (label, res) in enumerate(runs.items()):
+        ax.plot(res.t, _bar(res, signal), color=f"C{i}", lw=1.5, label=str(label))
+    if p_limit is not None:
+        ax.axhline(p_limit / BAR, color="k", ls="--", lw=1.0, label=f"limit {p_limit / BAR:g} bar")
+    ax.set_xlabel("time [s]")
+    _finish(ax, "inlet pressure [bar]")
+    _title(fig, title)
+    return fig
+
+
+# -- payload study (Figures 6.15-6.20) ------------------------------------------------------
+def plot_payload(results_by_label, title: str | None = None, axes=None) -> "Figure":
+    """Several single-cylinder runs overlaid, one colour per label, four panels:
+    reference (dashed) and measured piston position [m]; velocity [m/s];
+    accumulator pressure [bar]; chamber A (solid) and B (dotted) pressure [bar]."""
+    from matplotlib.lines import Line2D
+
+    runs = _labelled(results_by_label)
+    fig, (ax_x, ax_v, ax_acc, ax_p) = _axes(axes, 4)
+    for i, (label, res) in enumerate(runs.items()):
+        c, t = f"C{i}", res.t
+        if "controller.ref_f" in res:
+            ax_x.plot(t, res["controller.ref_f"], color=c, lw=0.9, ls="--")
+        ax_x.plot(t, res["cylinder.x"], color=c, lw=1.5, label=str(label))
+        ax_v.plot(t, res["cylinder.v"], color=c, lw=1.3, label=str(label))
+        ax_acc.plot(t, _bar(res, "accumulator.p"), color=c, lw=1.3, label=str(label))
+        ax_p.plot(t, _bar(res, "cylinder.p_a"), color=c, lw=1.3)
+        ax_p.plot(t, _bar(res, "cylinder.p_b"), color=c, lw=1.0, ls=":")
+    _finish(ax_x, "piston position [m]", title="measured (solid), reference (dashed)")
+    _finish(ax_v, "piston velocity [m/s]")
+    _finish(ax_acc, "accumulator [bar]")
+    style = [Line2D([], [], color="0.3", lw=1.3, label="chamber A"),
+             Line2D([], [], color="0.3", lw=1.0, ls=":", label="chamber B")]
+    _finish(ax_p, "chamber pressure [bar]", legend=False)
+    ax_p.legend(handles=style, fontsize="small", loc="best")
+    ax_p.set_xlabel("time [s]")
+    _title(fig, title)
+    return fig
+
+
+# -- bulk modulus (Figures 6.10-6.14) --------------------------------------------------------
+def plot_bulk_modulus(res_const: "Results", res_var: "Results", title: str | None = None, axes=None,
+                      labels: Sequence[str] = ("constant β", "variable β")) -> "Figure":
+    """Constant against variable bulk modulus on the same rig (cylinder or swing
+    motor), three panels: reference and both measured motions; chamber A/B
+    pressures [bar] of both runs (constant solid, variable dashed); and the
+    difference variable - constant [bar] of each chamber."""
+    kind = _kind(res_const)
+    if _kind(res_var) != kind:
+        raise ValueError("res_const and res_var are runs of different rigs")
+    sig = _ACTUATORS[kind]
+    lc, lv = labels
+    fig, (ax_x, ax_p, ax_d) = _axes(axes, 3)
+    t = res_const.t
+    _ref_lines(ax_x, res_const, t, schedule=False)
+    ax_x.plot(t, res_const[sig["x"]], color="C0", lw=1.5, label=lc)
+    ax_x.plot(res_var.t, res_var[sig["x"]], color="C1", lw=1.3, ls="--", label=lv)
+    _finish(ax_x, sig["x_label"])
+    for ch, c in (("p_a", "C3"), ("p_b", "C0")):
+        name = sig[ch]
+        chamber = ch[-1].upper()
+        pc = _bar(res_const, name)
+        pv = _bar(res_var, name)
+        ax_p.plot(t, pc, color=c, lw=1.4, label=f"chamber {chamber}, {lc}")
+        ax_p.plot(res_var.t, pv, color=c, lw=1.2, ls="--", alpha=0.85, label=f"chamber {chamber}, {lv}")
+        pv_on_t = np.interp(t, res_var.t, pv)
+        ax_d.plot(t, pv_on_t - pc, color=c, lw=1.2, label=f"chamber {chamber}")
+    ax_d.axhline(0.0, color="k", lw=0.8)
+    _finish(ax_p, "pressure [bar]", ncol=2)
+    _finish(ax_d, f"Δp ({lv} − {lc}) [bar]")
+    ax_d.set_xlabel("time [s]")
+    _title(fig, title)
+    return fig
+
+
+def bulk_modulus(p, air_ratio: float = 3e-4, beta_f: float = 1.6e9, beta_wall: float = 200e9) -> np.ndarray:
+    """Eq. 6.4 (McCloy and Martin): 1/beta = 1/beta_wall + 1/beta_f + n/(1.4 p), p absolute [Pa]."""
+    p = np.asarray(p, dtype=float)
+    with np.errstate(divide="ignore"):
+        return 1.0 / (1.0 / beta_wall + 1.0 / beta_f + air_ratio / (1.4 * p))
+
+
+def beta_from_run(res: "Results", node: str) -> tuple[np.ndarray, np.ndarray]:
+    """(pressure, bulk modulus) of a node as the solver used them, sorted by pressure [Pa]."""
+    p = np.asarray(res[f"{node}.p"], dtype=float)
+    beta = np.asarray(res[f"{node}.beta"], dtype=float)
+    order = np.argsort(p, kind="stable")
+    return p[order], beta[order]
+
+
+def plot_bulk_modulus_curve(p=None, beta=None, title: str | None = None, ax=None,
+                            air_ratios: Sequence[float] = AIR_RATIOS, beta_f: float = 1.6e9,
+                            beta_wall: float = 200e9, **line_kw: Any) -> "Figure":
+    """Bulk modulus [GPa] against absolute pressure [bar] (Figure 6.10).
+
+    p: pressures [Pa], default 1..170 bar.  beta: None draws eq. 6.4 for each
+    of ``air_ratios``; an array (same length as p) draws one curve; a mapping
+    label -> array (on p) or label -> (p_i, beta_i) draws one curve each, for
+    example ``{"n = 3e-4 (solver)": viz.beta_from_run(res, "line")}``.
+    Extra keywords go to ``Axes.plot`` (``marker="o", ls="none"`` for points)."""
+    fig, (ax,) = _axes(ax, 1, figsize=(7.5, 4.5))
+    p = np.linspace(1e5, 170e5, 400) if p is None else np.asarray(p, dtype=float)
+    if beta is None:
+        curves = {f"n = {n:g}": (p, bulk_modulus(p, n, beta_f, beta_wall)) for n in air_ratios}
+    elif isinstance(beta, Mapping):
+        curves = {}
+        for label, b in beta.items():
+            if isinstance(b, tuple) and len(b) == 2:
+                curves[str(label)] = (np.asarray(b[0], float), np.asarray(b[1], float))
+            else:
+                curves[str(label)] = (p, np.asarray(b, float))
+    else:
+        curves = {line_kw.pop("label", "β"): (p, np.asarray(beta, float))}
+    for label, (pi, bi) in curves.items():
+        if pi.shape != bi.shape:
+            raise ValueError(f"curve {label!r}: {pi.size} pressures but {bi.size} bulk moduli")
+        ax.plot(pi / BAR, bi / 1e9, label=label, **line_kw)
+    ax.set_xlabel("absolute pressure [bar]")
+    _finish(ax, "bulk modulus [GPa]")
+    _title(fig, title)
+    return fig
+
+
+# -- output -----------------------------------------------------------------------------------
+def save(fig: "Figure", path: str | os.PathLike, dpi: int = 150, **kw: Any) -> Path:
+    """Write the figure (format from the suffix), creating missing folders; returns the path."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi, **kw)
+    return path

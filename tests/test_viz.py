@@ -1,0 +1,169 @@
+"""osom.viz: every plot returns a Figure with the expected panels and labelled units,
+drawn from short real runs (12 s for the actuator rigs)."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+matplotlib = pytest.importorskip("matplotlib")
+
+import osom  # noqa: E402
+from osom import viz  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+T_END = 12.0
+DT = 0.02
+
+
+@pytest.fixture(scope="module")
+def cyl():
+    return {vb: osom.Simulator(osom.cases.single_cylinder(variable_beta=vb, t_end=T_END)).run(T_END, DT)
+            for vb in (False, True)}
+
+
+@pytest.fixture(scope="module")
+def mot():
+    return {vb: osom.Simulator(osom.cases.swing_motor(variable_beta=vb, t_end=T_END)).run(T_END, DT)
+            for vb in (False, True)}
+
+
+@pytest.fixture(scope="module")
+def relief():
+    return {f"r = {r} m": osom.Simulator(osom.cases.relief_valve(r_disc=r, t_end=0.2)).run(0.2, 1e-3)
+            for r in (0.02, 0.08)}
+
+
+@pytest.fixture(autouse=True)
+def no_show_no_pyplot(monkeypatch):
+    """No plot may call plt.show() or leave a figure in pyplot's registry."""
+    import matplotlib.pyplot as plt
+
+    def _show(*a, **k):
+        raise AssertionError("osom.viz called plt.show()")
+
+    monkeypatch.setattr(plt, "show", _show)
+    before = set(plt.get_fignums())
+    yield
+    assert set(plt.get_fignums()) == before
+
+
+def _labels(fig):
+    return [ax.get_ylabel() for ax in fig.axes], fig.axes[-1].get_xlabel()
+
+
+def _check(fig, n_axes, units):
+    assert isinstance(fig, Figure)
+    assert len(fig.axes) == n_axes
+    ylabels, xlabel = _labels(fig)
+    assert all(ylabels), f"an axis has no label: {ylabels}"
+    for unit, label in zip(units, ylabels):
+        assert f"[{unit}]" in label, f"{label!r} should be in {unit}"
+    assert all(ax.get_legend() is not None for ax in fig.axes), "every panel has a legend"
+    assert all(ax.xaxis.get_gridlines()[0].get_visible() for ax in fig.axes), "every panel has a grid"
+    return xlabel
+
+
+def test_import_does_not_load_matplotlib():
+    code = "import sys, osom, osom.viz; assert 'matplotlib' not in sys.modules, 'matplotlib imported'"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        p for p in (str(Path(osom.__file__).resolve().parents[1]), os.environ.get("PYTHONPATH")) if p))
+    subprocess.run([sys.executable, "-c", code], check=True, env=env)
+
+
+def test_plot_cylinder(cyl):
+    fig = viz.plot_cylinder(cyl[False], title="cylinder")
+    assert _check(fig, 3, ["m", "m/s", "bar"]) == "time [s]"
+    assert fig._suptitle.get_text() == "cylinder"
+    # pressures are drawn in bar: chamber A holds the load at about 24.5 bar
+    p_lines = fig.axes[2].get_lines()
+    a = next(ln for ln in p_lines if ln.get_label() == "chamber A")
+    assert 20 < np.median(a.get_ydata()) < 30
+    labels = [ln.get_label() for ln in fig.axes[0].get_lines()]
+    assert "reference (filtered)" in labels and "measured piston" in labels
+
+
+def test_plot_motor(mot):
+    fig = viz.plot_motor(mot[True])
+    assert _check(fig, 3, ["rad", "rad/s", "bar"]) == "time [s]"
+
+
+def test_wrong_rig_is_refused(cyl, mot):
+    with pytest.raises(ValueError, match="cylinder"):
+        viz.plot_cylinder(mot[False])
+    with pytest.raises(ValueError, match="motor"):
+        viz.plot_motor(cyl[False])
+
+
+def test_plot_relief(relief):
+    fig = viz.plot_relief(relief)
+    assert _check(fig, 1, ["bar"]) == "time [s]"
+    lines = fig.axes[0].get_lines()
+    assert len(lines) == 3
+    limit = lines[-1]
+    assert np.allclose(limit.get_ydata(), 150.0)
+    # a list of Results works too
+    assert len(viz.plot_relief(list(relief.values())).axes[0].get_lines()) == 3
+
+
+def test_plot_payload(cyl):
+    runs = {"30 t": cyl[True]}
+    runs["20 t"] = osom.Simulator(osom.cases.single_cylinder(load=20e3, variable_beta=True,
+                                                             t_end=T_END)).run(T_END, DT)
+    fig = viz.plot_payload(runs)
+    assert _check(fig, 4, ["m", "m/s", "bar", "bar"]) == "time [s]"
+    assert [t.get_text() for t in fig.axes[1].get_legend().get_texts()] == ["30 t", "20 t"]
+
+
+def test_plot_bulk_modulus(cyl, mot):
+    for runs, unit in ((cyl, "m"), (mot, "rad")):
+        fig = viz.plot_bulk_modulus(runs[False], runs[True])
+        assert _check(fig, 3, [unit, "bar", "bar"]) == "time [s]"
+        diff = fig.axes[2].get_lines()[0].get_ydata()
+        assert np.all(np.isfinite(diff))
+    with pytest.raises(ValueError):
+        viz.plot_bulk_modulus(cyl[False], mot[True])
+
+
+def test_bulk_modulus_formula_and_curve(relief):
+    p = np.array([1e5, 10e5, 150e5])
+    b0 = viz.bulk_modulus(p, 0.0)
+    assert np.allclose(b0, 1.0 / (1 / 200e9 + 1 / 1.6e9))
+    b = viz.bulk_modulus(p, 3e-4)
+    assert np.all(np.diff(b) > 0) and b[0] < 0.5e9 and b[-1] > 1.5e9
+
+    fig = viz.plot_bulk_modulus_curve()
+    assert _check(fig, 1, ["GPa"]) == "absolute pressure [bar]"
+    lines = fig.axes[0].get_lines()
+    assert len(lines) == len(viz.AIR_RATIOS)
+    x = lines[0].get_xdata()
+    assert x.min() == pytest.approx(1.0) and x.max() == pytest.approx(170.0)
+
+    # the solver's own beta (eq. 6.4 switched on) agrees with the formula
+    case = osom.cases.relief_valve(r_disc=0.08, t_end=0.2).with_params(
+        {"fluid.variable_beta": True, "fluid.air_ratio": 3e-4})
+    res = osom.Simulator(case).run(0.2, 1e-3)
+    p_run, beta_run = viz.beta_from_run(res, "line")
+    assert np.all(np.diff(p_run) >= 0)
+    np.testing.assert_allclose(beta_run, viz.bulk_modulus(p_run, 3e-4), rtol=1e-9)
+    fig = viz.plot_bulk_modulus_curve(beta={"solver": (p_run, beta_run)}, marker="o", ls="none")
+    assert len(fig.axes[0].get_lines()) == 1
+
+
+def test_axes_argument_and_save(cyl, tmp_path):
+    own = Figure()
+    axes = own.subplots(3, 1)
+    assert viz.plot_cylinder(cyl[False], axes=axes) is own
+    with pytest.raises(ValueError, match="needs 3"):
+        viz.plot_cylinder(cyl[False], axes=axes[:2])
+    ax = Figure().subplots()
+    assert viz.plot_bulk_modulus_curve(ax=ax) is ax.figure
+
+    out = viz.save(viz.plot_cylinder(cyl[True]), tmp_path / "a" / "b" / "fig.png")
+    assert out.exists() and out.stat().st_size > 1000
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
