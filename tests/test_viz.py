@@ -73,7 +73,9 @@ def test_import_does_not_load_matplotlib():
     code = "import sys, osom, osom.viz; assert 'matplotlib' not in sys.modules, 'matplotlib imported'"
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(
         p for p in (str(Path(osom.__file__).resolve().parents[1]), os.environ.get("PYTHONPATH")) if p))
-    subprocess.run([sys.executable, "-c", code], check=True, env=env)
+    # run beside the imported package, so a source checkout in the cwd cannot shadow it
+    subprocess.run([sys.executable, "-c", code], check=True, env=env,
+                   cwd=Path(osom.__file__).resolve().parents[1])
 
 
 def test_plot_cylinder(cyl):
