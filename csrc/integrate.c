@@ -230,6 +230,9 @@ static int cvode_start(osom_data *d, char *err)
     if (CVodeSVtolerances(b->mem, d->opts.rtol, b->atol) != CV_SUCCESS) goto fail;
     if (CVodeSetMaxNumSteps(b->mem, d->opts.max_steps) != CV_SUCCESS) goto fail;
     if (d->opts.h > 0 && CVodeSetMaxStep(b->mem, d->opts.h) != CV_SUCCESS) goto fail;
+    /* a fixed first step: CVODE would otherwise size it from the first output
+     * time, and the results would depend on dt_out */
+    if (CVodeSetInitStep(b->mem, 1e-9) != CV_SUCCESS) goto fail;
     b->A = SUNDenseMatrix(n, n, b->ctx);
     if (!b->A) goto oom;
     b->LS = SUNLinSol_Dense(b->y, b->A, b->ctx);

@@ -37,14 +37,17 @@ def test_oil_volume_conservation_single_cylinder():
 
 
 def test_holding_pressure_equals_load_over_area():
-    """Lift 1 m and hold: once the piston is at rest, (p_a - p_b) A = (m_load + m_piston) g.
-    Tolerance 0.1 %: the viscous friction of a piston creeping at < 1 mm/s."""
+    """Lift 1 m and hold: (p_a - p_b) A = (m_load + m_piston) g on average.  At 30 t the
+    P-controlled piston on its load-sensing supply keeps a small limit cycle (about 1 mm/s,
+    0.03 bar), so the balance is taken as the mean over 5 s, where the mean acceleration
+    and the mean viscous friction vanish; tolerance 0.1 %."""
     for load in (10e3, 30e3):
         res = Simulator(osom.cases.single_cylinder(load=load, target=1.0, t_lower=100.0, t_end=40.0)).run()
         area = math.pi * 0.4 ** 2 / 4
         m = (res.t > 35.0) & (res.t < 40.0)
         dp = (res["cylinder.p_a"] - res["cylinder.p_b"])[m].mean()
-        assert abs(np.abs(res["cylinder.v"][m]).max()) < 1e-3
+        assert abs(res["cylinder.v"][m].mean()) < 1e-4
+        assert np.abs(res["cylinder.v"][m]).max() < 5e-3
         assert dp * area == pytest.approx((load + 50.0) * G, rel=1e-3)
 
 
@@ -116,9 +119,11 @@ def test_relief_valve_table_6_1():
 
 def test_pressure_compensated_pump_closed_form():
     """Eq. 6.1 into a closed volume (constant beta): full flow until p_set - dp_reg,
-    then p = p_set - dp_reg exp(-beta q_max t / (V dp_reg)).  1e-5 relative."""
+    then p = p_set - dp_reg exp(-beta q_max t / (V dp_reg)).  1e-5 relative, at rtol 1e-9
+    (the kink where regulation starts costs the default rtol 1e-6 about 2e-5)."""
     V, b, q, dp, ps = 0.05, 1.6e9, 0.04, 10e5, 150e5
-    case, res = osom.studies.pump_buildup(accumulator_volume=0.0, t_end=0.05)
+    case = osom.cases.variable_pump(accumulator_volume=0.0, t_end=0.05).with_params({"solver.rtol": 1e-9})
+    res = Simulator(case).run()
     t1 = (ps - dp - P_TANK) * V / (b * q)
     t = res.t
     expect = np.where(t < t1, P_TANK + b * q * t / V, ps - dp * np.exp(-(t - t1) * b * q / (V * dp)))

@@ -37,7 +37,9 @@ static const osom_param_spec relief_params[] = {
 };
 static const osom_param_spec comp_params[] = {
     /* a soft spring: 3 bar at x0 = 0.3 m on a 0.05 m disc, +1 bar at full lift */
-    POPPET_COMMON(0.05, 7854.0, 0.3, 2000.0),
+    /* damping 1e4 N s/m (a damping orifice): much lighter, the open disc
+     * chatters against the accumulator and costs the solver many steps */
+    POPPET_COMMON(0.05, 7854.0, 0.3, 1e4),
 };
 static const char *const poppet_ports[] = {"in", "out"};
 static const osom_var_spec poppet_states[] = {
