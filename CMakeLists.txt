@@ -12,13 +12,13 @@ option(OSOM_C_TESTS "build the C unit tests" OFF)
 
 # SUNDIALS: link the few libraries osom needs directly (Debian's CMake config
 # also declares MPI, PETSc and hypre targets that we do not want).
-find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h)
-find_library(SUNDIALS_CVODE sundials_cvode)
+find_path(SUNDIALS_INCLUDE_DIR cvodes/cvodes.h)
+find_library(SUNDIALS_CVODES sundials_cvodes)
 find_library(SUNDIALS_NVECSERIAL sundials_nvecserial)
 find_library(SUNDIALS_SUNMATDENSE sundials_sunmatrixdense)
 find_library(SUNDIALS_SUNLSDENSE sundials_sunlinsoldense)
 find_library(SUNDIALS_CORE sundials_core)   # SUNDIALS >= 7 only
-foreach(v SUNDIALS_INCLUDE_DIR SUNDIALS_CVODE SUNDIALS_NVECSERIAL SUNDIALS_SUNMATDENSE SUNDIALS_SUNLSDENSE)
+foreach(v SUNDIALS_INCLUDE_DIR SUNDIALS_CVODES SUNDIALS_NVECSERIAL SUNDIALS_SUNMATDENSE SUNDIALS_SUNLSDENSE)
   if(NOT ${v})
     message(FATAL_ERROR
       "\nosom needs SUNDIALS (CVODE) and could not find ${v}.\n"
@@ -26,7 +26,7 @@ foreach(v SUNDIALS_INCLUDE_DIR SUNDIALS_CVODE SUNDIALS_NVECSERIAL SUNDIALS_SUNMA
       "                   or set CMAKE_PREFIX_PATH to a SUNDIALS 6.4+/7.x install.\n")
   endif()
 endforeach()
-set(SUNDIALS_LIBS ${SUNDIALS_CVODE} ${SUNDIALS_SUNLSDENSE} ${SUNDIALS_SUNMATDENSE} ${SUNDIALS_NVECSERIAL})
+set(SUNDIALS_LIBS ${SUNDIALS_CVODES} ${SUNDIALS_SUNLSDENSE} ${SUNDIALS_SUNMATDENSE} ${SUNDIALS_NVECSERIAL})
 if(SUNDIALS_CORE)
   list(APPEND SUNDIALS_LIBS ${SUNDIALS_CORE})
 endif()

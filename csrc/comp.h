@@ -37,6 +37,9 @@ typedef struct {
     const char *name;      /* local name, e.g. "x", "p_a"                    */
     const char *unit;      /* SI unit                                        */
     double      scale;     /* typical magnitude: absolute tolerance = rtol*scale */
+    int         quad;      /* states only: 1 = bookkeeping integral that no
+                              derivative depends on (a quadrature, kept out of
+                              the Newton system)                             */
 } osom_var_spec;
 
 /* Fluid properties shared by all nodes of a simulator. */

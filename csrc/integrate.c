@@ -1,12 +1,15 @@
-/* integrate.c - data lifetime, SUNDIALS CVODE (BDF, Adams) and fixed-step
+/* integrate.c - data lifetime, SUNDIALS CVODES (BDF, Adams) and fixed-step
  * explicit loops (Euler, RK4), and the recording run loop.
+ * The bookkeeping integrals (volumes passed, compression volumes) are CVODES
+ * quadratures: error-controlled, but outside the Newton system, which then
+ * holds only the states the dynamics depend on.
  * Compatible with SUNDIALS 6.x and 7.x.                                     */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include <cvode/cvode.h>
+#include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -24,7 +27,8 @@
 typedef struct {
     SUNContext      ctx;
     void           *mem;
-    N_Vector        y, atol;
+    N_Vector        y, atol;     /* dynamic states                          */
+    N_Vector        yq, atolq;   /* quadratures (NULL when there are none)  */
     SUNMatrix       A;
     SUNLinearSolver LS;
     int             method;      /* method the memory was made for          */
@@ -48,6 +52,8 @@ static void cvode_free(cvode_block *b)
     if (b->A) SUNMatDestroy(b->A);
     if (b->y) N_VDestroy(b->y);
     if (b->atol) N_VDestroy(b->atol);
+    if (b->yq) N_VDestroy(b->yq);
+    if (b->atolq) N_VDestroy(b->atolq);
     if (b->ctx) SUNContext_Free(&b->ctx);
     free(b);
 }
@@ -164,17 +170,69 @@ void osom_data_stats(const osom_data *d, long stats[5])
 
 /* ---- CVODE -------------------------------------------------------------- */
 
+/* full state from the solver's dynamic part; quadrature entries are taken
+ * from d->y (no derivative depends on them) */
+static double *full_state(osom_data *d, N_Vector y)
+{
+    const osom_model *m = d->m;
+    const double *v = N_VGetArrayPointer(y);
+    double *full = d->ytmp;
+    memcpy(full, d->y, (size_t)m->nstate * sizeof(double));
+    for (int i = 0; i < m->ndyn; i++) full[m->dyn_idx[i]] = v[i];
+    return full;
+}
+
+static int finite_or_flag(osom_data *d, const double *v, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!isfinite(v[i])) {
+            ((cvode_block *)d->solver)->rhs_fail = 1;
+            return 1;                        /* recoverable: CVODES cuts the step */
+        }
+    return 0;
+}
+
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
     osom_data *d = ud;
+    const osom_model *m = d->m;
+    osom_rhs(d, t, full_state(d, y), d->k1, NULL);
     double *dy = N_VGetArrayPointer(ydot);
-    osom_rhs(d, t, N_VGetArrayPointer(y), dy, NULL);
-    for (int i = 0; i < d->m->nstate; i++)
-        if (!isfinite(dy[i])) {
-            ((cvode_block *)d->solver)->rhs_fail = 1;
-            return 1;                        /* recoverable: CVODE cuts the step */
-        }
-    return 0;
+    for (int i = 0; i < m->ndyn; i++) dy[i] = d->k1[m->dyn_idx[i]];
+    return finite_or_flag(d, dy, m->ndyn);
+}
+
+static int cv_rhsq(sunrealtype t, N_Vector y, N_Vector yqdot, void *ud)
+{
+    osom_data *d = ud;
+    const osom_model *m = d->m;
+    osom_rhs(d, t, full_state(d, y), d->k1, NULL);
+    double *dq = N_VGetArrayPointer(yqdot);
+    for (int i = 0; i < m->nquad; i++) dq[i] = d->k1[m->quad_idx[i]];
+    return finite_or_flag(d, dq, m->nquad);
+}
+
+/* copy between d->y and the solver vectors */
+static void to_solver(osom_data *d, cvode_block *b)
+{
+    const osom_model *m = d->m;
+    double *v = N_VGetArrayPointer(b->y);
+    for (int i = 0; i < m->ndyn; i++) v[i] = d->y[m->dyn_idx[i]];
+    if (b->yq) {
+        double *q = N_VGetArrayPointer(b->yq);
+        for (int i = 0; i < m->nquad; i++) q[i] = d->y[m->quad_idx[i]];
+    }
+}
+
+static void from_solver(osom_data *d, cvode_block *b)
+{
+    const osom_model *m = d->m;
+    const double *v = N_VGetArrayPointer(b->y);
+    for (int i = 0; i < m->ndyn; i++) d->y[m->dyn_idx[i]] = v[i];
+    if (b->yq) {
+        const double *q = N_VGetArrayPointer(b->yq);
+        for (int i = 0; i < m->nquad; i++) d->y[m->quad_idx[i]] = q[i];
+    }
 }
 
 #if SUNDIALS_VERSION_MAJOR < 7
@@ -196,11 +254,13 @@ static void bank_stats(osom_data *d)
 static int cvode_start(osom_data *d, char *err)
 {
     cvode_block *b = d->solver;
-    int n = d->m->nstate;
+    const osom_model *m = d->m;
+    int n = m->ndyn, nq = m->nquad;
     if (b && b->mem && b->method == d->opts.method) {
         bank_stats(d);                   /* CVodeReInit zeroes the counters */
-        memcpy(N_VGetArrayPointer(b->y), d->y, (size_t)n * sizeof(double));
+        to_solver(d, b);
         if (CVodeReInit(b->mem, d->t, b->y) != CV_SUCCESS) goto fail;
+        if (b->yq && CVodeQuadReInit(b->mem, b->yq) != CV_SUCCESS) goto fail;
         b->rhs_fail = 0;
         d->need_init = 0;
         return 0;
@@ -217,9 +277,17 @@ static int cvode_start(osom_data *d, char *err)
     b->y = N_VNew_Serial(n, b->ctx);
     b->atol = N_VNew_Serial(n, b->ctx);
     if (!b->y || !b->atol) goto oom;
-    memcpy(N_VGetArrayPointer(b->y), d->y, (size_t)n * sizeof(double));
+    double tolf = d->opts.rtol * d->opts.atol_scale;
     double *at = N_VGetArrayPointer(b->atol);
-    for (int i = 0; i < n; i++) at[i] = d->opts.rtol * d->opts.atol_scale * d->m->state_scale[i];
+    for (int i = 0; i < n; i++) at[i] = tolf * m->state_scale[m->dyn_idx[i]];
+    if (nq > 0) {
+        b->yq = N_VNew_Serial(nq, b->ctx);
+        b->atolq = N_VNew_Serial(nq, b->ctx);
+        if (!b->yq || !b->atolq) goto oom;
+        double *aq = N_VGetArrayPointer(b->atolq);
+        for (int i = 0; i < nq; i++) aq[i] = tolf * m->state_scale[m->quad_idx[i]];
+    }
+    to_solver(d, b);
     b->mem = CVodeCreate(d->opts.method == OSOM_ADAMS ? CV_ADAMS : CV_BDF, b->ctx);
     if (!b->mem) goto oom;
 #if SUNDIALS_VERSION_MAJOR < 7
@@ -228,9 +296,14 @@ static int cvode_start(osom_data *d, char *err)
     if (CVodeInit(b->mem, cv_rhs, d->t, b->y) != CV_SUCCESS) goto fail;
     if (CVodeSetUserData(b->mem, d) != CV_SUCCESS) goto fail;
     if (CVodeSVtolerances(b->mem, d->opts.rtol, b->atol) != CV_SUCCESS) goto fail;
+    if (nq > 0) {
+        if (CVodeQuadInit(b->mem, cv_rhsq, b->yq) != CV_SUCCESS) goto fail;
+        if (CVodeQuadSVtolerances(b->mem, d->opts.rtol, b->atolq) != CV_SUCCESS) goto fail;
+        if (CVodeSetQuadErrCon(b->mem, SUNFALSE) != CV_SUCCESS) goto fail;
+    }
     if (CVodeSetMaxNumSteps(b->mem, d->opts.max_steps) != CV_SUCCESS) goto fail;
     if (d->opts.h > 0 && CVodeSetMaxStep(b->mem, d->opts.h) != CV_SUCCESS) goto fail;
-    /* a fixed first step: CVODE would otherwise size it from the first output
+    /* a fixed first step: CVODES would otherwise size it from the first output
      * time, and the results would depend on dt_out */
     if (CVodeSetInitStep(b->mem, 1e-9) != CV_SUCCESS) goto fail;
     b->A = SUNDenseMatrix(n, n, b->ctx);
@@ -241,10 +314,10 @@ static int cvode_start(osom_data *d, char *err)
     d->need_init = 0;
     return 0;
 oom:
-    if (err) snprintf(err, OSOM_ERRLEN, "out of memory creating the CVODE solver");
+    if (err) snprintf(err, OSOM_ERRLEN, "out of memory creating the CVODES solver");
     return -1;
 fail:
-    if (err) snprintf(err, OSOM_ERRLEN, "could not set up CVODE");
+    if (err) snprintf(err, OSOM_ERRLEN, "could not set up CVODES");
     return -1;
 }
 
@@ -267,11 +340,12 @@ static int cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
         /* a stop time stays set across CVodeReInit in SUNDIALS 6: always set one */
         CVodeSetStopTime(b->mem, isfinite(tb) ? tb : 1e300);
         sunrealtype tret = d->t;
-        N_Vector yout = N_VMake_Serial(d->m->nstate, d->y, b->ctx);
-        if (!yout) { if (err) snprintf(err, OSOM_ERRLEN, "out of memory"); *t_fail = d->t; return -1; }
         b->rhs_fail = 0;
-        int flag = CVode(b->mem, target, yout, &tret, CV_NORMAL);
-        N_VDestroy(yout);
+        int flag = CVode(b->mem, target, b->y, &tret, CV_NORMAL);
+        if (flag >= 0 && b->yq) {
+            sunrealtype tq;
+            if (CVodeGetQuad(b->mem, &tq, b->yq) < 0) flag = CV_ILL_INPUT;
+        }
         if (flag < 0) {
             *t_fail = tret;
             d->t = tret;
@@ -284,6 +358,7 @@ static int cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
             d->need_init = 1;
             return -1;
         }
+        from_solver(d, b);
         d->t = tret;
         if (tret >= tb * (1.0 - 1e-14)) { d->t = tb; d->need_init = 1; }
     }

@@ -12,6 +12,8 @@
 #define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
 #include <numpy/arrayobject.h>
 #include <string.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <math.h>
 
 #include <sundials/sundials_config.h>
@@ -24,6 +26,17 @@ typedef struct {
     osom_data  *d;
     int         busy;
 } SimObject;
+
+/* ValueError with printf formatting (PyErr_Format has no %g) */
+static void value_error(const char *fmt, ...)
+{
+    char buf[OSOM_ERRLEN];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    PyErr_SetString(PyExc_ValueError, buf);
+}
 
 static PyObject *list_of_specs(const osom_var_spec *v, int n)
 {
@@ -317,7 +330,7 @@ static PyArrayObject *state_arg(SimObject *self, PyObject *o)
     const double *v = PyArray_DATA(y);
     for (int i = 0; i < self->m->nstate; i++)
         if (!isfinite(v[i])) {
-            PyErr_Format(PyExc_ValueError, "state entry %d (%s) = %g is not finite", i,
+            value_error("state entry %d (%s) = %g is not finite", i,
                          self->m->state_name[i], v[i]);
             Py_DECREF(y);
             return NULL;
@@ -330,7 +343,7 @@ static PyObject *Sim_set_state(SimObject *self, PyObject *args)
     double t; PyObject *o;
     if (!PyArg_ParseTuple(args, "dO", &t, &o)) return NULL;
     if (!ready(self)) return NULL;
-    if (!isfinite(t)) { PyErr_Format(PyExc_ValueError, "t = %g is not finite", t); return NULL; }
+    if (!isfinite(t)) { value_error("t = %g is not finite", t); return NULL; }
     PyArrayObject *y = state_arg(self, o);
     if (!y) return NULL;
     osom_data_set_state(self->d, t, PyArray_DATA(y));
@@ -376,7 +389,7 @@ static PyObject *Sim_set_input(SimObject *self, PyObject *args)
     if (!ready(self)) return NULL;
     int i = input_index(self, name);
     if (i < 0) return NULL;
-    if (!isfinite(v)) { PyErr_Format(PyExc_ValueError, "input %s = %g is not finite", name, v); return NULL; }
+    if (!isfinite(v)) { value_error("input %s = %g is not finite", name, v); return NULL; }
     osom_data_set_input(self->d, i, v);
     Py_RETURN_NONE;
 }
@@ -421,16 +434,16 @@ static PyObject *Sim_run(SimObject *self, PyObject *args, PyObject *kw)
     if (!ready(self)) return NULL;
     double t0 = osom_data_time(self->d);
     if (!isfinite(t_end) || t_end < t0) {
-        PyErr_Format(PyExc_ValueError, "t_end = %g is out of range: allowed [%g, inf) s (the current time onwards)", t_end, t0);
+        value_error("t_end = %g is out of range: allowed [%g, inf) s (the current time onwards)", t_end, t0);
         return NULL;
     }
     if (!isfinite(dt_out) || !(dt_out > 0)) {
-        PyErr_Format(PyExc_ValueError, "dt_out = %g is out of range: allowed (0, inf) s", dt_out);
+        value_error("dt_out = %g is out of range: allowed (0, inf) s", dt_out);
         return NULL;
     }
     long n = osom_run_rows(self->d, t_end, dt_out);
     if (n < 1 || n > 50000000) {
-        PyErr_Format(PyExc_ValueError, "dt_out = %g s asks for %ld output rows: allowed at most 5e7", dt_out, n);
+        value_error("dt_out = %g s asks for %ld output rows: allowed at most 5e7", dt_out, n);
         return NULL;
     }
     npy_intp dims[2] = {n, 1 + self->m->nstate + self->m->nsignal};

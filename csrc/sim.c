@@ -64,6 +64,7 @@ void osom_model_free(osom_model *m)
     free_names(m->signal_name, m->nsignal);
     free_names(m->input_name, m->ninput);
     free(m->state_unit); free(m->signal_unit); free(m->state_scale);
+    free(m->state_quad); free(m->dyn_idx); free(m->quad_idx);
     free(m->y0); free(m->order); free(m->breaks);
     free(m);
 }
@@ -347,11 +348,15 @@ int osom_model_finalize(osom_model *m, char *err)
     m->state_unit = calloc((size_t)ns + 1, sizeof(char *));
     m->state_scale = calloc((size_t)ns + 1, sizeof(double));
     m->y0 = calloc((size_t)ns + 1, sizeof(double));
+    m->state_quad = calloc((size_t)ns + 1, sizeof(int));
+    m->dyn_idx = calloc((size_t)ns + 1, sizeof(int));
+    m->quad_idx = calloc((size_t)ns + 1, sizeof(int));
     m->signal_name = calloc((size_t)nsig + 1, sizeof(char *));
     m->signal_unit = calloc((size_t)nsig + 1, sizeof(char *));
     m->input_name = calloc((size_t)nu + 1, sizeof(char *));
     m->order = calloc((size_t)m->ncomp + 1, sizeof(int));
     if (!m->state_name || !m->state_unit || !m->state_scale || !m->y0 || !m->signal_name ||
+        !m->state_quad || !m->dyn_idx || !m->quad_idx ||
         !m->signal_unit || !m->input_name || !m->order)
         return fail(err, "out of memory%s%s", "", "");
     int nameok = 1;
@@ -365,6 +370,7 @@ int osom_model_finalize(osom_model *m, char *err)
         m->state_name[nd->state + 1] = join(nd->name, "v_comp");
         m->state_unit[nd->state + 1] = "m^3";
         m->state_scale[nd->state + 1] = 1e-3;
+        m->state_quad[nd->state + 1] = 1;
         m->y0[nd->state + 1] = 0.0;
         m->signal_name[nd->sig] = join(nd->name, "beta");
         m->signal_unit[nd->sig] = "Pa";
@@ -383,6 +389,7 @@ int osom_model_finalize(osom_model *m, char *err)
             m->state_name[C->xoff + k] = join(C->name, T->states[k].name);
             m->state_unit[C->xoff + k] = T->states[k].unit;
             m->state_scale[C->xoff + k] = T->states[k].scale;
+            m->state_quad[C->xoff + k] = T->states[k].quad ? 1 : 0;
             nameok &= m->state_name[C->xoff + k] != NULL;
         }
         for (int k = 0; k < T->nsig; k++) {
@@ -396,6 +403,16 @@ int osom_model_finalize(osom_model *m, char *err)
         }
     }
     if (!nameok) return fail(err, "out of memory%s%s", "", "");
+    /* dynamic states go to the implicit solver, quadratures beside it */
+    m->ndyn = m->nquad = 0;
+    for (int i = 0; i < ns; i++) {
+        if (m->state_quad[i]) m->quad_idx[m->nquad++] = i;
+        else m->dyn_idx[m->ndyn++] = i;
+    }
+    if (m->ndyn == 0) {              /* nothing but integrals: treat all as dynamic */
+        for (int i = 0; i < ns; i++) { m->state_quad[i] = 0; m->dyn_idx[i] = i; }
+        m->ndyn = ns; m->nquad = 0;
+    }
     /* outputs are evaluated level by level */
     int k = 0;
     for (int lev = 0; lev <= 4; lev++)

@@ -38,6 +38,9 @@ struct osom_model {
     char     **state_name, **signal_name, **input_name;
     const char **state_unit, **signal_unit;
     double    *state_scale;        /* typical magnitude of each state        */
+    int       *state_quad;         /* 1: quadrature (bookkeeping) state      */
+    int        ndyn, nquad;        /* counts of dynamic and quadrature states*/
+    int       *dyn_idx, *quad_idx; /* their indices in the state vector      */
     double    *y0;                 /* initial state                          */
     int       *order;              /* components in output (level) order     */
     double    *breaks;             /* sorted times where inputs jump         */

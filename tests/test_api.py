@@ -77,7 +77,7 @@ def test_bad_run_arguments():
     sim = Simulator(osom.cases.relief_valve())
     with pytest.raises(ValueError, match="dt_out"):
         sim.run(1.0, 0.0)
-    with pytest.raises(ValueError, match="t_end"):
+    with pytest.raises(ValueError, match=r"t_end = nan is out of range: allowed \[0, inf\) s"):
         sim.run(float("nan"), 0.01)
     with pytest.raises(ValueError, match="shape"):
         sim.rhs(0.0, np.zeros(3))

@@ -17,7 +17,7 @@ static const osom_param_spec cv_params[] = {
     {"area_leak", "m^2", 1e-9, 0, 10, 0, 1, "leakage area when closed"},
 };
 static const char *const cv_ports[] = {"in", "out"};
-static const osom_var_spec cv_states[] = { {"volume", "m^3", 1e-3} };
+static const osom_var_spec cv_states[] = { {"volume", "m^3", 1e-3, 1} };
 static const osom_var_spec cv_signals[] = { {"q", "m^3/s", 1e-3}, {"area", "m^2", 1e-4} };
 
 static int cv_check(const double *p, char *err, size_t n)

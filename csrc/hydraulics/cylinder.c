@@ -34,7 +34,7 @@ static const osom_param_spec cyl_params[] = {
 };
 static const char *const cyl_ports[] = {"A", "B"};
 static const osom_var_spec cyl_states[] = {
-    {"x", "m", 1e-2}, {"v", "m/s", 1e-2}, {"z", "m", 1e-6}, {"leak_volume", "m^3", 1e-3},
+    {"x", "m", 1e-2}, {"v", "m/s", 1e-2}, {"z", "m", 1e-6}, {"leak_volume", "m^3", 1e-3, 1},
 };
 static const osom_var_spec cyl_signals[] = {
     {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"f_hyd", "N", 1e3}, {"f_friction", "N", 1e3},

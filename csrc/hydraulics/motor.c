@@ -25,7 +25,7 @@ static const osom_param_spec mot_params[] = {
 };
 static const char *const mot_ports[] = {"A", "B"};
 static const osom_var_spec mot_states[] = {
-    {"theta", "rad", 1e-2}, {"omega", "rad/s", 1e-2}, {"z", "rad", 1e-6}, {"leak_volume", "m^3", 1e-3},
+    {"theta", "rad", 1e-2}, {"omega", "rad/s", 1e-2}, {"z", "rad", 1e-6}, {"leak_volume", "m^3", 1e-3, 1},
 };
 static const osom_var_spec mot_signals[] = {
     {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"torque", "N m", 1e3}, {"t_friction", "N m", 1e3},

@@ -7,7 +7,7 @@ static const osom_param_spec orf_params[] = {
     {"area", "m^2", 1e-4, 0, 10, 0, 1, "flow area"},
 };
 static const char *const orf_ports[] = {"a", "b"};
-static const osom_var_spec orf_states[] = { {"volume", "m^3", 1e-3} };
+static const osom_var_spec orf_states[] = { {"volume", "m^3", 1e-3, 1} };
 static const osom_var_spec orf_signals[] = { {"q", "m^3/s", 1e-3} };
 
 static void orf_eval(osom_io *io)

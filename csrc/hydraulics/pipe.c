@@ -16,7 +16,7 @@ static const osom_param_spec pipe_params[] = {
     {"diameter", "m", 0.05, 0, 10, 1, 1, "inner diameter"},
 };
 static const char *const pipe_ports[] = {"a", "b"};
-static const osom_var_spec pipe_states[] = { {"q", "m^3/s", 1e-3}, {"volume", "m^3", 1e-3} };
+static const osom_var_spec pipe_states[] = { {"q", "m^3/s", 1e-3}, {"volume", "m^3", 1e-3, 1} };
 static const osom_var_spec pipe_signals[] = { {"dp_friction", "Pa", 1e5}, {"reynolds", "-", 1e3} };
 
 /* friction pressure drop for mean velocity v (signed), written so that v = 0

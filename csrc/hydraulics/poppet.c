@@ -43,7 +43,7 @@ static const osom_param_spec comp_params[] = {
 };
 static const char *const poppet_ports[] = {"in", "out"};
 static const osom_var_spec poppet_states[] = {
-    {"x", "m", 1e-3}, {"v", "m/s", 1e-2}, {"volume", "m^3", 1e-3},
+    {"x", "m", 1e-3}, {"v", "m/s", 1e-2}, {"volume", "m^3", 1e-3, 1},
 };
 static const osom_var_spec relief_signals[] = {
     {"q", "m^3/s", 1e-3}, {"p_in", "Pa", 1e5}, {"f_flow", "N", 1e3}, {"p_crack", "Pa", 1e5},

@@ -18,7 +18,7 @@ static const osom_param_spec pump_params[] = {
     {"dp_reg", "Pa", 5e5, 0, 1e10, 1, 1, "pressure band over which the compensated pump regulates"},
 };
 static const char *const pump_ports[] = {"in", "out"};
-static const osom_var_spec pump_states[] = { {"volume", "m^3", 1e-3}, {"leak_volume", "m^3", 1e-3} };
+static const osom_var_spec pump_states[] = { {"volume", "m^3", 1e-3, 1}, {"leak_volume", "m^3", 1e-3, 1} };
 static const osom_var_spec pump_signals[] = {
     {"q", "m^3/s", 1e-3}, {"q_leak", "m^3/s", 1e-3}, {"power", "W", 1e3}, {"p_out", "Pa", 1e5},
 };

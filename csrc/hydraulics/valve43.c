@@ -17,7 +17,7 @@ static const osom_param_spec v43_params[] = {
     {"area_leak", "m^2", 1e-8, 0, 10, 0, 1, "leakage area of a closed path"},
 };
 static const char *const v43_ports[] = {"P", "T", "A", "B"};
-static const osom_var_spec v43_states[] = { {"volume_p", "m^3", 1e-3}, {"volume_t", "m^3", 1e-3} };
+static const osom_var_spec v43_states[] = { {"volume_p", "m^3", 1e-3, 1}, {"volume_t", "m^3", 1e-3, 1} };
 static const osom_var_spec v43_signals[] = {
     {"u", "m^2", 1e-3}, {"q_pa", "m^3/s", 1e-3}, {"q_bt", "m^3/s", 1e-3},
     {"q_pb", "m^3/s", 1e-3}, {"q_at", "m^3/s", 1e-3},
