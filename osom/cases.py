@@ -81,10 +81,34 @@ def _hpu(nodes, comps, q_pump, accumulator_volume, p_work, p_pre, relief_r, reli
                      init={"x": comp_lift})
 
 
+def _pipe_size(q_pump: float, speed: float = 5.0) -> float:
+    """Diameter giving `speed` m/s at twice the pump flow."""
+    return math.sqrt(4 * 2 * q_pump / (math.pi * speed))
+
+
+def _valve_ports(nodes, comps, pipes, length, diameter, a_node, b_node, p_a, p_b, p_s):
+    """Ports (P, T, A, B) of a 4/3 valve.  With pipes, a pipe segment (C, R, I of
+    eqs. 5.11-5.14) sits in each of its three working lines: supply -> P,
+    A -> chamber A and B -> chamber B; otherwise the valve connects directly."""
+    if not pipes:
+        return ("supply", "tank", a_node, b_node)
+    if diameter is None:
+        raise ValueError("pipe_diameter is needed with pipes=True")
+    pv = 2e-4   # fitting volume at each valve port (m^3)
+    nodes += [Node("valve_p", volume=pv, p0=p_s), Node("valve_a", volume=pv, p0=p_a),
+              Node("valve_b", volume=pv, p0=p_b)]
+    geo = {"length": length, "diameter": diameter}
+    comps += [Component("pipe", "pipe_p", ("supply", "valve_p"), params=dict(geo)),
+              Component("pipe", "pipe_a", ("valve_a", a_node), params=dict(geo)),
+              Component("pipe", "pipe_b", ("valve_b", b_node), params=dict(geo))]
+    return ("valve_p", "tank", "valve_a", "valve_b")
+
+
 def single_cylinder(load: float = 30e3, kp: float = 0.01, v_max: float = 1.0, tau_ref: float | None = None,
                     variable_beta: bool = False, accumulator_volume: float = 0.2, q_pump: float = 0.03,
                     target: float = 2.0, t_lift: float = 10.0, t_lower: float = 20.0,
                     stroke: float = 2.5, d_piston: float = 0.4, p_pre: float | None = None,
+                    pipes: bool = False, pipe_length: float = 5.0, pipe_diameter: float | None = None,
                     t_end: float = 30.0) -> Case:
     """Single vertical cylinder of Table 6.2: lift `load` to `target` at t_lift, hold, lower at t_lower.
 
@@ -94,7 +118,9 @@ def single_cylinder(load: float = 30e3, kp: float = 0.01, v_max: float = 1.0, ta
     with tau = 1/v_max (the thesis's 'speed limitation'), so v_max = 1 and 0.5
     m/s are its two cases.  The thesis gives no pre-charge: by default it is 0.6
     of the working (supply) pressure, absolute, so the accumulator holds oil at
-    every load.  The run starts in equilibrium: the load held at x = 0 by chamber A."""
+    every load.  The run starts in equilibrium: the load held at x = 0 by chamber A.
+    pipes=True puts a pipe segment in each working line (the thesis left them out
+    as minor: Table 6.5), by default sized for 5 m/s at twice the pump flow."""
     if target > stroke:
         raise ValueError(f"target = {target} m is out of range: allowed [0, stroke = {stroke}] m "
                          "(the schedule asks for more stroke than the cylinder has)")
@@ -122,7 +148,9 @@ def single_cylinder(load: float = 30e3, kp: float = 0.01, v_max: float = 1.0, ta
         Component("controller", "controller", links=("cylinder",),
                   params={"kp": kp, "tau_ref": tau, "v_max": v_max, "u_max": 5e-3,
                           "schedule_t": [t_lift, t_lower], "schedule_x": [target, 0.0]}),
-        Component("valve43", "valve", ("supply", "tank", "cyl_a", "cyl_b"), links=("controller",)),
+        Component("valve43", "valve",
+                  _valve_ports(nodes, comps, pipes, pipe_length, pipe_diameter or _pipe_size(q_pump), "cyl_a", "cyl_b",
+                               p_a, P_TANK, p_work), links=("controller",)),
         comp,
     ]
     return Case("single_cylinder", nodes, comps, _fluid(variable_beta), SolverSettings(),
@@ -132,13 +160,15 @@ def single_cylinder(load: float = 30e3, kp: float = 0.01, v_max: float = 1.0, ta
                 args=dict(load=load, kp=kp, v_max=v_max, tau_ref=tau_ref, variable_beta=variable_beta,
                           accumulator_volume=accumulator_volume, q_pump=q_pump, target=target,
                           t_lift=t_lift, t_lower=t_lower, stroke=stroke, d_piston=d_piston,
-                          p_pre=p_pre, t_end=t_end))
+                          p_pre=p_pre, pipes=pipes, pipe_length=pipe_length, pipe_diameter=pipe_diameter,
+                          t_end=t_end))
 
 
 def swing_motor(variable_beta: bool = False, target: float = 1.0, kp: float = 0.01, v_max: float = 0.5,
                 inertia: float = 1e6, q_pump: float = 0.3, accumulator_volume: float = 0.15,
                 displacement: float = 0.005, gear_ratio: float = 40.0, p_pre: float = 5e5,
-                t_lift: float = 10.0, t_lower: float = 20.0, t_end: float = 30.0) -> Case:
+                t_lift: float = 10.0, t_lower: float = 20.0, pipes: bool = False, pipe_length: float = 5.0,
+                pipe_diameter: float | None = None, t_end: float = 30.0) -> Case:
     """Swing motor rig of Table 6.3: turn the crane base to `target` rad at 10 s, back at 20 s.
 
     Table 6.3: pump 0.3 m^3/s, displacement 0.005 m^3/rad, accumulator
@@ -158,7 +188,9 @@ def swing_motor(variable_beta: bool = False, target: float = 1.0, kp: float = 0.
         Component("controller", "controller", links=("motor",),
                   params={"kp": kp, "tau_ref": 1.0 / v_max, "v_max": v_max, "u_max": 5e-3,
                           "schedule_t": [t_lift, t_lower], "schedule_x": [target, 0.0]}),
-        Component("valve43", "valve", ("supply", "tank", "mot_a", "mot_b"), links=("controller",)),
+        Component("valve43", "valve",
+                  _valve_ports(nodes, comps, pipes, pipe_length, pipe_diameter or _pipe_size(q_pump), "mot_a", "mot_b",
+                               P_TANK, P_TANK, p_work), links=("controller",)),
         comp,
     ]
     return Case("swing_motor", nodes, comps, _fluid(variable_beta), SolverSettings(), t_end=t_end,
@@ -166,7 +198,8 @@ def swing_motor(variable_beta: bool = False, target: float = 1.0, kp: float = 0.
                 factory="swing_motor",
                 args=dict(variable_beta=variable_beta, target=target, kp=kp, v_max=v_max, inertia=inertia,
                           q_pump=q_pump, accumulator_volume=accumulator_volume, displacement=displacement,
-                          gear_ratio=gear_ratio, p_pre=p_pre, t_lift=t_lift, t_lower=t_lower, t_end=t_end))
+                          gear_ratio=gear_ratio, p_pre=p_pre, t_lift=t_lift, t_lower=t_lower, pipes=pipes,
+                          pipe_length=pipe_length, pipe_diameter=pipe_diameter, t_end=t_end))
 
 
 def variable_pump(p_set: float = 150e5, dp_reg: float = 10e5, q_max: float = 0.04, volume: float = 0.05,

@@ -89,6 +89,12 @@ def cmd_cases(args) -> int:
     return 0
 
 
+def cmd_studies(args) -> int:
+    from . import studies
+    print(studies.report())
+    return 0
+
+
 def cmd_run(args) -> int:
     try:
         sets = parse_sets(args.set)
@@ -137,6 +143,8 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="osom", description="Offshore Ship Operation Model")
     sub = p.add_subparsers(dest="cmd", required=True)
     sub.add_parser("cases", help="list the cases").set_defaults(fn=cmd_cases)
+    sub.add_parser("studies", help="run the thesis's hydraulic studies, print osom beside the thesis"
+                   ).set_defaults(fn=cmd_studies)
     r = sub.add_parser("run", help="run a case, print a summary, write results and plots")
     r.add_argument("name")
     r.add_argument("--t-end", type=float, default=None, help="end time (s)")

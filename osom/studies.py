@@ -210,3 +210,37 @@ def pump_buildup(**kw):
     case = cases.variable_pump(**kw)
     res = Simulator(case).run()
     return case, res
+
+
+def report() -> str:
+    """Every study as a markdown table, osom beside the thesis (used by ``osom studies``)."""
+    pd_opts = dict(index=False, floatfmt=".4g")
+
+    def md(df):
+        try:
+            return df.to_markdown(**pd_opts)
+        except ImportError:          # tabulate missing: plain text
+            return "```\n" + df.to_string(index=False) + "\n```"
+
+    out = ["### Relief valve, Table 6.1 (gauge bar)", md(relief_study())]
+    out += ["### Speed limitation, section 6.3 (m/s, s)",
+            md(speed_limit_study()[["v_max", "peak_speed_lift", "thesis_peak_lift", "peak_speed_lower",
+                                    "thesis_peak_lower", "lag_s", "t95_s"]])]
+    out += ["### Controller gain, section 6.3",
+            md(gain_study()[["kp", "lag_s", "thesis_lag_s", "t95_s", "x_max", "p_a_peak_bar", "p_a_hold_bar"]])]
+    out += ["### Bulk modulus, section 6.4 (chamber A, gauge bar, 10-25 s)", md(bulk_modulus_study())]
+    out += ["### Payload, section 6.5 (variable bulk modulus)",
+            md(payload_study()[["load_t", "accumulator_m3", "t95_s", "peak_speed_lift", "p_a_hold_bar",
+                                "p_acc_mean_bar", "p_a_peak_bar", "p_osc_bar"]])]
+    m = max_load(variable_beta=True)
+    out += ["### Largest liftable load, section 6.5",
+            f"osom: {m / 1e3:.1f} t; bound A p_crack / g with the 0.082 m relief valve (142.7 bar): "
+            f"{math.pi * 0.2 ** 2 * 3015000 * 0.1 / (math.pi * 0.082 ** 2) / 9.81 / 1e3:.1f} t; "
+            f"thesis simulation {THESIS['max_load_t']} t, thesis theory (150 bar) {THESIS['max_load_theory_t']} t."]
+    case, res = pump_buildup()
+    p = res["line.p"]
+    i = int(np.argmax(p >= 0.99 * (case.args["p_set"] - P_TANK) + P_TANK))
+    out += ["### Pressure-compensated pump, section 6.1",
+            f"p_set {case.args['p_set'] / 1e5:.0f} bar abs; reached 99 % of the rise at t = {res.t[i]:.3f} s; "
+            f"final {p[-1] / 1e5:.3f} bar abs (closed form without accumulator: tests/test_physics.py)."]
+    return "\n\n".join(out) + "\n"
