@@ -1,8 +1,9 @@
 /* integrate.c - data lifetime, SUNDIALS CVODES (BDF, Adams) and fixed-step
  * explicit loops (Euler, RK4), and the recording run loop.
  * The bookkeeping integrals (volumes passed, compression volumes) are CVODES
- * quadratures: error-controlled, but outside the Newton system, which then
- * holds only the states the dynamics depend on.
+ * quadratures, integrated on the steps of the dynamic states but outside the
+ * Newton system and the error test (their integrands are smooth functions of
+ * those states), so the implicit system holds only what the dynamics need.
  * Compatible with SUNDIALS 6.x and 7.x.                                     */
 #include <math.h>
 #include <stdio.h>
@@ -34,6 +35,9 @@ typedef struct {
     int             method;      /* method the memory was made for          */
     int             rhs_fail;    /* a non-finite derivative was seen        */
 } cvode_block;
+
+static void bank_stats(osom_data *d);
+static int finite_vec(const double *v, int n);
 
 void osom_solver_defaults(osom_solver_opts *o)
 {
@@ -82,7 +86,8 @@ osom_data *osom_data_new(const osom_model *m, char *err)
     d->k1 = calloc(ns, sizeof(double)); d->k2 = calloc(ns, sizeof(double));
     d->k3 = calloc(ns, sizeof(double)); d->k4 = calloc(ns, sizeof(double));
     d->ytmp = calloc(ns, sizeof(double));
-    if (!d->y || !d->u || !d->pn || !d->qn || !d->vn || !d->dvn || !d->cn || !d->out ||
+    d->yprev = calloc(ns, sizeof(double));
+    if (!d->yprev || !d->y || !d->u || !d->pn || !d->qn || !d->vn || !d->dvn || !d->cn || !d->out ||
         !d->in || !d->dx_scratch || !d->k1 || !d->k2 || !d->k3 || !d->k4 || !d->ytmp) {
         osom_data_free(d);
         goto oom;
@@ -103,7 +108,7 @@ void osom_data_free(osom_data *d)
     cvode_free(d->solver);
     free(d->y); free(d->u); free(d->pn); free(d->qn); free(d->vn); free(d->dvn); free(d->cn);
     free(d->out); free(d->in); free(d->dx_scratch);
-    free(d->k1); free(d->k2); free(d->k3); free(d->k4); free(d->ytmp);
+    free(d->k1); free(d->k2); free(d->k3); free(d->k4); free(d->ytmp); free(d->yprev);
     free(d);
 }
 
@@ -148,6 +153,7 @@ int osom_data_set_solver(osom_data *d, const osom_solver_opts *o, char *err)
         return -1;
     }
     d->opts = *o;
+    if (d->solver) bank_stats(d);          /* keep the counts of the old solver */
     cvode_free(d->solver);
     d->solver = NULL;
     d->need_init = 1;
@@ -162,6 +168,8 @@ void osom_data_stats(const osom_data *d, long stats[5])
         long v;
         if (CVodeGetNumSteps(b->mem, &v) == 0) stats[0] += v;
         if (CVodeGetNumRhsEvals(b->mem, &v) == 0) stats[1] += v;
+        if (CVodeGetNumLinRhsEvals(b->mem, &v) == 0) stats[1] += v;      /* DQ Jacobian */
+        if (b->yq && CVodeGetQuadNumRhsEvals(b->mem, &v) == 0) stats[1] += v;
         if (CVodeGetNumJacEvals(b->mem, &v) == 0) stats[2] += v;
         if (CVodeGetNumErrTestFails(b->mem, &v) == 0) stats[3] += v;
         if (CVodeGetNumNonlinSolvConvFails(b->mem, &v) == 0) stats[4] += v;
@@ -325,7 +333,7 @@ static double next_break(const osom_data *d, double t)
 {
     const osom_model *m = d->m;
     for (int i = 0; i < m->nbreak; i++)
-        if (m->breaks[i] > t * (1.0 + 1e-14) + 1e-14) return m->breaks[i];
+        if (m->breaks[i] > t) return m->breaks[i];   /* reaching one sets t to it exactly */
     return INFINITY;
 }
 
@@ -338,7 +346,11 @@ static int cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
         double tb = next_break(d, d->t);
         double target = tout < tb ? tout : tb;
         /* a stop time stays set across CVodeReInit in SUNDIALS 6: always set one */
-        CVodeSetStopTime(b->mem, isfinite(tb) ? tb : 1e300);
+        if (CVodeSetStopTime(b->mem, isfinite(tb) ? tb : 1e300) != CV_SUCCESS) {
+            if (err) snprintf(err, OSOM_ERRLEN, "CVODE refused the stop time %g s at t = %g s", tb, d->t);
+            *t_fail = d->t;
+            return -1;
+        }
         sunrealtype tret = d->t;
         b->rhs_fail = 0;
         int flag = CVode(b->mem, target, b->y, &tret, CV_NORMAL);
@@ -347,6 +359,10 @@ static int cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
             if (CVodeGetQuad(b->mem, &tq, b->yq) < 0) flag = CV_ILL_INPUT;
         }
         if (flag < 0) {
+            /* CVODES returns its last good state at tret: keep time and state together */
+            if (b->yq) { sunrealtype tq; CVodeGetQuad(b->mem, &tq, b->yq); }
+            if (finite_vec(N_VGetArrayPointer(b->y), d->m->ndyn)) from_solver(d, b);
+            else tret = d->t;
             *t_fail = tret;
             d->t = tret;
             if (err) {
@@ -383,6 +399,7 @@ static int fixed_advance(osom_data *d, double tout, double *t_fail, char *err)
         double tb = next_break(d, d->t);
         if (d->t + h > tb) h = tb - d->t;
         double t = d->t, *y = d->y;
+        memcpy(d->yprev, y, (size_t)n * sizeof(double));   /* last finite state */
         osom_rhs(d, t, y, d->k1, NULL);
         if (d->opts.method == OSOM_EULER) {
             for (int i = 0; i < n; i++) y[i] += h * d->k1[i];
@@ -401,10 +418,13 @@ static int fixed_advance(osom_data *d, double tout, double *t_fail, char *err)
         d->stats[1] += 1;
         d->t = (h == tb - t) ? tb : t + h;
         if (!finite_vec(y, n)) {
+            /* keep the last finite state and its time; report where it diverged */
+            memcpy(y, d->yprev, (size_t)n * sizeof(double));
             *t_fail = d->t;
+            d->t = t;
             if (err) snprintf(err, OSOM_ERRLEN,
                               "fixed-step %s diverged at t = %.9g s (h = %g s is too large for this model)",
-                              d->opts.method == OSOM_EULER ? "Euler" : "RK4", d->t, h0);
+                              d->opts.method == OSOM_EULER ? "Euler" : "RK4", *t_fail, h0);
             return -1;
         }
     }
@@ -417,7 +437,9 @@ long osom_run_rows(const osom_data *d, double t_end, double dt_out)
 {
     if (!(t_end >= d->t) || !(dt_out > 0)) return -1;
     double span = t_end - d->t;
-    long n = (long)floor(span / dt_out * (1.0 + 1e-12) + 1e-9);
+    double r = floor(span / dt_out * (1.0 + 1e-12) + 1e-9);
+    if (!(r < 1e15)) return -1;                 /* far too many rows (and no UB cast) */
+    long n = (long)r;
     double last = d->t + n * dt_out;
     if (t_end - last > 1e-9 * dt_out) n += 1;   /* a short last interval */
     return n + 1;
@@ -455,6 +477,10 @@ int osom_run(osom_data *d, double t_end, double dt_out, double *rec, long max_ro
     *nrows = 1;
     for (long k = 1; k < n; k++) {
         double tout = (k == n - 1) ? t_end : t0 + k * dt_out;
+        /* an output within rounding of a breakpoint is taken at it, so the solver
+         * restarts at the same place whatever dt_out is */
+        for (int i = 0; i < d->m->nbreak; i++)
+            if (fabs(tout - d->m->breaks[i]) <= 1e-9 * dt_out) { tout = d->m->breaks[i]; break; }
         int rc = (d->opts.method == OSOM_EULER || d->opts.method == OSOM_RK4)
                      ? fixed_advance(d, tout, t_fail, err)
                      : cvode_advance(d, tout, t_fail, err);

@@ -60,7 +60,11 @@ static PyObject *core_component_types(PyObject *self, PyObject *noargs)
         PyObject *ports = PyList_New(T->nports), *params = PyList_New(T->np);
         PyObject *states = NULL, *signals = NULL, *outs = NULL, *inputs = NULL, *d = NULL;
         if (!ports || !params) goto fail;
-        for (int i = 0; i < T->nports; i++) PyList_SET_ITEM(ports, i, PyUnicode_FromString(T->ports[i]));
+        for (int i = 0; i < T->nports; i++) {
+            PyObject *pn = PyUnicode_FromString(T->ports[i]);
+            if (!pn) goto fail;
+            PyList_SET_ITEM(ports, i, pn);
+        }
         for (int i = 0; i < T->np; i++) {
             const osom_param_spec *p = &T->params[i];
             PyObject *t = Py_BuildValue("{s:s,s:s,s:d,s:d,s:d,s:O,s:i,s:s}", "name", p->name, "unit", p->unit,
@@ -94,9 +98,14 @@ static PyObject *core_component_types(PyObject *self, PyObject *noargs)
 /* read a float or a sequence of floats into vals; returns count or -1 */
 static int read_values(PyObject *o, double *vals, int max, const char *what)
 {
-    if (PyFloat_Check(o) || PyLong_Check(o)) {
+    /* any number, NumPy scalars included (they are not sequences) */
+    if (PyFloat_Check(o) || PyLong_Check(o) || (PyNumber_Check(o) && !PySequence_Check(o))) {
         vals[0] = PyFloat_AsDouble(o);
-        if (PyErr_Occurred()) return -1;
+        if (PyErr_Occurred()) {
+            PyErr_Clear();
+            value_error("%s must be a number or a sequence of numbers, not %s", what, Py_TYPE(o)->tp_name);
+            return -1;
+        }
         return 1;
     }
     PyObject *seq = PySequence_Fast(o, "");
@@ -265,7 +274,11 @@ static PyObject *names_tuple(const osom_model *m, int n, const char *(*get)(cons
 {
     PyObject *t = PyTuple_New(n);
     if (!t) return NULL;
-    for (int i = 0; i < n; i++) PyTuple_SET_ITEM(t, i, PyUnicode_FromString(get(m, i)));
+    for (int i = 0; i < n; i++) {
+        PyObject *u = PyUnicode_FromString(get(m, i));
+        if (!u) { Py_DECREF(t); return NULL; }
+        PyTuple_SET_ITEM(t, i, u);
+    }
     return t;
 }
 
@@ -443,7 +456,8 @@ static PyObject *Sim_run(SimObject *self, PyObject *args, PyObject *kw)
     }
     long n = osom_run_rows(self->d, t_end, dt_out);
     if (n < 1 || n > 50000000) {
-        value_error("dt_out = %g s asks for %ld output rows: allowed at most 5e7", dt_out, n);
+        value_error("dt_out = %g s over %g s asks for more than 5e7 output rows: allowed at most 5e7",
+                    dt_out, t_end - t0);
         return NULL;
     }
     npy_intp dims[2] = {n, 1 + self->m->nstate + self->m->nsignal};

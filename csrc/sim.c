@@ -344,6 +344,9 @@ int osom_model_finalize(osom_model *m, char *err)
         C->uoff = nu; nu += C->type->nu;
     }
     m->nstate = ns; m->nsignal = nsig; m->nout = nout; m->nin = nin; m->ninput = nu;
+    if (ns == 0)
+        return fail(err, "the network has no state to integrate: every node is a tank and no "
+                    "component has a state%s%s", "", "");
     m->state_name = calloc((size_t)ns + 1, sizeof(char *));
     m->state_unit = calloc((size_t)ns + 1, sizeof(char *));
     m->state_scale = calloc((size_t)ns + 1, sizeof(double));

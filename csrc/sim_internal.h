@@ -59,6 +59,7 @@ struct osom_data {
              port_dv[OSOM_MAX_PORTS], port_c[OSOM_MAX_PORTS];
     double  *dx_scratch;           /* dx sink when only outputs are wanted   */
     double  *k1, *k2, *k3, *k4, *ytmp;  /* fixed-step work vectors           */
+    double  *yprev;                /* last finite state of a fixed step      */
     osom_io  io;
     /* solver */
     osom_solver_opts opts;

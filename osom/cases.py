@@ -42,6 +42,7 @@ def relief_valve(r_disc: float = 0.08, k_spring: float | None = None, x0: float 
     The spring follows eq. 6.2, k x0 = p_set pi r^2, unless k_spring is given
     (Table 6.1's final design keeps the 0.08 m disc's spring on a 0.082 m disc).
     The 0.02 m^3 line volume is our choice (the thesis does not state it)."""
+    k_given = k_spring
     if k_spring is None:
         k_spring = p_set * math.pi * r_disc ** 2 / x0
     nodes = [Node("tank", tank=True, p0=P_TANK), Node("line", volume=volume, p0=P_TANK)]
@@ -53,7 +54,7 @@ def relief_valve(r_disc: float = 0.08, k_spring: float | None = None, x0: float 
     return Case("relief_valve", nodes, comps, Fluid(), SolverSettings(), t_end=t_end, dt_out=1e-3,
                 description="pump into a relief valve (thesis 6.2, Table 6.1)",
                 factory="relief_valve",
-                args=dict(r_disc=r_disc, k_spring=k_spring, x0=x0, p_set=p_set, q_pump=q_pump,
+                args=dict(r_disc=r_disc, k_spring=k_given, x0=x0, p_set=p_set, q_pump=q_pump,
                           volume=volume, t_end=t_end))
 
 
@@ -134,11 +135,9 @@ def single_cylinder(load: float = 30e3, kp: float = 0.01, v_max: float = 1.0, ta
     p_a = P_TANK + m * G / area
     # compensator equilibrium: supply ~ load pressure + 3 bar + flow-force margin
     p_work = p_a + 4e5
-    if p_pre is None:
-        p_pre = 0.6 * p_work
     nodes = [Node("tank", tank=True, p0=P_TANK)]
     comps: list = []
-    comp = _hpu(nodes, comps, q_pump, accumulator_volume, p_work, p_pre,
+    comp = _hpu(nodes, comps, q_pump, accumulator_volume, p_work, 0.6 * p_work if p_pre is None else p_pre,
                 relief_r=0.082, relief_k=3015000.0, actuators=("cylinder",))
     nodes += [Node("cyl_a", volume=1e-3, p0=p_a), Node("cyl_b", volume=1e-3, p0=P_TANK)]
     comps += [

@@ -110,10 +110,14 @@ def cmd_run(args) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     failed = None
+    dt_out = case.dt_out if args.dt_out is None else args.dt_out
     try:
-        res = Simulator(case).run(t_end, args.dt_out or case.dt_out)
+        res = Simulator(case).run(t_end, dt_out)
     except SolverError as e:
         res, failed = e.results, str(e)
+    except ValueError as e:
+        print(f"osom: error: {e}", file=sys.stderr)
+        return 2
     csv = out / f"{case.name}.csv"
     res.to_dataframe().to_csv(csv.with_suffix(".csv.tmp"))
     os.replace(csv.with_suffix(".csv.tmp"), csv)

@@ -77,6 +77,13 @@ class SolverSettings:
     h: float = 0.0              # fixed step (euler/rk4) or max step (CVODE) if > 0
     max_steps: int = 500000
 
+    def apply(self, core) -> None:
+        """Set these options on an osom._core.Simulator (raises ValueError when out of range)."""
+        ms = self.max_steps
+        if isinstance(ms, bool) or not float(ms).is_integer():
+            raise ValueError(f"solver.max_steps = {ms!r} is not a whole number: allowed 1, 2, ...")
+        core.set_solver(str(self.method), float(self.rtol), float(self.atol_scale), float(self.h), int(ms))
+
 
 _CASE_KEYS = ("t_end", "dt_out")
 
@@ -160,9 +167,20 @@ class Case:
         new = self
         if arg_changes and self.factory:
             from . import cases as _cases
+            make = getattr(_cases, self.factory)
             args = dict(self.args)
             args.update(arg_changes)
-            new = getattr(_cases, self.factory)(**args)
+            new = make(**args)
+            direct = dict(self.overrides)
+            direct.update({k: v for k, v in changes.items() if k not in self.args})
+            if direct:
+                # a direct setting that the factory would now set differently would mask the change
+                before, after = make(**self.args).params(), new.params()
+                for key, value in direct.items():
+                    if key in before and _differ(before[key], after[key]):
+                        raise ValueError(
+                            f"{', '.join(repr(k) for k in arg_changes)} changes {key!r}, which is set "
+                            f"directly to {value!r}; set it through one of the two only")
             new.overrides = dict(self.overrides)
             new = new._apply(self.overrides)
         else:
@@ -194,8 +212,9 @@ class Case:
         return new
 
     def validate(self) -> None:
-        """Build the compiled model once; raises ValueError on any bad parameter."""
-        _core.Simulator(*self.to_core())
+        """Build the compiled model and its solver once; raises ValueError on any bad parameter."""
+        sim = _core.Simulator(*self.to_core())
+        self.solver.apply(sim)
 
     # -- compiled form -----------------------------------------------------------
     def to_core(self):
@@ -218,6 +237,13 @@ class Case:
             comps.append((c.type, c.name, ports, links, dict(c.params), dict(c.init)))
         fluid = self.fluid.as_dict()
         return nodes, comps, fluid
+
+
+def _differ(a, b) -> bool:
+    try:
+        return bool(a != b) if not isinstance(a, (list, tuple)) else list(a) != list(b)
+    except Exception:
+        return True
 
 
 def _num(name, v) -> float:

@@ -33,8 +33,7 @@ class Simulator:
             raise TypeError(f"Simulator needs an osom.Case, got {type(case).__name__}")
         self.case = case
         self._core = _core.Simulator(*case.to_core())
-        s = case.solver
-        self._core.set_solver(s.method, float(s.rtol), float(s.atol_scale), float(s.h), int(s.max_steps))
+        case.solver.apply(self._core)
 
     # -- state --------------------------------------------------------------------
     @property

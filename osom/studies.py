@@ -96,7 +96,7 @@ def relief_study(t_end: float = 1.0):
         res = Simulator(case).run(t_end, 1e-3)
         p = res["relief.p_in"]
         rows.append({
-            "r_disc": r, "k_spring": case.args["k_spring"],
+            "r_disc": r, "k_spring": case.component("relief").params["k_spring"],
             "opening_bar": float(gauge_bar(res["relief.p_crack"][0])),
             "maintained_bar": float(gauge_bar(res.window("relief.p_in", 0.5 * t_end, t_end).mean())),
             "peak_bar": float(gauge_bar(p.max())),

@@ -44,13 +44,13 @@ def sweep(case, grid: Mapping[str, Sequence[Any]], metrics: Callable | None = No
     else:
         raise ValueError(f"mode = {mode!r} is unknown: allowed 'product', 'zip'")
     cases = [case.with_params(dict(zip(keys, p))) for p in points]   # raises before any run
-    t_end = case.t_end if t_end is None else t_end
-    dt_out = case.dt_out if dt_out is None else dt_out
     own = executor is None
     if own:
         executor = ProcessPoolExecutor(max_workers=max_workers or min(len(cases), os.cpu_count() or 1) or 1)
     try:
-        futures = [executor.submit(_run_one, c, t_end, dt_out, metrics) for c in cases]
+        # each point's own t_end and dt_out unless the caller fixes them for all
+        futures = [executor.submit(_run_one, c, c.t_end if t_end is None else t_end,
+                                   c.dt_out if dt_out is None else dt_out, metrics) for c in cases]
         it = futures
         if progress:
             try:

@@ -4,8 +4,9 @@
  * the cylinder adds their volumes V_a = V0_a + A_a x and V_b = V0_b + A_b (S - x)
  * and the rates A_a v, -A_b v to those nodes, whose pressures are states
  * (dp/dt = beta/V (sum Q - dV/dt)).  The piston with its load obeys
- *   (m_p + m_load) v' = p_a A_a - p_b A_b - F_fric - (m_p + m_load) g
- *                       + F_stop + f_ext
+ *   (m_p + m_load) v' = p_a A_a - p_b A_b - p_amb (A_a - A_b) - F_fric
+ *                       - (m_p + m_load) g + F_stop + f_ext
+ * (pressures are absolute; the ambient pressure p_amb = p_tank acts on the rod)
  * with end-stop bumpers at 0 and S and inner leakage c (p_a - p_b).
  * Ports: A, B.  States: x, v, z (LuGre), leak volume.
  * Outputs: position, velocity, load_pressure = |p_a - p_b| (logic box).     */
@@ -82,7 +83,8 @@ static void cyl_eval(osom_io *io)
     double dz;
     double ffr = osom_friction_at(p + Y_FRIC, x[1], x[2], &dz);
     double fst = osom_end_stop(x[0], x[1], 0.0, p[Y_S], p[Y_KSTOP], p[Y_CSTOP]);
-    double fh = pa * aa - pb * ab;
+    /* absolute pressures: the ambient (tank) pressure acts on the rod's area */
+    double fh = pa * aa - pb * ab - io->fluid->p_tank * (aa - ab);
     double ql = p[Y_LEAK] * (pa - pb);
     io->dx[0] = x[1];
     io->dx[1] = (fh - ffr - m * p[Y_G] + fst + io->u[0]) / m;

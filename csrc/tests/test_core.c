@@ -625,8 +625,8 @@ static void test_cylinder(void)
         h.pn[0] = 120e5; h.pn[1] = 20e5;
         h.u[0] = 1e4;
         h_eval(&h);
-        double fh = 120e5 * Aa - 20e5 * Ab;
-        CHECK_CLOSE(h_sig(&h, "f_hyd"), fh, 1e-12, 0, "force p_a A_a - p_b A_b");
+        double fh = 120e5 * Aa - 20e5 * Ab - h.fluid.p_tank * (Aa - Ab);
+        CHECK_CLOSE(h_sig(&h, "f_hyd"), fh, 1e-12, 0, "force p_a A_a - p_b A_b - p_amb A_rod");
         CHECK_CLOSE(h.dx[1], (fh - m * g + 1e4) / m, 1e-10, 0, "m v' = F_hyd - m g + f_ext");
         CHECK(h.dx[0] == vs[i], "x' = v");
         CHECK_CLOSE(h.vol[0], v0a + Aa * xs[i], 1e-12, 0, "chamber A volume");
@@ -653,7 +653,8 @@ static void test_cylinder(void)
     h.x[0] = S + 2e-3; h.x[1] = 0.05;
     h_eval(&h);
     CHECK_CLOSE(h_sig(&h, "f_stop"), -kst * 2e-3 - cst * 0.05, 1e-12, 0, "upper end stop pushes down");
-    CHECK_CLOSE(h.dx[1], (1e5 * Aa - 1e5 * Ab - m * g - kst * 2e-3 - cst * 0.05) / m, 1e-10, 0, "stop force enters motion");
+    CHECK_CLOSE(h.dx[1], (1e5 * Aa - 1e5 * Ab - h.fluid.p_tank * (Aa - Ab) - m * g - kst * 2e-3 - cst * 0.05) / m,
+                1e-10, 0, "stop force enters motion");
     /* friction block read by name: Coulomb 500 N opposing v */
     h_set(&h, "friction_model", 1);
     h_set(&h, "friction_fc", 500.0);
@@ -661,7 +662,8 @@ static void test_cylinder(void)
     h.x[0] = 1.0; h.x[1] = 0.5;
     h_eval(&h);
     CHECK_CLOSE(h_sig(&h, "f_friction"), 500.0, 1e-12, 0, "Coulomb friction in the cylinder");
-    CHECK_CLOSE(h.dx[1], (1e5 * Aa - 1e5 * Ab - m * g - 500.0) / m, 1e-10, 0, "friction enters motion");
+    CHECK_CLOSE(h.dx[1], (1e5 * Aa - 1e5 * Ab - h.fluid.p_tank * (Aa - Ab) - m * g - 500.0) / m, 1e-10, 0,
+                "friction enters motion");
     /* viscous (the default model), b = 1000 */
     h_set(&h, "friction_model", 2);
     h_set(&h, "friction_b", 1000.0);
@@ -1291,7 +1293,9 @@ static void test_network_rhs(void)
     CHECK_CLOSE(sig[signal_index(m, "b.volume")], Vb, 1e-12, 0, "node B volume signal");
     CHECK_CLOSE(sig[signal_index(m, "comp.p_pilot")], 1e5 + 75e5, 1e-14, 0, "pilot = p_tank + max(40, 75) bar");
     double m_tot = 50.0;   /* piston mass, no load */
-    CHECK_CLOSE(dy[iv], (50e5 * Aa - 10e5 * Ab - 1000.0 * 0.2 - m_tot * 9.81) / m_tot, 1e-10, 0, "piston acceleration (viscous b = 1000)");
+    /* absolute pressures: the 1 bar ambient acts on the rod area */
+    CHECK_CLOSE(dy[iv], (50e5 * Aa - 10e5 * Ab - 1e5 * (Aa - Ab) - 1000.0 * 0.2 - m_tot * 9.81) / m_tot, 1e-10, 0,
+                "piston acceleration (viscous b = 1000)");
     osom_data_set_input(d, osom_model_find_input(m, "cyl.f_ext"), 5e4);
     CHECK(osom_data_get_input(d, osom_model_find_input(m, "cyl.f_ext")) == 5e4, "input stored");
     double a0 = dy[iv];
