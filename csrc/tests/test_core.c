@@ -9,6 +9,7 @@
  * AddressSanitizer/LeakSanitizer by .ci/asan.sh.                             */
 #include <math.h>
 #include <stdarg.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -1537,6 +1538,45 @@ static void test_shared_model(void)
     osom_model_free(m);
 }
 
+/* several data on one model, each in its own thread (sim.h promises this):
+ * every thread must reproduce the single-threaded run bit for bit */
+typedef struct { const osom_model *m; double rec[51 * 32]; long n; int rc; } thread_job;
+
+static void *thread_run(void *arg)
+{
+    thread_job *j = arg;
+    char err[OSOM_ERRLEN];
+    double tf;
+    osom_data *d = osom_data_new(j->m, err);
+    if (!d) { j->rc = -1; return NULL; }
+    j->rc = osom_run(d, 0.5, 0.01, j->rec, 51, &j->n, &tf, err);
+    osom_data_free(d);
+    return NULL;
+}
+
+static void test_threads(void)
+{
+    SECTION("data sharing one model in threads");
+    char err[OSOM_ERRLEN] = "";
+    osom_model *m = relief_rig(err);
+    if (!m) { CHECK(0, "relief rig: %s", err); return; }
+    int w = 1 + osom_model_nstate(m) + osom_model_nsignal(m);
+    CHECK(w <= 32, "row width");
+    static thread_job ref, jobs[4];
+    ref.m = m;
+    thread_run(&ref);
+    CHECK(ref.rc == 0 && ref.n == 51, "reference run");
+    pthread_t th[4];
+    for (int i = 0; i < 4; i++) { jobs[i].m = m; pthread_create(&th[i], NULL, thread_run, &jobs[i]); }
+    for (int i = 0; i < 4; i++) pthread_join(th[i], NULL);
+    for (int i = 0; i < 4; i++) {
+        CHECK(jobs[i].rc == 0 && jobs[i].n == ref.n, "thread %d ran", i);
+        CHECK(memcmp(jobs[i].rec, ref.rec, (size_t)(ref.n * w) * sizeof(double)) == 0,
+              "thread %d reproduces the single-threaded run bit for bit", i);
+    }
+    osom_model_free(m);
+}
+
 static void test_many(void)
 {
     SECTION("1000 models");
@@ -1604,6 +1644,7 @@ int main(void)
     test_network_rhs();
     test_run_failure();
     test_shared_model();
+    test_threads();
     test_many();
     printf("%d passed, %d failed\n", n_pass, n_fail);
     fflush(stdout);
