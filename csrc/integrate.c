@@ -300,6 +300,10 @@ static int cvode_start(osom_data *d, char *err)
     if (!b->mem) goto oom;
 #if SUNDIALS_VERSION_MAJOR < 7
     CVodeSetErrHandlerFn(b->mem, cv_silent, NULL);
+#else
+    /* 7.x sends CV_WARNING ("t + h = t") to the SUNLogger, which prints
+     * warnings to stdout by default, not to the error handlers cleared above */
+    CVodeSetMaxHnilWarns(b->mem, -1);
 #endif
     if (CVodeInit(b->mem, cv_rhs, d->t, b->y) != CV_SUCCESS) goto fail;
     if (CVodeSetUserData(b->mem, d) != CV_SUCCESS) goto fail;

@@ -5,6 +5,10 @@
 
 #include "comp.h"
 
+#ifndef M_PI                   /* POSIX, not ISO C */
+#define M_PI 3.14159265358979323846
+#endif
+
 #define OSOM_G 9.81            /* gravity used by the rigs (m/s^2)           */
 
 /* fluid.c ---------------------------------------------------------------- */
