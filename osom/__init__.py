@@ -9,6 +9,7 @@ from .results import Results
 from .simulator import Simulator, SolverError
 from . import cases
 from .sweep import sweep
+from .waves import WaveWarning  # binds osom.waves (irregular seas) and osom.WaveWarning
 
 __version__ = "0.1.0"
 __all__ = ["Case", "Component", "Fluid", "Node", "SolverSettings", "Results", "Simulator",

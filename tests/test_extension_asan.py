@@ -421,3 +421,111 @@ def test_core_run_return_value():
     rec, err, t_fail = c.run(0.5, 0.01)
     assert isinstance(err, str) and "CVODE" in err
     assert 1 <= rec.shape[0] < 51 and 0.0 <= t_fail < 0.5
+
+
+# -- the wave bindings (waves.h) ---------------------------------------------------------
+
+def _wave_args(n=40, seed=3):
+    return _core.discretise(("jonswap", 2.0, 8.0, 3.3), "equal", n, 0.3, 3.0, True, "cos2s", 5.0, 3, 0.2, seed)
+
+
+def test_wave_fields_built_evaluated_and_dropped():
+    w, a, ph, d = _wave_args()
+    ref = None
+    for k in range(200):
+        f = _core.WaveField(w, a, ph, d, 30.0 if k % 2 else math.inf)
+        x = np.linspace(-50, 50, 17)
+        eta = f.elevation(x, x * 0.5, np.full(17, 0.1 * k))
+        p = f.pressure(x, x, np.abs(x) / 10, np.zeros(17), 1025.0)
+        assert eta.shape == (17,) and np.all(np.isfinite(eta)) and np.all(np.isfinite(p))
+        if k == 0:
+            ref = eta
+        del f
+    assert f"{ref.sum():.3e}"
+    # empty inputs, 2-d inputs, non-contiguous and integer inputs
+    f = _core.WaveField(w, a, ph, d)
+    assert f.elevation(np.empty(0), np.empty(0), np.empty(0)).shape == (0,)
+    g = np.arange(12, dtype=np.int64).reshape(3, 4)
+    assert f.elevation(g, g, g).shape == (3, 4)
+    big = np.linspace(0, 10, 40)[::2]
+    assert np.array_equal(f.elevation(big, big, big), f.elevation(big.copy(), big.copy(), big.copy()))
+    assert f.n == len(w) and f.k.shape == w.shape and f.depth == math.inf and f.g == pytest.approx(9.81)
+    gc.collect()
+
+
+def test_wave_bindings_bad_input():
+    w, a, ph, d = _wave_args()
+    with pytest.raises(TypeError):
+        _core.WaveField(w, a, ph)
+    for bad in (lambda: _core.WaveField(w, a[:-1], ph, d),
+                lambda: _core.WaveField(w, -a, ph, d),
+                lambda: _core.WaveField([], [], [], []),
+                lambda: _core.WaveField(w, a, ph, d, -1.0),
+                lambda: _core.WaveField(w, a, ph, d, float("nan")),
+                lambda: _core.WaveField("x", a, ph, d),
+                lambda: _core.WaveField(np.full_like(w, np.nan), a, ph, d),
+                lambda: _core.jonswap([1.0], -1.0, 8.0),
+                lambda: _core.jonswap([[1.0, np.inf]], 1.0, 8.0),
+                lambda: _core.jonswap(object(), 1.0, 8.0),
+                lambda: _core.spectrum(("table", [0.1], [1.0]), 0.5),
+                lambda: _core.spectrum(("table", [0.1, 0.2], [1.0]), 0.5),
+                lambda: _core.spectrum(("nope", 1, 2), 0.5),
+                lambda: _core.spectrum("jonswap", 0.5),
+                lambda: _core.spectrum(("jonswap", "a", 8.0), 0.5),
+                lambda: _core.spectrum_moment(("jonswap", 1.0, 8.0, 3.3), 1.0, 0.5),
+                lambda: _core.spectrum_moment(("jonswap", 1.0, 8.0, 3.3), 0.1, 0.5, 9),
+                lambda: _core.spreading("cos2s", 0.0, [0.0]),
+                lambda: _core.spreading("none", 1.0, [0.0]),
+                lambda: _core.wave_number([1.0], 0.0),
+                lambda: _core.wave_number([-1.0]),
+                lambda: _core.discretise(("jonswap", 1.0, 8.0, 3.3), "fft", 10, 0.1, 1.0, True, None, 1.0, 1, 0.0, 0),
+                lambda: _core.discretise(("jonswap", 1.0, 8.0, 3.3), "equal", 0, 0.1, 1.0, True, None, 1.0, 1, 0.0, 0),
+                lambda: _core.discretise(("jonswap", 1.0, 8.0, 3.3), "equal", 10, 0.1, 1.0, True, "x", 1.0, 1, 0.0, 0),
+                lambda: _core.discretise(("jonswap", 1.0, 8.0, 3.3), "equal", 10, 0.1, 1.0, True, None, 1.0, 1, 0.0, -1),
+                lambda: _core.discretise(("jonswap", 1.0, 8.0, 3.3), "equal", 10, 0.1, 1.0, True, None, 1.0, 1, 0.0, 2**64),
+                lambda: _core.discretise(("jonswap", 1.0, 8.0, 3.3), "equal", 10, 0.1, 1.0, True, None, 1.0, 1, 0.0, 1.5),
+                lambda: _core.discretise(("table", [0.1, 0.2], [0.0, 0.0]), "equal_energy", 10, 0.1, 0.2, True, None,
+                                         1.0, 1, 0.0, 0),
+                lambda: _core.rng_uniform(-1, 3),
+                lambda: _core.rng_raw(0, -3)):
+        with pytest.raises(ValueError):
+            bad()
+    f = _core.WaveField(w, a, ph, d)
+    for bad in (lambda: f.elevation([0.0, 1.0], [0.0], [0.0, 1.0]),
+                lambda: f.elevation([np.nan], [0.0], [0.0]),
+                lambda: f.pressure([0.0], [0.0], [0.0], [0.0], -1.0),
+                lambda: f.pressure([0.0], [0.0], [np.inf], [0.0])):
+        with pytest.raises(ValueError):
+            bad()
+    with pytest.raises(RuntimeError, match="already"):
+        f.__init__(w, a, ph, d)
+    raw = _core.WaveField.__new__(_core.WaveField)
+    for call in (lambda: raw.elevation([0.0], [0.0], [0.0]), lambda: raw.m0(), lambda: raw.k):
+        with pytest.raises(RuntimeError, match="not initialised"):
+            call()
+    del raw
+    with pytest.raises(TypeError):
+        pickle.dumps(f)
+
+
+def test_wave_fields_in_threads_and_pickled_seas():
+    sea = osom.waves.Sea(hs=2.0, tp=8.0, nw=200, seed=5, spreading="cosn", nd=5)
+    t = np.linspace(0, 300, 5000)
+    ref = sea.elevation(10.0, -3.0, t)
+    out = [None] * 4
+
+    def job(i):
+        out[i] = sea.elevation(10.0, -3.0, t)
+
+    th = [threading.Thread(target=job, args=(i,)) for i in range(4)]
+    for x in th:
+        x.start()
+    for x in th:
+        x.join()
+    assert all(np.array_equal(o, ref) for o in out)
+    for _ in range(20):
+        s2 = pickle.loads(pickle.dumps(sea))
+        assert np.array_equal(s2.elevation(10.0, -3.0, t[:100]), ref[:100])
+    table = osom.waves.Sea.from_spectrum(np.linspace(0.2, 3.0, 300), osom.waves.jonswap(np.linspace(0.2, 3.0, 300), 2, 8),
+                                         nw=80, discretisation="equal_energy")
+    assert abs(table.m0_components() / table.m0_spectrum() - 1) < 1e-12
