@@ -49,6 +49,10 @@ set(OSOM_WARN -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializer
 set(OSOM_SAN_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
 
 add_library(osom_core STATIC ${OSOM_CORE_SOURCES})
+# a seed gives the same sea everywhere: no fused multiply-add in the wave code
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(csrc/waves.c csrc/rng.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()
 target_include_directories(osom_core PUBLIC ${SUNDIALS_INCLUDE_DIR} ${OSOM_SUNDIALS_MPI_INCLUDES} ${CMAKE_CURRENT_SOURCE_DIR}/csrc)
 target_compile_options(osom_core PRIVATE ${OSOM_WARN})
 set_target_properties(osom_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -63,6 +67,9 @@ if(OSOM_C_TESTS)
   target_compile_options(test_core PRIVATE ${OSOM_WARN})
   find_package(Threads REQUIRED)
   target_link_libraries(test_core osom_core Threads::Threads)
+  add_executable(test_vessel csrc/tests/test_vessel.c)
+  target_compile_options(test_vessel PRIVATE ${OSOM_WARN})
+  target_link_libraries(test_vessel osom_core Threads::Threads)
 endif()
 
 if(SKBUILD OR OSOM_PYTHON)

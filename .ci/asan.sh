@@ -4,7 +4,8 @@
 #
 #   1. configure and build build-asan/ with -DOSOM_SANITIZE=ON -DOSOM_C_TESTS=ON
 #      -DOSOM_PYTHON=ON (the C unit tests and a sanitized _core extension);
-#   2. run csrc/tests/test_core.c's binary with leak detection on;
+#   2. run the C unit test binaries (csrc/tests/test_core.c, test_vessel.c)
+#      with leak detection on, each required to end with 'N passed, 0 failed';
 #   3. run tests/test_extension_asan.py against the sanitized extension, loaded
 #      from a temporary copy of the osom package (the working tree's own
 #      osom/_core*.so is never touched), with gcc's libasan/libubsan preloaded
@@ -36,27 +37,29 @@ cmake --build "$BUILD" -j"$JOBS"
 shopt -s nullglob
 cores=("$BUILD"/_core*.so)
 shopt -u nullglob
-if [ "${#cores[@]}" -ne 1 ] || [ ! -x "$BUILD/test_core" ]; then
-  echo "asan: expected exactly one $BUILD/_core*.so and $BUILD/test_core" >&2
+if [ "${#cores[@]}" -ne 1 ] || [ ! -x "$BUILD/test_core" ] || [ ! -x "$BUILD/test_vessel" ]; then
+  echo "asan: expected exactly one $BUILD/_core*.so, $BUILD/test_core and $BUILD/test_vessel" >&2
   exit 1
 fi
 CORE_SO=${cores[0]}
 
 # ---- 2. C unit tests, leaks on ----------------------------------------------------------
-say "C unit tests (test_core) with LeakSanitizer"
-LOG="$BUILD/test_core.log"
-set +e
-ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1" \
-UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-  "$BUILD/test_core" >"$LOG" 2>&1
-rc=$?
-set -e
-cat "$LOG"
-last=$(tail -n 1 "$LOG")
-if [ "$rc" -ne 0 ] || ! [[ "$last" =~ ^[0-9]+\ passed,\ 0\ failed$ ]] || grep -q "Sanitizer" "$LOG"; then
-  echo "asan: test_core failed (exit $rc, last line '$last')" >&2
-  exit 1
-fi
+for t in test_core test_vessel; do
+  say "C unit tests ($t) with LeakSanitizer"
+  LOG="$BUILD/$t.log"
+  set +e
+  ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1" \
+  UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+    "$BUILD/$t" >"$LOG" 2>&1
+  rc=$?
+  set -e
+  cat "$LOG"
+  last=$(tail -n 1 "$LOG")
+  if [ "$rc" -ne 0 ] || ! [[ "$last" =~ ^[0-9]+\ passed,\ 0\ failed$ ]] || grep -q "Sanitizer" "$LOG"; then
+    echo "asan: $t failed (exit $rc, last line '$last')" >&2
+    exit 1
+  fi
+done
 
 # ---- 3. extension tests under ASan/UBSan --------------------------------------------------
 LIBASAN=$("$CC" -print-file-name=libasan.so)
