@@ -74,6 +74,8 @@ typedef struct {
     double           *out;   /* outputs read by linked components (nout)     */
     double           *sig;   /* recorded signals (nsig) or NULL              */
     const osom_fluid *fluid;
+    const struct osom_sea_s *sea; /* the model's sea, or NULL (calm water)  */
+    double           *work;  /* scratch of nwork(p) doubles, owned by the data */
 } osom_io;
 
 /* A component type: its name table and its functions. */
@@ -99,6 +101,8 @@ typedef struct {
     void (*eval)(osom_io *io);
     /* times at which its inputs jump (schedules); returns how many (<= max) */
     int  (*breaks)(const double *p, double *tb, int max);
+    /* scratch doubles eval needs (panel points, ...); NULL = none */
+    int  (*nwork)(const double *p);
 } osom_comp_type;
 
 /* The registry: one table of every component type (names.c). */

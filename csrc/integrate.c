@@ -87,7 +87,8 @@ osom_data *osom_data_new(const osom_model *m, char *err)
     d->k3 = calloc(ns, sizeof(double)); d->k4 = calloc(ns, sizeof(double));
     d->ytmp = calloc(ns, sizeof(double));
     d->yprev = calloc(ns, sizeof(double));
-    if (!d->yprev || !d->y || !d->u || !d->pn || !d->qn || !d->vn || !d->dvn || !d->cn || !d->out ||
+    d->work = calloc((size_t)m->nwork + 1, sizeof(double));
+    if (!d->work || !d->yprev || !d->y || !d->u || !d->pn || !d->qn || !d->vn || !d->dvn || !d->cn || !d->out ||
         !d->in || !d->dx_scratch || !d->k1 || !d->k2 || !d->k3 || !d->k4 || !d->ytmp) {
         osom_data_free(d);
         goto oom;
@@ -108,7 +109,7 @@ void osom_data_free(osom_data *d)
     cvode_free(d->solver);
     free(d->y); free(d->u); free(d->pn); free(d->qn); free(d->vn); free(d->dvn); free(d->cn);
     free(d->out); free(d->in); free(d->dx_scratch);
-    free(d->k1); free(d->k2); free(d->k3); free(d->k4); free(d->ytmp); free(d->yprev);
+    free(d->k1); free(d->k2); free(d->k3); free(d->k4); free(d->ytmp); free(d->yprev); free(d->work);
     free(d);
 }
 

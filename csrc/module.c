@@ -165,7 +165,43 @@ static int read_int_list(PyObject *o, int *out, int max, const char *what, const
     return (int)n;
 }
 
-static int build_model(SimObject *s, PyObject *nodes, PyObject *comps, PyObject *fluid)
+/* sea = (omega, amplitude, phase, direction, depth): 1-d arrays of one length and a float */
+static int set_sea(osom_model *m, PyObject *sea)
+{
+    PyObject *o[4] = {NULL, NULL, NULL, NULL};
+    PyArrayObject *a[4] = {NULL, NULL, NULL, NULL};
+    double depth;
+    char err[OSOM_ERRLEN];
+    int rc = -1;
+    if (!PyArg_ParseTuple(sea, "OOOOd", &o[0], &o[1], &o[2], &o[3], &depth)) {
+        PyErr_Clear();
+        PyErr_SetString(PyExc_ValueError, "sea must be (omega, amplitude, phase, direction, depth)");
+        return -1;
+    }
+    for (int i = 0; i < 4; i++) {
+        a[i] = (PyArrayObject *)PyArray_FROM_OTF(o[i], NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+        if (!a[i]) goto done;
+        if (PyArray_NDIM(a[i]) != 1 || PyArray_SIZE(a[i]) != PyArray_SIZE(a[0])) {
+            PyErr_SetString(PyExc_ValueError, "sea arrays must be 1-d and of one length");
+            goto done;
+        }
+    }
+    if (PyArray_SIZE(a[0]) < 1 || PyArray_SIZE(a[0]) > 1000000) {
+        value_error("sea has %ld components: allowed 1 to 1e6", (long)PyArray_SIZE(a[0]));
+        goto done;
+    }
+    if (osom_model_set_sea(m, (int)PyArray_SIZE(a[0]), PyArray_DATA(a[0]), PyArray_DATA(a[1]),
+                           PyArray_DATA(a[2]), PyArray_DATA(a[3]), depth, err)) {
+        PyErr_SetString(PyExc_ValueError, err);
+        goto done;
+    }
+    rc = 0;
+done:
+    for (int i = 0; i < 4; i++) Py_XDECREF(a[i]);
+    return rc;
+}
+
+static int build_model(SimObject *s, PyObject *nodes, PyObject *comps, PyObject *fluid, PyObject *sea)
 {
     char err[OSOM_ERRLEN];
     s->m = osom_model_new();
@@ -234,6 +270,7 @@ static int build_model(SimObject *s, PyObject *nodes, PyObject *comps, PyObject 
         }
     }
     Py_DECREF(seq);
+    if (sea && sea != Py_None && set_sea(s->m, sea)) return -1;
     if (osom_model_finalize(s->m, err)) { PyErr_SetString(PyExc_ValueError, err); return -1; }
     s->d = osom_data_new(s->m, err);
     if (!s->d) { PyErr_SetString(PyExc_MemoryError, err); return -1; }
@@ -245,14 +282,14 @@ fail:
 
 static int Sim_init(SimObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = {"nodes", "components", "fluid", NULL};
-    PyObject *nodes, *comps, *fluid = NULL;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "OO|O", kwlist, &nodes, &comps, &fluid)) return -1;
+    static char *kwlist[] = {"nodes", "components", "fluid", "sea", NULL};
+    PyObject *nodes, *comps, *fluid = NULL, *sea = NULL;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "OO|OO", kwlist, &nodes, &comps, &fluid, &sea)) return -1;
     if (self->m) {
         PyErr_SetString(PyExc_RuntimeError, "Simulator is already initialised");
         return -1;
     }
-    if (build_model(self, nodes, comps, fluid)) {
+    if (build_model(self, nodes, comps, fluid, sea)) {
         osom_data_free(self->d); self->d = NULL;
         osom_model_free(self->m); self->m = NULL;
         return -1;

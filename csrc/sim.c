@@ -66,6 +66,7 @@ void osom_model_free(osom_model *m)
     free(m->state_unit); free(m->signal_unit); free(m->state_scale);
     free(m->state_quad); free(m->dyn_idx); free(m->quad_idx);
     free(m->y0); free(m->order); free(m->breaks);
+    osom_sea_free(m->sea);
     free(m);
 }
 
@@ -281,6 +282,17 @@ int osom_model_set_init(osom_model *m, int ci, const char *sname, double v, char
     return fail(err, "component '%s' has no state '%s'", c->name, sname);
 }
 
+int osom_model_set_sea(osom_model *m, int n, const double *omega, const double *amp,
+                       const double *phase, const double *dir, double depth, char *err)
+{
+    if (m->finalized) return fail(err, "model is finalized; cannot set the sea%s%s", "", "");
+    osom_sea *sea = osom_sea_new(n, omega, amp, phase, dir, depth, OSOM_G, err);
+    if (!sea) return -1;
+    osom_sea_free(m->sea);
+    m->sea = sea;
+    return 0;
+}
+
 static char *join(const char *a, const char *b)
 {
     size_t n = strlen(a) + strlen(b) + 2;
@@ -342,6 +354,8 @@ int osom_model_finalize(osom_model *m, char *err)
         C->outoff = nout; nout += C->type->nout;
         C->inoff = nin; nin += C->nlinks;
         C->uoff = nu; nu += C->type->nu;
+        C->workoff = m->nwork;
+        m->nwork += C->type->nwork ? C->type->nwork(C->p) : 0;
     }
     m->nstate = ns; m->nsignal = nsig; m->nout = nout; m->nin = nin; m->ninput = nu;
     if (ns == 0)
@@ -494,6 +508,8 @@ static void setup_io(osom_data *d, int c, double t, const double *y, double *dy,
     io->out = d->out + C->outoff;
     io->sig = sig ? sig + C->sigoff : NULL;
     io->fluid = &m->fluid;
+    io->sea = m->sea;
+    io->work = d->work + C->workoff;
 }
 
 void osom_rhs(osom_data *d, double t, const double *y, double *dy, double *sig)

@@ -46,6 +46,12 @@ int osom_model_set_param(osom_model *m, int comp, const char *pname,
 /* Override one initial state value of a component ("x", "v", ...). */
 int osom_model_set_init(osom_model *m, int comp, const char *sname, double v, char *err);
 
+/* Give the model a sea of n components (copied): frequency (rad/s),
+ * amplitude (m), phase (rad), direction (rad, going-to, from north to east);
+ * depth INFINITY for deep water.  Replaces any earlier sea. */
+int osom_model_set_sea(osom_model *m, int n, const double *omega, const double *amp,
+                       const double *phase, const double *dir, double depth, char *err);
+
 /* Check cross-parameter rules and lay out the state vector. */
 int osom_model_finalize(osom_model *m, char *err);
 

@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include "comp.h"
 #include "sim.h"
+#include "waves.h"
 
 typedef struct {
     char   name[64];
@@ -25,7 +26,7 @@ typedef struct {
     double  *p;                         /* parameter vector                 */
     double  *x0;                        /* initial-state overrides          */
     unsigned x0_set;                    /* bit k: x0[k] given               */
-    int      xoff, sigoff, outoff, inoff, uoff;
+    int      xoff, sigoff, outoff, inoff, uoff, workoff;
 } osom_comp;
 
 struct osom_model {
@@ -45,6 +46,8 @@ struct osom_model {
     int       *order;              /* components in output (level) order     */
     double    *breaks;             /* sorted times where inputs jump         */
     int        nbreak;
+    osom_sea  *sea;                /* the sea (owned), NULL for calm water   */
+    int        nwork;              /* scratch doubles all components need    */
 };
 
 struct osom_data {
@@ -60,6 +63,7 @@ struct osom_data {
     double  *dx_scratch;           /* dx sink when only outputs are wanted   */
     double  *k1, *k2, *k3, *k4, *ytmp;  /* fixed-step work vectors           */
     double  *yprev;                /* last finite state of a fixed step      */
+    double  *work;                 /* components' scratch (model nwork)      */
     osom_io  io;
     /* solver */
     osom_solver_opts opts;

@@ -160,7 +160,7 @@ int osom_waves_discretise(const osom_spectrum *sp, const osom_wave_opts *o, doub
 
 /* Components ready for evaluation.  Immutable once built; several threads
  * may evaluate one sea at once.                                             */
-typedef struct {
+typedef struct osom_sea_s {
     int     n;                 /* number of components                          */
     double  depth;             /* water depth h (m); INFINITY = deep water       */
     double  g;                 /* gravity (m/s^2)                                */

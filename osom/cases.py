@@ -10,7 +10,8 @@ import math
 
 from .model import Case, Component, Fluid, Node, SolverSettings
 
-__all__ = ["relief_valve", "single_cylinder", "swing_motor", "variable_pump", "list_cases", "get"]
+CASES = ["relief_valve", "single_cylinder", "swing_motor", "variable_pump", "vessel_in_waves"]
+__all__ = CASES + ["list_cases", "get"]
 
 G = 9.81
 P_TANK = 1e5
@@ -18,15 +19,15 @@ P_TANK = 1e5
 
 def list_cases() -> dict:
     """Case name -> one-line description."""
-    return {name: (globals()[name].__doc__ or "").strip().splitlines()[0] for name in __all__[:4]}
+    return {name: (globals()[name].__doc__ or "").strip().splitlines()[0] for name in CASES}
 
 
 def get(name: str, **kw) -> Case:
-    if name not in __all__[:4]:
+    if name not in CASES:
         import difflib
-        close = difflib.get_close_matches(name, __all__[:4], n=2)
+        close = difflib.get_close_matches(name, CASES, n=2)
         hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise ValueError(f"unknown case {name!r} (known: {', '.join(__all__[:4])}){hint}")
+        raise ValueError(f"unknown case {name!r} (known: {', '.join(CASES)}){hint}")
     return globals()[name](**kw)
 
 
@@ -223,3 +224,25 @@ def variable_pump(p_set: float = 150e5, dp_reg: float = 10e5, q_max: float = 0.0
                 factory="variable_pump",
                 args=dict(p_set=p_set, dp_reg=dp_reg, q_max=q_max, volume=volume,
                           accumulator_volume=accumulator_volume, p_pre=p_pre, leak_area=leak_area, t_end=t_end))
+
+
+def vessel_in_waves(hs: float = 6.0, tp: float = 8.0, gamma: float = 3.0, heading: float = 0.2,
+                    current: float = 0.2, current_dir: float = 0.0, nw: int = 50, seed: int = 0,
+                    panels_x: int = 20, panels_y: int = 8, t_end: float = 180.0) -> Case:
+    """The Table 3.1 vessel (107 x 22 m, 2350 t) free in a JONSWAP sea, without DP (yet).
+
+    Table 3.1: Hs 6 m, Tp 8 s, gamma 3, current 0.2 m/s, 180 s.  The waves travel towards
+    `heading` (rad from north; the thesis's cases use 0.2 and 0 rad relative to the bow,
+    which points north at the start).  The components share the energy equally (50 by
+    default), so the sea's Hs matches the spectrum's.  DP and thrusters are not in the
+    model yet: the vessel drifts with the current."""
+    from .waves import Sea
+    sea = Sea(hs=hs, tp=tp, gamma=gamma, nw=nw, seed=seed, heading=heading,
+              discretisation="equal_energy", random_frequency=True)
+    comp = Component("vessel", "vessel", params={"current_speed": current, "current_dir": current_dir,
+                                                 "panels_x": panels_x, "panels_y": panels_y})
+    return Case("vessel_in_waves", [], [comp], Fluid(), SolverSettings(), t_end=t_end, dt_out=0.1,
+                description="the Table 3.1 vessel in irregular waves, no DP yet (thesis 3.2.1, 4.6)",
+                sea=sea, factory="vessel_in_waves",
+                args=dict(hs=hs, tp=tp, gamma=gamma, heading=heading, current=current, current_dir=current_dir,
+                          nw=nw, seed=seed, panels_x=panels_x, panels_y=panels_y, t_end=t_end))

@@ -106,6 +106,7 @@ class Case:
     t_end: float = 30.0
     dt_out: float = 0.01
     description: str = ""
+    sea: Any = None                     # osom.waves.Sea, or None for calm water
     factory: str | None = None          # name of the osom.cases factory
     args: dict = field(default_factory=dict)       # its arguments
     overrides: dict = field(default_factory=dict)  # dotted params set after the factory
@@ -130,6 +131,9 @@ class Case:
         names += [f"solver.{f.name}" for f in fields(SolverSettings)]
         for n in self.nodes:
             names += [f"{n.name}.volume", f"{n.name}.p0"]
+        if self.sea is not None:
+            names += [f"sea.{f.name}" for f in fields(self.sea) if not f.name.startswith("_")
+                      and f.name != "spectrum_table"]
         types = component_types()
         for c in self.components:
             names += [f"{c.name}.{p['name']}" for p in types[c.type]["params"]]
@@ -201,6 +205,8 @@ class Case:
                 setattr(new.fluid, tail, value)
             elif head == "solver":
                 setattr(new.solver, tail, value)
+            elif head == "sea":
+                new.sea = replace(new.sea, **{tail: value})     # rebuilt and checked
             elif any(n.name == head for n in new.nodes):
                 setattr(new.node(head), tail, value)
             else:
@@ -218,7 +224,7 @@ class Case:
 
     # -- compiled form -----------------------------------------------------------
     def to_core(self):
-        """(nodes, components, fluid) in the form osom._core.Simulator takes."""
+        """(nodes, components, fluid, sea) in the form osom._core.Simulator takes."""
         index = {n.name: i for i, n in enumerate(self.nodes)}
         cindex = {c.name: i for i, c in enumerate(self.components)}
         nodes = []
@@ -236,7 +242,12 @@ class Case:
                 raise ValueError(f"component {c.name!r}: linked component {e.args[0]!r} is not in the case") from None
             comps.append((c.type, c.name, ports, links, dict(c.params), dict(c.init)))
         fluid = self.fluid.as_dict()
-        return nodes, comps, fluid
+        sea = None
+        if self.sea is not None:
+            c = self.sea.components
+            depth = math.inf if self.sea.depth is None else float(self.sea.depth)
+            sea = (c["omega"], c["amplitude"], c["phase"], c["direction"], depth)
+        return nodes, comps, fluid, sea
 
 
 def _differ(a, b) -> bool:

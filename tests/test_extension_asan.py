@@ -339,7 +339,7 @@ def _args():
 
 
 def test_core_constructor_bad_input():
-    nodes, comps, fluid = _args()
+    nodes, comps, fluid, _sea = _args()
     bad_calls = [
         ((), TypeError),
         ((nodes,), TypeError),
@@ -389,7 +389,7 @@ def test_core_constructor_bad_input():
 
 
 def test_core_double_init_and_uninitialised():
-    nodes, comps, fluid = _args()
+    nodes, comps, fluid, _sea = _args()
     c = _core.Simulator(nodes, comps, fluid)
     with pytest.raises(RuntimeError, match="already"):
         c.__init__(nodes, comps, fluid)
@@ -529,3 +529,15 @@ def test_wave_fields_in_threads_and_pickled_seas():
     table = osom.waves.Sea.from_spectrum(np.linspace(0.2, 3.0, 300), osom.waves.jonswap(np.linspace(0.2, 3.0, 300), 2, 8),
                                          nw=80, discretisation="equal_energy")
     assert abs(table.m0_components() / table.m0_spectrum() - 1) < 1e-12
+
+
+def test_core_sea_argument_bad_input():
+    """The sea tuple (omega, amplitude, phase, direction, depth) is checked, never crashes."""
+    nodes, comps, fluid, _ = _args()
+    ok = ([0.8], [1.0], [0.0], [0.0], float("inf"))
+    _core.Simulator(nodes, comps, fluid, ok)
+    for bad in [(1, 2), ([0.8], [1.0], [0.0], [0.0, 1.0], float("inf")), ([], [], [], [], float("inf")),
+                ([0.8], [-1.0], [0.0], [0.0], float("inf")), ([float("nan")], [1.0], [0.0], [0.0], 10.0),
+                ([0.8], [1.0], [0.0], [0.0], -5.0), "sea"]:
+        with pytest.raises((ValueError, TypeError)):
+            _core.Simulator(nodes, comps, fluid, bad)

@@ -1,0 +1,208 @@
+/* vessel_type.c - the 6-DOF vessel as a component of the model (thesis 3.2.1,
+ * eqs. 3.1-3.22 and 4.8-4.11), built on the rigid-body functions of vessel.c.
+ *
+ * States eta = [N, E, D, phi, theta, psi] (NED, Euler zyx) and nu = [u, v, w,
+ * p, q, r] (body frame {b}: origin o_b at midship on the centreline in the
+ * calm waterline, x forward, y starboard, z down).
+ *   eta' = J(eta) nu
+ *   (M_RB + M_A) nu' = tau_wave + tau_ext - C_RB(nu) nu - C_A(nu_r) nu_r
+ *                      - D(nu_r) nu_r - g(eta) + M_A nu_c'
+ * The hull is a box-like body of length L, beam B and draft T = V / (C_b L B),
+ * V = m / rho: waterplane area C_w L B, metacentric heights given.  Its
+ * bottom, at the keel z = T, is cut into ni x nj panels that move with the
+ * vessel; the sea's linear dynamic pressure at their centres gives the wave
+ * force, z down, on the bottom normal -z_b (eq. 4.8-4.9):
+ *   Z = -sum p dA,  K = -sum y p dA,  M = +sum x p dA.
+ * Hydrostatics are the small-angle restoring of vessel.c (eta = 0 is the
+ * calm-water equilibrium).  Damping: linear (damping ratios in heave, roll
+ * and pitch, time constants in surge, sway and yaw) plus quadratic drag on
+ * the velocity relative to the current (eq. 4.10-4.11).
+ * Inputs: an external force and moment at o_b in {b} (thrusters, the crane).
+ * No ports.                                                                  */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "physics.h"
+#include "vessel.h"
+#include "waves.h"
+
+enum { V_M, V_L, V_B, V_CB, V_CW, V_GMT, V_GML, V_RXX, V_RYY, V_RZZ, V_XG, V_YG, V_ZG,
+       V_A11, V_A22, V_A33, V_A44, V_A55, V_A66, V_ZH, V_ZR, V_ZP, V_TSU, V_TSW, V_TYW,
+       V_CDX, V_CDY, V_RHO, V_UC, V_DIRC, V_NI, V_NJ, V_WAVES, V_NP };
+
+static const osom_param_spec vessel_params[] = {
+    {"mass", "kg", 2350e3, 0, 1e10, 1, 1, "displacement mass (Table 3.1: 2350 t)"},
+    {"length", "m", 107.0, 0, 1e4, 1, 1, "hull length (Table 3.1)"},
+    {"beam", "m", 22.0, 0, 1e4, 1, 1, "hull beam (Table 3.1)"},
+    {"block_coeff", "-", 0.7, 0, 1, 1, 1, "block coefficient C_b: draft T = m / (rho C_b L B)"},
+    {"waterplane_coeff", "-", 0.85, 0, 1, 1, 1, "waterplane coefficient C_w: A_wp = C_w L B"},
+    {"gm_t", "m", 3.0, 0, 1e3, 1, 1, "transverse metacentric height"},
+    {"gm_l", "m", 400.0, 0, 1e5, 1, 1, "longitudinal metacentric height"},
+    {"r_xx", "m", 7.7, 0, 1e3, 1, 1, "roll radius of gyration (0.35 B)"},
+    {"r_yy", "m", 26.75, 0, 1e4, 1, 1, "pitch radius of gyration (0.25 L)"},
+    {"r_zz", "m", 26.75, 0, 1e4, 1, 1, "yaw radius of gyration (0.25 L)"},
+    {"x_g", "m", 0.0, -1e4, 1e4, 0, 1, "CG from o_b, forward"},
+    {"y_g", "m", 0.0, -1e4, 1e4, 0, 1, "CG from o_b, to starboard"},
+    {"z_g", "m", 0.0, -1e4, 1e4, 0, 1, "CG from o_b, down"},
+    {"a11", "-", 0.05, 0, 100, 0, 1, "surge added mass / mass"},
+    {"a22", "-", 0.5, 0, 100, 0, 1, "sway added mass / mass"},
+    {"a33", "-", 1.0, 0, 100, 0, 1, "heave added mass / mass"},
+    {"a44", "-", 0.3, 0, 100, 0, 1, "roll added inertia / roll inertia"},
+    {"a55", "-", 1.0, 0, 100, 0, 1, "pitch added inertia / pitch inertia"},
+    {"a66", "-", 0.5, 0, 100, 0, 1, "yaw added inertia / yaw inertia"},
+    {"zeta_heave", "-", 0.1, 0, 10, 0, 1, "linear heave damping, fraction of critical"},
+    {"zeta_roll", "-", 0.05, 0, 10, 0, 1, "linear roll damping, fraction of critical"},
+    {"zeta_pitch", "-", 0.1, 0, 10, 0, 1, "linear pitch damping, fraction of critical"},
+    {"t_surge", "s", 100.0, 0, INFINITY, 1, 1, "surge damping time constant (m + A11) / D11 (inf: none)"},
+    {"t_sway", "s", 50.0, 0, INFINITY, 1, 1, "sway damping time constant"},
+    {"t_yaw", "s", 50.0, 0, INFINITY, 1, 1, "yaw damping time constant"},
+    {"cd_x", "-", 0.5, 0, 100, 0, 1, "surge drag coefficient on B T (eq. 4.11)"},
+    {"cd_y", "-", 1.0, 0, 100, 0, 1, "sway drag coefficient on L T (and yaw, integrated)"},
+    {"rho_water", "kg/m^3", 1025.0, 0, 1e5, 1, 1, "sea water density"},
+    {"current_speed", "m/s", 0.0, 0, 100, 0, 1, "current speed"},
+    {"current_dir", "rad", 0.0, -1e3, 1e3, 0, 1, "current direction, going-to, from north to east"},
+    {"panels_x", "-", 20, 1, 1000, 0, 1, "bottom panels along the hull (ni)"},
+    {"panels_y", "-", 8, 1, 1000, 0, 1, "bottom panels across the hull (nj)"},
+    {"wave_loads", "-", 1, 0, 1, 0, 1, "1: integrate the sea's pressure over the bottom"},
+};
+static const osom_var_spec vessel_states[] = {
+    {"N", "m", 1.0}, {"E", "m", 1.0}, {"D", "m", 1e-1},
+    {"phi", "rad", 1e-2}, {"theta", "rad", 1e-2}, {"psi", "rad", 1e-2},
+    {"u", "m/s", 1e-2}, {"v", "m/s", 1e-2}, {"w", "m/s", 1e-2},
+    {"p", "rad/s", 1e-3}, {"q", "rad/s", 1e-3}, {"r", "rad/s", 1e-3},
+};
+static const osom_var_spec vessel_signals[] = {
+    {"fx_wave", "N", 1e3}, {"fy_wave", "N", 1e3}, {"fz_wave", "N", 1e3},
+    {"mx_wave", "N m", 1e3}, {"my_wave", "N m", 1e3}, {"mz_wave", "N m", 1e3},
+    {"sea_elevation", "m", 1.0}, {"draft", "m", 1.0},
+    {"kinetic_energy", "J", 1e3}, {"potential_energy", "J", 1e3},
+};
+static const osom_var_spec vessel_inputs[] = {
+    {"fx", "N", 1e3}, {"fy", "N", 1e3}, {"fz", "N", 1e3},
+    {"mx", "N m", 1e3}, {"my", "N m", 1e3}, {"mz", "N m", 1e3},
+};
+
+static double draft(const double *p) { return p[V_M] / (p[V_RHO] * p[V_CB] * p[V_L] * p[V_B]); }
+
+/* the rigid-body and hydrodynamic parameters from the component's parameters */
+void osom_vessel_from_params(const double *p, osom_vessel_par *v)
+{
+    memset(v, 0, sizeof *v);
+    double m = p[V_M], T = draft(p);
+    v->m = m;
+    v->rho = p[V_RHO];
+    v->g = OSOM_G;
+    v->V = m / p[V_RHO];
+    v->A_wp = p[V_CW] * p[V_L] * p[V_B];
+    v->GM_T = p[V_GMT];
+    v->GM_L = p[V_GML];
+    double I[3] = {m * p[V_RXX] * p[V_RXX], m * p[V_RYY] * p[V_RYY], m * p[V_RZZ] * p[V_RZZ]};
+    v->I_g[0] = I[0]; v->I_g[4] = I[1]; v->I_g[8] = I[2];
+    v->r_g[0] = p[V_XG]; v->r_g[1] = p[V_YG]; v->r_g[2] = p[V_ZG];
+    double rb[6] = {m, m, m, I[0], I[1], I[2]};
+    double A[6];
+    for (int i = 0; i < 6; i++) {
+        A[i] = p[V_A11 + i] * rb[i];
+        v->M_A[i * 7] = A[i];
+    }
+    /* linear damping: time constants in the horizontal plane, damping ratios of
+     * the hydrostatic modes (heave, roll, pitch) */
+    double k3 = p[V_RHO] * OSOM_G * v->A_wp;
+    double k4 = p[V_RHO] * OSOM_G * v->V * p[V_GMT];
+    double k5 = p[V_RHO] * OSOM_G * v->V * p[V_GML];
+    v->D_l[0 * 7] = isinf(p[V_TSU]) ? 0.0 : (m + A[0]) / p[V_TSU];
+    v->D_l[1 * 7] = isinf(p[V_TSW]) ? 0.0 : (m + A[1]) / p[V_TSW];
+    v->D_l[2 * 7] = 2.0 * p[V_ZH] * sqrt(k3 * (m + A[2]));
+    v->D_l[3 * 7] = 2.0 * p[V_ZR] * sqrt(k4 * (I[0] + A[3]));
+    v->D_l[4 * 7] = 2.0 * p[V_ZP] * sqrt(k5 * (I[1] + A[4]));
+    v->D_l[5 * 7] = isinf(p[V_TYW]) ? 0.0 : (I[2] + A[5]) / p[V_TYW];
+    /* quadratic (vortex shedding, eq. 4.11): 0.5 rho Cd A_proj; yaw from sway's
+     * drag along the hull, integral of x^2 |x| over the length: L^4 / 32 */
+    double L = p[V_L];
+    v->d_q[0] = 0.5 * p[V_RHO] * p[V_CDX] * p[V_B] * T;
+    v->d_q[1] = 0.5 * p[V_RHO] * p[V_CDY] * L * T;
+    v->d_q[5] = 0.5 * p[V_RHO] * p[V_CDY] * T * L * L * L * L / 32.0;
+}
+
+static int vessel_check(const double *p, char *err, size_t n)
+{
+    if (p[V_NI] != floor(p[V_NI]) || p[V_NJ] != floor(p[V_NJ])) {
+        snprintf(err, n, "panels_x and panels_y must be whole numbers (got %g, %g)", p[V_NI], p[V_NJ]);
+        return -1;
+    }
+    osom_vessel_par v;
+    osom_vessel_from_params(p, &v);
+    return osom_vessel_check(&v, err, n);
+}
+
+static int vessel_nwork(const double *p) { return 4 * (int)p[V_NI] * (int)p[V_NJ]; }
+
+/* wave force on the bottom panels (body frame, about o_b) */
+static void wave_loads(const osom_io *io, const double *eta, double tau[6])
+{
+    const double *p = io->p;
+    int ni = (int)p[V_NI], nj = (int)p[V_NJ], n = ni * nj;
+    double L = p[V_L], B = p[V_B], T = draft(p);
+    double dx = L / ni, dy = B / nj, dA = dx * dy;
+    double R[9];
+    osom_rot_zyx(eta + 3, R);
+    double *x = io->work, *y = x + n, *z = y + n, *pr = z + n;
+    for (int i = 0; i < ni; i++)
+        for (int j = 0; j < nj; j++) {
+            double b[3] = {-0.5 * L + (i + 0.5) * dx, -0.5 * B + (j + 0.5) * dy, T};
+            int k = i * nj + j;
+            x[k] = eta[0] + R[0] * b[0] + R[1] * b[1] + R[2] * b[2];
+            y[k] = eta[1] + R[3] * b[0] + R[4] * b[1] + R[5] * b[2];
+            z[k] = eta[2] + R[6] * b[0] + R[7] * b[1] + R[8] * b[2];
+        }
+    osom_sea_eval_at(io->sea, io->t, n, x, y, z, p[V_RHO], NULL, pr);
+    double Z = 0.0, K = 0.0, M = 0.0;
+    for (int i = 0; i < ni; i++)
+        for (int j = 0; j < nj; j++) {
+            double f = pr[i * nj + j] * dA;
+            Z -= f;
+            K -= (-0.5 * B + (j + 0.5) * dy) * f;
+            M += (-0.5 * L + (i + 0.5) * dx) * f;
+        }
+    tau[0] = tau[1] = tau[5] = 0.0;
+    tau[2] = Z; tau[3] = K; tau[4] = M;
+}
+
+static void vessel_eval(osom_io *io)
+{
+    const double *p = io->p, *eta = io->x, *nu = io->x + 6;
+    osom_vessel_par v;
+    osom_vessel_from_params(p, &v);
+    double tw[6] = {0, 0, 0, 0, 0, 0};
+    if (io->sea && p[V_WAVES] != 0.0) wave_loads(io, eta, tw);
+    double tau[6], nu_c[6], f[6];
+    for (int i = 0; i < 6; i++) tau[i] = tw[i] + io->u[i];
+    osom_vessel_current_body(p[V_UC], p[V_DIRC], eta[5], nu_c);
+    osom_vessel_rhs(&v, eta, nu, nu_c, tau, f);
+    double M[36];
+    osom_vessel_mass(&v, M);
+    if (osom_mat6_solve_spd(M, f, io->dx + 6) != 0)
+        for (int i = 0; i < 6; i++) io->dx[6 + i] = NAN;       /* caught by the solver */
+    if (osom_eta_dot(eta, nu, io->dx) != 0)
+        for (int i = 0; i < 6; i++) io->dx[i] = NAN;           /* pitch at +-90 deg */
+    if (io->sig) {
+        double *s = io->sig, Mn[6], ke = 0.0;
+        for (int i = 0; i < 6; i++) s[i] = tw[i];
+        s[6] = io->sea ? osom_sea_elevation(io->sea, eta[0], eta[1], io->t) : 0.0;
+        s[7] = draft(p);
+        osom_mat6_mulv(M, nu, Mn);
+        for (int i = 0; i < 6; i++) ke += 0.5 * nu[i] * Mn[i];
+        s[8] = ke;
+        s[9] = osom_vessel_potential(&v, eta);
+    }
+}
+
+const osom_comp_type osom_type_vessel = {
+    .name = "vessel", .doc = "6-DOF vessel: rigid body, hydrostatics, damping, current, wave loads",
+    .nports = 0, .ports = NULL,
+    .np = V_NP, .params = vessel_params,
+    .nx = 12, .states = vessel_states,
+    .nsig = 10, .signals = vessel_signals,
+    .nu = 6, .inputs = vessel_inputs,
+    .check = vessel_check, .eval = vessel_eval, .nwork = vessel_nwork,
+};

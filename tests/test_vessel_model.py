@@ -1,0 +1,141 @@
+"""The 6-DOF vessel in the model: hydrostatics, free decay, damping, current, wave loads."""
+import math
+
+import numpy as np
+import pytest
+
+import osom
+from osom import Case, Component, Simulator, SolverSettings
+from osom.waves import Sea
+
+RHO, G = 1025.0, 9.81
+M, L, B, CB, CW = 2350e3, 107.0, 22.0, 0.7, 0.85
+T_DRAFT = M / (RHO * CB * L * B)
+
+
+def vessel_case(params=None, init=None, sea=None, rtol=1e-8):
+    comp = Component("vessel", "vessel", params=dict(params or {}), init=dict(init or {}))
+    return Case("vessel", [], [comp], sea=sea, solver=SolverSettings(rtol=rtol))
+
+
+def _period(t, x):
+    s = np.sign(x)
+    i = np.nonzero(s[1:] * s[:-1] < 0)[0]
+    tc = t[i] - x[i] * (t[i + 1] - t[i]) / (x[i + 1] - x[i])
+    return 2 * np.mean(np.diff(tc)), len(tc)
+
+
+UNDAMPED = {"zeta_heave": 0.0, "zeta_roll": 0.0, "zeta_pitch": 0.0, "t_surge": math.inf,
+            "t_sway": math.inf, "t_yaw": math.inf, "cd_x": 0.0, "cd_y": 0.0}
+
+
+def test_at_rest_in_calm_water_stays_at_rest():
+    res = Simulator(vessel_case()).run(100.0, 1.0)
+    assert np.abs(res.states).max() == 0.0
+
+
+def test_free_heave_decay_period():
+    """Heave with the hydrostatic stiffness rho g A_wp and the mass plus added mass:
+    T = 2 pi sqrt((m + A33) / (rho g C_w L B)); 1e-4 (20 periods, zero crossings)."""
+    res = Simulator(vessel_case(UNDAMPED, {"D": 0.2})).run(60.0, 0.005)
+    t_expect = 2 * math.pi * math.sqrt((M * 2.0) / (RHO * G * CW * L * B))
+    period, n = _period(res.t, res["vessel.D"])
+    assert n > 30
+    assert period == pytest.approx(t_expect, rel=1e-4)
+
+
+def test_free_roll_decay_period():
+    """Roll: T = 2 pi sqrt((I44 + A44) / (rho g V GM_T)), small amplitude (0.01 rad: the
+    sin(phi) restoring lengthens it by about phi0^2/16 = 6e-6); 1e-3."""
+    res = Simulator(vessel_case(UNDAMPED, {"phi": 0.01})).run(120.0, 0.01)
+    i44 = M * 7.7 ** 2
+    t_expect = 2 * math.pi * math.sqrt(1.3 * i44 / (RHO * G * (M / RHO) * 3.0))
+    period, n = _period(res.t, res["vessel.phi"])
+    assert n > 15
+    assert period == pytest.approx(t_expect, rel=1e-3)
+
+
+def test_energy_decreases_monotonically_with_damping_and_no_waves():
+    """Kinetic plus hydrostatic energy, computed here from the states (M diagonal: CG at o_b),
+    never rises when the vessel is damped and no waves act."""
+    init = {"D": 0.2, "phi": 0.02, "theta": 0.005, "u": 0.5, "v": 0.2, "r": 0.005}
+    res = Simulator(vessel_case({}, init)).run(120.0, 0.05)
+    i = np.array([M * 7.7 ** 2, M * 26.75 ** 2, M * 26.75 ** 2])
+    mdiag = np.array([1.05 * M, 1.5 * M, 2.0 * M, 1.3 * i[0], 2.0 * i[1], 1.5 * i[2]])
+    nu = np.column_stack([res[f"vessel.{k}"] for k in "u v w p q r".split()])
+    ke = 0.5 * (nu ** 2 * mdiag).sum(axis=1)
+    v = M / RHO
+    pe = (0.5 * RHO * G * CW * L * B * res["vessel.D"] ** 2
+          + RHO * G * v * (3.0 * (1 - np.cos(res["vessel.phi"])) + 400.0 * (1 - np.cos(res["vessel.theta"]))))
+    e = ke + pe
+    assert e[-1] < 0.2 * e[0]
+    assert np.all(np.diff(e) <= 1e-9 * e[0])
+
+
+def _regular(direction, a=1.0, w=2 * math.pi / 8.0):
+    return Sea.from_components([w], [a], [0.0], [direction])
+
+
+def test_bottom_pressure_integral_equals_closed_form_head_and_beam_seas():
+    """One regular deep-water wave on the flat bottom at the keel depth T: the heave force is
+    -rho g a e^{-kT} B (2/k) sin(kL/2) cos(w t) in head seas (L and B swapped in beam seas),
+    the pitch moment rho g a e^{-kT} B sin(w t) 2 (sin(kh)/k^2 - h cos(kh)/k), h = L/2, and
+    the roll moment vanishes.  Midpoint rule on 400 panels: error ~ (k dx)^2/24 ~ 1e-5; 1e-4."""
+    w = 2 * math.pi / 8.0
+    k = w * w / G
+    decay = RHO * G * math.exp(-k * T_DRAFT)
+    for direction, length, width, ni, nj in ((0.0, L, B, 400, 1), (math.pi / 2, B, L, 1, 400)):
+        case = vessel_case({"panels_x": ni, "panels_y": nj}, sea=_regular(direction))
+        sim = Simulator(case)
+        y0 = sim.state
+        h = length / 2
+        for t in (0.0, 1.3, 2.9, 5.1):
+            s = sim.signals(t, y0)
+            fz = -decay * width * 2 / k * math.sin(k * h) * math.cos(w * t)
+            assert s["vessel.fz_wave"] == pytest.approx(fz, rel=1e-4)
+            arm = decay * width * math.sin(w * t) * 2 * (math.sin(k * h) / k ** 2 - h * math.cos(k * h) / k)
+            if direction == 0.0:
+                assert s["vessel.my_wave"] == pytest.approx(arm, rel=1e-4, abs=1e-6 * abs(fz) * L)
+                assert abs(s["vessel.mx_wave"]) < 1e-9 * abs(fz) * B + 1e-6
+            else:
+                # beam seas: y across; K = -sum y p dA
+                assert s["vessel.mx_wave"] == pytest.approx(-arm, rel=1e-4, abs=1e-6 * abs(fz) * B)
+
+
+def test_panels_move_with_the_vessel():
+    """Half a wavelength further along the wave, the heave force changes sign."""
+    w = 2 * math.pi / 8.0
+    k = w * w / G
+    sea = _regular(0.0, w=w)
+    sim = Simulator(vessel_case({"panels_x": 100, "panels_y": 2}, sea=sea))
+    y = sim.state
+    a = sim.signals(1.0, y)["vessel.fz_wave"]
+    y[0] = math.pi / k
+    b = sim.signals(1.0, y)["vessel.fz_wave"]
+    assert b == pytest.approx(-a, rel=1e-9)
+
+
+def test_vessel_drifts_with_the_current():
+    """Damping acts on the velocity relative to the current, so a free vessel ends up moving
+    with it: a 0.5 m/s current towards east gives sway v -> 0.5 m/s (heading north)."""
+    res = Simulator(vessel_case({"current_speed": 0.5, "current_dir": math.pi / 2}, rtol=1e-6)).run(1500.0, 1.0)
+    assert res["vessel.v"][-1] == pytest.approx(0.5, rel=1e-4)
+    assert abs(res["vessel.u"][-1]) < 1e-6
+
+
+def test_irregular_sea_excites_the_vessel():
+    sea = Sea(hs=6.0, tp=8.0, gamma=3.0, nw=50, discretisation="equal_energy", seed=3)
+    res = Simulator(vessel_case({"panels_x": 20, "panels_y": 4}, sea=sea, rtol=1e-6)).run(60.0, 0.1)
+    assert 0.05 < np.std(res["vessel.D"][200:]) < 3.0
+    assert np.std(res["vessel.sea_elevation"][200:]) == pytest.approx(6.0 / 4, rel=0.5)
+
+
+@pytest.mark.parametrize("key,value,needle", [
+    ("vessel.mass", 0.0, "vessel.mass"), ("vessel.mass", -1.0, "vessel.mass"),
+    ("vessel.length", 0.0, "vessel.length"), ("vessel.beam", float("nan"), "vessel.beam"),
+    ("vessel.panels_x", 0, "vessel.panels_x"), ("vessel.panels_y", 2.5, "panels"),
+    ("vessel.gm_t", -1.0, "vessel.gm_t"),
+])
+def test_bad_vessel_input(key, value, needle):
+    with pytest.raises(ValueError, match=needle):
+        vessel_case().with_params({key: value})
