@@ -16,8 +16,9 @@
  *   pitch are neglected in the DP loop (as in Fossen's DP models).
  *
  * Reference model (one per DOF; state x = [x_d, v_d, a_d], v_d = dx_d/dt,
- * a_d = dv_d/dt exactly).  Its linear part is a critically damped (zeta = 1)
- * mass-spring-damper wn^2 / (s^2 + 2 zeta wn s + wn^2) behind a first-order
+ * a_d = dv_d/dt exactly).  Its linear part is a mass-spring-damper
+ * wn^2 / (s^2 + 2 zeta wn s + wn^2) (critically damped at zeta = 1, the
+ * intended setting: a monotone step response) behind a first-order
  * prefilter p / (s + p) with p = 2 (zeta + 1) wn:
  *     x_d''' + c2 x_d'' + c1 x_d' + c0 x_d = c0 r,
  *     c2 = (4 zeta + 2) wn, c1 = (2 zeta + 1)^2 wn^2, c0 = 2 (zeta + 1) wn^3.
@@ -31,9 +32,11 @@
  * it (e.g. at rest) never exceeds v_max or a_max.  (The prefilter pole
  * p = 2 (zeta + 1) wn, 4 wn at zeta = 1, is the slowest for which this real
  * cascade exists; Fossen's p = wn would need complex cascade gains.)  The
- * command v_c is further limited to the braking curve sqrt(a_max |e|), a
- * soft minimum with the same linearisation, so the saturated reference
- * stops without overshoot.  For the heading, e = wrap(r - psi_d): the
+ * velocity command is further limited to the braking curve b = sqrt(a_max |e|)
+ * by a soft minimum, v_c = sign(e) sat(u, v_max), u = k1 |e| / (1 + (k1 |e| /
+ * b)^4)^(1/4); its slope at e = 0 is still k1 (same linearisation), and the
+ * saturated reference stops without overshoot (without it, a_max-limited
+ * steps overshoot by up to 100 %).  For the heading, e = wrap(r - psi_d): the
  * reference turns the short way, and psi_d itself is not wrapped
  * (continuous; wrap it when you display it).
  *
@@ -58,6 +61,23 @@
  * Generalised force on the vessel (moment about o_b, r = [x, y, z] in {b}):
  *     tau3 = sum [Fx, Fy, x Fy - y Fx],
  *     tau6 = sum [F; r x F], F = [Fx, Fy, 0]:  K = -z Fy, M = z Fx.
+ *
+ * Thrust allocation (osom_thruster_allocate), W = diag(w) per component:
+ *   1. f = W^-1 B^T (B W^-1 B^T)^+ tau_cmd, the minimum weighted-norm solution
+ *      of B f = tau_cmd (exact when B has rank 3, as the OSOM layout's does);
+ *   2. while a free thruster is over its T_max: clip the most overloaded one
+ *      to T_max (direction kept), fix it, and re-solve step 1 for the rest with
+ *      the fixed thrusters' force subtracted (at most n rounds).  When the free
+ *      thrusters cannot meet the rest, the pseudo-inverse gives the least-
+ *      squares solution in the error norm |dX|^2 + |dY|^2 + |dN / l_ref|^2;
+ *   3. if naive clipping of step 1 comes closer in that norm, it is returned.
+ *   No thruster ever exceeds T_max.  A thruster with T_max = 0 is out of
+ *   service and gets f = 0.  Where tau_cmd cannot be met, the returned error
+ *   is on average 1.02 times the constrained optimum's (test_dp, random
+ *   commands on the OSOM layout).
+ * Chain for the model: tau_cmd -> allocate -> power_limit -> f_cmd ->
+ * first-order thrust dynamics (states f, nf) -> tau3 / tau6 on the vessel.
+ * The azimuth angle follows the command instantly (no slew-rate limit).
  */
 #ifndef OSOM_DP_H
 #define OSOM_DP_H
@@ -70,9 +90,10 @@
 #define OSOM_THRUSTER_MAX_F (2 * OSOM_THRUSTER_MAX)
 
 /* Return values of osom_thruster_allocate. */
-#define OSOM_ALLOC_OK        0   /* no thruster saturated: B f = tau_cmd            */
-#define OSOM_ALLOC_REDIST    1   /* some saturated, redistribution met tau_cmd      */
-#define OSOM_ALLOC_SATURATED 2   /* saturated: tau_out is the closest found, != tau_cmd */
+#define OSOM_ALLOC_OK     0   /* no thruster saturated and B f = tau_cmd                    */
+#define OSOM_ALLOC_REDIST 1   /* some saturated, redistribution still met tau_cmd           */
+#define OSOM_ALLOC_UNMET  2   /* tau_out != tau_cmd (saturation, or a layout of rank < 3):
+                                 tau_out is the closest found                               */
 
 /* ---- small helpers ------------------------------------------------------------- */
 
@@ -114,7 +135,7 @@ typedef struct {
     double m_ff[3];    /* feed-forward mass (kg, kg, kg m^2), incl. added mass; 0 = none */
 } osom_dp_pid_par;
 
-/* Natural frequency (rad/s) of a 2nd-order loop with bandwidth omega_b and damping zeta (Fossen eq. 12.x): |H(j omega_b)| = 1/sqrt(2). */
+/* wn (rad/s) of wn^2 / (s^2 + 2 zeta wn s + wn^2) with bandwidth omega_b, |H(j omega_b)| = 1/sqrt(2): omega_b / sqrt(1 - 2 z^2 + sqrt(4 z^4 - 4 z^2 + 2)). */
 double osom_dp_omega_n(double omega_b, double zeta);
 
 /* Gains from m (3, mass incl. added mass per DOF), omega_b (3), zeta (3): kp = m wn^2, kd = 2 zeta wn m, ki = kp wn / 10, m_ff = m. */
@@ -181,7 +202,7 @@ double osom_thruster_power(const osom_thruster *th, int n, const double *f, doub
 /* Scales f (nf, in place) uniformly by s = min(1, (P_max / P)^{2/3}) so the total power is <= P_max; returns s. */
 double osom_thruster_power_limit(const osom_thruster *th, int n, double P_max, double *f);
 
-/* Allocates tau_cmd (3) to f (nf): min f^T W f s.t. B f = tau_cmd, then each |T| <= T_max with redistribution; tau_out (3) = B f; returns OSOM_ALLOC_*, -1 if n is out of range. */
+/* Allocates tau_cmd (3) to f (nf) as described above (l_ref in m, <= 0: 1 m); tau_out (3) = B f; returns OSOM_ALLOC_*, or -1 if n is out of range. */
 int osom_thruster_allocate(const osom_thruster *th, int n, const double tau_cmd[3], double l_ref,
                            double *f, double tau_out[3]);
 

@@ -48,4 +48,12 @@ static void close_check_(double a, double b, double rtol, double atol, const cha
 
 #define SECTION(name) (current = (name))
 
+/* print the closing line CI reads ("N passed, M failed") and give the exit status */
+static int check_summary(void)
+{
+    printf("%d passed, %d failed\n", n_pass, n_fail);
+    fflush(stdout);
+    return n_fail ? 1 : 0;
+}
+
 #endif

@@ -1987,7 +1987,5 @@ int main(void)
     test_wave_dispersion();
     test_wave_discretise();
     test_wave_sea();
-    printf("%d passed, %d failed\n", n_pass, n_fail);
-    fflush(stdout);
-    return n_fail ? 1 : 0;
+    return check_summary();
 }

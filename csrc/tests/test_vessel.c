@@ -831,7 +831,5 @@ int main(void)
     test_accel();
     test_free_decay();
     test_damped_decay();
-    printf("%d passed, %d failed\n", n_pass, n_fail);
-    fflush(stdout);
-    return n_fail ? 1 : 0;
+    return check_summary();
 }
