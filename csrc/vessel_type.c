@@ -19,6 +19,7 @@
  * the velocity relative to the current (eq. 4.10-4.11).
  * Inputs: an external force and moment at o_b in {b} (thrusters, the crane).
  * No ports.                                                                  */
+#include <complex.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -28,7 +29,7 @@
 
 enum { V_M, V_L, V_B, V_CB, V_CW, V_GMT, V_GML, V_RXX, V_RYY, V_RZZ, V_XG, V_YG, V_ZG,
        V_A11, V_A22, V_A33, V_A44, V_A55, V_A66, V_ZH, V_ZR, V_ZP, V_TSU, V_TSW, V_TYW,
-       V_CDX, V_CDY, V_RHO, V_UC, V_DIRC, V_NI, V_NJ, V_WAVES, V_NP };
+       V_CDX, V_CDY, V_RHO, V_UC, V_DIRC, V_NI, V_NJ, V_WAVES, V_PANELSUM, V_NP };
 
 static const osom_param_spec vessel_params[] = {
     {"mass", "kg", 2350e3, 0, 1e10, 1, 1, "displacement mass (Table 3.1: 2350 t)"},
@@ -64,6 +65,7 @@ static const osom_param_spec vessel_params[] = {
     {"panels_x", "-", 20, 1, 1000, 0, 1, "bottom panels along the hull (ni)"},
     {"panels_y", "-", 8, 1, 1000, 0, 1, "bottom panels across the hull (nj)"},
     {"wave_loads", "-", 1, 0, 1, 0, 1, "1: integrate the sea's pressure over the bottom"},
+    {"panel_sum", "-", 0, 0, 1, 0, 1, "0: factorised sums (exact while all panels are wet), 1: point by point"},
 };
 static const osom_var_spec vessel_states[] = {
     {"N", "m", 1.0}, {"E", "m", 1.0}, {"D", "m", 1e-1},
@@ -96,10 +98,10 @@ void osom_vessel_from_params(const double *p, osom_vessel_par *v)
     v->A_wp = p[V_CW] * p[V_L] * p[V_B];
     v->GM_T = p[V_GMT];
     v->GM_L = p[V_GML];
-    double I[3] = {m * p[V_RXX] * p[V_RXX], m * p[V_RYY] * p[V_RYY], m * p[V_RZZ] * p[V_RZZ]};
-    v->I_g[0] = I[0]; v->I_g[4] = I[1]; v->I_g[8] = I[2];
+    double Ig[3] = {m * p[V_RXX] * p[V_RXX], m * p[V_RYY] * p[V_RYY], m * p[V_RZZ] * p[V_RZZ]};
+    v->I_g[0] = Ig[0]; v->I_g[4] = Ig[1]; v->I_g[8] = Ig[2];
     v->r_g[0] = p[V_XG]; v->r_g[1] = p[V_YG]; v->r_g[2] = p[V_ZG];
-    double rb[6] = {m, m, m, I[0], I[1], I[2]};
+    double rb[6] = {m, m, m, Ig[0], Ig[1], Ig[2]};
     double A[6];
     for (int i = 0; i < 6; i++) {
         A[i] = p[V_A11 + i] * rb[i];
@@ -113,9 +115,9 @@ void osom_vessel_from_params(const double *p, osom_vessel_par *v)
     v->D_l[0 * 7] = isinf(p[V_TSU]) ? 0.0 : (m + A[0]) / p[V_TSU];
     v->D_l[1 * 7] = isinf(p[V_TSW]) ? 0.0 : (m + A[1]) / p[V_TSW];
     v->D_l[2 * 7] = 2.0 * p[V_ZH] * sqrt(k3 * (m + A[2]));
-    v->D_l[3 * 7] = 2.0 * p[V_ZR] * sqrt(k4 * (I[0] + A[3]));
-    v->D_l[4 * 7] = 2.0 * p[V_ZP] * sqrt(k5 * (I[1] + A[4]));
-    v->D_l[5 * 7] = isinf(p[V_TYW]) ? 0.0 : (I[2] + A[5]) / p[V_TYW];
+    v->D_l[3 * 7] = 2.0 * p[V_ZR] * sqrt(k4 * (Ig[0] + A[3]));
+    v->D_l[4 * 7] = 2.0 * p[V_ZP] * sqrt(k5 * (Ig[1] + A[4]));
+    v->D_l[5 * 7] = isinf(p[V_TYW]) ? 0.0 : (Ig[2] + A[5]) / p[V_TYW];
     /* quadratic (vortex shedding, eq. 4.11): 0.5 rho Cd A_proj; yaw from sway's
      * drag along the hull, integral of x^2 |x| over the length: L^4 / 32 */
     double L = p[V_L];
@@ -137,6 +139,47 @@ static int vessel_check(const double *p, char *err, size_t n)
 
 static int vessel_nwork(const double *p) { return 4 * (int)p[V_NI] * (int)p[V_NJ]; }
 
+/* The same sums, factorised.  A panel centre b = (x_i, y_j, T) sits at
+ * p_n = eta_pos + R b, so for component c the phase w t + phi - k.p_n and the
+ * decay -k z_n are linear in x_i and in y_j: every term is A_c X_ci Y_cj, and
+ *   sum_ij p = rho g sum_c a_c Re[A_c (sum_i X_ci) (sum_j Y_cj)],
+ * with x_i and y_j weights for the moments.  The X and Y are geometric in i
+ * and j.  Finite depth is two such terms (cosh = two exponentials).  Valid
+ * while the clamps of osom_sea_pressure do not act (0 <= z_n <= depth at
+ * every panel), which the caller checks at the grid's corners.            */
+static void wave_loads_factorised(const osom_io *io, const double *eta, const double R[9], double *Z,
+                                  double *K, double *M)
+{
+    const double *p = io->p;
+    const osom_sea *sea = io->sea;
+    int ni = (int)p[V_NI], nj = (int)p[V_NJ];
+    double L = p[V_L], B = p[V_B], T = draft(p);
+    double dx = L / ni, dy = B / nj, x0 = -0.5 * L + 0.5 * dx, y0 = -0.5 * B + 0.5 * dy;
+    double sz = 0.0, sk = 0.0, sm = 0.0;
+    for (int c = 0; c < sea->n; c++) {
+        double kx = sea->kx[c], ky = sea->ky[c], k = sea->k[c];
+        double al = kx * R[0] + ky * R[3], be = kx * R[1] + ky * R[4], ga = kx * R[2] + ky * R[5];
+        double th0 = sea->omega[c] * io->t + sea->phase[c] - kx * eta[0] - ky * eta[1] - ga * T;
+        double zc = eta[2] + R[8] * T;
+        double complex acc = 0.0, acck = 0.0, accm = 0.0;
+        for (int branch = 0; branch < (sea->e2kh[c] > 0.0 ? 2 : 1); branch++) {
+            /* deep-water branch e^{-k z}, and at finite depth e2kh e^{+k z} */
+            double sgn = branch ? 1.0 : -1.0, w = branch ? sea->e2kh[c] : 1.0;
+            double complex a0 = w * cexp(sgn * k * zc + I * th0);
+            double complex qx = cexp((sgn * k * R[6] - I * al) * dx), qy = cexp((sgn * k * R[7] - I * be) * dy);
+            double complex xi = cexp((sgn * k * R[6] - I * al) * x0), yj = cexp((sgn * k * R[7] - I * be) * y0);
+            double complex sx = 0.0, sxx = 0.0, sy = 0.0, syy = 0.0;
+            for (int i = 0; i < ni; i++) { sx += xi; sxx += (x0 + i * dx) * xi; xi *= qx; }
+            for (int j = 0; j < nj; j++) { sy += yj; syy += (y0 + j * dy) * yj; yj *= qy; }
+            acc += a0 * sx * sy; acck += a0 * sx * syy; accm += a0 * sxx * sy;
+        }
+        double f = sea->amp[c] / (1.0 + sea->e2kh[c]);
+        sz += f * creal(acc); sk += f * creal(acck); sm += f * creal(accm);
+    }
+    double scale = p[V_RHO] * sea->g * dx * dy;
+    *Z = -scale * sz; *K = -scale * sk; *M = scale * sm;
+}
+
 /* wave force on the bottom panels (body frame, about o_b) */
 static void wave_loads(const osom_io *io, const double *eta, double tau[6])
 {
@@ -146,6 +189,23 @@ static void wave_loads(const osom_io *io, const double *eta, double tau[6])
     double dx = L / ni, dy = B / nj, dA = dx * dy;
     double R[9];
     osom_rot_zyx(eta + 3, R);
+    tau[0] = tau[1] = tau[5] = 0.0;
+    if (p[V_PANELSUM] == 0.0) {
+        /* factorised sums are exact while every panel is in the water: z_n is
+         * linear on the grid, so its extremes are at the corners */
+        double zmin = INFINITY, zmax = -INFINITY;
+        for (int ci = 0; ci < 2; ci++)
+            for (int cj = 0; cj < 2; cj++) {
+                double bx = ci ? 0.5 * L - 0.5 * dx : -0.5 * L + 0.5 * dx;
+                double by = cj ? 0.5 * B - 0.5 * dy : -0.5 * B + 0.5 * dy;
+                double zc = eta[2] + R[6] * bx + R[7] * by + R[8] * T;
+                zmin = fmin(zmin, zc); zmax = fmax(zmax, zc);
+            }
+        if (zmin >= 0.0 && zmax <= io->sea->depth) {
+            wave_loads_factorised(io, eta, R, &tau[2], &tau[3], &tau[4]);
+            return;
+        }
+    }
     double *x = io->work, *y = x + n, *z = y + n, *pr = z + n;
     for (int i = 0; i < ni; i++)
         for (int j = 0; j < nj; j++) {
@@ -164,7 +224,6 @@ static void wave_loads(const osom_io *io, const double *eta, double tau[6])
             K -= (-0.5 * B + (j + 0.5) * dy) * f;
             M += (-0.5 * L + (i + 0.5) * dx) * f;
         }
-    tau[0] = tau[1] = tau[5] = 0.0;
     tau[2] = Z; tau[3] = K; tau[4] = M;
 }
 

@@ -139,3 +139,19 @@ def test_irregular_sea_excites_the_vessel():
 def test_bad_vessel_input(key, value, needle):
     with pytest.raises(ValueError, match=needle):
         vessel_case().with_params({key: value})
+
+
+@pytest.mark.parametrize("depth", [None, 40.0])
+def test_factorised_panel_sums_equal_point_by_point(depth):
+    """The factorised wave-load sums (used while every panel is wet) equal the point-by-point
+    sum over the panels, for a short-crested sea, a displaced and rotated hull, deep water and
+    finite depth: 1e-12 relative (rounding of 300-term geometric sums)."""
+    sea = Sea(hs=6, tp=8, gamma=3, nw=40, spreading="cos2s", nd=7, seed=2, depth=depth)
+    out = []
+    for mode in (0, 1):
+        sim = Simulator(vessel_case({"panel_sum": mode, "panels_x": 30, "panels_y": 10}, sea=sea))
+        y = sim.state
+        y[:6] = [3.0, -2.0, 0.3, 0.03, -0.02, 0.7]
+        s = sim.signals(4.2, y)
+        out.append([s["vessel.fz_wave"], s["vessel.mx_wave"], s["vessel.my_wave"]])
+    assert np.allclose(out[0], out[1], rtol=1e-12, atol=0)
