@@ -91,6 +91,7 @@ typedef struct {
     int nu;      const osom_var_spec *inputs;
     int min_links, max_links;            /* how many links it takes          */
     const char *link_out;                /* which output of linked comps it reads */
+    int link_width;                      /* consecutive outputs read per link (0 = 1) */
     /* cross-parameter checks; returns 0 or writes a message and returns -1 */
     int  (*check)(const double *p, char *err, size_t n);
     /* initial state from parameters */

@@ -193,9 +193,9 @@ int osom_model_add_comp(osom_model *m, const char *type, const char *name,
         return fail(err, "component '%s' takes %s", name, b);
     }
     for (int i = 0; i < nlinks; i++)
-        if (links[i] < 0 || links[i] >= m->ncomp) {
+        if (links[i] < 0) {       /* later components are allowed; checked at finalize */
             char b[96];
-            snprintf(b, sizeof b, "link %d: component index %d does not exist (link to components added before)", i, links[i]);
+            snprintf(b, sizeof b, "link %d: component index %d does not exist", i, links[i]);
             return fail(err, "component '%s' %s", name, b);
         }
     m->comp = grow(m->comp, m->ncomp, sizeof *m->comp);
@@ -329,8 +329,16 @@ int osom_model_finalize(osom_model *m, char *err)
             }
         }
         for (int j = 0; j < C->nlinks; j++) {
+            if (C->links[j] >= m->ncomp || C->links[j] == c) {
+                if (err) snprintf(err, OSOM_ERRLEN, "%s '%s': link %d names component %d, which %s",
+                                  C->type->name, C->name, j, C->links[j],
+                                  C->links[j] == c ? "is itself" : "does not exist");
+                return -1;
+            }
             const osom_comp *L = &m->comp[C->links[j]];
             int k = out_index(L->type, C->type->link_out);
+            int width = C->type->link_width > 0 ? C->type->link_width : 1;
+            if (k >= 0 && k + width > L->type->nout) k = -1;
             if (k < 0) {
                 if (err) snprintf(err, OSOM_ERRLEN, "%s '%s' links to %s '%s', which has no output '%s'",
                                   C->type->name, C->name, L->type->name, L->name, C->type->link_out);
@@ -352,7 +360,7 @@ int osom_model_finalize(osom_model *m, char *err)
         C->xoff = ns; ns += C->type->nx;
         C->sigoff = nsig; nsig += C->type->nsig;
         C->outoff = nout; nout += C->type->nout;
-        C->inoff = nin; nin += C->nlinks;
+        C->inoff = nin; nin += C->nlinks * (C->type->link_width > 0 ? C->type->link_width : 1);
         C->uoff = nu; nu += C->type->nu;
         C->workoff = m->nwork;
         m->nwork += C->type->nwork ? C->type->nwork(C->p) : 0;
@@ -494,8 +502,10 @@ static void setup_io(osom_data *d, int c, double t, const double *y, double *dy,
         d->port_p[j] = d->pn[C->ports[j]];
         d->port_q[j] = d->port_v[j] = d->port_dv[j] = d->port_c[j] = 0.0;
     }
+    int width = C->type->link_width > 0 ? C->type->link_width : 1;
     for (int j = 0; j < C->nlinks; j++)
-        d->in[C->inoff + j] = d->out[m->comp[C->links[j]].outoff + C->link_out[j]];
+        for (int w = 0; w < width; w++)
+            d->in[C->inoff + j * width + w] = d->out[m->comp[C->links[j]].outoff + C->link_out[j] + w];
     io->t = t;
     io->p = C->p;
     io->x = y + C->xoff;
@@ -503,7 +513,7 @@ static void setup_io(osom_data *d, int c, double t, const double *y, double *dy,
     io->pn = d->port_p;
     io->q = d->port_q; io->vol = d->port_v; io->dvol = d->port_dv; io->cap = d->port_c;
     io->in = d->in + C->inoff;
-    io->nin = C->nlinks;
+    io->nin = C->nlinks * width;
     io->u = d->u + C->uoff;
     io->out = d->out + C->outoff;
     io->sig = sig ? sig + C->sigoff : NULL;

@@ -17,8 +17,9 @@
  * calm-water equilibrium).  Damping: linear (damping ratios in heave, roll
  * and pitch, time constants in surge, sway and yaw) plus quadratic drag on
  * the velocity relative to the current (eq. 4.10-4.11).
- * Inputs: an external force and moment at o_b in {b} (thrusters, the crane).
- * No ports.                                                                  */
+ * Inputs: an external force and moment at o_b in {b}; links: components whose
+ * outputs fx..mz (at o_b, in {b}) add to it (the DP's thrusters, later the crane).
+ * Outputs: eta and nu, for the DP.  No ports.                                                                  */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -78,6 +79,11 @@ static const osom_var_spec vessel_signals[] = {
     {"mx_wave", "N m", 1e3}, {"my_wave", "N m", 1e3}, {"mz_wave", "N m", 1e3},
     {"sea_elevation", "m", 1.0}, {"draft", "m", 1.0},
     {"kinetic_energy", "J", 1e3}, {"potential_energy", "J", 1e3},
+};
+static const osom_var_spec vessel_outs[] = {
+    {"N", "m", 1.0}, {"E", "m", 1.0}, {"D", "m", 1.0}, {"phi", "rad", 1.0}, {"theta", "rad", 1.0},
+    {"psi", "rad", 1.0}, {"u", "m/s", 1.0}, {"v", "m/s", 1.0}, {"w", "m/s", 1.0},
+    {"p", "rad/s", 1.0}, {"q", "rad/s", 1.0}, {"r", "rad/s", 1.0},
 };
 static const osom_var_spec vessel_inputs[] = {
     {"fx", "N", 1e3}, {"fy", "N", 1e3}, {"fz", "N", 1e3},
@@ -236,6 +242,8 @@ static void vessel_eval(osom_io *io)
     if (io->sea && p[V_WAVES] != 0.0) wave_loads(io, eta, tw);
     double tau[6], nu_c[6], f[6];
     for (int i = 0; i < 6; i++) tau[i] = tw[i] + io->u[i];
+    for (int j = 0; j + 6 <= io->nin; j += 6)          /* linked force providers (DP) */
+        for (int i = 0; i < 6; i++) tau[i] += io->in[j + i];
     osom_vessel_current_body(p[V_UC], p[V_DIRC], eta[5], nu_c);
     osom_vessel_rhs(&v, eta, nu, nu_c, tau, f);
     double M[36];
@@ -256,12 +264,19 @@ static void vessel_eval(osom_io *io)
     }
 }
 
+static void vessel_outputs(osom_io *io)
+{
+    for (int i = 0; i < 12; i++) io->out[i] = io->x[i];
+}
+
 const osom_comp_type osom_type_vessel = {
     .name = "vessel", .doc = "6-DOF vessel: rigid body, hydrostatics, damping, current, wave loads",
     .nports = 0, .ports = NULL,
     .np = V_NP, .params = vessel_params,
     .nx = 12, .states = vessel_states,
     .nsig = 10, .signals = vessel_signals,
+    .nout = 12, .outs = vessel_outs,
     .nu = 6, .inputs = vessel_inputs,
-    .check = vessel_check, .eval = vessel_eval, .nwork = vessel_nwork,
+    .min_links = 0, .max_links = 4, .link_out = "fx", .link_width = 6,
+    .check = vessel_check, .outputs = vessel_outputs, .eval = vessel_eval, .nwork = vessel_nwork,
 };

@@ -10,7 +10,7 @@ import math
 
 from .model import Case, Component, Fluid, Node, SolverSettings
 
-CASES = ["relief_valve", "single_cylinder", "swing_motor", "variable_pump", "vessel_in_waves"]
+CASES = ["relief_valve", "single_cylinder", "swing_motor", "variable_pump", "vessel_in_waves", "osom_vessel"]
 __all__ = CASES + ["list_cases", "get"]
 
 G = 9.81
@@ -246,3 +246,39 @@ def vessel_in_waves(hs: float = 6.0, tp: float = 8.0, gamma: float = 3.0, headin
                 sea=sea, factory="vessel_in_waves",
                 args=dict(hs=hs, tp=tp, gamma=gamma, heading=heading, current=current, current_dir=current_dir,
                           nw=nw, seed=seed, panels_x=panels_x, panels_y=panels_y, t_end=t_end))
+
+
+def osom_vessel(hs: float = 6.0, tp: float = 8.0, gamma: float = 3.0, ship_heading: float = 0.0,
+                current: float = 0.2, current_dir: float = 0.0, t_up: float = 21.0, t_dwn: float = 3.0,
+                nw: int = 50, seed: int = 0, dp: bool = True, bandwidth: float = 0.1,
+                panels_x: int = 20, panels_y: int = 8, t_end: float = 180.0) -> Case:
+    """The Table 3.1 vessel on DP in a JONSWAP sea (thesis 3.2, cases 1.1-2.2 of Tables 4.2-4.5).
+
+    Table 3.1: 107 x 22 m, 2350 t, Hs 6 m, Tp 8 s, gamma 3, wave periods 3-21 s, current
+    0.2 m/s, 180 s.  The waves travel north (towards 0 rad); the ship heads `ship_heading`
+    (case 1.1: 0.2 rad, case 1.2: 0).  DP holds the start position and heading with the
+    public OSOM thruster layout (two azimuths aft, one bow tunnel, 3.5 MW).  The
+    components share the energy equally so the sea's Hs is the spectrum's.
+    Not yet modelled: hull-side Froude-Krylov and wave-drift loads (so the DP works
+    against the current and the vessel's own motion only)."""
+    from .waves import Sea
+    sea = Sea(hs=hs, tp=tp, gamma=gamma, nw=nw, seed=seed, heading=0.0, t_up=t_up, t_dwn=t_dwn,
+              discretisation="equal_energy", random_frequency=True)
+    vessel = Component("vessel", "vessel", links=("dp",) if dp else (),
+                       params={"current_speed": current, "current_dir": current_dir,
+                               "panels_x": panels_x, "panels_y": panels_y},
+                       init={"psi": ship_heading})
+    comps = [vessel]
+    if dp:
+        m = 2350e3
+        comps.append(Component("dp", "dp", links=("vessel",),
+                               params={"bandwidth": bandwidth, "mass_surge": m * 1.05, "mass_sway": m * 1.5,
+                                       "inertia_yaw": m * 26.75 ** 2 * 1.5},
+                               init={"psi_d": ship_heading}))
+    case = Case("osom_vessel", [], comps, Fluid(), SolverSettings(), t_end=t_end, dt_out=0.1,
+                description="the Table 3.1 vessel on DP in irregular waves (thesis 3.2, Tables 4.2-4.5)",
+                sea=sea, factory="osom_vessel",
+                args=dict(hs=hs, tp=tp, gamma=gamma, ship_heading=ship_heading, current=current,
+                          current_dir=current_dir, t_up=t_up, t_dwn=t_dwn, nw=nw, seed=seed, dp=dp,
+                          bandwidth=bandwidth, panels_x=panels_x, panels_y=panels_y, t_end=t_end))
+    return case

@@ -155,3 +155,29 @@ def test_factorised_panel_sums_equal_point_by_point(depth):
         s = sim.signals(4.2, y)
         out.append([s["vessel.fz_wave"], s["vessel.mx_wave"], s["vessel.my_wave"]])
     assert np.allclose(out[0], out[1], rtol=1e-12, atol=0)
+
+
+def test_dp_holds_station_in_case_1_2():
+    """Thesis case 1.2 (Table 4.3: heading 0, Hs 6 m, Tp 8 s, gamma 3, periods 3-21 s) with the
+    0.2 m/s current of Table 3.1: the DP keeps the horizontal excursion within 1 m and the
+    heading within 1 degree over 180 s (issue 3; the thesis reports about 0.5 m).  Without DP
+    the same vessel drifts off by several metres."""
+    case = osom.cases.osom_vessel(ship_heading=0.0)
+    res = Simulator(case).run()
+    excursion = np.hypot(res["vessel.N"], res["vessel.E"])
+    assert excursion.max() < 1.0
+    assert np.degrees(np.abs(res["vessel.psi"])).max() < 1.0
+    assert res["dp.power"].max() <= 3.5e6
+    free = Simulator(osom.cases.osom_vessel(ship_heading=0.0, dp=False)).run()
+    assert np.hypot(free["vessel.N"], free["vessel.E"]).max() > 3.0
+
+
+def test_dp_thrust_reaches_the_vessel():
+    """The DP's output force is the force the vessel feels: with waves off and a constant
+    external push, the thrusters settle to push back with the same force (integral action)."""
+    case = osom.cases.osom_vessel(dp=True).with_params({"vessel.wave_loads": 0, "vessel.current_speed": 0.0})
+    sim = Simulator(case)
+    sim.set_input("vessel.fy", 50e3)
+    res = sim.run(600.0, 1.0)
+    assert res["dp.y_thr"][-1] == pytest.approx(-50e3, rel=1e-3)
+    assert abs(res["vessel.E"][-1]) < 0.01

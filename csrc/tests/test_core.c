@@ -939,8 +939,18 @@ static void test_builder_errors(void)
     CHECK_ERR(osom_model_add_comp(m, "valve43", "v", ports, 2, NULL, 0, err), err, "4 ports");
     int badports[2] = {0, 9};
     CHECK_ERR(osom_model_add_comp(m, "orifice", "orf", badports, 2, NULL, 0, err), err, "9");
-    int links[1] = {5};
-    CHECK_ERR(osom_model_add_comp(m, "compensator", "comp", ports, 2, links, 1, err), err, "5");
+    int links[1] = {-1};
+    CHECK_ERR(osom_model_add_comp(m, "compensator", "comp", ports, 2, links, 1, err), err, "-1");
+    {
+        /* links may name components added later; one that never exists fails at finalize */
+        osom_model *m2 = osom_model_new();
+        int t2 = osom_model_add_node(m2, "tank", 1, 0.0, 1e5, err);
+        int n2 = osom_model_add_node(m2, "n", 0, 1e-3, 1e5, err);
+        int p2[2] = {n2, t2}, l2[1] = {7};
+        CHECK(osom_model_add_comp(m2, "compensator", "comp", p2, 2, l2, 1, err) >= 0, "forward link accepted: %s", err);
+        CHECK_ERR(osom_model_finalize(m2, err), err, "does not exist");
+        osom_model_free(m2);
+    }
     CHECK_ERR(osom_model_add_comp(m, "compensator", "comp", ports, 2, NULL, 0, err), err, "links");
     /* node errors */
     CHECK_ERR(osom_model_add_node(m, "n1", 0, 0.0, 1e5, err), err, "volume");

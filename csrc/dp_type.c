@@ -1,0 +1,138 @@
+/* dp_type.c - dynamic positioning with its thrusters as a component (thesis 3.2.4,
+ * Figure 3.5), built on the pure functions of dp.c.
+ *
+ * Linked to one vessel, whose eta and nu it reads.  The reference model takes
+ * the setpoint (inputs n_ref, e_ref, psi_ref) to a smooth desired pose; a PID
+ * on the body-frame error (gains from the bandwidth rule of dp.c with the
+ * vessel's masses incl. added mass) commands tau = [X, Y, N]; the weighted
+ * pseudo-inverse allocates it to the public OSOM layout (two azimuths aft,
+ * one bow tunnel) with saturation, the total power is limited, and each
+ * force component follows its command with a first-order lag.  Its outputs
+ * fx..mz are the thrusters' actual force and moment at o_b in {b}, which the
+ * vessel adds to its load when it links back to the DP.
+ * States: reference (9), PID integrals (3), thruster forces (5).            */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "dp.h"
+#include "physics.h"
+
+enum { D_WB, D_ZETA, D_M1, D_M2, D_M6, D_RWN, D_RZETA, D_VMAX, D_AMAX, D_RMAX, D_RAMAX,
+       D_TAZ, D_TTUN, D_TAUAZ, D_TAUTUN, D_PMAX, D_LREF, D_NP };
+
+static const osom_param_spec dp_params[] = {
+    {"bandwidth", "rad/s", 0.1, 0, 100, 1, 1, "closed-loop bandwidth of the PID in surge, sway and yaw"},
+    {"zeta", "-", 1.0, 0, 10, 1, 1, "relative damping of the closed loop"},
+    {"mass_surge", "kg", 2467.5e3, 0, 1e12, 1, 1, "surge mass incl. added mass (Table 3.1 vessel: m (1 + a11))"},
+    {"mass_sway", "kg", 3525e3, 0, 1e12, 1, 1, "sway mass incl. added mass (m (1 + a22))"},
+    {"inertia_yaw", "kg m^2", 2.5224e9, 0, 1e16, 1, 1, "yaw inertia incl. added inertia (I_zz (1 + a66))"},
+    {"ref_omega", "rad/s", 0.05, 0, 100, 1, 1, "natural frequency of the reference model"},
+    {"ref_zeta", "-", 1.0, 0, 10, 1, 1, "relative damping of the reference model"},
+    {"v_max", "m/s", 0.5, 0, INFINITY, 1, 1, "speed limit of the reference"},
+    {"a_max", "m/s^2", 0.05, 0, INFINITY, 1, 1, "acceleration limit of the reference"},
+    {"r_max", "rad/s", 0.035, 0, INFINITY, 1, 1, "yaw-rate limit of the reference (2 deg/s)"},
+    {"ra_max", "rad/s^2", 0.005, 0, INFINITY, 1, 1, "yaw-acceleration limit of the reference"},
+    {"thrust_azimuth", "N", 250e3, 0, 1e9, 0, 1, "largest thrust of each azimuth thruster"},
+    {"thrust_tunnel", "N", 80e3, 0, 1e9, 0, 1, "largest thrust of the bow tunnel thruster"},
+    {"tau_azimuth", "s", 2.0, 0, 1e3, 1, 1, "thrust time constant of the azimuths"},
+    {"tau_tunnel", "s", 1.5, 0, 1e3, 1, 1, "thrust time constant of the tunnel thruster"},
+    {"power_max", "W", 3.5e6, 0, 1e10, 1, 1, "total thruster power (Table 3.1: 3.5 MW)"},
+    {"l_ref", "m", 50.0, 0, 1e4, 1, 1, "moment arm weighing yaw against force when tau cannot be met"},
+};
+static const osom_var_spec dp_states[] = {
+    {"n_d", "m", 1.0}, {"e_d", "m", 1.0}, {"psi_d", "rad", 1e-2},
+    {"n_d_dot", "m/s", 1e-2}, {"e_d_dot", "m/s", 1e-2}, {"psi_d_dot", "rad/s", 1e-3},
+    {"n_d_ddot", "m/s^2", 1e-3}, {"e_d_ddot", "m/s^2", 1e-3}, {"psi_d_ddot", "rad/s^2", 1e-4},
+    {"z_x", "m s", 1.0}, {"z_y", "m s", 1.0}, {"z_psi", "rad s", 1e-2},
+    {"f1x", "N", 1e3}, {"f1y", "N", 1e3}, {"f2x", "N", 1e3}, {"f2y", "N", 1e3}, {"f3y", "N", 1e3},
+};
+static const osom_var_spec dp_signals[] = {
+    {"x_cmd", "N", 1e3}, {"y_cmd", "N", 1e3}, {"n_cmd", "N m", 1e3},
+    {"x_thr", "N", 1e3}, {"y_thr", "N", 1e3}, {"n_thr", "N m", 1e3},
+    {"power", "W", 1e3}, {"alloc_flag", "-", 1.0},
+    {"thrust1", "N", 1e3}, {"thrust2", "N", 1e3}, {"thrust3", "N", 1e3},
+    {"azimuth1", "rad", 1.0}, {"azimuth2", "rad", 1.0},
+};
+static const osom_var_spec dp_outs[] = {
+    {"fx", "N", 1.0}, {"fy", "N", 1.0}, {"fz", "N", 1.0}, {"mx", "N m", 1.0}, {"my", "N m", 1.0},
+    {"mz", "N m", 1.0},
+};
+static const osom_var_spec dp_inputs[] = { {"n_ref", "m", 1.0}, {"e_ref", "m", 1.0}, {"psi_ref", "rad", 1.0} };
+
+static void layout(const double *p, osom_thruster th[3])
+{
+    osom_thruster_osom_layout(th);
+    th[0].T_max = th[1].T_max = p[D_TAZ];
+    th[2].T_max = p[D_TTUN];
+    th[0].T_tau = th[1].T_tau = p[D_TAUAZ];
+    th[2].T_tau = p[D_TAUTUN];
+}
+
+static void refpar(const double *p, osom_dp_ref_par r[3])
+{
+    for (int i = 0; i < 3; i++) { r[i].omega_n = p[D_RWN]; r[i].zeta = p[D_RZETA]; }
+    r[0].v_max = r[1].v_max = p[D_VMAX]; r[0].a_max = r[1].a_max = p[D_AMAX];
+    r[2].v_max = p[D_RMAX]; r[2].a_max = p[D_RAMAX];
+}
+
+static int dp_check(const double *p, char *err, size_t n)
+{
+    osom_thruster th[3];
+    layout(p, th);
+    osom_dp_ref_par r[3];
+    refpar(p, r);
+    for (int i = 0; i < 3; i++)
+        if (osom_dp_ref_check(&r[i], err, n)) return -1;
+    return osom_thruster_check(th, 3, err, n);
+}
+
+static void dp_outputs(osom_io *io)
+{
+    osom_thruster th[3];
+    layout(io->p, th);
+    osom_thruster_tau6(th, 3, io->x + 12, io->out);
+}
+
+static void dp_eval(osom_io *io)
+{
+    const double *p = io->p, *x = io->x;
+    osom_thruster th[3];
+    layout(p, th);
+    osom_dp_ref_par r[3];
+    refpar(p, r);
+    double eta3[3] = {io->in[0], io->in[1], io->in[5]};
+    double nu3[3] = {io->in[6], io->in[7], io->in[11]};
+    osom_dp_ref_deriv3(r, x, io->u, io->dx);
+    osom_dp_pid_par pid;
+    double m[3] = {p[D_M1], p[D_M2], p[D_M6]};
+    double wb[3] = {p[D_WB], p[D_WB], p[D_WB]}, zt[3] = {p[D_ZETA], p[D_ZETA], p[D_ZETA]};
+    osom_dp_pid_tune(m, wb, zt, &pid);
+    double tau_cmd[3], tau_out[3], f_cmd[OSOM_THRUSTER_MAX_F];
+    osom_dp_pid(&pid, eta3, nu3, x, x + 9, tau_cmd, io->dx + 9);
+    int flag = osom_thruster_allocate(th, 3, tau_cmd, p[D_LREF], f_cmd, tau_out);
+    osom_thruster_power_limit(th, 3, p[D_PMAX], f_cmd);
+    osom_thruster_rates(th, 3, f_cmd, x + 12, io->dx + 12);
+    if (io->sig) {
+        double *s = io->sig, tau_thr[3], T[3], al[3], P[3];
+        osom_thruster_tau3(th, 3, x + 12, tau_thr);
+        osom_thruster_polar(th, 3, x + 12, T, al);
+        s[0] = tau_cmd[0]; s[1] = tau_cmd[1]; s[2] = tau_cmd[2];
+        s[3] = tau_thr[0]; s[4] = tau_thr[1]; s[5] = tau_thr[2];
+        s[6] = osom_thruster_power(th, 3, x + 12, P);
+        s[7] = flag;
+        s[8] = T[0]; s[9] = T[1]; s[10] = T[2]; s[11] = al[0]; s[12] = al[1];
+    }
+}
+
+const osom_comp_type osom_type_dp = {
+    .name = "dp", .doc = "dynamic positioning: reference model, PID, thrust allocation, thrusters",
+    .level = 0,
+    .nports = 0, .ports = NULL,
+    .np = D_NP, .params = dp_params,
+    .nx = 17, .states = dp_states,
+    .nsig = 13, .signals = dp_signals,
+    .nout = 6, .outs = dp_outs,
+    .nu = 3, .inputs = dp_inputs,
+    .min_links = 1, .max_links = 1, .link_out = "N", .link_width = 12,
+    .check = dp_check, .outputs = dp_outputs, .eval = dp_eval,
+};
