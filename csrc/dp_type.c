@@ -2,7 +2,8 @@
  * Figure 3.5), built on the pure functions of dp.c.
  *
  * Linked to one vessel, whose eta and nu it reads.  The reference model takes
- * the setpoint (inputs n_ref, e_ref, psi_ref) to a smooth desired pose; a PID
+ * the setpoint (parameters n_set, e_set, psi_set plus the inputs n_ref, e_ref,
+ * psi_ref) to a smooth desired pose; a PID
  * on the body-frame error (gains from the bandwidth rule of dp.c with the
  * vessel's masses incl. added mass) commands tau = [X, Y, N]; the weighted
  * pseudo-inverse allocates it to the public OSOM layout (two azimuths aft,
@@ -18,7 +19,7 @@
 #include "physics.h"
 
 enum { D_WB, D_ZETA, D_M1, D_M2, D_M6, D_RWN, D_RZETA, D_VMAX, D_AMAX, D_RMAX, D_RAMAX,
-       D_TAZ, D_TTUN, D_TAUAZ, D_TAUTUN, D_PMAX, D_LREF, D_NP };
+       D_TAZ, D_TTUN, D_TAUAZ, D_TAUTUN, D_PMAX, D_LREF, D_NSET, D_ESET, D_PSISET, D_NP };
 
 static const osom_param_spec dp_params[] = {
     {"bandwidth", "rad/s", 0.1, 0, 100, 1, 1, "closed-loop bandwidth of the PID in surge, sway and yaw"},
@@ -38,6 +39,9 @@ static const osom_param_spec dp_params[] = {
     {"tau_tunnel", "s", 1.5, 0, 1e3, 1, 1, "thrust time constant of the tunnel thruster"},
     {"power_max", "W", 3.5e6, 0, 1e10, 1, 1, "total thruster power (Table 3.1: 3.5 MW)"},
     {"l_ref", "m", 50.0, 0, 1e4, 1, 1, "moment arm weighing yaw against force when tau cannot be met"},
+    {"n_set", "m", 0.0, -1e7, 1e7, 0, 1, "setpoint north (the inputs n_ref, e_ref, psi_ref add to it)"},
+    {"e_set", "m", 0.0, -1e7, 1e7, 0, 1, "setpoint east"},
+    {"psi_set", "rad", 0.0, -1e3, 1e3, 0, 1, "setpoint heading"},
 };
 static const osom_var_spec dp_states[] = {
     {"n_d", "m", 1.0}, {"e_d", "m", 1.0}, {"psi_d", "rad", 1e-2},
@@ -102,7 +106,8 @@ static void dp_eval(osom_io *io)
     refpar(p, r);
     double eta3[3] = {io->in[0], io->in[1], io->in[5]};
     double nu3[3] = {io->in[6], io->in[7], io->in[11]};
-    osom_dp_ref_deriv3(r, x, io->u, io->dx);
+    double sp[3] = {p[D_NSET] + io->u[0], p[D_ESET] + io->u[1], p[D_PSISET] + io->u[2]};
+    osom_dp_ref_deriv3(r, x, sp, io->dx);
     osom_dp_pid_par pid;
     double m[3] = {p[D_M1], p[D_M2], p[D_M6]};
     double wb[3] = {p[D_WB], p[D_WB], p[D_WB]}, zt[3] = {p[D_ZETA], p[D_ZETA], p[D_ZETA]};

@@ -10,7 +10,8 @@ import math
 
 from .model import Case, Component, Fluid, Node, SolverSettings
 
-CASES = ["relief_valve", "single_cylinder", "swing_motor", "variable_pump", "vessel_in_waves", "osom_vessel"]
+CASES = ["relief_valve", "single_cylinder", "swing_motor", "variable_pump", "vessel_in_waves", "osom_vessel",
+         "visualization_case"]
 __all__ = CASES + ["list_cases", "get"]
 
 G = 9.81
@@ -273,7 +274,7 @@ def osom_vessel(hs: float = 6.0, tp: float = 8.0, gamma: float = 3.0, ship_headi
         m = 2350e3
         comps.append(Component("dp", "dp", links=("vessel",),
                                params={"bandwidth": bandwidth, "mass_surge": m * 1.05, "mass_sway": m * 1.5,
-                                       "inertia_yaw": m * 26.75 ** 2 * 1.5},
+                                       "inertia_yaw": m * 26.75 ** 2 * 1.5, "psi_set": ship_heading},
                                init={"psi_d": ship_heading}))
     case = Case("osom_vessel", [], comps, Fluid(), SolverSettings(), t_end=t_end, dt_out=0.1,
                 description="the Table 3.1 vessel on DP in irregular waves (thesis 3.2, Tables 4.2-4.5)",
@@ -281,4 +282,25 @@ def osom_vessel(hs: float = 6.0, tp: float = 8.0, gamma: float = 3.0, ship_headi
                 args=dict(hs=hs, tp=tp, gamma=gamma, ship_heading=ship_heading, current=current,
                           current_dir=current_dir, t_up=t_up, t_dwn=t_dwn, nw=nw, seed=seed, dp=dp,
                           bandwidth=bandwidth, panels_x=panels_x, panels_y=panels_y, t_end=t_end))
+    return case
+
+
+#: Tables 4.2-4.5: ship heading (rad), Hs (m), Tp (s); gamma 3, wave periods 3-21 s
+VISUALIZATION_CASES = {"1.1": (0.2, 6.0, 8.0), "1.2": (0.0, 6.0, 8.0), "2.1": (0.0, 10.0, 10.0),
+                       "2.2": (0.0, 4.0, 10.0)}
+
+
+def visualization_case(name: str = "1.1", **kw) -> Case:
+    """The thesis's visualisation cases 1.1, 1.2, 2.1 and 2.2 (Tables 4.2-4.5) on DP.
+
+    1.1: heading 0.2 rad, Hs 6 m, Tp 8 s; 1.2: heading 0, Hs 6 m, Tp 8 s; 2.1: heading 0,
+    Hs 10 m, Tp 10 s; 2.2: heading 0, Hs 4 m, Tp 10 s; gamma 3, periods 3-21 s, 180 s.
+    The crane on deck comes with issue 4; here the vessel carries none."""
+    if name not in VISUALIZATION_CASES:
+        raise ValueError(f"name = {name!r} is unknown: allowed {', '.join(map(repr, VISUALIZATION_CASES))}")
+    heading, hs, tp = VISUALIZATION_CASES[name]
+    args = dict(ship_heading=heading, hs=hs, tp=tp, gamma=3.0, t_up=21.0, t_dwn=3.0)
+    args.update(kw)
+    case = osom_vessel(**args)
+    case.name = f"visualization_{name.replace('.', '_')}"
     return case
