@@ -13,6 +13,8 @@
  * vessel; the sea's linear dynamic pressure at their centres gives the wave
  * force, z down, on the bottom normal -z_b (eq. 4.8-4.9):
  *   Z = -sum p dA,  K = -sum y p dA,  M = +sum x p dA.
+ * Optionally (side_loads) the walls too, from waterline to keel: the surge,
+ * sway and yaw Froude-Krylov loads the bottom cannot give.
  * Hydrostatics are the small-angle restoring of vessel.c (eta = 0 is the
  * calm-water equilibrium).  Damping: linear (damping ratios in heave, roll
  * and pitch, time constants in surge, sway and yaw) plus quadratic drag on
@@ -30,7 +32,7 @@
 
 enum { V_M, V_L, V_B, V_CB, V_CW, V_GMT, V_GML, V_RXX, V_RYY, V_RZZ, V_XG, V_YG, V_ZG,
        V_A11, V_A22, V_A33, V_A44, V_A55, V_A66, V_ZH, V_ZR, V_ZP, V_TSU, V_TSW, V_TYW,
-       V_CDX, V_CDY, V_RHO, V_UC, V_DIRC, V_NI, V_NJ, V_WAVES, V_PANELSUM, V_NP };
+       V_CDX, V_CDY, V_RHO, V_UC, V_DIRC, V_NI, V_NJ, V_WAVES, V_PANELSUM, V_SIDES, V_NK, V_NP };
 
 static const osom_param_spec vessel_params[] = {
     {"mass", "kg", 2350e3, 0, 1e10, 1, 1, "displacement mass (Table 3.1: 2350 t)"},
@@ -67,6 +69,8 @@ static const osom_param_spec vessel_params[] = {
     {"panels_y", "-", 8, 1, 1000, 0, 1, "bottom panels across the hull (nj)"},
     {"wave_loads", "-", 1, 0, 1, 0, 1, "1: integrate the sea's pressure over the bottom"},
     {"panel_sum", "-", 0, 0, 1, 0, 1, "0: factorised sums (exact while all panels are wet), 1: point by point"},
+    {"side_loads", "-", 0, 0, 1, 0, 1, "1: also the hull sides and ends (surge, sway, yaw Froude-Krylov)"},
+    {"panels_z", "-", 4, 1, 1000, 0, 1, "side panels over the draft"},
 };
 static const osom_var_spec vessel_states[] = {
     {"N", "m", 1.0}, {"E", "m", 1.0}, {"D", "m", 1e-1},
@@ -143,7 +147,57 @@ static int vessel_check(const double *p, char *err, size_t n)
     return osom_vessel_check(&v, err, n);
 }
 
-static int vessel_nwork(const double *p) { return 4 * (int)p[V_NI] * (int)p[V_NJ]; }
+static int side_count(const double *p) { return 2 * ((int)p[V_NI] + (int)p[V_NJ]) * (int)p[V_NK]; }
+
+static int vessel_nwork(const double *p)
+{
+    int n = (int)p[V_NI] * (int)p[V_NJ], m = side_count(p);
+    return 4 * (n > m ? n : m);
+}
+
+/* Froude-Krylov loads on the four walls of the box hull, from the waterline to
+ * the keel: panel centres b, outward normals n, force -p n dA, moment b x F.
+ * Adds to tau (body frame, about o_b).                                      */
+static void side_loads(const osom_io *io, const double *eta, const double R[9], double tau[6])
+{
+    const double *p = io->p;
+    int ni = (int)p[V_NI], nj = (int)p[V_NJ], nk = (int)p[V_NK], n = side_count(p);
+    double L = p[V_L], B = p[V_B], T = draft(p);
+    double dx = L / ni, dy = B / nj, dz = T / nk;
+    double *x = io->work, *y = x + n, *z = y + n, *pr = z + n;
+    /* the panels in a fixed order: starboard, port (along x), bow, stern (along y) */
+    int k = 0;
+    for (int w = 0; w < 4; w++) {
+        int na = w < 2 ? ni : nj;
+        for (int a = 0; a < na; a++)
+            for (int c = 0; c < nk; c++, k++) {
+                double b[3];
+                b[2] = (c + 0.5) * dz;
+                if (w < 2) { b[0] = -0.5 * L + (a + 0.5) * dx; b[1] = w == 0 ? 0.5 * B : -0.5 * B; }
+                else       { b[1] = -0.5 * B + (a + 0.5) * dy; b[0] = w == 2 ? 0.5 * L : -0.5 * L; }
+                x[k] = eta[0] + R[0] * b[0] + R[1] * b[1] + R[2] * b[2];
+                y[k] = eta[1] + R[3] * b[0] + R[4] * b[1] + R[5] * b[2];
+                z[k] = eta[2] + R[6] * b[0] + R[7] * b[1] + R[8] * b[2];
+            }
+    }
+    osom_sea_eval_at(io->sea, io->t, n, x, y, z, p[V_RHO], NULL, pr);
+    k = 0;
+    for (int w = 0; w < 4; w++) {
+        int na = w < 2 ? ni : nj;
+        double dA = (w < 2 ? dx : dy) * dz;
+        for (int a = 0; a < na; a++)
+            for (int c = 0; c < nk; c++, k++) {
+                double bz = (c + 0.5) * dz, f = pr[k] * dA;
+                if (w < 2) {                   /* normal +-y: force -+ f along y */
+                    double bx = -0.5 * L + (a + 0.5) * dx, Fy = w == 0 ? -f : f;
+                    tau[1] += Fy; tau[3] -= bz * Fy; tau[5] += bx * Fy;
+                } else {                       /* normal +-x: force -+ f along x */
+                    double by = -0.5 * B + (a + 0.5) * dy, Fx = w == 2 ? -f : f;
+                    tau[0] += Fx; tau[4] += bz * Fx; tau[5] -= by * Fx;
+                }
+            }
+    }
+}
 
 /* The same sums, factorised.  A panel centre b = (x_i, y_j, T) sits at
  * p_n = eta_pos + R b, so for component c the phase w t + phi - k.p_n and the
@@ -209,6 +263,7 @@ static void wave_loads(const osom_io *io, const double *eta, double tau[6])
             }
         if (zmin >= 0.0 && zmax <= io->sea->depth) {
             wave_loads_factorised(io, eta, R, &tau[2], &tau[3], &tau[4]);
+            if (p[V_SIDES] != 0.0) side_loads(io, eta, R, tau);
             return;
         }
     }
@@ -231,6 +286,7 @@ static void wave_loads(const osom_io *io, const double *eta, double tau[6])
             M += (-0.5 * L + (i + 0.5) * dx) * f;
         }
     tau[2] = Z; tau[3] = K; tau[4] = M;
+    if (p[V_SIDES] != 0.0) side_loads(io, eta, R, tau);
 }
 
 static void vessel_eval(osom_io *io)

@@ -181,3 +181,29 @@ def test_dp_thrust_reaches_the_vessel():
     res = sim.run(600.0, 1.0)
     assert res["dp.y_thr"][-1] == pytest.approx(-50e3, rel=1e-3)
     assert abs(res["vessel.E"][-1]) < 0.01
+
+
+def test_side_froude_krylov_loads_closed_form():
+    """Hull sides on (side_loads): one regular deep-water wave gives the wall pressure
+    rho g a e^{-kz} cos(w t - k s) integrated over the draft, (1 - e^{-kT})/k, on the walls at
+    s = +-h: surge (head seas) X = -rho g a B (1 - e^{-kT})/k 2 sin(w t) sin(kL/2), and sway
+    (beam seas) the same with L and B swapped; yaw vanishes by symmetry.  Midpoint rule on
+    200 panels over the draft; 1e-4."""
+    w = 2 * math.pi / 8.0
+    k = w * w / G
+    depth_int = (1 - math.exp(-k * T_DRAFT)) / k
+    for direction, across, along, name in ((0.0, B, L, "fx_wave"), (math.pi / 2, L, B, "fy_wave")):
+        case = vessel_case({"side_loads": 1, "panels_z": 200, "panels_x": 1, "panels_y": 1}, sea=_regular(direction))
+        sim = Simulator(case)
+        y0 = sim.state
+        for t in (0.7, 2.2, 3.9):
+            s = sim.signals(t, y0)
+            expect = -RHO * G * across * depth_int * 2 * math.sin(w * t) * math.sin(k * along / 2)
+            assert s[f"vessel.{name}"] == pytest.approx(expect, rel=1e-4)
+            assert abs(s["vessel.mz_wave"]) < 1e-9 * abs(expect) * L + 1e-6
+
+
+def test_side_loads_are_off_by_default():
+    sim = Simulator(vessel_case({}, sea=_regular(0.3)))
+    s = sim.signals(1.0, sim.state)
+    assert s["vessel.fx_wave"] == s["vessel.fy_wave"] == s["vessel.mz_wave"] == 0.0
