@@ -14,7 +14,8 @@
  * force, z down, on the bottom normal -z_b (eq. 4.8-4.9):
  *   Z = -sum p dA,  K = -sum y p dA,  M = +sum x p dA.
  * Optionally (side_loads) the walls too, from waterline to keel: the surge,
- * sway and yaw Froude-Krylov loads the bottom cannot give.
+ * sway and yaw Froude-Krylov loads the bottom cannot give; and (drift_loads)
+ * the slowly varying wave drift force of Newman's approximation.
  * Hydrostatics are the small-angle restoring of vessel.c (eta = 0 is the
  * calm-water equilibrium).  Damping: linear (damping ratios in heave, roll
  * and pitch, time constants in surge, sway and yaw) plus quadratic drag on
@@ -32,7 +33,7 @@
 
 enum { V_M, V_L, V_B, V_CB, V_CW, V_GMT, V_GML, V_RXX, V_RYY, V_RZZ, V_XG, V_YG, V_ZG,
        V_A11, V_A22, V_A33, V_A44, V_A55, V_A66, V_ZH, V_ZR, V_ZP, V_TSU, V_TSW, V_TYW,
-       V_CDX, V_CDY, V_RHO, V_UC, V_DIRC, V_NI, V_NJ, V_WAVES, V_PANELSUM, V_SIDES, V_NK, V_NP };
+       V_CDX, V_CDY, V_RHO, V_UC, V_DIRC, V_NI, V_NJ, V_WAVES, V_PANELSUM, V_SIDES, V_NK, V_DRIFT, V_CDRIFT, V_NP };
 
 static const osom_param_spec vessel_params[] = {
     {"mass", "kg", 2350e3, 0, 1e10, 1, 1, "displacement mass (Table 3.1: 2350 t)"},
@@ -71,6 +72,8 @@ static const osom_param_spec vessel_params[] = {
     {"panel_sum", "-", 0, 0, 1, 0, 1, "0: factorised sums (exact while all panels are wet), 1: point by point"},
     {"side_loads", "-", 0, 0, 1, 0, 1, "1: also the hull sides and ends (surge, sway, yaw Froude-Krylov)"},
     {"panels_z", "-", 4, 1, 1000, 0, 1, "side panels over the draft"},
+    {"drift_loads", "-", 0, 0, 1, 0, 1, "1: slowly varying wave drift force (Newman's approximation)"},
+    {"drift_coeff", "-", 0.5, 0, 1, 0, 1, "drift coefficient: squared reflection coefficient of the hull"},
 };
 static const osom_var_spec vessel_states[] = {
     {"N", "m", 1.0}, {"E", "m", 1.0}, {"D", "m", 1e-1},
@@ -81,6 +84,7 @@ static const osom_var_spec vessel_states[] = {
 static const osom_var_spec vessel_signals[] = {
     {"fx_wave", "N", 1e3}, {"fy_wave", "N", 1e3}, {"fz_wave", "N", 1e3},
     {"mx_wave", "N m", 1e3}, {"my_wave", "N m", 1e3}, {"mz_wave", "N m", 1e3},
+    {"fx_drift", "N", 1e3}, {"fy_drift", "N", 1e3},
     {"sea_elevation", "m", 1.0}, {"draft", "m", 1.0},
     {"kinetic_energy", "J", 1e3}, {"potential_energy", "J", 1e3},
 };
@@ -289,15 +293,51 @@ static void wave_loads(const osom_io *io, const double *eta, double tau[6])
     if (p[V_SIDES] != 0.0) side_loads(io, eta, R, tau);
 }
 
+/* Slowly varying wave drift force by Newman's approximation.  Component c
+ * (amplitude a, direction th, wave number k) alone pushes the hull along th
+ * with the mean force a^2 T_c, T_c = 1/2 rho g C (1 - e^{-2 k T}) b(th):
+ * C the drift coefficient (squared reflection coefficient), 1 - e^{-2kT} the
+ * share of the deep-water energy flux the draft T intercepts, b the hull's
+ * width across the waves, B |cos(th - psi)| + L |sin(th - psi)|.  Newman's
+ * T_ij = sqrt(T_i T_j) then makes the difference-frequency force the squared
+ * envelope F(t) = |sum_c a_c sqrt(T_c) e^{i theta_c}|^2, theta_c the phase at
+ * the body origin, acting along the energy-weighted mean direction.  Returns
+ * the force in {b}; no yaw moment (the hull's drift centre is at o_b).      */
+static void drift_loads(const osom_io *io, const double *eta, double fb[2])
+{
+    const double *p = io->p;
+    const osom_sea *sea = io->sea;
+    double T = draft(p), L = p[V_L], B = p[V_B];
+    double complex S = 0.0;
+    double cx = 0.0, cy = 0.0;
+    for (int c = 0; c < sea->n; c++) {
+        double rel = sea->dir[c] - eta[5];
+        double width = B * fabs(cos(rel)) + L * fabs(sin(rel));
+        double Tc = 0.5 * p[V_RHO] * sea->g * p[V_CDRIFT] * (1.0 - exp(-2.0 * sea->k[c] * T)) * width;
+        double th = sea->omega[c] * io->t + sea->phase[c] - sea->kx[c] * eta[0] - sea->ky[c] * eta[1];
+        S += sea->amp[c] * sqrt(Tc) * cexp(I * th);
+        double e = sea->amp[c] * sea->amp[c];
+        cx += e * cos(sea->dir[c]);
+        cy += e * sin(sea->dir[c]);
+    }
+    double F = creal(S) * creal(S) + cimag(S) * cimag(S);
+    double mean = atan2(cy, cx) - eta[5];
+    fb[0] = F * cos(mean);
+    fb[1] = F * sin(mean);
+}
+
 static void vessel_eval(osom_io *io)
 {
     const double *p = io->p, *eta = io->x, *nu = io->x + 6;
     osom_vessel_par v;
     osom_vessel_from_params(p, &v);
-    double tw[6] = {0, 0, 0, 0, 0, 0};
+    double tw[6] = {0, 0, 0, 0, 0, 0}, fd[2] = {0, 0};
     if (io->sea && p[V_WAVES] != 0.0) wave_loads(io, eta, tw);
+    if (io->sea && p[V_DRIFT] != 0.0) drift_loads(io, eta, fd);
     double tau[6], nu_c[6], f[6];
     for (int i = 0; i < 6; i++) tau[i] = tw[i] + io->u[i];
+    tau[0] += fd[0];
+    tau[1] += fd[1];
     for (int j = 0; j + 6 <= io->nin; j += 6)          /* linked force providers (DP) */
         for (int i = 0; i < 6; i++) tau[i] += io->in[j + i];
     osom_vessel_current_body(p[V_UC], p[V_DIRC], eta[5], nu_c);
@@ -311,12 +351,14 @@ static void vessel_eval(osom_io *io)
     if (io->sig) {
         double *s = io->sig, Mn[6], ke = 0.0;
         for (int i = 0; i < 6; i++) s[i] = tw[i];
-        s[6] = io->sea ? osom_sea_elevation(io->sea, eta[0], eta[1], io->t) : 0.0;
-        s[7] = draft(p);
+        s[6] = fd[0];
+        s[7] = fd[1];
+        s[8] = io->sea ? osom_sea_elevation(io->sea, eta[0], eta[1], io->t) : 0.0;
+        s[9] = draft(p);
         osom_mat6_mulv(M, nu, Mn);
         for (int i = 0; i < 6; i++) ke += 0.5 * nu[i] * Mn[i];
-        s[8] = ke;
-        s[9] = osom_vessel_potential(&v, eta);
+        s[10] = ke;
+        s[11] = osom_vessel_potential(&v, eta);
     }
 }
 
@@ -330,7 +372,7 @@ const osom_comp_type osom_type_vessel = {
     .nports = 0, .ports = NULL,
     .np = V_NP, .params = vessel_params,
     .nx = 12, .states = vessel_states,
-    .nsig = 10, .signals = vessel_signals,
+    .nsig = 12, .signals = vessel_signals,
     .nout = 12, .outs = vessel_outs,
     .nu = 6, .inputs = vessel_inputs,
     .min_links = 0, .max_links = 4, .link_out = "fx", .link_width = 6,

@@ -207,3 +207,45 @@ def test_side_loads_are_off_by_default():
     sim = Simulator(vessel_case({}, sea=_regular(0.3)))
     s = sim.signals(1.0, sim.state)
     assert s["vessel.fx_wave"] == s["vessel.fy_wave"] == s["vessel.mz_wave"] == 0.0
+
+
+def test_wave_drift_newman_regular_and_bichromatic():
+    """Drift loads on (drift_loads): one regular wave gives the steady force
+    a^2 T_1, T = 1/2 rho g C (1 - e^{-2kT}) B in head seas (along the waves); two waves give
+    a^2 T_1 + b^2 T_2 + 2 a b sqrt(T_1 T_2) cos(dw t + dphi), Newman's difference-frequency
+    force, whose mean is the sum of the two means.  Exact (1e-12)."""
+    C = 0.5
+    params = {"drift_loads": 1, "wave_loads": 0, "drift_coeff": C}
+
+    def t_of(w, width):
+        k = w * w / G
+        return 0.5 * RHO * G * C * (1 - math.exp(-2 * k * T_DRAFT)) * width
+
+    w1, w2, a1, a2 = 0.7, 0.8, 1.5, 1.0
+    sim = Simulator(vessel_case(params, sea=Sea.from_components([w1], [a1], [0.3], [0.0])))
+    for t in (0.0, 3.0, 7.0):
+        s = sim.signals(t, sim.state)
+        assert s["vessel.fx_drift"] == pytest.approx(a1 ** 2 * t_of(w1, B), rel=1e-12)
+        assert abs(s["vessel.fy_drift"]) < 1e-9 * s["vessel.fx_drift"]
+    sim = Simulator(vessel_case(params, sea=Sea.from_components([w1, w2], [a1, a2], [0.3, 1.1], [0.0, 0.0])))
+    T1, T2 = t_of(w1, B), t_of(w2, B)
+    for t in (0.0, 5.0, 20.0, 41.0):
+        s = sim.signals(t, sim.state)
+        expect = a1 ** 2 * T1 + a2 ** 2 * T2 + 2 * a1 * a2 * math.sqrt(T1 * T2) * math.cos((w1 - w2) * t + 0.3 - 1.1)
+        assert s["vessel.fx_drift"] == pytest.approx(expect, rel=1e-12)
+    # beam seas push sideways on the long side
+    sim = Simulator(vessel_case(params, sea=Sea.from_components([w1], [a1], [0.0], [math.pi / 2])))
+    s = sim.signals(0.0, sim.state)
+    assert s["vessel.fy_drift"] == pytest.approx(a1 ** 2 * t_of(w1, L), rel=1e-9)
+
+
+def test_dp_holds_against_wave_drift():
+    """With the drift force on, the DP holds case 1.2 within 1 m and 1 degree (it now works
+    against a mean force of the order of 100 kN); without DP the vessel is pushed away."""
+    case = osom.cases.visualization_case("1.2").with_params({"vessel.drift_loads": 1})
+    res = Simulator(case).run()
+    assert res["vessel.fx_drift"].mean() > 2e4
+    assert np.hypot(res["vessel.N"], res["vessel.E"]).max() < 1.0
+    assert np.degrees(np.abs(res["vessel.psi"])).max() < 1.0
+    free = Simulator(osom.cases.visualization_case("1.2", dp=False).with_params({"vessel.drift_loads": 1})).run()
+    assert free["vessel.N"][-1] > 5.0
