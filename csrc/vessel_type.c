@@ -69,7 +69,7 @@ static const osom_param_spec vessel_params[] = {
     {"panels_x", "-", 20, 1, 1000, 0, 1, "bottom panels along the hull (ni)"},
     {"panels_y", "-", 8, 1, 1000, 0, 1, "bottom panels across the hull (nj)"},
     {"wave_loads", "-", 1, 0, 1, 0, 1, "1: integrate the sea's pressure over the bottom"},
-    {"panel_sum", "-", 0, 0, 1, 0, 1, "0: factorised sums (exact while all panels are wet), 1: point by point"},
+    {"panel_sum", "-", 0, 0, 1, 0, 1, "0: factorised sums with dry-panel correction, 1: point by point (same result)"},
     {"side_loads", "-", 0, 0, 1, 0, 1, "1: also the hull sides and ends (surge, sway, yaw Froude-Krylov)"},
     {"panels_z", "-", 4, 1, 1000, 0, 1, "side panels over the draft"},
     {"drift_loads", "-", 0, 0, 1, 0, 1, "1: slowly varying wave drift force (Newman's approximation)"},
@@ -244,6 +244,38 @@ static void wave_loads_factorised(const osom_io *io, const double *eta, const do
     *Z = -scale * sz; *K = -scale * sk; *M = scale * sm;
 }
 
+/* The factorised sums evaluate every panel with the depth law as it stands;
+ * osom_sea_pressure evaluates a panel above the mean surface (z < 0) at
+ * z = 0.  For each such panel add the difference, rho g a (f(0) - f(z)) cos,
+ * so the result equals the point-by-point sum (only the dry panels cost). */
+static void dry_panel_correction(const osom_io *io, const double *eta, const double R[9], double tau[6])
+{
+    const double *p = io->p;
+    const osom_sea *sea = io->sea;
+    int ni = (int)p[V_NI], nj = (int)p[V_NJ];
+    double L = p[V_L], B = p[V_B], T = draft(p);
+    double dx = L / ni, dy = B / nj, dA = dx * dy, rg = p[V_RHO] * sea->g;
+    for (int i = 0; i < ni; i++)
+        for (int j = 0; j < nj; j++) {
+            double bx = -0.5 * L + (i + 0.5) * dx, by = -0.5 * B + (j + 0.5) * dy;
+            double z = eta[2] + R[6] * bx + R[7] * by + R[8] * T;
+            if (z >= 0.0) continue;
+            double x = eta[0] + R[0] * bx + R[1] * by + R[2] * T;
+            double y = eta[1] + R[3] * bx + R[4] * by + R[5] * T;
+            double dp = 0.0;
+            for (int c = 0; c < sea->n; c++) {
+                double k = sea->k[c];
+                double f = (exp(-k * z) + sea->e2kh[c] * exp(k * z)) / (1.0 + sea->e2kh[c]);
+                double th = sea->omega[c] * io->t + sea->phase[c] - sea->kx[c] * x - sea->ky[c] * y;
+                dp += sea->amp[c] * (1.0 - f) * cos(th);
+            }
+            double df = rg * dp * dA;            /* pressure force to add on this panel */
+            tau[2] -= df;
+            tau[3] -= by * df;
+            tau[4] += bx * df;
+        }
+}
+
 /* wave force on the bottom panels (body frame, about o_b) */
 static void wave_loads(const osom_io *io, const double *eta, double tau[6])
 {
@@ -255,8 +287,8 @@ static void wave_loads(const osom_io *io, const double *eta, double tau[6])
     osom_rot_zyx(eta + 3, R);
     tau[0] = tau[1] = tau[5] = 0.0;
     if (p[V_PANELSUM] == 0.0) {
-        /* factorised sums are exact while every panel is in the water: z_n is
-         * linear on the grid, so its extremes are at the corners */
+        /* factorised sums, corrected for the panels above the mean surface;
+         * z_n is linear on the grid, so its extremes are at the corners */
         double zmin = INFINITY, zmax = -INFINITY;
         for (int ci = 0; ci < 2; ci++)
             for (int cj = 0; cj < 2; cj++) {
@@ -265,8 +297,9 @@ static void wave_loads(const osom_io *io, const double *eta, double tau[6])
                 double zc = eta[2] + R[6] * bx + R[7] * by + R[8] * T;
                 zmin = fmin(zmin, zc); zmax = fmax(zmax, zc);
             }
-        if (zmin >= 0.0 && zmax <= io->sea->depth) {
+        if (zmax <= io->sea->depth) {
             wave_loads_factorised(io, eta, R, &tau[2], &tau[3], &tau[4]);
+            if (zmin < 0.0) dry_panel_correction(io, eta, R, tau);
             if (p[V_SIDES] != 0.0) side_loads(io, eta, R, tau);
             return;
         }

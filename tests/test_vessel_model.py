@@ -249,3 +249,20 @@ def test_dp_holds_against_wave_drift():
     assert np.degrees(np.abs(res["vessel.psi"])).max() < 1.0
     free = Simulator(osom.cases.visualization_case("1.2", dp=False).with_params({"vessel.drift_loads": 1})).run()
     assert free["vessel.N"][-1] > 5.0
+
+
+@pytest.mark.parametrize("depth", [None, 40.0])
+def test_dry_panel_correction_equals_point_by_point(depth):
+    """Pitched by 3 degrees the shallow hull lifts its bow panels above the mean surface: the
+    factorised sums with the dry-panel correction equal the point-by-point sum (which
+    evaluates those panels at the surface), 1e-12."""
+    sea = Sea(hs=6, tp=8, gamma=3, nw=40, spreading="cos2s", nd=5, seed=4, depth=depth,
+              discretisation="equal_energy")
+    out = []
+    for mode in (0, 1):
+        sim = Simulator(vessel_case({"panel_sum": mode, "panels_x": 30, "panels_y": 10}, sea=sea))
+        y = sim.state
+        y[:6] = [1.0, 2.0, -0.2, 0.04, math.radians(3.0), 0.3]
+        s = sim.signals(7.7, y)
+        out.append([s["vessel.fz_wave"], s["vessel.mx_wave"], s["vessel.my_wave"]])
+    assert np.allclose(out[0], out[1], rtol=1e-12, atol=0)
