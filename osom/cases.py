@@ -260,8 +260,9 @@ def osom_vessel(hs: float = 6.0, tp: float = 8.0, gamma: float = 3.0, ship_headi
     (case 1.1: 0.2 rad, case 1.2: 0).  DP holds the start position and heading with the
     public OSOM thruster layout (two azimuths aft, one bow tunnel, 3.5 MW).  The
     components share the energy equally so the sea's Hs is the spectrum's.
-    Not yet modelled: hull-side Froude-Krylov and wave-drift loads (so the DP works
-    against the current and the vessel's own motion only)."""
+    By default the waves act on the bottom panels only, as in the thesis; the hull-side
+    Froude-Krylov loads (`vessel.side_loads`) and the slowly varying wave drift force
+    (`vessel.drift_loads`, Newman's approximation) are options."""
     from .waves import Sea
     sea = Sea(hs=hs, tp=tp, gamma=gamma, nw=nw, seed=seed, heading=0.0, t_up=t_up, t_dwn=t_dwn,
               discretisation="equal_energy", random_frequency=True)

@@ -1,4 +1,6 @@
-"""Plots of the thesis's chapter-6 figure types, drawn from :class:`osom.Results`.
+"""Plots of the thesis's figure types, drawn from :class:`osom.Results` (chapter 6:
+the hydraulic rigs; chapters 3-4: the vessel, its DP and the sea, from an
+:class:`osom.waves.Sea`).
 
     from osom import viz
     fig = viz.plot_cylinder(res, title="30 t, constant bulk modulus")
@@ -13,7 +15,8 @@ shows it once, as the cell's value or through ``display(fig)``); pass axes
 from ``plt.subplots`` to draw into a figure of your own.
 
 Axes use seconds and bar (pressures in osom are absolute Pa; they are shown
-as absolute bar), with a grid and a legend on every panel.
+as absolute bar), metres and degrees for the vessel, kN, kN m and kW for the
+DP, with a grid and a legend on every panel.
 """
 from __future__ import annotations
 
@@ -30,12 +33,14 @@ if TYPE_CHECKING:  # pragma: no cover
     from .results import Results
 
 __all__ = ["plot_cylinder", "plot_motor", "plot_relief", "plot_payload", "plot_bulk_modulus",
-           "plot_bulk_modulus_curve", "bulk_modulus", "beta_from_run", "save",
-           "P_LIMIT", "AIR_RATIOS"]
+           "plot_bulk_modulus_curve", "bulk_modulus", "beta_from_run", "plot_vessel_position",
+           "plot_vessel_attitude", "plot_dp", "plot_spectrum", "plot_wave_elevation", "save",
+           "P_LIMIT", "AIR_RATIOS", "DP_POWER_LIMIT"]
 
 BAR = 1e5                       # Pa per bar
 P_LIMIT = 150e5                 # Pa, the thesis's system pressure limit
 AIR_RATIOS = (0.0, 1e-4, 3e-4, 1e-3)   # n = V_gas / V_fluid of Figure 6.10
+DP_POWER_LIMIT = 3.5e6          # W, the thrusters' power saturation (Table 3.1)
 
 # signal names of the two actuator rigs: (motion, velocity, chamber A, chamber B)
 _ACTUATORS = {
@@ -289,6 +294,144 @@ def plot_bulk_modulus_curve(p=None, beta=None, title: str | None = None, ax=None
         ax.plot(pi / BAR, bi / 1e9, label=label, **line_kw)
     ax.set_xlabel("absolute pressure [bar]")
     _finish(ax, "bulk modulus [GPa]")
+    _title(fig, title)
+    return fig
+
+
+# -- vessel and DP (Figure 3.1, Figures 4.22-4.25 and 4.32-4.35) ------------------------------
+def _need(res: "Results", names: Sequence[str], what: str) -> None:
+    missing = [n for n in names if n not in res]
+    if missing:
+        raise ValueError(f"results of case {res.case!r} have no {missing[0]!r}: not {what}")
+
+
+def plot_vessel_position(res: "Results", title: str | None = None, axes=None,
+                         limit: float | None = None, limit_label: str | None = None) -> "Figure":
+    """Position of the body origin o_b (midship, centreline, calm waterline; the COG
+    when the CG offsets are zero), two panels: north N, east E and down D [m]
+    against time; the horizontal excursion sqrt(N^2 + E^2) [m] from the origin of
+    {n} (the start position and DP set point in osom's cases).  ``limit`` [m]
+    draws a dashed line on the excursion panel (for example a station-keeping
+    goal), labelled ``limit_label``."""
+    _need(res, ("vessel.N", "vessel.E", "vessel.D"), "a vessel run")
+    fig, (ax_p, ax_h) = _axes(axes, 2)
+    t = res.t
+    n, e, d = (np.asarray(res[f"vessel.{k}"], dtype=float) for k in "NED")
+    ax_p.plot(t, n, color="C0", lw=1.3, label="north N")
+    ax_p.plot(t, e, color="C1", lw=1.3, label="east E")
+    ax_p.plot(t, d, color="C2", lw=1.1, label="down D (heave)")
+    _finish(ax_p, "position of o_b [m]", ncol=3)
+    h = np.hypot(n, e)
+    ax_h.plot(t, h, color="C3", lw=1.3, label=f"√(N² + E²), max {h.max():.2f} m")
+    if limit is not None:
+        ax_h.axhline(limit, color="k", ls="--", lw=1.0, label=limit_label or f"{limit:g} m")
+    ax_h.set_ylim(bottom=0.0)
+    _finish(ax_h, "horizontal excursion [m]")
+    ax_h.set_xlabel("time [s]")
+    _title(fig, title)
+    return fig
+
+
+def plot_vessel_attitude(res: "Results", title: str | None = None, axes=None) -> "Figure":
+    """Roll phi, pitch theta and yaw psi [deg] against time, three panels; the yaw
+    panel also shows the DP's heading reference (dashed) when the run has a DP."""
+    _need(res, ("vessel.phi", "vessel.theta", "vessel.psi"), "a vessel run")
+    fig, axs = _axes(axes, 3)
+    t = res.t
+    for ax, (k, label, c) in zip(axs, (("phi", "roll φ", "C0"), ("theta", "pitch θ", "C1"),
+                                      ("psi", "yaw ψ", "C2"))):
+        y = np.degrees(np.asarray(res[f"vessel.{k}"], dtype=float))
+        ax.plot(t, y, color=c, lw=1.3, label=label)
+        if k == "psi" and "dp.psi_d" in res:
+            ax.plot(t, np.degrees(res["dp.psi_d"]), color="k", lw=1.0, ls="--", label="DP reference ψ_d")
+        _finish(ax, f"{label.split()[0]} [deg]")
+    axs[-1].set_xlabel("time [s]")
+    _title(fig, title)
+    return fig
+
+
+def plot_dp(res: "Results", title: str | None = None, axes=None,
+            power_limit: float | None = DP_POWER_LIMIT) -> "Figure":
+    """The DP's commanded (PID, dashed) against delivered (thrusters, solid) surge
+    force X [kN], sway force Y [kN] and yaw moment N [kN m], and the thrusters'
+    total power [kW] with the power limit (default 3.5 MW, Table 3.1) dashed."""
+    _need(res, ("dp.x_cmd", "dp.x_thr", "dp.y_cmd", "dp.y_thr", "dp.n_cmd", "dp.n_thr", "dp.power"),
+          "a run with DP")
+    fig, (ax_x, ax_y, ax_n, ax_w) = _axes(axes, 4)
+    t = res.t
+    for ax, k, name, unit in ((ax_x, "x", "surge force X", "kN"), (ax_y, "y", "sway force Y", "kN"),
+                              (ax_n, "n", "yaw moment N", "kN m")):
+        ax.plot(t, np.asarray(res[f"dp.{k}_cmd"]) / 1e3, color="0.45", lw=1.0, ls="--", label="commanded")
+        ax.plot(t, np.asarray(res[f"dp.{k}_thr"]) / 1e3, color="C0", lw=1.3, label="delivered")
+        _finish(ax, f"{name} [{unit}]", ncol=2)
+    ax_w.plot(t, np.asarray(res["dp.power"]) / 1e3, color="C3", lw=1.3, label="total power")
+    if power_limit is not None:
+        ax_w.axhline(power_limit / 1e3, color="k", ls="--", lw=1.0,
+                     label=f"limit {power_limit / 1e6:g} MW")
+    ax_w.set_ylim(bottom=0.0)
+    _finish(ax_w, "thruster power [kW]")
+    ax_w.set_xlabel("time [s]")
+    _title(fig, title)
+    return fig
+
+
+def plot_spectrum(sea, title: str | None = None, axes=None, bins: int | None = None) -> "Figure":
+    """A sea's spectrum and its components, two panels sharing the frequency axis
+    ω [rad/s]: the spectrum S(ω) [m² s/rad] over and a little beyond the
+    discretised band, with the components' energy per frequency bin, Σ a²/2 / Δω
+    over ``bins`` equal bins of the band (default about one per three
+    components), as bars; and each component's amplitude a [m] at its frequency."""
+    comp = sea.components
+    w, a = comp["omega"], comp["amplitude"]
+    if w.size == 0:
+        raise ValueError("the sea has no components")
+    band = sea.band or (float(w.min()), float(w.max()))
+    fig, (ax_s, ax_a) = _axes(axes, 2)
+    nb = max(1, len(w) // 3) if bins is None else int(bins)
+    if nb < 1:
+        raise ValueError(f"bins = {bins} is out of range: allowed [1, inf)")
+    edges = np.linspace(band[0], band[1], nb + 1)
+    energy, _ = np.histogram(w, bins=edges, weights=0.5 * a ** 2)
+    dw = np.diff(edges)
+    ax_s.bar(edges[:-1], energy / dw, width=dw, align="edge", color="C0", alpha=0.35, edgecolor="C0",
+             lw=0.6, label=f"components: Σ a²/2 / Δω ({nb} bins), Hs {sea.hs_components():.2f} m")
+    try:
+        lo, hi = band
+        wg = np.linspace(max(0.0, lo - 0.25 * (hi - lo)), hi + 0.1 * (hi - lo), 600)
+        hs_s = sea.hs_spectrum()
+        ax_s.plot(wg, sea.spectrum(wg), color="C3", lw=1.6,
+                  label="spectrum S(ω)" + (f", Hs {hs_s:.2f} m over the band" if hs_s else ""))
+        for x in band:
+            ax_s.axvline(x, color="0.5", ls=":", lw=1.0)
+    except ValueError:                       # a sea built from components has no spectrum
+        pass
+    _finish(ax_s, "S(ω) [m² s/rad]")
+    ax_a.vlines(w, 0.0, a, color="C0", lw=1.0)
+    ax_a.plot(w, a, "o", color="C0", ms=3, label=f"{len(w)} components")
+    ax_a.set_ylim(bottom=0.0)
+    _finish(ax_a, "amplitude a [m]")
+    ax_a.set_xlabel("ω [rad/s]")
+    _title(fig, title)
+    return fig
+
+
+def plot_wave_elevation(sea, x: float = 0.0, y: float = 0.0, t=None, title: str | None = None,
+                        ax=None) -> "Figure":
+    """Surface elevation η [m] (positive up) of a sea at the point (x, y) [m, NED]
+    against time [s], with ±Hs/2 of the components (= ±2 σ) dashed.  ``t``:
+    the times [s], default 0..180 s every 0.1 s."""
+    t = np.arange(0.0, 180.0 + 1e-9, 0.1) if t is None else np.asarray(t, dtype=float).ravel()
+    eta = np.asarray(sea.elevation(float(x), float(y), t), dtype=float).ravel()
+    fig, (ax,) = _axes(ax, 1, figsize=(8.0, 3.5))
+    ax.plot(t, eta, color="C0", lw=1.2, label=f"η at (x, y) = ({float(x):g}, {float(y):g}) m")
+    hs = sea.hs_components()
+    ax.axhline(hs / 2, color="k", ls="--", lw=0.9, label=f"±Hs/2 = ±{hs / 2:.2f} m")
+    ax.axhline(-hs / 2, color="k", ls="--", lw=0.9)
+    ax.axhline(0.0, color="0.6", lw=0.7)
+    top = 1.4 * max(hs / 2, float(np.max(np.abs(eta))) if eta.size else 0.0, 1e-9)
+    ax.set_ylim(-top, top)                   # room for the legend above the record
+    ax.set_xlabel("time [s]")
+    _finish(ax, "elevation η [m]", loc="upper right", ncol=2)
     _title(fig, title)
     return fig
 

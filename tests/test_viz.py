@@ -169,3 +169,110 @@ def test_axes_argument_and_save(cyl, tmp_path):
     out = viz.save(viz.plot_cylinder(cyl[True]), tmp_path / "a" / "b" / "fig.png")
     assert out.exists() and out.stat().st_size > 1000
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# -- vessel, DP and sea (short runs: 20 s) -------------------------------------------------
+T_VESSEL = 20.0
+
+
+@pytest.fixture(scope="module")
+def vessel_dp():
+    """Case 1.1 (heading 0.2 rad, waves travelling north) on DP, 20 s."""
+    case = osom.cases.visualization_case("1.1", t_end=T_VESSEL)
+    return case, osom.Simulator(case).run(T_VESSEL, 0.1)
+
+
+@pytest.fixture(scope="module")
+def vessel_free():
+    """The vessel without DP (drifting with the current), 20 s."""
+    case = osom.cases.vessel_in_waves(t_end=T_VESSEL)
+    return osom.Simulator(case).run(T_VESSEL, 0.1)
+
+
+def test_plot_vessel_position(vessel_dp, vessel_free):
+    _, res = vessel_dp
+    fig = viz.plot_vessel_position(res, title="case 1.1", limit=0.5, limit_label="thesis: 0.5 m")
+    assert _check(fig, 2, ["m", "m"]) == "time [s]"
+    assert fig._suptitle.get_text() == "case 1.1"
+    n, e, d = (fig.axes[0].get_lines()[i].get_ydata() for i in range(3))
+    np.testing.assert_array_equal(n, res["vessel.N"])
+    np.testing.assert_array_equal(d, res["vessel.D"])
+    h, limit = fig.axes[1].get_lines()
+    np.testing.assert_allclose(h.get_ydata(), np.hypot(res["vessel.N"], res["vessel.E"]))
+    assert np.allclose(limit.get_ydata(), 0.5) and limit.get_label() == "thesis: 0.5 m"
+    # a run without DP plots too
+    assert _check(viz.plot_vessel_position(vessel_free), 2, ["m", "m"]) == "time [s]"
+
+
+def test_plot_vessel_attitude(vessel_dp, vessel_free):
+    _, res = vessel_dp
+    fig = viz.plot_vessel_attitude(res)
+    assert _check(fig, 3, ["deg", "deg", "deg"]) == "time [s]"
+    yaw = fig.axes[2].get_lines()
+    assert [ln.get_label() for ln in yaw] == ["yaw ψ", "DP reference ψ_d"]
+    # degrees: case 1.1 starts at 0.2 rad = 11.46 deg and holds it
+    assert yaw[0].get_ydata()[0] == pytest.approx(np.degrees(0.2))
+    np.testing.assert_allclose(fig.axes[0].get_lines()[0].get_ydata(), np.degrees(res["vessel.phi"]))
+    fig = viz.plot_vessel_attitude(vessel_free)                 # no DP: no reference line
+    assert len(fig.axes[2].get_lines()) == 1
+
+
+def test_vessel_plots_refuse_other_runs(cyl, vessel_free):
+    with pytest.raises(ValueError, match="vessel"):
+        viz.plot_vessel_position(cyl[False])
+    with pytest.raises(ValueError, match="vessel"):
+        viz.plot_vessel_attitude(cyl[False])
+    with pytest.raises(ValueError, match="DP"):
+        viz.plot_dp(vessel_free)
+
+
+def test_plot_dp(vessel_dp):
+    _, res = vessel_dp
+    fig = viz.plot_dp(res)
+    assert _check(fig, 4, ["kN", "kN", "kN m", "kW"]) == "time [s]"
+    for ax, k in zip(fig.axes[:3], "xyn"):
+        cmd, thr = ax.get_lines()
+        assert (cmd.get_label(), thr.get_label()) == ("commanded", "delivered")
+        np.testing.assert_allclose(cmd.get_ydata(), res[f"dp.{k}_cmd"] / 1e3)
+        np.testing.assert_allclose(thr.get_ydata(), res[f"dp.{k}_thr"] / 1e3)
+    power, limit = fig.axes[3].get_lines()
+    np.testing.assert_allclose(power.get_ydata(), res["dp.power"] / 1e3)
+    assert np.allclose(limit.get_ydata(), 3500.0)               # Table 3.1: 3.5 MW in kW
+    assert len(viz.plot_dp(res, power_limit=None).axes[3].get_lines()) == 1
+
+
+def test_plot_spectrum(vessel_dp):
+    case, _ = vessel_dp
+    sea = case.sea
+    fig = viz.plot_spectrum(sea, title="JONSWAP")
+    assert _check(fig, 2, ["m² s/rad", "m"]) == "ω [rad/s]"
+    ax_s, ax_a = fig.axes
+    # the bars are the components' energy per bin: their area is the components' m0
+    bars = ax_s.patches
+    assert len(bars) == len(sea) // 3
+    area = sum(b.get_width() * b.get_height() for b in bars)
+    assert area == pytest.approx(sea.m0_components(), rel=1e-12)
+    (curve,) = ax_s.get_lines()[:1]
+    np.testing.assert_allclose(curve.get_ydata(), sea.spectrum(curve.get_xdata()))
+    np.testing.assert_array_equal(ax_a.get_lines()[0].get_ydata(), sea.components["amplitude"])
+    assert len(viz.plot_spectrum(sea, bins=5).axes[0].patches) == 5
+    # a sea built from components has no spectrum: only the bars and the components
+    own = osom.waves.Sea.from_components([0.5, 0.8, 1.1], [0.5, 1.0, 0.3], [0.0, 1.0, 2.0])
+    fig = viz.plot_spectrum(own)
+    assert _check(fig, 2, ["m² s/rad", "m"]) == "ω [rad/s]"
+    assert not fig.axes[0].get_lines()
+
+
+def test_plot_wave_elevation(vessel_dp):
+    case, _ = vessel_dp
+    sea = case.sea
+    t = np.arange(0.0, T_VESSEL, 0.1)
+    fig = viz.plot_wave_elevation(sea, 10.0, -5.0, t)
+    assert _check(fig, 1, ["m"]) == "time [s]"
+    eta = fig.axes[0].get_lines()[0]
+    np.testing.assert_array_equal(eta.get_xdata(), t)
+    np.testing.assert_allclose(eta.get_ydata(), sea.elevation(10.0, -5.0, t))
+    assert "(10, -5) m" in eta.get_label()
+    hs = [ln for ln in fig.axes[0].get_lines() if ln.get_label().startswith("±Hs/2")]
+    assert hs and np.allclose(hs[0].get_ydata(), sea.hs_components() / 2)
+    assert len(viz.plot_wave_elevation(sea).axes[0].get_lines()[0].get_xdata()) == 1801   # 0..180 s
