@@ -58,6 +58,16 @@ def _summary(case, res) -> dict:
             s[f"{name} max [bar g]"] = g(name, lambda v: (v.max() - 1e5) / 1e5)
         if name.endswith(("relief.volume", "pump.volume")):
             s[f"{name} [m^3]"] = g(name, lambda v: v[-1])
+    if "vessel.N" in res:
+        import numpy as np
+        s["vessel horizontal excursion max [m]"] = float(np.hypot(res["vessel.N"] - res["vessel.N"][0],
+                                                                  res["vessel.E"] - res["vessel.E"][0]).max())
+        s["vessel heading deviation max [deg]"] = float(np.degrees(np.abs(res["vessel.psi"] - res["vessel.psi"][0]).max()))
+        s["vessel heave std [m]"] = float(np.std(res["vessel.D"]))
+        s["vessel roll std [deg]"] = float(np.degrees(np.std(res["vessel.phi"])))
+        s["vessel pitch std [deg]"] = float(np.degrees(np.std(res["vessel.theta"])))
+        if "dp.power" in res:
+            s["DP power max [kW]"] = float(res["dp.power"].max() / 1e3)
     return s
 
 
@@ -73,6 +83,11 @@ def _plots(case, res, folder: Path) -> list:
     if "relief.p_in" in res and "cylinder.x" not in res and "motor.theta" not in res:
         files.append(viz.save(viz.plot_relief({case.name: res}, title=case.description),
                               folder / f"{case.name}_relief.png"))
+    if "vessel.N" in res:
+        files.append(viz.save(viz.plot_vessel_position(res), folder / f"{case.name}_position.png"))
+        files.append(viz.save(viz.plot_vessel_attitude(res), folder / f"{case.name}_attitude.png"))
+        if "dp.power" in res:
+            files.append(viz.save(viz.plot_dp(res), folder / f"{case.name}_dp.png"))
     if "line.p" in res and "relief.p_in" not in res:
         import matplotlib.pyplot as plt
         fig, ax = plt.subplots(figsize=(7, 3.5))

@@ -224,3 +224,20 @@ def test_component_name_table_exposed():
             "cylinder", "motor", "pipe", "controller"} <= set(types)
     p = {q["name"]: q for q in types["cylinder"]["params"]}
     assert p["d_piston"]["unit"] == "m" and p["d_piston"]["lo_open"]
+
+
+def test_cli_run_writes_results_summary_and_plots(tmp_path):
+    """`osom run` prints a summary, and writes the CSV, the JSON summary and the plots (the
+    README's main command, on a short run)."""
+    import json
+    from osom.cli import main
+    assert main(["run", "osom_vessel", "--t-end", "20", "--out", str(tmp_path)]) == 0
+    summary = json.loads((tmp_path / "osom_vessel_summary.json").read_text())
+    assert summary["vessel horizontal excursion max [m]"] < 1.0
+    assert (tmp_path / "osom_vessel.csv").stat().st_size > 1000
+    assert {p.name for p in (tmp_path / "plots").iterdir()} == {
+        "osom_vessel_position.png", "osom_vessel_attitude.png", "osom_vessel_dp.png"}
+    assert main(["run", "single_cylinder", "--t-end", "12", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "plots" / "single_cylinder_cylinder.png").exists()
+    assert main(["run", "single_cylinder", "--set", "lod=3", "--out", str(tmp_path)]) == 2
+    assert main(["run", "single_cylinder", "--set", "load=-5", "--out", str(tmp_path)]) == 2
