@@ -5,7 +5,7 @@
 #   1. configure and build build-asan/ with -DOSOM_SANITIZE=ON -DOSOM_C_TESTS=ON
 #      -DOSOM_PYTHON=ON (the C unit tests and a sanitized _core extension);
 #   2. run the C unit test binaries (csrc/tests/test_core.c, test_vessel.c,
-#      test_dp.c) with leak detection on, each required to end with
+#      test_dp.c, test_crane.c, test_wire.c) with leak detection on, each required to end with
 #      'N passed, 0 failed';
 #   3. run tests/test_extension_asan.py against the sanitized extension, loaded
 #      from a temporary copy of the osom package (the working tree's own
@@ -38,14 +38,17 @@ cmake --build "$BUILD" -j"$JOBS"
 shopt -s nullglob
 cores=("$BUILD"/_core*.so)
 shopt -u nullglob
-if [ "${#cores[@]}" -ne 1 ] || [ ! -x "$BUILD/test_core" ] || [ ! -x "$BUILD/test_vessel" ] || [ ! -x "$BUILD/test_dp" ]; then
-  echo "asan: expected exactly one $BUILD/_core*.so, $BUILD/test_core, $BUILD/test_vessel and $BUILD/test_dp" >&2
+C_TESTS="test_core test_vessel test_dp test_crane test_wire"
+missing=""
+for t in $C_TESTS; do [ -x "$BUILD/$t" ] || missing="$missing $t"; done
+if [ "${#cores[@]}" -ne 1 ] || [ -n "$missing" ]; then
+  echo "asan: expected exactly one $BUILD/_core*.so and the C tests ($C_TESTS); missing:$missing" >&2
   exit 1
 fi
 CORE_SO=${cores[0]}
 
 # ---- 2. C unit tests, leaks on ----------------------------------------------------------
-for t in test_core test_vessel test_dp; do
+for t in $C_TESTS; do
   say "C unit tests ($t) with LeakSanitizer"
   LOG="$BUILD/$t.log"
   set +e

@@ -81,53 +81,62 @@ void osom_mat6_mulv(const double A[36], const double x[6], double y[6])
     }
 }
 
-int osom_mat6_chol(const double A[36], double L[36])
+int osom_chol(const double *A, int n, double *L)
 {
-    for (int k = 0; k < 36; k++)
+    for (int k = 0; k < n * n; k++)
         L[k] = 0.0;
-    for (int j = 0; j < 6; j++) {
-        double d = A[6 * j + j];
+    for (int j = 0; j < n; j++) {
+        double d = A[n * j + j];
         for (int k = 0; k < j; k++)
-            d -= L[6 * j + k] * L[6 * j + k];
+            d -= L[n * j + k] * L[n * j + k];
         if (!(d > 0.0) || !isfinite(d))            /* not positive definite */
             return -1;
         const double ljj = sqrt(d);
-        L[6 * j + j] = ljj;
-        for (int i = j + 1; i < 6; i++) {
-            double s = A[6 * i + j];
+        L[n * j + j] = ljj;
+        for (int i = j + 1; i < n; i++) {
+            double s = A[n * i + j];
             for (int k = 0; k < j; k++)
-                s -= L[6 * i + k] * L[6 * j + k];
-            L[6 * i + j] = s / ljj;
+                s -= L[n * i + k] * L[n * j + k];
+            L[n * i + j] = s / ljj;
         }
     }
     return 0;
 }
 
-void osom_mat6_chol_solve(const double L[36], const double b[6], double x[6])
+void osom_chol_solve(const double *L, int n, const double *b, double *x)
 {
-    double y[6];
-    for (int i = 0; i < 6; i++) {                   /* L y = b */
+    double y[OSOM_CHOL_MAX];
+    for (int i = 0; i < n; i++) {                   /* L y = b */
         double s = b[i];
         for (int k = 0; k < i; k++)
-            s -= L[6 * i + k] * y[k];
-        y[i] = s / L[6 * i + i];
+            s -= L[n * i + k] * y[k];
+        y[i] = s / L[n * i + i];
     }
-    for (int i = 5; i >= 0; i--) {                  /* L^T x = y */
+    for (int i = n - 1; i >= 0; i--) {              /* L^T x = y */
         double s = y[i];
-        for (int k = i + 1; k < 6; k++)
-            s -= L[6 * k + i] * x[k];
-        x[i] = s / L[6 * i + i];
+        for (int k = i + 1; k < n; k++)
+            s -= L[n * k + i] * x[k];
+        x[i] = s / L[n * i + i];
     }
 }
+
+int osom_solve_spd(const double *A, int n, const double *b, double *x, double *L)
+{
+    if (n > OSOM_CHOL_MAX || osom_chol(A, n, L) != 0) {
+        for (int i = 0; i < n; i++)
+            x[i] = 0.0;
+        return -1;
+    }
+    osom_chol_solve(L, n, b, x);
+    return 0;
+}
+
+int osom_mat6_chol(const double A[36], double L[36]) { return osom_chol(A, 6, L); }
+
+void osom_mat6_chol_solve(const double L[36], const double b[6], double x[6]) { osom_chol_solve(L, 6, b, x); }
 
 int osom_mat6_solve_spd(const double A[36], const double b[6], double x[6])
 {
     double L[36];
-    if (osom_mat6_chol(A, L) != 0) {
-        for (int i = 0; i < 6; i++)
-            x[i] = 0.0;
-        return -1;
-    }
-    osom_mat6_chol_solve(L, b, x);
-    return 0;
+    return osom_solve_spd(A, 6, b, x, L);
 }

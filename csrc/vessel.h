@@ -67,6 +67,14 @@ void osom_mat6_mulv(const double A[36], const double x[6], double y[6]);
 /* Cholesky A = L L^T of a symmetric 6x6 A (lower triangle read); L (6x6, upper part zeroed); -1 if A is not positive definite. */
 int osom_mat6_chol(const double A[36], double L[36]);
 
+/* The same for n x n (n <= OSOM_CHOL_MAX), row-major: Cholesky factor L (n*n), 0 or -1 if not SPD. */
+#define OSOM_CHOL_MAX 64
+int osom_chol(const double *A, int n, double *L);
+/* Solve L L^T x = b (n) with L from osom_chol; x may alias b. */
+void osom_chol_solve(const double *L, int n, const double *b, double *x);
+/* Solve A x = b (n) for SPD A using the work array L (n*n); -1 (x = 0) if not SPD or n too large. */
+int osom_solve_spd(const double *A, int n, const double *b, double *x, double *L);
+
 /* Solve L L^T x = b (6) with L from osom_mat6_chol; x may alias b. */
 void osom_mat6_chol_solve(const double L[36], const double b[6], double x[6]);
 
