@@ -201,24 +201,25 @@ static int finite_or_flag(osom_data *d, const double *v, int n)
     return 0;
 }
 
+/* the full right-hand side at the solver's y, gathered at n indices into out */
+static int rhs_gather(osom_data *d, sunrealtype t, N_Vector y, N_Vector out, const int *idx, int n)
+{
+    osom_rhs(d, t, full_state(d, y), d->k1, NULL);
+    double *v = N_VGetArrayPointer(out);
+    for (int i = 0; i < n; i++) v[i] = d->k1[idx[i]];
+    return finite_or_flag(d, v, n);
+}
+
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
     osom_data *d = ud;
-    const osom_model *m = d->m;
-    osom_rhs(d, t, full_state(d, y), d->k1, NULL);
-    double *dy = N_VGetArrayPointer(ydot);
-    for (int i = 0; i < m->ndyn; i++) dy[i] = d->k1[m->dyn_idx[i]];
-    return finite_or_flag(d, dy, m->ndyn);
+    return rhs_gather(d, t, y, ydot, d->m->dyn_idx, d->m->ndyn);
 }
 
 static int cv_rhsq(sunrealtype t, N_Vector y, N_Vector yqdot, void *ud)
 {
     osom_data *d = ud;
-    const osom_model *m = d->m;
-    osom_rhs(d, t, full_state(d, y), d->k1, NULL);
-    double *dq = N_VGetArrayPointer(yqdot);
-    for (int i = 0; i < m->nquad; i++) dq[i] = d->k1[m->quad_idx[i]];
-    return finite_or_flag(d, dq, m->nquad);
+    return rhs_gather(d, t, y, yqdot, d->m->quad_idx, d->m->nquad);
 }
 
 /* copy between d->y and the solver vectors */
