@@ -6,6 +6,7 @@
 
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 
 static int n_pass, n_fail;
@@ -47,6 +48,24 @@ static void close_check_(double a, double b, double rtol, double atol, const cha
 #define CHECK_CLOSE(a, b, rtol, atol, ...) close_check_((a), (b), (rtol), (atol), __FILE__, __LINE__, __VA_ARGS__)
 
 #define SECTION(name) (current = (name))
+
+/* ---- seeded random numbers (64-bit LCG, Knuth's MMIX constants) ------------
+ * Each test file may #define CHECK_SEED before including this header.        */
+#ifndef CHECK_SEED
+#define CHECK_SEED 0x9e3779b97f4a7c15ull
+#endif
+static uint64_t lcg = CHECK_SEED;
+
+/* uniform in [lo, hi) from the top 53 bits */
+static inline double urand(double lo, double hi)
+{
+    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * (double)(lcg >> 11) * (1.0 / 9007199254740992.0);
+}
+static inline void urand_vec(double *x, int n, double lo, double hi)
+{
+    for (int i = 0; i < n; i++) x[i] = urand(lo, hi);
+}
 
 /* print the closing line CI reads ("N passed, M failed") and give the exit status */
 static int check_summary(void)

@@ -26,19 +26,9 @@
 #define M_PI 3.14159265358979323846
 #endif
 
+#define CHECK_SEED 0x243f6a8885a308d3ull
 #include "check.h"
 
-/* ---- seeded random numbers (64-bit LCG, Knuth's MMIX constants) ------------ */
-static uint64_t lcg = 0x243f6a8885a308d3ull;
-static double urand(double lo, double hi)
-{
-    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
-    return lo + (hi - lo) * (double)(lcg >> 11) * (1.0 / 9007199254740992.0);
-}
-static void urand_vec(double *x, int n, double lo, double hi)
-{
-    for (int i = 0; i < n; i++) x[i] = urand(lo, hi);
-}
 static void rand_q(double q[3])
 {
     q[0] = urand(-M_PI, M_PI);

@@ -29,20 +29,11 @@
 #define M_PI 3.14159265358979323846
 #endif
 
+#define CHECK_SEED 0x2545f4914f6cdd1dull
 #include "check.h"
 
 #define DEG (M_PI / 180.0)
 
-/* ---- seeded random numbers (64-bit LCG, Knuth's MMIX constants) ------------ */
-
-static uint64_t lcg = 0x2545f4914f6cdd1dull;
-
-/* uniform in [lo, hi) from the top 53 bits */
-static double urand(double lo, double hi)
-{
-    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
-    return lo + (hi - lo) * (double)(lcg >> 11) * (1.0 / 9007199254740992.0);
-}
 
 /* ---- independent helpers --------------------------------------------------------- */
 

@@ -23,23 +23,10 @@
 #define M_PI 3.14159265358979323846
 #endif
 
+#define CHECK_SEED 0x9e3779b97f4a7c15ull
 #include "check.h"
 
 
-/* ---- seeded random numbers (64-bit LCG, Knuth's MMIX constants) ------------ */
-
-static uint64_t lcg = 0x9e3779b97f4a7c15ull;
-
-/* uniform in [lo, hi) from the top 53 bits */
-static double urand(double lo, double hi)
-{
-    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
-    return lo + (hi - lo) * (double)(lcg >> 11) * (1.0 / 9007199254740992.0);
-}
-static void urand_vec(double *x, int n, double lo, double hi)
-{
-    for (int i = 0; i < n; i++) x[i] = urand(lo, hi);
-}
 
 /* ---- independent reference algebra ------------------------------------------- */
 
