@@ -19,6 +19,7 @@
 #define OSOM_MAX_LINKS   8
 #define OSOM_MAX_ARRAY   16     /* longest array parameter (schedules)        */
 #define OSOM_ERRLEN      512
+#define OSOM_MAX_BREAKS  (8 * OSOM_MAX_ARRAY)   /* breakpoints one component may have */
 
 /* One parameter of a component type.  Array parameters (len > 1) occupy
  * 1 + len doubles in the parameter vector: [count, v0, v1, ...].           */
@@ -104,6 +105,17 @@ typedef struct {
     int  (*breaks)(const double *p, double *tb, int max);
     /* scratch doubles eval needs (panel points, ...); NULL = none */
     int  (*nwork)(const double *p);
+    /* states this instance uses, a prefix of the states table (at most nx);
+     * NULL = nx.  Lets one type carry a stated number of wire segments.    */
+    int  (*nstates)(const double *p);
+    /* rigid bodies for animation: names (a prefix of nbody_max used, count
+     * from nbodies(p), NULL = all), and their world poses in {n}: 12 doubles
+     * per body, R (body -> {n}, row-major 3x3) then the origin r (3).        */
+    int nbody_max; const char *const *bodies;
+    int  (*nbodies)(const double *p);
+    void (*poses)(const osom_io *io, double *pose);
+    /* checks against the model's sea (water depth, ...); NULL = none       */
+    int  (*check_sea)(const double *p, const struct osom_sea_s *sea, char *err, size_t n);
 } osom_comp_type;
 
 /* The registry: one table of every component type (names.c). */

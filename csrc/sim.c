@@ -57,12 +57,13 @@ static void free_names(char **v, int n)
 void osom_model_free(osom_model *m)
 {
     if (!m) return;
-    for (int c = 0; c < m->ncomp; c++) { free(m->comp[c].p); free(m->comp[c].x0); }
+    for (int c = 0; c < m->ncomp; c++) { free(m->comp[c].p); free(m->comp[c].x0); free(m->comp[c].x0_set); }
     free(m->comp);
     free(m->node);
     free_names(m->state_name, m->nstate);
     free_names(m->signal_name, m->nsignal);
     free_names(m->input_name, m->ninput);
+    free_names(m->body_name, m->nbody);
     free(m->state_unit); free(m->signal_unit); free(m->state_scale);
     free(m->state_quad); free(m->dyn_idx); free(m->quad_idx);
     free(m->y0); free(m->order); free(m->breaks);
@@ -210,8 +211,11 @@ int osom_model_add_comp(osom_model *m, const char *type, const char *name,
     int np = osom_param_size(T);
     c->p = calloc((size_t)(np ? np : 1), sizeof(double));
     c->x0 = calloc((size_t)(T->nx ? T->nx : 1), sizeof(double));
-    c->x0_set = 0;
-    if (!c->p || !c->x0) { free(c->p); free(c->x0); return fail(err, "out of memory%s%s", "", ""); }
+    c->x0_set = calloc((size_t)(T->nx ? T->nx : 1), 1);
+    if (!c->p || !c->x0 || !c->x0_set) {
+        free(c->p); free(c->x0); free(c->x0_set);
+        return fail(err, "out of memory%s%s", "", "");
+    }
     for (int i = 0; i < T->np; i++) {
         int off = osom_param_offset(T, i);
         if (T->params[i].len > 1) c->p[off] = 0.0;     /* empty array */
@@ -275,7 +279,7 @@ int osom_model_set_init(osom_model *m, int ci, const char *sname, double v, char
     if (!isfinite(v)) return fail(err, "initial %s of '%s' is not finite", sname, c->name);
     for (int k = 0; k < c->type->nx; k++)
         if (!strcmp(c->type->states[k].name, sname)) {
-            c->x0_set |= 1u << k;
+            c->x0_set[k] = 1;
             c->x0[k] = v;
             return 0;
         }
@@ -322,7 +326,7 @@ int osom_model_finalize(osom_model *m, char *err)
     for (int c = 0; c < m->ncomp; c++) {
         osom_comp *C = &m->comp[c];
         if (C->type->check) {
-            char msg[OSOM_ERRLEN];
+            char msg[OSOM_ERRLEN - 128];
             if (C->type->check(C->p, msg, sizeof msg)) {
                 if (err) snprintf(err, OSOM_ERRLEN, "%s '%s': %s", C->type->name, C->name, msg);
                 return -1;
@@ -346,6 +350,13 @@ int osom_model_finalize(osom_model *m, char *err)
             }
             C->link_out[j] = k;
         }
+        if (C->type->check_sea) {
+            char msg[OSOM_ERRLEN - 128];
+            if (C->type->check_sea(C->p, m->sea, msg, sizeof msg)) {
+                if (err) snprintf(err, OSOM_ERRLEN, "%s '%s': %s", C->type->name, C->name, msg);
+                return -1;
+            }
+        }
     }
     /* counts and offsets */
     int ns = 0, nsig = 0, nout = 0, nin = 0, nu = 0;
@@ -357,7 +368,10 @@ int osom_model_finalize(osom_model *m, char *err)
     }
     for (int c = 0; c < m->ncomp; c++) {
         osom_comp *C = &m->comp[c];
-        C->xoff = ns; ns += C->type->nx;
+        C->nx = C->type->nstates ? C->type->nstates(C->p) : C->type->nx;
+        C->nbody = !C->type->poses ? 0 : C->type->nbodies ? C->type->nbodies(C->p) : C->type->nbody_max;
+        C->bodyoff = m->nbody; m->nbody += C->nbody;
+        C->xoff = ns; ns += C->nx;
         C->sigoff = nsig; nsig += C->type->nsig;
         C->outoff = nout; nout += C->type->nout;
         C->inoff = nin; nin += C->nlinks * (C->type->link_width > 0 ? C->type->link_width : 1);
@@ -409,8 +423,12 @@ int osom_model_finalize(osom_model *m, char *err)
         const osom_comp_type *T = C->type;
         double *x0 = m->y0 + C->xoff;
         if (T->init) T->init(C->p, x0);
-        for (int k = 0; k < T->nx; k++) {
-            if (C->x0_set & (1u << k)) x0[k] = C->x0[k];
+        for (int k = C->nx; k < T->nx; k++)
+            if (C->x0_set[k])
+                return fail(err, "component '%s' has no state '%s' with these parameters", C->name,
+                            T->states[k].name);
+        for (int k = 0; k < C->nx; k++) {
+            if (C->x0_set[k]) x0[k] = C->x0[k];
             m->state_name[C->xoff + k] = join(C->name, T->states[k].name);
             m->state_unit[C->xoff + k] = T->states[k].unit;
             m->state_scale[C->xoff + k] = T->states[k].scale;
@@ -425,6 +443,15 @@ int osom_model_finalize(osom_model *m, char *err)
         for (int k = 0; k < T->nu; k++) {
             m->input_name[C->uoff + k] = join(C->name, T->inputs[k].name);
             nameok &= m->input_name[C->uoff + k] != NULL;
+        }
+    }
+    m->body_name = calloc((size_t)m->nbody + 1, sizeof(char *));
+    if (!m->body_name) return fail(err, "out of memory%s%s", "", "");
+    for (int c = 0; c < m->ncomp; c++) {
+        osom_comp *C = &m->comp[c];
+        for (int k = 0; k < C->nbody; k++) {
+            m->body_name[C->bodyoff + k] = join(C->name, C->type->bodies[k]);
+            nameok &= m->body_name[C->bodyoff + k] != NULL;
         }
     }
     if (!nameok) return fail(err, "out of memory%s%s", "", "");
@@ -446,14 +473,14 @@ int osom_model_finalize(osom_model *m, char *err)
     if (k != m->ncomp) return fail(err, "component level out of range%s%s", "", "");
     /* sorted unique breakpoints (times where inputs jump) */
     int nb = 0;
-    double tmp[OSOM_MAX_ARRAY];
+    double tmp[OSOM_MAX_BREAKS];
     for (int c = 0; c < m->ncomp; c++)
-        if (m->comp[c].type->breaks) nb += m->comp[c].type->breaks(m->comp[c].p, tmp, OSOM_MAX_ARRAY);
+        if (m->comp[c].type->breaks) nb += m->comp[c].type->breaks(m->comp[c].p, tmp, OSOM_MAX_BREAKS);
     m->breaks = calloc((size_t)nb + 1, sizeof(double));
     if (!m->breaks) return fail(err, "out of memory%s%s", "", "");
     nb = 0;
     for (int c = 0; c < m->ncomp; c++)
-        if (m->comp[c].type->breaks) nb += m->comp[c].type->breaks(m->comp[c].p, m->breaks + nb, OSOM_MAX_ARRAY);
+        if (m->comp[c].type->breaks) nb += m->comp[c].type->breaks(m->comp[c].p, m->breaks + nb, OSOM_MAX_BREAKS);
     qsort(m->breaks, (size_t)nb, sizeof(double), cmp_double);
     int u = 0;
     for (int i = 0; i < nb; i++)
@@ -480,6 +507,9 @@ int osom_model_find_input(const osom_model *m, const char *name)
         if (!strcmp(m->input_name[i], name)) return i;
     return -1;
 }
+
+int osom_model_nbody(const osom_model *m) { return m->nbody; }
+const char *osom_model_body_name(const osom_model *m, int i) { return m->body_name[i]; }
 
 /* ---- the right-hand side ------------------------------------------------ */
 
@@ -561,5 +591,17 @@ void osom_rhs(osom_data *d, double t, const double *y, double *dy, double *sig)
             sig[nd->sig] = V / cf;
             sig[nd->sig + 1] = V;
         }
+    }
+}
+
+void osom_poses(osom_data *d, double t, const double *y, double *pose)
+{
+    const osom_model *m = d->m;
+    node_pressures(d, y);
+    for (int c = 0; c < m->ncomp; c++) {
+        const osom_comp *C = &m->comp[c];
+        if (!C->nbody) continue;
+        setup_io(d, c, t, y, NULL, NULL);
+        C->type->poses(&d->io, pose + 12 * C->bodyoff);
     }
 }

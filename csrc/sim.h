@@ -103,6 +103,14 @@ int  osom_data_set_solver(osom_data *d, const osom_solver_opts *o, char *err);
  * the model, the inputs and d's scratch. */
 void osom_rhs(osom_data *d, double t, const double *y, double *dy, double *sig);
 
+/* Rigid bodies of the model (for animation): how many, their names
+ * ("component.body"), and their world poses at (t, y): 12 doubles each, R
+ * (body -> {n}, row-major) then the body origin in {n}.  Components without
+ * bodies contribute none.                                                   */
+int osom_model_nbody(const osom_model *m);
+const char *osom_model_body_name(const osom_model *m, int i);
+void osom_poses(osom_data *d, double t, const double *y, double *pose);
+
 /* Integrate from the current time to t_end, writing a row of
  * [t, states..., signals...] every dt_out into rec (room for max_rows rows,
  * the first row at the current time).  *nrows receives the rows written,

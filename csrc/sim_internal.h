@@ -25,7 +25,9 @@ typedef struct {
     int      link_out[OSOM_MAX_LINKS];  /* which output of each is read     */
     double  *p;                         /* parameter vector                 */
     double  *x0;                        /* initial-state overrides          */
-    unsigned x0_set;                    /* bit k: x0[k] given               */
+    unsigned char *x0_set;              /* x0_set[k]: x0[k] given            */
+    int      nx;                        /* states of this instance           */
+    int      nbody, bodyoff;            /* rigid bodies and their first index */
     int      xoff, sigoff, outoff, inoff, uoff, workoff;
 } osom_comp;
 
@@ -48,6 +50,8 @@ struct osom_model {
     int        nbreak;
     osom_sea  *sea;                /* the sea (owned), NULL for calm water   */
     int        nwork;              /* scratch doubles all components need    */
+    int        nbody;              /* rigid bodies (animation)               */
+    char     **body_name;
 };
 
 struct osom_data {

@@ -1035,7 +1035,16 @@ static void test_param_layout(void)
         CHECK(osom_comp_find(C->name) == C, "find %s", C->name);
         CHECK(C->eval != NULL, "%s has eval", C->name);
         CHECK(C->nports <= OSOM_MAX_PORTS && C->max_links <= OSOM_MAX_LINKS, "%s limits", C->name);
-        CHECK(C->nx < 32, "%s fits the x0_set mask", C->name);
+        {
+            /* the instance uses a prefix of the state table at the defaults */
+            static double pd[4096];
+            CHECK(osom_param_size(C) <= 4096, "%s parameter vector size", C->name);
+            for (int i = 0; i < C->np; i++)
+                pd[osom_param_offset(C, i)] = C->params[i].len > 1 ? 0.0 : C->params[i].def;
+            int nx = C->nstates ? C->nstates(pd) : C->nx;
+            CHECK(nx >= 0 && nx <= C->nx, "%s uses %d of its %d states", C->name, nx, C->nx);
+            if (C->poses) CHECK(C->bodies && C->nbody_max > 0, "%s names its bodies", C->name);
+        }
         for (int i = 0; i < C->np; i++) {
             const osom_param_spec *ps = &C->params[i];
             if (ps->len == 1)
