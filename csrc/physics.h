@@ -74,6 +74,19 @@ double osom_friction_at(const double *block, double v, double z, double *dz);
     {"friction_sigma0", "N/m", 1e8, 0, 1e15, 1, 1, "LuGre bristle stiffness"}, \
     {"friction_sigma1", "N s/m", 1e4, 0, 1e12, 0, 1, "LuGre bristle damping"}
 
+/* The same block for a rotary joint, names prefixed by the string literal
+ * `prefix` ("slew_friction" gives "slew_friction_model", ...), torque units. */
+#define OSOM_JOINT_FRICTION_PARAMS(prefix, fc_def, b_def) \
+    {prefix "_model", "-", 2, 0, 4, 0, 1, "0 none, 1 Coulomb, 2 viscous, 3 Stribeck, 4 LuGre"}, \
+    {prefix "_fc", "N m", fc_def, 0, 1e12, 0, 1, "Coulomb friction torque"}, \
+    {prefix "_fs", "N m", 1.5 * (fc_def), 0, 1e12, 0, 1, "static (breakaway) friction torque"}, \
+    {prefix "_vs", "rad/s", 0.01, 0, 1e6, 1, 1, "Stribeck angular velocity"}, \
+    {prefix "_b", "N m s/rad", b_def, 0, 1e12, 0, 1, "viscous coefficient"}, \
+    {prefix "_delta", "-", 1.0, 0, 5, 1, 1, "viscous exponent"}, \
+    {prefix "_v_eps", "rad/s", 1e-3, 0, 1e3, 1, 1, "angular velocity that smooths sign(w)"}, \
+    {prefix "_sigma0", "N m/rad", 1e8, 0, 1e15, 1, 1, "LuGre bristle stiffness"}, \
+    {prefix "_sigma1", "N m s/rad", 1e4, 0, 1e12, 0, 1, "LuGre bristle damping"}
+
 /* control.c -------------------------------------------------------------- */
 
 /* Piecewise reference schedule: n breakpoints (t_i, x_i); mode 0 holds x_i

@@ -30,57 +30,11 @@
 #include "physics.h"
 #include "vessel.h"
 #include "waves.h"
+#include "vessel_type.h"
 
-enum { V_M, V_L, V_B, V_CB, V_CW, V_GMT, V_GML, V_RXX, V_RYY, V_RZZ, V_XG, V_YG, V_ZG,
-       V_A11, V_A22, V_A33, V_A44, V_A55, V_A66, V_ZH, V_ZR, V_ZP, V_TSU, V_TSW, V_TYW,
-       V_CDX, V_CDY, V_RHO, V_UC, V_DIRC, V_NI, V_NJ, V_WAVES, V_PANELSUM, V_SIDES, V_NK, V_DRIFT, V_CDRIFT, V_NP };
 
-static const osom_param_spec vessel_params[] = {
-    {"mass", "kg", 2350e3, 0, 1e10, 1, 1, "displacement mass (Table 3.1: 2350 t)"},
-    {"length", "m", 107.0, 0, 1e4, 1, 1, "hull length (Table 3.1)"},
-    {"beam", "m", 22.0, 0, 1e4, 1, 1, "hull beam (Table 3.1)"},
-    {"block_coeff", "-", 0.7, 0, 1, 1, 1, "block coefficient C_b: draft T = m / (rho C_b L B)"},
-    {"waterplane_coeff", "-", 0.85, 0, 1, 1, 1, "waterplane coefficient C_w: A_wp = C_w L B"},
-    {"gm_t", "m", 3.0, 0, 1e3, 1, 1, "transverse metacentric height"},
-    {"gm_l", "m", 400.0, 0, 1e5, 1, 1, "longitudinal metacentric height"},
-    {"r_xx", "m", 7.7, 0, 1e3, 1, 1, "roll radius of gyration (0.35 B)"},
-    {"r_yy", "m", 26.75, 0, 1e4, 1, 1, "pitch radius of gyration (0.25 L)"},
-    {"r_zz", "m", 26.75, 0, 1e4, 1, 1, "yaw radius of gyration (0.25 L)"},
-    {"x_g", "m", 0.0, -1e4, 1e4, 0, 1, "CG from o_b, forward"},
-    {"y_g", "m", 0.0, -1e4, 1e4, 0, 1, "CG from o_b, to starboard"},
-    {"z_g", "m", 0.0, -1e4, 1e4, 0, 1, "CG from o_b, down"},
-    {"a11", "-", 0.05, 0, 100, 0, 1, "surge added mass / mass"},
-    {"a22", "-", 0.5, 0, 100, 0, 1, "sway added mass / mass"},
-    {"a33", "-", 1.0, 0, 100, 0, 1, "heave added mass / mass"},
-    {"a44", "-", 0.3, 0, 100, 0, 1, "roll added inertia / roll inertia"},
-    {"a55", "-", 1.0, 0, 100, 0, 1, "pitch added inertia / pitch inertia"},
-    {"a66", "-", 0.5, 0, 100, 0, 1, "yaw added inertia / yaw inertia"},
-    {"zeta_heave", "-", 0.1, 0, 10, 0, 1, "linear heave damping, fraction of critical"},
-    {"zeta_roll", "-", 0.05, 0, 10, 0, 1, "linear roll damping, fraction of critical"},
-    {"zeta_pitch", "-", 0.1, 0, 10, 0, 1, "linear pitch damping, fraction of critical"},
-    {"t_surge", "s", 100.0, 0, INFINITY, 1, 1, "surge damping time constant (m + A11) / D11 (inf: none)"},
-    {"t_sway", "s", 50.0, 0, INFINITY, 1, 1, "sway damping time constant"},
-    {"t_yaw", "s", 50.0, 0, INFINITY, 1, 1, "yaw damping time constant"},
-    {"cd_x", "-", 0.5, 0, 100, 0, 1, "surge drag coefficient on B T (eq. 4.11)"},
-    {"cd_y", "-", 1.0, 0, 100, 0, 1, "sway drag coefficient on L T (and yaw, integrated)"},
-    {"rho_water", "kg/m^3", 1025.0, 0, 1e5, 1, 1, "sea water density"},
-    {"current_speed", "m/s", 0.0, 0, 100, 0, 1, "current speed"},
-    {"current_dir", "rad", 0.0, -1e3, 1e3, 0, 1, "current direction, going-to, from north to east"},
-    {"panels_x", "-", 20, 1, 1000, 0, 1, "bottom panels along the hull (ni)"},
-    {"panels_y", "-", 8, 1, 1000, 0, 1, "bottom panels across the hull (nj)"},
-    {"wave_loads", "-", 1, 0, 1, 0, 1, "1: integrate the sea's pressure over the bottom"},
-    {"panel_sum", "-", 0, 0, 1, 0, 1, "0: factorised sums with dry-panel correction, 1: point by point (same result)"},
-    {"side_loads", "-", 0, 0, 1, 0, 1, "1: also the hull sides and ends (surge, sway, yaw Froude-Krylov)"},
-    {"panels_z", "-", 4, 1, 1000, 0, 1, "side panels over the draft"},
-    {"drift_loads", "-", 0, 0, 1, 0, 1, "1: slowly varying wave drift force (Newman's approximation)"},
-    {"drift_coeff", "-", 0.5, 0, 1, 0, 1, "drift coefficient: squared reflection coefficient of the hull"},
-};
-static const osom_var_spec vessel_states[] = {
-    {"N", "m", 1.0}, {"E", "m", 1.0}, {"D", "m", 1e-1},
-    {"phi", "rad", 1e-2}, {"theta", "rad", 1e-2}, {"psi", "rad", 1e-2},
-    {"u", "m/s", 1e-2}, {"v", "m/s", 1e-2}, {"w", "m/s", 1e-2},
-    {"p", "rad/s", 1e-3}, {"q", "rad/s", 1e-3}, {"r", "rad/s", 1e-3},
-};
+static const osom_param_spec vessel_params[] = { OSOM_VESSEL_PARAM_ENTRIES };
+static const osom_var_spec vessel_states[] = { OSOM_VESSEL_STATE_ENTRIES };
 static const osom_var_spec vessel_signals[] = {
     {"fx_wave", "N", 1e3}, {"fy_wave", "N", 1e3}, {"fz_wave", "N", 1e3},
     {"mx_wave", "N m", 1e3}, {"my_wave", "N m", 1e3}, {"mz_wave", "N m", 1e3},
@@ -88,15 +42,8 @@ static const osom_var_spec vessel_signals[] = {
     {"sea_elevation", "m", 1.0}, {"draft", "m", 1.0},
     {"kinetic_energy", "J", 1e3}, {"potential_energy", "J", 1e3},
 };
-static const osom_var_spec vessel_outs[] = {
-    {"N", "m", 1.0}, {"E", "m", 1.0}, {"D", "m", 1.0}, {"phi", "rad", 1.0}, {"theta", "rad", 1.0},
-    {"psi", "rad", 1.0}, {"u", "m/s", 1.0}, {"v", "m/s", 1.0}, {"w", "m/s", 1.0},
-    {"p", "rad/s", 1.0}, {"q", "rad/s", 1.0}, {"r", "rad/s", 1.0},
-};
-static const osom_var_spec vessel_inputs[] = {
-    {"fx", "N", 1e3}, {"fy", "N", 1e3}, {"fz", "N", 1e3},
-    {"mx", "N m", 1e3}, {"my", "N m", 1e3}, {"mz", "N m", 1e3},
-};
+static const osom_var_spec vessel_outs[] = { OSOM_VESSEL_OUT_ENTRIES };
+static const osom_var_spec vessel_inputs[] = { OSOM_VESSEL_INPUT_ENTRIES };
 
 static double draft(const double *p) { return p[V_M] / (p[V_RHO] * p[V_CB] * p[V_L] * p[V_B]); }
 
@@ -140,7 +87,7 @@ void osom_vessel_from_params(const double *p, osom_vessel_par *v)
     v->d_q[5] = 0.5 * p[V_RHO] * p[V_CDY] * T * L * L * L * L / 32.0;
 }
 
-static int vessel_check(const double *p, char *err, size_t n)
+int osom_vessel_type_check(const double *p, char *err, size_t n)
 {
     if (p[V_NI] != floor(p[V_NI]) || p[V_NJ] != floor(p[V_NJ])) {
         snprintf(err, n, "panels_x and panels_y must be whole numbers (got %g, %g)", p[V_NI], p[V_NJ]);
@@ -153,7 +100,7 @@ static int vessel_check(const double *p, char *err, size_t n)
 
 static int side_count(const double *p) { return 2 * ((int)p[V_NI] + (int)p[V_NJ]) * (int)p[V_NK]; }
 
-static int vessel_nwork(const double *p)
+int osom_vessel_type_nwork(const double *p)
 {
     int n = (int)p[V_NI] * (int)p[V_NJ], m = side_count(p);
     return 4 * (n > m ? n : m);
@@ -359,22 +306,33 @@ static void drift_loads(const osom_io *io, const double *eta, double fb[2])
     fb[1] = F * sin(mean);
 }
 
-static void vessel_eval(osom_io *io)
+void osom_vessel_type_rhs(const osom_io *io, const osom_vessel_par *v, const double eta[6],
+                          const double nu[6], double f[6], double tw[6], double fd[2])
 {
-    const double *p = io->p, *eta = io->x, *nu = io->x + 6;
-    osom_vessel_par v;
-    osom_vessel_from_params(p, &v);
-    double tw[6] = {0, 0, 0, 0, 0, 0}, fd[2] = {0, 0};
+    const double *p = io->p;
+    for (int i = 0; i < 6; i++) tw[i] = 0.0;
+    fd[0] = fd[1] = 0.0;
     if (io->sea && p[V_WAVES] != 0.0) wave_loads(io, eta, tw);
     if (io->sea && p[V_DRIFT] != 0.0) drift_loads(io, eta, fd);
-    double tau[6], nu_c[6], f[6];
+    double tau[6], nu_c[6];
     for (int i = 0; i < 6; i++) tau[i] = tw[i] + io->u[i];
     tau[0] += fd[0];
     tau[1] += fd[1];
     for (int j = 0; j + 6 <= io->nin; j += 6)          /* linked force providers (DP) */
         for (int i = 0; i < 6; i++) tau[i] += io->in[j + i];
     osom_vessel_current_body(p[V_UC], p[V_DIRC], eta[5], nu_c);
-    osom_vessel_rhs(&v, eta, nu, nu_c, tau, f);
+    osom_vessel_par vh = *v;
+    if (p[V_HYDRO] == 0.0) vh.A_wp = vh.GM_T = vh.GM_L = 0.0;
+    osom_vessel_rhs(&vh, eta, nu, nu_c, tau, f);
+}
+
+static void vessel_eval(osom_io *io)
+{
+    const double *p = io->p, *eta = io->x, *nu = io->x + 6;
+    osom_vessel_par v;
+    osom_vessel_from_params(p, &v);
+    double tw[6], fd[2], f[6];
+    osom_vessel_type_rhs(io, &v, eta, nu, f, tw, fd);
     double M[36];
     osom_vessel_mass(&v, M);
     if (osom_mat6_solve_spd(M, f, io->dx + 6) != 0)
@@ -391,6 +349,7 @@ static void vessel_eval(osom_io *io)
         osom_mat6_mulv(M, nu, Mn);
         for (int i = 0; i < 6; i++) ke += 0.5 * nu[i] * Mn[i];
         s[10] = ke;
+        if (p[V_HYDRO] == 0.0) v.A_wp = v.GM_T = v.GM_L = 0.0;
         s[11] = osom_vessel_potential(&v, eta);
     }
 }
@@ -398,6 +357,14 @@ static void vessel_eval(osom_io *io)
 static void vessel_outputs(osom_io *io)
 {
     for (int i = 0; i < 12; i++) io->out[i] = io->x[i];
+}
+
+static const char *const vessel_bodies[] = {"hull"};
+
+static void vessel_poses(const osom_io *io, double *pose)
+{
+    osom_rot_zyx(io->x + 3, pose);
+    for (int i = 0; i < 3; i++) pose[9 + i] = io->x[i];
 }
 
 const osom_comp_type osom_type_vessel = {
@@ -409,5 +376,6 @@ const osom_comp_type osom_type_vessel = {
     .nout = 12, .outs = vessel_outs,
     .nu = 6, .inputs = vessel_inputs,
     .min_links = 0, .max_links = 4, .link_out = "fx", .link_width = 6,
-    .check = vessel_check, .outputs = vessel_outputs, .eval = vessel_eval, .nwork = vessel_nwork,
+    .check = osom_vessel_type_check, .outputs = vessel_outputs, .eval = vessel_eval, .nwork = osom_vessel_type_nwork,
+    .nbody_max = 1, .bodies = vessel_bodies, .poses = vessel_poses,
 };

@@ -1,0 +1,90 @@
+/* vessel_type.h - what the vessel component shares with the crane vessel
+ * (crane_type.c): its parameter table, the parameter-to-physics mapping and
+ * the right-hand side of its own loads.  Internal to the C core.            */
+#ifndef OSOM_VESSEL_TYPE_H
+#define OSOM_VESSEL_TYPE_H
+
+#include <stddef.h>
+#include "comp.h"
+#include "vessel.h"
+
+/* parameter indices; the crane vessel's own parameters follow V_NP */
+enum { V_M, V_L, V_B, V_CB, V_CW, V_GMT, V_GML, V_RXX, V_RYY, V_RZZ, V_XG, V_YG, V_ZG,
+       V_A11, V_A22, V_A33, V_A44, V_A55, V_A66, V_ZH, V_ZR, V_ZP, V_TSU, V_TSW, V_TYW,
+       V_CDX, V_CDY, V_RHO, V_UC, V_DIRC, V_NI, V_NJ, V_WAVES, V_PANELSUM, V_SIDES, V_NK, V_DRIFT, V_CDRIFT, V_HYDRO, V_NP };
+
+/* the vessel's parameter entries, in the order of the enum above */
+#define OSOM_VESSEL_PARAM_ENTRIES \
+    {"mass", "kg", 2350e3, 0, 1e10, 1, 1, "displacement mass (Table 3.1: 2350 t)"}, \
+    {"length", "m", 107.0, 0, 1e4, 1, 1, "hull length (Table 3.1)"}, \
+    {"beam", "m", 22.0, 0, 1e4, 1, 1, "hull beam (Table 3.1)"}, \
+    {"block_coeff", "-", 0.7, 0, 1, 1, 1, "block coefficient C_b: draft T = m / (rho C_b L B)"}, \
+    {"waterplane_coeff", "-", 0.85, 0, 1, 1, 1, "waterplane coefficient C_w: A_wp = C_w L B"}, \
+    {"gm_t", "m", 3.0, 0, 1e3, 1, 1, "transverse metacentric height"}, \
+    {"gm_l", "m", 400.0, 0, 1e5, 1, 1, "longitudinal metacentric height"}, \
+    {"r_xx", "m", 7.7, 0, 1e3, 1, 1, "roll radius of gyration (0.35 B)"}, \
+    {"r_yy", "m", 26.75, 0, 1e4, 1, 1, "pitch radius of gyration (0.25 L)"}, \
+    {"r_zz", "m", 26.75, 0, 1e4, 1, 1, "yaw radius of gyration (0.25 L)"}, \
+    {"x_g", "m", 0.0, -1e4, 1e4, 0, 1, "CG from o_b, forward"}, \
+    {"y_g", "m", 0.0, -1e4, 1e4, 0, 1, "CG from o_b, to starboard"}, \
+    {"z_g", "m", 0.0, -1e4, 1e4, 0, 1, "CG from o_b, down"}, \
+    {"a11", "-", 0.05, 0, 100, 0, 1, "surge added mass / mass"}, \
+    {"a22", "-", 0.5, 0, 100, 0, 1, "sway added mass / mass"}, \
+    {"a33", "-", 1.0, 0, 100, 0, 1, "heave added mass / mass"}, \
+    {"a44", "-", 0.3, 0, 100, 0, 1, "roll added inertia / roll inertia"}, \
+    {"a55", "-", 1.0, 0, 100, 0, 1, "pitch added inertia / pitch inertia"}, \
+    {"a66", "-", 0.5, 0, 100, 0, 1, "yaw added inertia / yaw inertia"}, \
+    {"zeta_heave", "-", 0.1, 0, 10, 0, 1, "linear heave damping, fraction of critical"}, \
+    {"zeta_roll", "-", 0.05, 0, 10, 0, 1, "linear roll damping, fraction of critical"}, \
+    {"zeta_pitch", "-", 0.1, 0, 10, 0, 1, "linear pitch damping, fraction of critical"}, \
+    {"t_surge", "s", 100.0, 0, INFINITY, 1, 1, "surge damping time constant (m + A11) / D11 (inf: none)"}, \
+    {"t_sway", "s", 50.0, 0, INFINITY, 1, 1, "sway damping time constant"}, \
+    {"t_yaw", "s", 50.0, 0, INFINITY, 1, 1, "yaw damping time constant"}, \
+    {"cd_x", "-", 0.5, 0, 100, 0, 1, "surge drag coefficient on B T (eq. 4.11)"}, \
+    {"cd_y", "-", 1.0, 0, 100, 0, 1, "sway drag coefficient on L T (and yaw, integrated)"}, \
+    {"rho_water", "kg/m^3", 1025.0, 0, 1e5, 1, 1, "sea water density"}, \
+    {"current_speed", "m/s", 0.0, 0, 100, 0, 1, "current speed"}, \
+    {"current_dir", "rad", 0.0, -1e3, 1e3, 0, 1, "current direction, going-to, from north to east"}, \
+    {"panels_x", "-", 20, 1, 1000, 0, 1, "bottom panels along the hull (ni)"}, \
+    {"panels_y", "-", 8, 1, 1000, 0, 1, "bottom panels across the hull (nj)"}, \
+    {"wave_loads", "-", 1, 0, 1, 0, 1, "1: integrate the sea's pressure over the bottom"}, \
+    {"panel_sum", "-", 0, 0, 1, 0, 1, "0: factorised sums with dry-panel correction, 1: point by point (same result)"}, \
+    {"side_loads", "-", 0, 0, 1, 0, 1, "1: also the hull sides and ends (surge, sway, yaw Froude-Krylov)"}, \
+    {"panels_z", "-", 4, 1, 1000, 0, 1, "side panels over the draft"}, \
+    {"drift_loads", "-", 0, 0, 1, 0, 1, "1: slowly varying wave drift force (Newman's approximation)"}, \
+    {"drift_coeff", "-", 0.5, 0, 1, 0, 1, "drift coefficient: squared reflection coefficient of the hull"}, \
+    {"hydrostatics", "-", 1, 0, 1, 0, 1, "1: hydrostatic restoring (0 turns it off, for tests of the free body)"},
+
+#define OSOM_VESSEL_STATE_ENTRIES \
+    {"N", "m", 1.0}, {"E", "m", 1.0}, {"D", "m", 1e-1}, \
+    {"phi", "rad", 1e-2}, {"theta", "rad", 1e-2}, {"psi", "rad", 1e-2}, \
+    {"u", "m/s", 1e-2}, {"v", "m/s", 1e-2}, {"w", "m/s", 1e-2}, \
+    {"p", "rad/s", 1e-3}, {"q", "rad/s", 1e-3}, {"r", "rad/s", 1e-3}
+
+#define OSOM_VESSEL_OUT_ENTRIES \
+    {"N", "m", 1.0}, {"E", "m", 1.0}, {"D", "m", 1.0}, {"phi", "rad", 1.0}, {"theta", "rad", 1.0}, \
+    {"psi", "rad", 1.0}, {"u", "m/s", 1.0}, {"v", "m/s", 1.0}, {"w", "m/s", 1.0}, \
+    {"p", "rad/s", 1.0}, {"q", "rad/s", 1.0}, {"r", "rad/s", 1.0}
+
+#define OSOM_VESSEL_INPUT_ENTRIES \
+    {"fx", "N", 1e3}, {"fy", "N", 1e3}, {"fz", "N", 1e3}, \
+    {"mx", "N m", 1e3}, {"my", "N m", 1e3}, {"mz", "N m", 1e3}
+
+/* the rigid-body and hydrodynamic parameters from the component's parameters */
+void osom_vessel_from_params(const double *p, osom_vessel_par *v);
+
+/* the vessel's cross-parameter check and scratch size (panel points) */
+int osom_vessel_type_check(const double *p, char *err, size_t n);
+int osom_vessel_type_nwork(const double *p);
+
+/* Right-hand side of the vessel's own loads, f (6) such that, alone,
+ * (M_RB + M_A) nu' = f: wave and drift loads (written to tw (6) and fd (2)
+ * for the signals), the inputs io->u[0..5], the linked force providers
+ * (io->in, 6 per link), current, damping, Coriolis and restoring.  eta and nu
+ * are given (the crane vessel passes zeros for a fixed vessel).  The
+ * hydrostatic restoring acts along the body axes, consistent with the
+ * linear wave loads on the bottom (vessel.c).                               */
+void osom_vessel_type_rhs(const osom_io *io, const osom_vessel_par *v, const double eta[6],
+                          const double nu[6], double f[6], double tw[6], double fd[2]);
+
+#endif
