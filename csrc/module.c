@@ -423,6 +423,29 @@ static PyObject *Sim_rhs_impl(SimObject *self, PyObject *args, int want_sig)
 }
 
 static PyObject *Sim_rhs(SimObject *self, PyObject *args) { return Sim_rhs_impl(self, args, 0); }
+
+/* poses(t, y) -> (names, array (nbody, 12)): R row-major then origin, in {n} */
+static PyObject *Sim_poses(SimObject *self, PyObject *args)
+{
+    double t; PyObject *o;
+    if (!PyArg_ParseTuple(args, "dO", &t, &o)) return NULL;
+    if (!ready(self)) return NULL;
+    PyArrayObject *y = state_arg(self, o);
+    if (!y) return NULL;
+    int nb = osom_model_nbody(self->m);
+    npy_intp dims[2] = {nb, 12};
+    PyObject *r = PyArray_ZEROS(2, dims, NPY_DOUBLE, 0);
+    PyObject *names = PyTuple_New(nb);
+    if (!r || !names) { Py_XDECREF(r); Py_XDECREF(names); Py_DECREF(y); return NULL; }
+    for (int i = 0; i < nb; i++) {
+        PyObject *s = PyUnicode_FromString(osom_model_body_name(self->m, i));
+        if (!s) { Py_DECREF(r); Py_DECREF(names); Py_DECREF(y); return NULL; }
+        PyTuple_SET_ITEM(names, i, s);
+    }
+    if (nb) osom_poses(self->d, t, PyArray_DATA(y), PyArray_DATA((PyArrayObject *)r));
+    Py_DECREF(y);
+    return Py_BuildValue("(NN)", names, r);
+}
 static PyObject *Sim_signals(SimObject *self, PyObject *args) { return Sim_rhs_impl(self, args, 1); }
 
 static int input_index(SimObject *self, const char *name)
@@ -543,6 +566,7 @@ static PyMethodDef Sim_methods[] = {
      "run(t_end, dt_out) -> (records, error or None, t_fail); records rows are [t, states, signals]"},
     {"rhs", (PyCFunction)Sim_rhs, METH_VARARGS, "rhs(t, y) -> dy/dt"},
     {"signals", (PyCFunction)Sim_signals, METH_VARARGS, "signals(t, y) -> recorded signals at (t, y)"},
+    {"poses", (PyCFunction)Sim_poses, METH_VARARGS, "poses(t, y) -> (body names, (nbody, 12) array: R row-major, origin; in {n})"},
     {"set_state", (PyCFunction)Sim_set_state, METH_VARARGS, "set_state(t, y)"},
     {"set_input", (PyCFunction)Sim_set_input, METH_VARARGS, "set_input(name, value)"},
     {"get_input", (PyCFunction)Sim_get_input, METH_VARARGS, "get_input(name) -> value"},
@@ -884,6 +908,23 @@ static PyObject *core_rng(PyObject *args, PyObject *kw, int raw)
 static PyObject *core_rng_uniform(PyObject *self, PyObject *args, PyObject *kw) { (void)self; return core_rng(args, kw, 0); }
 static PyObject *core_rng_raw(PyObject *self, PyObject *args, PyObject *kw) { (void)self; return core_rng(args, kw, 1); }
 
+/* bench_mass_matrix(n) -> dict of seconds per call (bench.c) */
+double osom_bench_mass_matrix(long n, double out[4]);
+
+static PyObject *core_bench_mass_matrix(PyObject *self, PyObject *args)
+{
+    (void)self;
+    long n;
+    if (!PyArg_ParseTuple(args, "l", &n)) return NULL;
+    if (n < 1 || n > 100000000L) { value_error("n = %g must be in [1, 1e8]", (double)n); return NULL; }
+    double t[4], sink;
+    Py_BEGIN_ALLOW_THREADS
+    sink = osom_bench_mass_matrix(n, t);
+    Py_END_ALLOW_THREADS
+    return Py_BuildValue("{s:d,s:d,s:d,s:d,s:d}", "mass_matrix", t[0], "bias", t[1],
+                         "build_and_solve_9x9", t[2], "vessel_solve_6x6", t[3], "checksum", sink);
+}
+
 /* ---- WaveField: a built osom_sea ---------------------------------------------- */
 
 typedef struct {
@@ -1042,6 +1083,8 @@ static PyTypeObject WaveType = {
 
 static PyMethodDef core_methods[] = {
     {"component_types", core_component_types, METH_NOARGS, "the name table of every component type"},
+    {"bench_mass_matrix", core_bench_mass_matrix, METH_VARARGS,
+     "bench_mass_matrix(n) -> seconds per call of B(q), the bias, the 9x9 build+solve and the 6x6 vessel solve"},
     {"jonswap", (PyCFunction)(void (*)(void))core_jonswap, METH_VARARGS | METH_KEYWORDS,
      "jonswap(omega, hs, tp, gamma=3.3) -> S(omega), DNV-RP-C205 (m^2 s/rad)"},
     {"spectrum", core_spectrum, METH_VARARGS, "spectrum(spec, omega) -> S(omega); spec ('jonswap', hs, tp, gamma) or ('table', w, S)"},

@@ -80,6 +80,17 @@ class Simulator:
         v = self._core.signals(float(t), np.asarray(y, dtype=float))
         return dict(zip(self._core.signal_names, v))
 
+    def poses(self, t: float | None = None, y=None) -> dict:
+        """World poses of the rigid bodies (hull, crane links, payload) at (t, y), default now.
+
+        Returns ``{"vessel.hull": (R, r), ...}``: R (3x3) maps body axes to the NED frame
+        {n}, r (3) is the body origin in {n} (hull: o_b; column: slew bearing; boom and
+        jib: their joints; payload: its centre)."""
+        t = self.t if t is None else float(t)
+        y = self.state if y is None else np.asarray(y, dtype=float)
+        names, P = self._core.poses(t, y)
+        return {n: (P[i, :9].reshape(3, 3).copy(), P[i, 9:].copy()) for i, n in enumerate(names)}
+
     def initial_state(self) -> np.ndarray:
         return self._core.initial_state()
 

@@ -1,0 +1,754 @@
+/* crane_type.c - the crane vessel: the 6-DOF vessel, the 3-DOF crane on its
+ * deck, the winch, the wire and the payload as ONE component (issue 4; thesis
+ * 2.1-2.3, 3.2.2-3.2.4, Appendix E).
+ *
+ * Why one component: the vessel and the crane share one mass matrix.  With
+ * v = [nu; q'] (crane.h) the equations of motion are
+ *   (diag(M_RB + M_A, 0) + B(q)) v' = [f_vessel; tau_joint] + J_tip^T F_wire - h(q, v, g_b)
+ * where f_vessel is the vessel's own right-hand side (vessel_type.h: waves,
+ * drift, current, damping, Coriolis, restoring, inputs and the DP's thrust),
+ * B and h the crane links' mass matrix and bias (crane.c: Coriolis,
+ * centrifugal and gravity) and F_wire the wire's pull on the jib tip.  The
+ * 9x9 system is solved by Cholesky at every evaluation: crane motion moves the
+ * vessel and vessel motion moves the crane.  The payload is a point mass in
+ * {n} joined to the tip by the elastic wire (wire.h), so the full mass matrix
+ * is block diagonal, diag(M_9x9, m_payload I_3, m_node I_3 ...), and only the
+ * 9x9 block needs the factorisation.
+ *
+ * Vessel held fixed (vessel_fixed = 1): eta stays at its initial value, nu = 0,
+ * and only the 3x3 joint block B_qq q'' = tau - h_q is solved.
+ *
+ * Joints: end stops at [q_min, q_max] (stiff spring-dampers that only push,
+ * osom_end_stop), joint friction (Coulomb / viscous / Stribeck / LuGre,
+ * friction.c), and the OSOM actuation of thesis Figures 3.6-3.7: a reference
+ * schedule per joint (linear ramps), a rate-limited first-order reference
+ * filter (its speed limit is the joint's speed limit), and PID joint torques
+ *   tau_i = kp e + ki int e + kd (r_f' - q_i') + tau_ff,   e = r_f - q_i,
+ * saturated at torque_max, with an optional static feed-forward tau_ff (the
+ * gravity and wire-load torques at the current pose, gravity_ff = 1).
+ * External torques (inputs tau1..tau3) add to them; the hydraulic actuators
+ * of issue 6 drive the same joint-torque rows.
+ *
+ * Winch at the jib tip: paid-out length l and its rate are states, driven by
+ * a speed schedule plus the input winch_speed with the smooth speed and
+ * acceleration limits of wire.h.
+ *
+ * States (a prefix of the table is used, see cv_nstates): eta (6), nu (6),
+ * q (3), q' (3), r_f (3), int e (3), LuGre z (3); with a payload: l, l',
+ * payload position and velocity in {n} (6), and 6 per interior wire node.
+ * Outputs: eta, nu (for the DP), q, q'.                                      */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "crane.h"
+#include "physics.h"
+#include "vessel.h"
+#include "vessel_type.h"
+#include "waves.h"
+#include "wire.h"
+
+#define CV_MAXSEG 16
+#define DEG (3.14159265358979323846 / 180.0)
+
+enum {
+    CV_FIXED = V_NP, CV_GRAV, CV_MX, CV_MY, CV_MZ, CV_L0, CV_L1, CV_L2, CV_C0, CV_C1, CV_C2,
+    CV_M0, CV_M1, CV_M2, CV_RAD0, CV_RAD1, CV_RAD2,
+    CV_Q10, CV_Q20, CV_Q30, CV_Q1MIN, CV_Q1MAX, CV_Q2MIN, CV_Q2MAX, CV_Q3MIN, CV_Q3MAX,
+    CV_KSTOP, CV_CSTOP,
+    CV_KP1, CV_KP2, CV_KP3, CV_KI1, CV_KI2, CV_KI3, CV_KD1, CV_KD2, CV_KD3,
+    CV_TMAX1, CV_TMAX2, CV_TMAX3, CV_VMAX1, CV_VMAX2, CV_VMAX3, CV_TAUREF, CV_GFF,
+    CV_FR1, CV_FR2 = CV_FR1 + OSOM_FRICTION_NP, CV_FR3 = CV_FR2 + OSOM_FRICTION_NP,
+    CV_PAYLOAD = CV_FR3 + OSOM_FRICTION_NP, CV_WL, CV_WN, CV_WEA, CV_WC, CV_WMU, CV_WAW, CV_WCDD,
+    CV_WTS, CV_WVMAX, CV_WAMAX, CV_WTAU, CV_PM, CV_PV, CV_PH, CV_PCD, CV_PA, CV_PCA, CV_STATIC, CV_BALLAST,
+    CV_NSCALAR
+};
+/* array parameters (offsets in the parameter vector: 1 + len slots each) */
+#define CV_ARR (OSOM_MAX_ARRAY + 1)
+enum { O_Q1T = CV_NSCALAR, O_Q1X = O_Q1T + CV_ARR, O_Q2T = O_Q1X + CV_ARR, O_Q2X = O_Q2T + CV_ARR,
+       O_Q3T = O_Q2X + CV_ARR, O_Q3X = O_Q3T + CV_ARR, O_WT = O_Q3X + CV_ARR, O_WV = O_WT + CV_ARR,
+       O_I0 = O_WV + CV_ARR, O_I1 = O_I0 + 4, O_I2 = O_I1 + 4 };
+
+static const osom_param_spec cv_params[] = {
+    OSOM_VESSEL_PARAM_ENTRIES
+    {"vessel_fixed", "-", 0, 0, 1, 0, 1, "1: the vessel is held at its initial pose (crane on a fixed base)"},
+    {"gravity", "m/s^2", 9.81, 0, 100, 0, 1, "gravity on the crane, wire and payload (0 for free-body tests)"},
+    {"mount_x", "m", 0.0, -1e4, 1e4, 0, 1, "slew bearing from o_b, forward"},
+    {"mount_y", "m", 8.0, -1e4, 1e4, 0, 1, "slew bearing from o_b, to starboard (default 3 m inboard of the side)"},
+    {"mount_z", "m", -3.0, -1e4, 1e4, 0, 1, "slew bearing from o_b, down (deck 3 m above the waterline)"},
+    {"column_height", "m", 6.0, 0, 1e3, 1, 1, "column height (Appendix E)"},
+    {"boom_length", "m", 8.0, 0, 1e3, 1, 1, "boom length (Appendix E)"},
+    {"jib_length", "m", 6.0, 0, 1e3, 1, 1, "jib length (Appendix E)"},
+    {"column_cog", "m", 3.0, -1e3, 1e3, 0, 1, "column COG above the slew bearing"},
+    {"boom_cog", "m", 3.0, -1e3, 1e3, 0, 1, "boom COG from its joint (Appendix E)"},
+    {"jib_cog", "m", 2.0, -1e3, 1e3, 0, 1, "jib COG from its joint (Appendix E)"},
+    {"column_mass", "kg", 5.5e3, 0, 1e9, 1, 1, "column mass (Appendix E)"},
+    {"boom_mass", "kg", 2.5e3, 0, 1e9, 1, 1, "boom mass (Appendix E)"},
+    {"jib_mass", "kg", 1.0e3, 0, 1e9, 1, 1, "jib mass (Appendix E)"},
+    {"column_radius", "m", 0.6, 0, 1e2, 0, 1, "radius of the solid cylinder that gives the column's inertia"},
+    {"boom_radius", "m", 0.3, 0, 1e2, 0, 1, "radius of the solid cylinder that gives the boom's inertia"},
+    {"jib_radius", "m", 0.2, 0, 1e2, 0, 1, "radius of the solid cylinder that gives the jib's inertia"},
+    {"q1_init", "rad", 0.0, -1e3, 1e3, 0, 1, "initial slew angle (0: boom forward, + towards starboard)"},
+    {"q2_init", "rad", 0.0, -1e3, 1e3, 0, 1, "initial boom elevation"},
+    {"q3_init", "rad", 0.0, -1e3, 1e3, 0, 1, "initial jib angle relative to the boom"},
+    {"q1_min", "rad", -1e3, -1e3, 1e3, 0, 1, "slew end stop, low (-1e3: none)"},
+    {"q1_max", "rad", 1e3, -1e3, 1e3, 0, 1, "slew end stop, high (1e3: none)"},
+    {"q2_min", "rad", 0.0, -1e3, 1e3, 0, 1, "boom end stop, low (0 deg)"},
+    {"q2_max", "rad", 60.0 * DEG, -1e3, 1e3, 0, 1, "boom end stop, high (60 deg)"},
+    {"q3_min", "rad", -150.0 * DEG, -1e3, 1e3, 0, 1, "jib end stop, low (-150 deg)"},
+    {"q3_max", "rad", 0.0, -1e3, 1e3, 0, 1, "jib end stop, high (0 deg)"},
+    {"stop_k", "N m/rad", 1e9, 0, 1e15, 0, 1, "end-stop stiffness"},
+    {"stop_c", "N m s/rad", 2e7, 0, 1e15, 0, 1, "end-stop damping (acts only while in the stop)"},
+    {"kp1", "N m/rad", 2e7, 0, 1e14, 0, 1, "slew PID: proportional gain"},
+    {"kp2", "N m/rad", 2e7, 0, 1e14, 0, 1, "boom PID: proportional gain"},
+    {"kp3", "N m/rad", 1e7, 0, 1e14, 0, 1, "jib PID: proportional gain"},
+    {"ki1", "N m/(rad s)", 2e6, 0, 1e14, 0, 1, "slew PID: integral gain"},
+    {"ki2", "N m/(rad s)", 2e6, 0, 1e14, 0, 1, "boom PID: integral gain"},
+    {"ki3", "N m/(rad s)", 1e6, 0, 1e14, 0, 1, "jib PID: integral gain"},
+    {"kd1", "N m s/rad", 1e7, 0, 1e14, 0, 1, "slew PID: derivative gain"},
+    {"kd2", "N m s/rad", 1e7, 0, 1e14, 0, 1, "boom PID: derivative gain"},
+    {"kd3", "N m s/rad", 4e6, 0, 1e14, 0, 1, "jib PID: derivative gain"},
+    {"torque_max1", "N m", 1e8, 0, 1e14, 1, 1, "slew torque limit"},
+    {"torque_max2", "N m", 1e8, 0, 1e14, 1, 1, "boom torque limit"},
+    {"torque_max3", "N m", 1e8, 0, 1e14, 1, 1, "jib torque limit"},
+    {"v_max1", "rad/s", 0.1, 0, 1e3, 1, 1, "slew speed limit of the reference"},
+    {"v_max2", "rad/s", 0.1, 0, 1e3, 1, 1, "boom speed limit of the reference"},
+    {"v_max3", "rad/s", 0.1, 0, 1e3, 1, 1, "jib speed limit of the reference"},
+    {"tau_ref", "s", 1.0, 0, 1e4, 1, 1, "reference filter time constant"},
+    {"gravity_ff", "-", 1, 0, 1, 0, 1, "1: add the static gravity and wire torques at the current pose"},
+    OSOM_JOINT_FRICTION_PARAMS("slew_friction", 0.0, 1e4),
+    OSOM_JOINT_FRICTION_PARAMS("boom_friction", 0.0, 1e4),
+    OSOM_JOINT_FRICTION_PARAMS("jib_friction", 0.0, 1e4),
+    {"payload", "-", 1, 0, 1, 0, 1, "1: winch, wire and payload at the jib tip"},
+    {"wire_length", "m", 10.0, 0, 1e5, 1, 1, "initial paid-out wire length"},
+    {"wire_segments", "-", 1, 1, CV_MAXSEG, 0, 1, "lumped wire segments (n - 1 interior nodes)"},
+    {"wire_ea", "N", 5e8, 0, 1e14, 1, 1, "axial stiffness EA"},
+    {"wire_c", "N s", 5e6, 0, 1e14, 0, 1, "damping on the strain rate"},
+    {"wire_mu", "kg/m", 10.0, 0, 1e5, 0, 1, "wire mass per length (interior nodes; > 0 when n > 1)"},
+    {"wire_area", "m^2", 1.3e-3, 0, 1e3, 0, 1, "wire displaced volume per length (buoyancy)"},
+    {"wire_cd_d", "m", 0.05, 0, 1e3, 0, 1, "wire drag coefficient times diameter"},
+    {"wire_t_smooth", "N", 0.0, 0, 1e9, 0, 1, "0: tension max(0, T); > 0: smooth width of the slack law"},
+    {"winch_v_max", "m/s", 1.0, 0, 1e3, 1, 1, "winch speed limit"},
+    {"winch_a_max", "m/s^2", 0.5, 0, 1e3, 1, 1, "winch acceleration limit"},
+    {"winch_tau", "s", 0.5, 0, 1e4, 1, 1, "winch speed response time constant"},
+    {"payload_mass", "kg", 20e3, 0, 1e9, 1, 1, "payload mass"},
+    {"payload_volume", "m^3", 2.5, 0, 1e6, 0, 1, "payload volume (buoyancy, added mass)"},
+    {"payload_height", "m", 2.0, 0, 1e3, 0, 1, "payload height (splash-zone ramp)"},
+    {"payload_cd", "-", 1.0, 0, 100, 0, 1, "payload drag coefficient"},
+    {"payload_area", "m^2", 4.0, 0, 1e6, 0, 1, "payload drag area"},
+    {"payload_ca", "-", 1.0, 0, 100, 0, 1, "payload added-mass coefficient (rho Ca V)"},
+    {"start_static", "-", 1, 0, 1, 0, 1, "1: start in static equilibrium (heave, heel, trim; hanging payload)"},
+    {"ballast", "-", 1, 0, 1, 0, 1, "1: the calm-water draft carries the crane and payload weight (a vertical buoyancy at o_b)"},
+    {"q1_t", "s", 0.0, 0, 1e9, 0, OSOM_MAX_ARRAY, "slew reference breakpoint times"},
+    {"q1_x", "rad", 0.0, -1e3, 1e3, 0, OSOM_MAX_ARRAY, "slew reference breakpoint angles (linear ramps)"},
+    {"q2_t", "s", 0.0, 0, 1e9, 0, OSOM_MAX_ARRAY, "boom reference breakpoint times"},
+    {"q2_x", "rad", 0.0, -1e3, 1e3, 0, OSOM_MAX_ARRAY, "boom reference breakpoint angles"},
+    {"q3_t", "s", 0.0, 0, 1e9, 0, OSOM_MAX_ARRAY, "jib reference breakpoint times"},
+    {"q3_x", "rad", 0.0, -1e3, 1e3, 0, OSOM_MAX_ARRAY, "jib reference breakpoint angles"},
+    {"winch_t", "s", 0.0, 0, 1e9, 0, OSOM_MAX_ARRAY, "winch speed breakpoint times"},
+    {"winch_v", "m/s", 0.0, -1e3, 1e3, 0, OSOM_MAX_ARRAY, "winch speed breakpoints (+ pays out; linear ramps)"},
+    {"column_inertia", "kg m^2", 0.0, 0, 1e12, 0, 3, "optional [Ixx, Iyy, Izz] about the COG in link axes"},
+    {"boom_inertia", "kg m^2", 0.0, 0, 1e12, 0, 3, "optional [Ixx, Iyy, Izz] of the boom"},
+    {"jib_inertia", "kg m^2", 0.0, 0, 1e12, 0, 3, "optional [Ixx, Iyy, Izz] of the jib"},
+};
+#define CV_NP ((int)(sizeof cv_params / sizeof cv_params[0]))
+
+/* state layout */
+enum { S_ETA = 0, S_NU = 6, S_Q = 12, S_QD = 15, S_RF = 18, S_IE = 21, S_Z = 24, S_L = 27, S_LD = 28,
+       S_PX = 29, S_PV = 32, S_NODE = 35 };
+#define CV_NX_CRANE S_L
+#define CV_NX_MAX (S_NODE + 6 * (CV_MAXSEG - 1))
+
+#define NODE_STATES(k) \
+    {"wire" #k "_N", "m", 1.0}, {"wire" #k "_E", "m", 1.0}, {"wire" #k "_D", "m", 1.0}, \
+    {"wire" #k "_vN", "m/s", 1e-1}, {"wire" #k "_vE", "m/s", 1e-1}, {"wire" #k "_vD", "m/s", 1e-1}
+static const osom_var_spec cv_states[] = {
+    OSOM_VESSEL_STATE_ENTRIES,
+    {"q1", "rad", 1e-1}, {"q2", "rad", 1e-1}, {"q3", "rad", 1e-1},
+    {"q1_dot", "rad/s", 1e-2}, {"q2_dot", "rad/s", 1e-2}, {"q3_dot", "rad/s", 1e-2},
+    {"q1_ref_f", "rad", 1e-1}, {"q2_ref_f", "rad", 1e-1}, {"q3_ref_f", "rad", 1e-1},
+    {"q1_int", "rad s", 1e-1}, {"q2_int", "rad s", 1e-1}, {"q3_int", "rad s", 1e-1},
+    {"z1", "rad", 1e-6}, {"z2", "rad", 1e-6}, {"z3", "rad", 1e-6},
+    {"wire_length", "m", 1.0}, {"wire_speed", "m/s", 1e-1},
+    {"payload_N", "m", 1.0}, {"payload_E", "m", 1.0}, {"payload_D", "m", 1.0},
+    {"payload_vN", "m/s", 1e-1}, {"payload_vE", "m/s", 1e-1}, {"payload_vD", "m/s", 1e-1},
+    NODE_STATES(1), NODE_STATES(2), NODE_STATES(3), NODE_STATES(4), NODE_STATES(5),
+    NODE_STATES(6), NODE_STATES(7), NODE_STATES(8), NODE_STATES(9), NODE_STATES(10),
+    NODE_STATES(11), NODE_STATES(12), NODE_STATES(13), NODE_STATES(14), NODE_STATES(15),
+};
+_Static_assert(sizeof cv_states / sizeof cv_states[0] == CV_NX_MAX, "state table");
+
+enum { G_TIPB = 0, G_TIPN = 3, G_TENS = 6, G_TMAX, G_HOOK, G_SLACK = 11, G_SUB, G_STRETCH,
+       G_TAU, G_REF = G_TAU + 3, G_FRIC = G_REF + 3, G_STOP = G_FRIC + 3, G_KE = G_STOP + 3,
+       G_PE, G_E, G_MOM, G_ANG = G_MOM + 3, G_FCRANE = G_ANG + 3, G_WAVE = G_FCRANE + 6,
+       G_ELEV = G_WAVE + 6, G_DRAFT, G_NSIG };
+static const osom_var_spec cv_signals[] = {
+    {"tip_x", "m", 1.0}, {"tip_y", "m", 1.0}, {"tip_z", "m", 1.0},
+    {"tip_N", "m", 1.0}, {"tip_E", "m", 1.0}, {"tip_D", "m", 1.0},
+    {"tension", "N", 1e3}, {"tension_max", "N", 1e3},
+    {"hook_N", "N", 1e3}, {"hook_E", "N", 1e3}, {"hook_D", "N", 1e3},
+    {"slack", "-", 1.0}, {"submerged", "-", 1.0}, {"stretch", "m", 1e-3},
+    {"tau1", "N m", 1e3}, {"tau2", "N m", 1e3}, {"tau3", "N m", 1e3},
+    {"q1_ref", "rad", 1.0}, {"q2_ref", "rad", 1.0}, {"q3_ref", "rad", 1.0},
+    {"t_friction1", "N m", 1e3}, {"t_friction2", "N m", 1e3}, {"t_friction3", "N m", 1e3},
+    {"t_stop1", "N m", 1e3}, {"t_stop2", "N m", 1e3}, {"t_stop3", "N m", 1e3},
+    {"kinetic_energy", "J", 1e3}, {"potential_energy", "J", 1e3}, {"energy", "J", 1e3},
+    {"momentum_N", "N s", 1e3}, {"momentum_E", "N s", 1e3}, {"momentum_D", "N s", 1e3},
+    {"ang_momentum_N", "N m s", 1e3}, {"ang_momentum_E", "N m s", 1e3}, {"ang_momentum_D", "N m s", 1e3},
+    {"crane_fx", "N", 1e3}, {"crane_fy", "N", 1e3}, {"crane_fz", "N", 1e3},
+    {"crane_mx", "N m", 1e3}, {"crane_my", "N m", 1e3}, {"crane_mz", "N m", 1e3},
+    {"fx_wave", "N", 1e3}, {"fy_wave", "N", 1e3}, {"fz_wave", "N", 1e3},
+    {"mx_wave", "N m", 1e3}, {"my_wave", "N m", 1e3}, {"mz_wave", "N m", 1e3},
+    {"sea_elevation", "m", 1.0}, {"draft", "m", 1.0},
+};
+_Static_assert(sizeof cv_signals / sizeof cv_signals[0] == G_NSIG, "signal table");
+
+static const osom_var_spec cv_outs[] = {
+    OSOM_VESSEL_OUT_ENTRIES,
+    {"q1", "rad", 1.0}, {"q2", "rad", 1.0}, {"q3", "rad", 1.0},
+    {"q1_dot", "rad/s", 1.0}, {"q2_dot", "rad/s", 1.0}, {"q3_dot", "rad/s", 1.0},
+};
+static const osom_var_spec cv_inputs[] = {
+    OSOM_VESSEL_INPUT_ENTRIES,
+    {"tau1", "N m", 1e3}, {"tau2", "N m", 1e3}, {"tau3", "N m", 1e3}, {"winch_speed", "m/s", 1.0},
+};
+
+/* ---- parameters ---------------------------------------------------------- */
+
+static void crane_from_params(const double *p, osom_crane_par *c)
+{
+    memset(c, 0, sizeof *c);
+    c->r_mount[0] = p[CV_MX]; c->r_mount[1] = p[CV_MY]; c->r_mount[2] = p[CV_MZ];
+    const int io[3] = {O_I0, O_I1, O_I2};
+    for (int i = 0; i < 3; i++) {
+        double L = p[CV_L0 + i], m = p[CV_M0 + i], a = p[CV_RAD0 + i];
+        c->length[i] = L; c->cog[i] = p[CV_C0 + i]; c->mass[i] = m;
+        /* solid cylinder about its COG: axial m a^2/2, transverse m (L^2/12 + a^2/4);
+         * the column's axis is its z, the boom's and jib's their x */
+        double ax = 0.5 * m * a * a, tr = m * (L * L / 12.0 + a * a / 4.0);
+        double d[3] = {i == 0 ? tr : ax, tr, i == 0 ? ax : tr};
+        if ((int)p[io[i]] == 3) for (int k = 0; k < 3; k++) d[k] = p[io[i] + 1 + k];
+        for (int k = 0; k < 3; k++) c->I[i][4 * k] = d[k];
+    }
+}
+
+static void wire_from_params(const double *p, osom_wire_par *w, osom_payload_par *pl, osom_winch_par *wi)
+{
+    w->n = (int)p[CV_WN]; w->ea = p[CV_WEA]; w->c = p[CV_WC]; w->mu = p[CV_WMU];
+    w->area_w = p[CV_WAW]; w->cd_d = p[CV_WCDD]; w->t_smooth = p[CV_WTS];
+    pl->m = p[CV_PM]; pl->vol = p[CV_PV]; pl->height = p[CV_PH]; pl->cd = p[CV_PCD];
+    pl->area = p[CV_PA]; pl->ca = p[CV_PCA];
+    wi->vmax = p[CV_WVMAX]; wi->amax = p[CV_WAMAX]; wi->tau = p[CV_WTAU];
+}
+
+static int cv_nstates(const double *p)
+{
+    return p[CV_PAYLOAD] != 0.0 ? S_NODE + 6 * ((int)p[CV_WN] - 1) : CV_NX_CRANE;
+}
+
+static int check_schedule(const double *p, int ot, int ox, const char *name, char *err, size_t n)
+{
+    int nt = (int)p[ot], nx = (int)p[ox];
+    if (nt != nx) {
+        snprintf(err, n, "%s_t has %d entries but %s_%s has %d: they must match", name, nt, name,
+                 strcmp(name, "winch") ? "x" : "v", nx);
+        return -1;
+    }
+    for (int i = 1; i < nt; i++)
+        if (!(p[ot + 1 + i] > p[ot + i])) {
+            snprintf(err, n, "%s_t must be strictly increasing (entry %d = %g after %g)", name, i,
+                     p[ot + 1 + i], p[ot + i]);
+            return -1;
+        }
+    return 0;
+}
+
+extern const osom_comp_type osom_type_crane_vessel;
+
+static int cv_check(const double *p, char *err, size_t n)
+{
+    /* the enum above must follow the table: a cheap guard on its three joints */
+    const osom_comp_type *T = &osom_type_crane_vessel;
+    if (osom_param_offset(T, osom_param_index(T, "ballast")) != CV_BALLAST ||
+        osom_param_offset(T, osom_param_index(T, "q1_t")) != O_Q1T ||
+        osom_param_offset(T, osom_param_index(T, "jib_inertia")) != O_I2 || osom_param_size(T) != O_I2 + 4) {
+        snprintf(err, n, "internal error: the crane_vessel parameter table and its indices disagree");
+        return -1;
+    }
+    if (osom_vessel_type_check(p, err, n)) return -1;
+    osom_crane_par c;
+    crane_from_params(p, &c);
+    if (osom_crane_check(&c, err, n)) return -1;
+    static const char *jn[3] = {"q1", "q2", "q3"};
+    for (int i = 0; i < 3; i++) {
+        double lo = p[CV_Q1MIN + 2 * i], hi = p[CV_Q1MAX + 2 * i], q0 = p[CV_Q10 + i];
+        if (!(lo < hi)) {
+            snprintf(err, n, "joint limits inverted: %s_min = %g rad must be below %s_max = %g rad",
+                     jn[i], lo, jn[i], hi);
+            return -1;
+        }
+        if (q0 < lo || q0 > hi) {
+            snprintf(err, n, "%s_init = %g rad is outside the joint limits [%s_min, %s_max] = [%g, %g] rad",
+                     jn[i], q0, jn[i], jn[i], lo, hi);
+            return -1;
+        }
+        const int ot[3] = {O_Q1T, O_Q2T, O_Q3T};
+        if (check_schedule(p, ot[i], ot[i] + CV_ARR, jn[i], err, n)) return -1;
+        for (int k = 0; k < (int)p[ot[i] + CV_ARR]; k++) {
+            double r = p[ot[i] + CV_ARR + 1 + k];
+            if (r < lo || r > hi) {
+                snprintf(err, n, "%s_x[%d] = %g rad is outside the joint limits [%g, %g] rad", jn[i], k, r, lo, hi);
+                return -1;
+            }
+        }
+        const int oi[3] = {O_I0, O_I1, O_I2};
+        static const char *ln[3] = {"column", "boom", "jib"};
+        int ni = (int)p[oi[i]];
+        if (ni != 0 && ni != 3) {
+            snprintf(err, n, "%s_inertia takes 3 numbers [Ixx, Iyy, Izz] (or none), got %d", ln[i], ni);
+            return -1;
+        }
+    }
+    if (check_schedule(p, O_WT, O_WV, "winch", err, n)) return -1;
+    if (p[CV_WN] != floor(p[CV_WN])) {
+        snprintf(err, n, "wire_segments must be a whole number in [1, %d], got %g", CV_MAXSEG, p[CV_WN]);
+        return -1;
+    }
+    if (p[CV_PAYLOAD] != 0.0 && p[CV_WN] > 1 && !(p[CV_WMU] > 0.0)) {
+        snprintf(err, n, "wire_mu = %g kg/m must be > 0 when wire_segments = %g > 1 (interior nodes need mass)",
+                 p[CV_WMU], p[CV_WN]);
+        return -1;
+    }
+    return 0;
+}
+
+/* The ballast buoyancy (N): with ballast = 1 (and hydrostatics on) the hull's
+ * calm-water displacement also carries the crane links and the payload (in
+ * air), as a constant buoyancy through o_b, vertical in {n}; eta = 0 then
+ * stays the heave equilibrium and the weights on deck only heel and trim the
+ * hull.  Vertical like the weights it balances, so it gives no spurious
+ * horizontal force when the hull heels.                                    */
+static double ballast_force(const double *p)
+{
+    if (p[CV_BALLAST] == 0.0 || p[V_HYDRO] == 0.0) return 0.0;
+    double m = p[CV_M0] + p[CV_M1] + p[CV_M2] + (p[CV_PAYLOAD] != 0.0 ? p[CV_PM] : 0.0);
+    return m * p[CV_GRAV];
+}
+
+/* ---- kinematics shared by init, eval and the checks ---------------------- */
+
+/* tip position and inertial velocity in {n} */
+static void tip_state(const osom_crane_par *c, const double *eta, const double R[9], const double q[3],
+                      const double v9[9], double rtip_b[3], double tip_n[3], double vtip_n[3], double J[27])
+{
+    osom_crane_tip(c, q, rtip_b);
+    osom_crane_tip_jacobian(c, q, J);
+    double vb[3] = {0, 0, 0};
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 9; k++) vb[i] += J[9 * i + k] * v9[k];
+    for (int i = 0; i < 3; i++) {
+        tip_n[i] = eta[i] + R[3 * i] * rtip_b[0] + R[3 * i + 1] * rtip_b[1] + R[3 * i + 2] * rtip_b[2];
+        vtip_n[i] = R[3 * i] * vb[0] + R[3 * i + 1] * vb[1] + R[3 * i + 2] * vb[2];
+    }
+}
+
+/* joint reference of the schedule (linear ramps); before the first
+ * breakpoint it holds the initial angle */
+static double joint_ref(const double *p, int j, double t)
+{
+    const int ot[3] = {O_Q1T, O_Q2T, O_Q3T};
+    int n = (int)p[ot[j]];
+    if (n == 0 || t < p[ot[j] + 1]) return p[CV_Q10 + j];
+    return osom_schedule(n, p + ot[j] + 1, p + ot[j] + CV_ARR + 1, 1, t);
+}
+
+static double winch_cmd(const double *p, const double *u, double t)
+{
+    int n = (int)p[O_WT];
+    double v = (n == 0 || t < p[O_WT + 1]) ? 0.0 : osom_schedule(n, p + O_WT + 1, p + O_WV + 1, 1, t);
+    return v + u[9];
+}
+
+/* Static equilibrium in calm water: the hanging payload below the tip, and
+ * (with hydrostatics, vessel free) the heave, heel and trim at which the
+ * restoring balances the crane's and payload's weight:
+ *   rho g A_wp D = W_z,  rho g V GM_T sin(phi) = K,  rho g V GM_L sin(theta) = M,
+ * W_z, K, M the vertical load and the moments about o_b of the weights (and
+ * the hook load) in {b}; iterated since the loads depend on the attitude.   */
+static void cv_init(const double *p, double *x)
+{
+    int nx = cv_nstates(p);
+    for (int i = 0; i < nx; i++) x[i] = 0.0;
+    osom_crane_par c;
+    crane_from_params(p, &c);
+    osom_vessel_par v;
+    osom_vessel_from_params(p, &v);
+    for (int i = 0; i < 3; i++) { x[S_Q + i] = p[CV_Q10 + i]; x[S_RF + i] = p[CV_Q10 + i]; }
+    int payload = p[CV_PAYLOAD] != 0.0, n = (int)p[CV_WN];
+    osom_wire_par w; osom_payload_par pl; osom_winch_par wi;
+    wire_from_params(p, &w, &pl, &wi);
+    osom_wire_env env = {p[CV_GRAV], p[V_RHO], NULL, NULL};
+    if (payload) x[S_L] = p[CV_WL];
+    int iters = (p[CV_STATIC] != 0.0 && p[CV_FIXED] == 0.0 && p[V_HYDRO] != 0.0) ? 50 : 1;
+    for (int it = 0; it < iters; it++) {
+        double R[9], rt[3], tip[3], vt[3], J[27], v9[9] = {0};
+        osom_rot_zyx(x + S_ETA + 3, R);
+        tip_state(&c, x, R, x + S_Q, v9, rt, tip, vt, J);
+        double Q[9] = {0}, h[9], gb[3] = {R[6] * p[CV_GRAV], R[7] * p[CV_GRAV], R[8] * p[CV_GRAV]};
+        if (payload) {
+            double xn[3 * CV_MAXSEG];
+            double T = osom_wire_hang(&w, &pl, &env, p[CV_WL], tip, xn);
+            /* nodes 1..n-1 then the payload, as the states store them */
+            for (int k = 0; k < 3; k++) x[S_PX + k] = xn[3 * (n - 1) + k];
+            for (int j = 1; j < n; j++)
+                for (int k = 0; k < 3; k++) x[S_NODE + 6 * (j - 1) + k] = xn[3 * (j - 1) + k];
+            if (T > 0.0) {
+                double fn[3] = {0, 0, T}, fb[3];
+                for (int i = 0; i < 3; i++) fb[i] = R[i] * fn[0] + R[3 + i] * fn[1] + R[6 + i] * fn[2];
+                osom_crane_point_force(&c, x + S_Q, 2, rt, fb, Q);
+            }
+        }
+        if (iters == 1) break;
+        double zero[6] = {0}, qd0[3] = {0};
+        osom_crane_bias(&c, x + S_Q, zero, qd0, gb, h);
+        double rg = v.rho * v.g;
+        /* heave restoring along z_b (vessel.c) balances the body-z load */
+        double fzb = Q[2] - h[2] - ballast_force(p) * R[8];
+        double s4 = (Q[3] - h[3]) / (rg * v.V * v.GM_T), s5 = (Q[4] - h[4]) / (rg * v.V * v.GM_L);
+        if (s4 > 0.9) s4 = 0.9;
+        if (s4 < -0.9) s4 = -0.9;
+        if (s5 > 0.9) s5 = 0.9;
+        if (s5 < -0.9) s5 = -0.9;
+        x[S_ETA + 2] = fzb / (rg * v.A_wp);
+        x[S_ETA + 3] = asin(s4);
+        x[S_ETA + 4] = asin(s5);
+    }
+    if (payload) {
+        /* the wire nodes were placed for the final attitude's tip in the
+         * last pass; a final hang makes them exact */
+        double R[9], rt[3], tip[3], vt[3], J[27], v9[9] = {0}, xn[3 * CV_MAXSEG];
+        osom_rot_zyx(x + S_ETA + 3, R);
+        tip_state(&c, x, R, x + S_Q, v9, rt, tip, vt, J);
+        osom_wire_hang(&w, &pl, &env, p[CV_WL], tip, xn);
+        for (int k = 0; k < 3; k++) x[S_PX + k] = xn[3 * (n - 1) + k];
+        for (int j = 1; j < n; j++)
+            for (int k = 0; k < 3; k++) x[S_NODE + 6 * (j - 1) + k] = xn[3 * (j - 1) + k];
+    }
+}
+
+static int cv_check_sea(const double *p, const struct osom_sea_s *sea, char *err, size_t n)
+{
+    if (!sea || !isfinite(sea->depth) || p[CV_PAYLOAD] == 0.0) return 0;
+    double x[CV_NX_MAX];
+    cv_init(p, x);
+    double bottom = x[S_PX + 2] + 0.5 * p[CV_PH];
+    if (bottom > sea->depth) {
+        snprintf(err, n, "wire_length = %g m puts the payload's bottom at %g m depth, below the sea floor at "
+                 "%g m: allowed wire_length up to about %g m", p[CV_WL], bottom, sea->depth,
+                 p[CV_WL] - (bottom - sea->depth));
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- the right-hand side ------------------------------------------------- */
+
+typedef struct {
+    double tau[3], ref[3], fric[3], stop[3], Qw[9], tip_b[3], tip_n[3];
+    osom_wire_out wo;
+} cv_diag;
+
+static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
+{
+    const double *p = io->p, *x = io->x;
+    double *dx = io->dx;
+    const int fixed = p[CV_FIXED] != 0.0, payload = p[CV_PAYLOAD] != 0.0, n = (int)p[CV_WN];
+    const double *eta = x + S_ETA, *q = x + S_Q, *qd = x + S_QD, *rf = x + S_RF, *ie = x + S_IE,
+                 *z = x + S_Z;
+    double nu[6];
+    for (int i = 0; i < 6; i++) nu[i] = fixed ? 0.0 : x[S_NU + i];
+    osom_crane_par c;
+    crane_from_params(p, &c);
+    osom_vessel_par v;
+    osom_vessel_from_params(p, &v);
+    double R[9];
+    osom_rot_zyx(eta + 3, R);
+    const double g = p[CV_GRAV];
+    double gb[3] = {R[6] * g, R[7] * g, R[8] * g};
+    double v9[9];
+    for (int i = 0; i < 6; i++) v9[i] = nu[i];
+    for (int i = 0; i < 3; i++) v9[6 + i] = qd[i];
+    double vt[3], Jt[27];
+    tip_state(&c, eta, R, q, v9, dg->tip_b, dg->tip_n, vt, Jt);
+
+    /* winch, wire and payload */
+    for (int i = 0; i < 9; i++) dg->Qw[i] = 0.0;
+    memset(&dg->wo, 0, sizeof dg->wo);
+    if (payload) {
+        osom_wire_par w; osom_payload_par pl; osom_winch_par wi;
+        wire_from_params(p, &w, &pl, &wi);
+        double xn[3 * CV_MAXSEG], vn[3 * CV_MAXSEG], dxn[3 * CV_MAXSEG], dvn[3 * CV_MAXSEG], el[CV_MAXSEG];
+        for (int j = 1; j < n; j++)
+            for (int k = 0; k < 3; k++) {
+                xn[3 * (j - 1) + k] = x[S_NODE + 6 * (j - 1) + k];
+                vn[3 * (j - 1) + k] = x[S_NODE + 6 * (j - 1) + 3 + k];
+            }
+        for (int k = 0; k < 3; k++) { xn[3 * (n - 1) + k] = x[S_PX + k]; vn[3 * (n - 1) + k] = x[S_PV + k]; }
+        if (io->sea)
+            for (int j = 0; j < n; j++) el[j] = osom_sea_elevation(io->sea, xn[3 * j], xn[3 * j + 1], io->t);
+        osom_wire_env env = {g, p[V_RHO], NULL, io->sea ? el : NULL};
+        double l = x[S_L] > 1e-6 ? x[S_L] : 1e-6;          /* the wire never vanishes */
+        osom_wire_deriv(&w, &pl, &env, l, x[S_LD], dg->tip_n, vt, xn, vn, dxn, dvn, &dg->wo);
+        for (int j = 1; j < n; j++)
+            for (int k = 0; k < 3; k++) {
+                dx[S_NODE + 6 * (j - 1) + k] = dxn[3 * (j - 1) + k];
+                dx[S_NODE + 6 * (j - 1) + 3 + k] = dvn[3 * (j - 1) + k];
+            }
+        for (int k = 0; k < 3; k++) { dx[S_PX + k] = dxn[3 * (n - 1) + k]; dx[S_PV + k] = dvn[3 * (n - 1) + k]; }
+        osom_winch_deriv(&wi, x[S_LD], winch_cmd(p, io->u, io->t), &dx[S_L], &dx[S_LD]);
+        if (x[S_L] <= 1e-6 && dx[S_L] < 0.0) { dx[S_L] = 0.0; if (dx[S_LD] < 0.0) dx[S_LD] = 0.0; }
+        double fb[3];
+        const double *fn = dg->wo.f_tip;
+        for (int i = 0; i < 3; i++) fb[i] = R[i] * fn[0] + R[3 + i] * fn[1] + R[6 + i] * fn[2];
+        osom_crane_point_force(&c, q, 2, dg->tip_b, fb, dg->Qw);
+    }
+
+    /* joints: reference filter, PID, feed-forward, end stops, friction */
+    double zero6[6] = {0}, zero3[3] = {0}, hs[9];
+    int ff = p[CV_GFF] != 0.0;
+    if (ff) osom_crane_bias(&c, q, zero6, zero3, gb, hs);
+    double tq[3];
+    for (int j = 0; j < 3; j++) {
+        double r = joint_ref(p, j, io->t);
+        double drf = osom_rate_filter(r, rf[j], p[CV_TAUREF], p[CV_VMAX1 + j]);
+        double e = rf[j] - q[j];
+        double u = p[CV_KP1 + j] * e + p[CV_KI1 + j] * ie[j] + p[CV_KD1 + j] * (drf - qd[j]);
+        if (ff) u += hs[6 + j] - dg->Qw[6 + j];
+        double um = p[CV_TMAX1 + j];
+        int sat = (u >= um && e > 0) || (u <= -um && e < 0);
+        if (u > um) u = um;
+        if (u < -um) u = -um;
+        dx[S_RF + j] = drf;
+        dx[S_IE + j] = (p[CV_KI1 + j] > 0.0 && !sat) ? e : 0.0;
+        double dz;
+        double fr = osom_friction_at(p + CV_FR1 + j * OSOM_FRICTION_NP, qd[j], z[j], &dz);
+        dx[S_Z + j] = dz;
+        double st = osom_end_stop(q[j], qd[j], p[CV_Q1MIN + 2 * j], p[CV_Q1MAX + 2 * j], p[CV_KSTOP], p[CV_CSTOP]);
+        dg->tau[j] = u + io->u[6 + j];
+        dg->ref[j] = r;
+        dg->fric[j] = fr;
+        dg->stop[j] = st;
+        tq[j] = dg->tau[j] - fr + st;
+    }
+
+    /* the coupled mass matrix and bias */
+    osom_crane_mass_matrix(&c, q, B);
+    osom_crane_bias(&c, q, nu, qd, gb, h);
+    osom_vessel_mass(&v, Mv);
+    double a[9], L[81];
+    if (!fixed) {
+        double f[6], tw[6], fd[2];
+        osom_vessel_type_rhs(io, &v, eta, nu, f, tw, fd);
+        double A[81], b[9];
+        memcpy(A, B, sizeof A);
+        for (int i = 0; i < 6; i++)
+            for (int k = 0; k < 6; k++) A[9 * i + k] += Mv[6 * i + k];
+        double fb = ballast_force(p);                    /* -fb along z_n, in {b} */
+        for (int i = 0; i < 3; i++) f[i] -= fb * R[6 + i];
+        for (int i = 0; i < 6; i++) b[i] = f[i] + dg->Qw[i] - h[i];
+        for (int j = 0; j < 3; j++) b[6 + j] = tq[j] + dg->Qw[6 + j] - h[6 + j];
+        if (osom_solve_spd(A, 9, b, a, L) != 0)
+            for (int i = 0; i < 9; i++) a[i] = NAN;             /* caught by the solver */
+        if (osom_eta_dot(eta, nu, dx + S_ETA) != 0)
+            for (int i = 0; i < 6; i++) dx[S_ETA + i] = NAN;
+        for (int i = 0; i < 6; i++) dx[S_NU + i] = a[i];
+        if (io->sig) {
+            for (int i = 0; i < 6; i++) io->sig[G_WAVE + i] = tw[i];
+            /* the crane's reaction on the hull: what the crane adds to the
+             * vessel's own equation, M_v nu' = f + F_crane */
+            double Ma[6];
+            osom_mat6_mulv(Mv, a, Ma);
+            for (int i = 0; i < 6; i++) io->sig[G_FCRANE + i] = Ma[i] - f[i];
+        }
+    } else {
+        double A[9], b[3];
+        for (int i = 0; i < 3; i++) {
+            for (int k = 0; k < 3; k++) A[3 * i + k] = B[9 * (6 + i) + 6 + k];
+            b[i] = tq[i] + dg->Qw[6 + i] - h[6 + i];
+        }
+        for (int i = 0; i < 6; i++) a[i] = 0.0;
+        if (osom_solve_spd(A, 3, b, a + 6, L) != 0)
+            for (int i = 0; i < 3; i++) a[6 + i] = NAN;
+        for (int i = 0; i < 12; i++) dx[i] = 0.0;
+        if (io->sig)
+            for (int i = 0; i < 6; i++) { io->sig[G_WAVE + i] = 0.0; io->sig[G_FCRANE + i] = 0.0; }
+    }
+    for (int j = 0; j < 3; j++) { dx[S_Q + j] = qd[j]; dx[S_QD + j] = a[6 + j]; }
+}
+
+/* kinetic and potential energy, momentum about the origin of {n} */
+static void cv_energy(const osom_io *io, const double *B, const double *Mv, double *ke, double *pe,
+                      double mom[3], double ang[3])
+{
+    const double *p = io->p, *x = io->x;
+    const int fixed = p[CV_FIXED] != 0.0, payload = p[CV_PAYLOAD] != 0.0, n = (int)p[CV_WN];
+    const double *eta = x, *q = x + S_Q, g = p[CV_GRAV];
+    double v9[9], R[9];
+    for (int i = 0; i < 6; i++) v9[i] = fixed ? 0.0 : x[S_NU + i];
+    for (int i = 0; i < 3; i++) v9[6 + i] = x[S_QD + i];
+    osom_rot_zyx(eta + 3, R);
+    double Bv[9] = {0}, pv[6];
+    for (int i = 0; i < 9; i++)
+        for (int k = 0; k < 9; k++) Bv[i] += B[9 * i + k] * v9[k];
+    double Mn[6];
+    osom_mat6_mulv(Mv, v9, Mn);
+    *ke = 0.0;
+    for (int i = 0; i < 9; i++) *ke += 0.5 * v9[i] * Bv[i];
+    for (int i = 0; i < 6; i++) { *ke += 0.5 * v9[i] * Mn[i]; pv[i] = Bv[i] + Mn[i]; }
+    /* generalised momentum [linear; angular about o_b] in {b} -> {n} */
+    double P[3], H[3];
+    for (int i = 0; i < 3; i++) {
+        P[i] = R[3 * i] * pv[0] + R[3 * i + 1] * pv[1] + R[3 * i + 2] * pv[2];
+        H[i] = R[3 * i] * pv[3] + R[3 * i + 1] * pv[4] + R[3 * i + 2] * pv[5];
+    }
+    ang[0] = H[0] + eta[1] * P[2] - eta[2] * P[1];
+    ang[1] = H[1] + eta[2] * P[0] - eta[0] * P[2];
+    ang[2] = H[2] + eta[0] * P[1] - eta[1] * P[0];
+    for (int i = 0; i < 3; i++) mom[i] = P[i];
+    /* potential: hydrostatics, gravity of the links, end stops */
+    osom_vessel_par v;
+    osom_vessel_from_params(p, &v);
+    if (p[V_HYDRO] == 0.0) v.A_wp = v.GM_T = v.GM_L = 0.0;
+    *pe = fixed ? 0.0 : osom_vessel_potential(&v, eta) + ballast_force(p) * eta[2];
+    osom_crane_par c;
+    crane_from_params(p, &c);
+    osom_crane_pose T[3];
+    osom_crane_poses(&c, q, T);
+    for (int i = 0; i < 3; i++) {
+        double zn = eta[2] + R[6] * T[i].r_cog[0] + R[7] * T[i].r_cog[1] + R[8] * T[i].r_cog[2];
+        *pe -= c.mass[i] * g * zn;
+    }
+    for (int j = 0; j < 3; j++) {
+        double lo = p[CV_Q1MIN + 2 * j], hi = p[CV_Q1MAX + 2 * j], pen = 0.0;
+        if (q[j] < lo) pen = lo - q[j];
+        if (q[j] > hi) pen = q[j] - hi;
+        *pe += 0.5 * p[CV_KSTOP] * pen * pen;
+    }
+    if (!payload) return;
+    /* payload and interior nodes: kinetic energy, gravity, momentum; wire strain */
+    double l0 = (x[S_L] > 1e-6 ? x[S_L] : 1e-6) / n, mnode = p[CV_WMU] * l0;
+    double rt[3], tip[3], vt[3], J[27];
+    tip_state(&c, eta, R, q, v9, rt, tip, vt, J);
+    const double *prev = tip;
+    for (int s = 1; s <= n; s++) {
+        const double *xs = s == n ? x + S_PX : x + S_NODE + 6 * (s - 1);
+        const double *vs = s == n ? x + S_PV : xs + 3;
+        double m = s == n ? p[CV_PM] : mnode;
+        double d2 = 0.0;
+        for (int k = 0; k < 3; k++) d2 += (xs[k] - prev[k]) * (xs[k] - prev[k]);
+        double ext = sqrt(d2) - l0;
+        if (ext > 0.0) *pe += 0.5 * p[CV_WEA] / l0 * ext * ext;
+        *ke += 0.5 * m * (vs[0] * vs[0] + vs[1] * vs[1] + vs[2] * vs[2]);
+        *pe -= m * g * xs[2];
+        for (int k = 0; k < 3; k++) mom[k] += m * vs[k];
+        ang[0] += m * (xs[1] * vs[2] - xs[2] * vs[1]);
+        ang[1] += m * (xs[2] * vs[0] - xs[0] * vs[2]);
+        ang[2] += m * (xs[0] * vs[1] - xs[1] * vs[0]);
+        prev = xs;
+    }
+}
+
+static void cv_eval(osom_io *io)
+{
+    cv_diag dg;
+    double B[81], h[9], Mv[36];
+    cv_rhs(io, &dg, B, h, Mv);
+    if (!io->sig) return;
+    double *s = io->sig;
+    const double *p = io->p, *x = io->x;
+    for (int i = 0; i < 3; i++) {
+        s[G_TIPB + i] = dg.tip_b[i];
+        s[G_TIPN + i] = dg.tip_n[i];
+        s[G_HOOK + i] = dg.wo.f_tip[i];
+        s[G_TAU + i] = dg.tau[i];
+        s[G_REF + i] = dg.ref[i];
+        s[G_FRIC + i] = dg.fric[i];
+        s[G_STOP + i] = dg.stop[i];
+    }
+    s[G_TENS] = dg.wo.tension_top;
+    s[G_TMAX] = dg.wo.tension_max;
+    s[G_SLACK] = dg.wo.slack;
+    s[G_SUB] = dg.wo.submerged;
+    s[G_STRETCH] = dg.wo.stretch;
+    double ke, pe, mom[3], ang[3];
+    cv_energy(io, B, Mv, &ke, &pe, mom, ang);
+    s[G_KE] = ke;
+    s[G_PE] = pe;
+    s[G_E] = ke + pe;
+    for (int i = 0; i < 3; i++) { s[G_MOM + i] = mom[i]; s[G_ANG + i] = ang[i]; }
+    s[G_ELEV] = io->sea ? osom_sea_elevation(io->sea, x[0], x[1], io->t) : 0.0;
+    s[G_DRAFT] = p[V_M] / (p[V_RHO] * p[V_CB] * p[V_L] * p[V_B]);
+}
+
+static void cv_outputs(osom_io *io)
+{
+    const int fixed = io->p[CV_FIXED] != 0.0;
+    for (int i = 0; i < 6; i++) io->out[i] = io->x[i];
+    for (int i = 6; i < 12; i++) io->out[i] = fixed ? 0.0 : io->x[i];
+    for (int i = 0; i < 6; i++) io->out[12 + i] = io->x[S_Q + i];
+}
+
+/* world poses: hull at o_b, column at the slew bearing, boom and jib at their
+ * joints (link axes of crane.h), payload at its centre with {n} axes */
+static const char *const cv_bodies[] = {"hull", "column", "boom", "jib", "payload"};
+
+static int cv_nbodies(const double *p) { return p[CV_PAYLOAD] != 0.0 ? 5 : 4; }
+
+static void cv_poses(const osom_io *io, double *pose)
+{
+    const double *p = io->p, *x = io->x;
+    double R[9];
+    osom_rot_zyx(x + 3, R);
+    memcpy(pose, R, sizeof R);
+    for (int i = 0; i < 3; i++) pose[9 + i] = x[i];
+    osom_crane_par c;
+    crane_from_params(p, &c);
+    osom_crane_pose T[3];
+    osom_crane_poses(&c, x + S_Q, T);
+    for (int b = 0; b < 3; b++) {
+        double *P = pose + 12 * (b + 1);
+        osom_mat3_mul(R, T[b].R, P);
+        for (int i = 0; i < 3; i++)
+            P[9 + i] = x[i] + R[3 * i] * T[b].p_joint[0] + R[3 * i + 1] * T[b].p_joint[1] +
+                       R[3 * i + 2] * T[b].p_joint[2];
+    }
+    if (p[CV_PAYLOAD] != 0.0) {
+        double *P = pose + 48;
+        for (int i = 0; i < 9; i++) P[i] = (i % 4 == 0) ? 1.0 : 0.0;
+        for (int i = 0; i < 3; i++) P[9 + i] = x[S_PX + i];
+    }
+}
+
+static int cv_breaks(const double *p, double *tb, int max)
+{
+    const int ot[4] = {O_Q1T, O_Q2T, O_Q3T, O_WT};
+    int k = 0;
+    for (int j = 0; j < 4; j++)
+        for (int i = 0; i < (int)p[ot[j]] && k < max; i++) tb[k++] = p[ot[j] + 1 + i];
+    return k;
+}
+
+const osom_comp_type osom_type_crane_vessel = {
+    .name = "crane_vessel",
+    .doc = "vessel + 3-DOF crane + winch, wire and payload in one mass matrix",
+    .nports = 0, .ports = NULL,
+    .np = CV_NP, .params = cv_params,
+    .nx = CV_NX_MAX, .states = cv_states,
+    .nsig = G_NSIG, .signals = cv_signals,
+    .nout = 18, .outs = cv_outs,
+    .nu = 10, .inputs = cv_inputs,
+    .min_links = 0, .max_links = 4, .link_out = "fx", .link_width = 6,
+    .check = cv_check, .init = cv_init, .outputs = cv_outputs, .eval = cv_eval,
+    .breaks = cv_breaks, .nwork = osom_vessel_type_nwork, .nstates = cv_nstates,
+    .check_sea = cv_check_sea,
+    .nbody_max = 5, .bodies = cv_bodies, .nbodies = cv_nbodies, .poses = cv_poses,
+};
