@@ -11,7 +11,7 @@ import math
 from .model import Case, Component, Fluid, Node, SolverSettings
 
 CASES = ["relief_valve", "single_cylinder", "swing_motor", "variable_pump", "vessel_in_waves", "osom_vessel",
-         "visualization_case"]
+         "visualization_case", "osom_crane", "crane_slewing", "winch_load"]
 __all__ = CASES + ["list_cases", "get"]
 
 G = 9.81
@@ -304,4 +304,108 @@ def visualization_case(name: str = "1.1", **kw) -> Case:
     args.update(kw)
     case = osom_vessel(**args)
     case.name = f"visualization_{name.replace('.', '_')}"
+    return case
+
+
+# -- the crane on the vessel (issue 4) ----------------------------------------------------------
+
+DEG = math.pi / 180.0
+JOINT_SPEED = 0.1        # rad/s, the crane_vessel default joint speed limits (v_max1..3)
+
+
+def _crane_dp(ship_heading: float, bandwidth: float, payload_mass: float) -> Component:
+    m = 2350e3
+    return Component("dp", "dp", links=("vessel",),
+                     params={"bandwidth": bandwidth, "mass_surge": m * 1.05, "mass_sway": m * 1.5,
+                             "inertia_yaw": m * 26.75 ** 2 * 1.5, "psi_set": ship_heading},
+                     init={"psi_d": ship_heading})
+
+
+def osom_crane(hs: float = 2.5, tp: float = 8.0, gamma: float = 3.0, ship_heading: float = 0.0,
+               current: float = 0.2, nw: int = 50, seed: int = 0, dp: bool = True, bandwidth: float = 0.1,
+               payload_mass: float = 20e3, wire_length: float = 6.0, wire_segments: int = 1,
+               slew: float = 90.0, boom: float = 30.0, jib: float = -30.0, vessel_fixed: bool = False,
+               slew_to: float | None = None, boom_to: float | None = None, jib_to: float | None = None,
+               t_move: float = 5.0, winch_speed: float = 0.0, t_winch: float = 5.0,
+               t_end: float = 60.0) -> Case:
+    """The Table 3.1 vessel on DP with the Appendix E crane holding a payload, in waves.
+
+    Joint angles in degrees: slew from the bow towards starboard (90: over the starboard
+    side), boom elevation above the deck, jib relative to the boom (negative folds down).
+    The crane stands 3 m inboard of the starboard side, midships.  `slew_to`, `boom_to`
+    and `jib_to` ramp the joint references from `t_move` on at the joint speed limit
+    (0.1 rad/s); `winch_speed` (m/s, + pays out) runs the winch from `t_winch`.
+    hs = 0 gives calm water.  The run starts in static equilibrium: heave, heel and trim
+    under the crane's and payload's weight, and the payload hanging still."""
+    from .waves import Sea
+    sea = None
+    if hs > 0:
+        sea = Sea(hs=hs, tp=tp, gamma=gamma, nw=nw, seed=seed, heading=0.0, t_up=21.0, t_dwn=3.0,
+                  discretisation="equal_energy", random_frequency=True)
+    params = {"current_speed": current, "q1_init": slew * DEG, "q2_init": boom * DEG, "q3_init": jib * DEG,
+              "payload_mass": payload_mass, "payload_volume": payload_mass / 7850.0,
+              "wire_length": wire_length, "wire_segments": wire_segments,
+              "vessel_fixed": 1 if vessel_fixed else 0}
+    for j, to, start in ((1, slew_to, slew), (2, boom_to, boom), (3, jib_to, jib)):
+        if to is not None:
+            # a ramp at the joint's speed limit: the rate-limited reference filter then
+            # starts smoothly (a faster ramp would make it jump to the limit speed)
+            duration = max(1.0, abs(to - start) * DEG / JOINT_SPEED)
+            params[f"q{j}_t"] = [t_move, t_move + duration]
+            params[f"q{j}_x"] = [start * DEG, to * DEG]
+    if winch_speed:
+        params["winch_t"] = [t_winch, t_winch + 2.0]
+        params["winch_v"] = [0.0, winch_speed]
+    use_dp = dp and not vessel_fixed
+    vessel = Component("crane_vessel", "vessel", links=("dp",) if use_dp else (), params=params,
+                       init={"psi": ship_heading})
+    comps = [vessel]
+    if use_dp:
+        comps.append(_crane_dp(ship_heading, bandwidth, payload_mass))
+    return Case("osom_crane", [], comps, Fluid(), SolverSettings(), t_end=t_end, dt_out=0.05,
+                description="the Table 3.1 vessel on DP with the Appendix E crane and a payload (thesis 3.2.2-3.2.4)",
+                sea=sea, factory="osom_crane",
+                args=dict(hs=hs, tp=tp, gamma=gamma, ship_heading=ship_heading, current=current, nw=nw, seed=seed,
+                          dp=dp, bandwidth=bandwidth, payload_mass=payload_mass, wire_length=wire_length,
+                          wire_segments=wire_segments, slew=slew, boom=boom, jib=jib, vessel_fixed=vessel_fixed,
+                          slew_to=slew_to, boom_to=boom_to, jib_to=jib_to, t_move=t_move,
+                          winch_speed=winch_speed, t_winch=t_winch, t_end=t_end))
+
+
+def crane_slewing(hs: float = 2.5, tp: float = 8.0, payload_mass: float = 20e3, slew_from: float = 90.0,
+                  slew_to: float = 180.0, boom: float = 30.0, jib: float = -30.0, t_move: float = 5.0,
+                  dp: bool = True, seed: int = 0, t_end: float = 60.0) -> Case:
+    """Slewing manoeuvre in waves: the payload from over the starboard side to the stern.
+
+    The thesis's lift path (5.2, 6.6): slew 90 deg from starboard (slew_from = 90) towards
+    the stern (slew_to = 180) at the 0.1 rad/s slew speed limit, boom and jib held, the
+    vessel on DP in a JONSWAP sea (Hs 2.5 m, Tp 8 s by default)."""
+    case = osom_crane(hs=hs, tp=tp, payload_mass=payload_mass, slew=slew_from, slew_to=slew_to, boom=boom,
+                      jib=jib, t_move=t_move, dp=dp, seed=seed, t_end=t_end)
+    case.name = "crane_slewing"
+    case.description = "slewing manoeuvre in waves: the payload from starboard to the stern"
+    case.factory = "crane_slewing"
+    case.args = dict(hs=hs, tp=tp, payload_mass=payload_mass, slew_from=slew_from, slew_to=slew_to, boom=boom,
+                     jib=jib, t_move=t_move, dp=dp, seed=seed, t_end=t_end)
+    return case
+
+
+def winch_load(hs: float = 6.0, tp: float = 8.0, payload_mass: float = 50e3, wire_length: float = 400.0,
+               winch_speed: float = 0.0, wire_segments: int = 1, nw: int = 50, seed: int = 0, dp: bool = True,
+               t_end: float = 180.0) -> Case:
+    """The Table 3.1 winch load case: 50 t on 400 m of wire under the crane, on DP, Hs 6 m, Tp 8 s.
+
+    Table 3.1: ship heading 0, winch load 50 t, wire 400 m, 180 s, JONSWAP Hs 6 m, Tp 8 s,
+    gamma 3, periods 3-21 s, current 0.2 m/s.  The crane holds the load over the
+    stern on the centreline (slew 180 deg, boom 30 deg, jib -30 deg); the payload (a steel body,
+    volume m / 7850) hangs submerged, with buoyancy, drag and added mass.  `winch_speed`
+    lowers (+) or hoists (-) it from 5 s on."""
+    case = osom_crane(hs=hs, tp=tp, payload_mass=payload_mass, wire_length=wire_length, slew=180.0, nw=nw,
+                      wire_segments=wire_segments, winch_speed=winch_speed, seed=seed, dp=dp, t_end=t_end)
+    case.name = "winch_load"
+    case.description = "Table 3.1: 50 t on 400 m of wire under the crane, on DP in Hs 6 m"
+    case.factory = "winch_load"
+    case.args = dict(hs=hs, tp=tp, payload_mass=payload_mass, wire_length=wire_length, winch_speed=winch_speed,
+                     wire_segments=wire_segments, nw=nw, seed=seed, dp=dp, t_end=t_end)
+    case.dt_out = 0.1
     return case

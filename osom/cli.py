@@ -68,6 +68,16 @@ def _summary(case, res) -> dict:
         s["vessel pitch std [deg]"] = float(np.degrees(np.std(res["vessel.theta"])))
         if "dp.power" in res:
             s["DP power max [kW]"] = float(res["dp.power"].max() / 1e3)
+    if "vessel.q1" in res and "vessel.tension" in res:
+        import numpy as np
+        for k, name in ((1, "slew"), (2, "boom"), (3, "jib")):
+            s[f"crane {name} q{k} final [deg]"] = float(np.degrees(res[f"vessel.q{k}"][-1]))
+        s["wire tension min [kN]"] = float(res["vessel.tension"].min() / 1e3)
+        s["wire tension max [kN]"] = float(res["vessel.tension"].max() / 1e3)
+        s["wire slack samples"] = int((res["vessel.slack"] > 0).sum())
+        if "vessel.payload_N" in res:
+            off = np.hypot(res["vessel.payload_N"] - res["vessel.tip_N"], res["vessel.payload_E"] - res["vessel.tip_E"])
+            s["payload swing max [m]"] = float(off.max())
     return s
 
 
@@ -88,6 +98,8 @@ def _plots(case, res, folder: Path) -> list:
         files.append(viz.save(viz.plot_vessel_attitude(res), folder / f"{case.name}_attitude.png"))
         if "dp.power" in res:
             files.append(viz.save(viz.plot_dp(res), folder / f"{case.name}_dp.png"))
+        if "vessel.q1" in res and "vessel.tension" in res:
+            files.append(viz.save(viz.plot_crane(res, title=case.description), folder / f"{case.name}_crane.png"))
     if "line.p" in res and "relief.p_in" not in res:
         import matplotlib.pyplot as plt
         fig, ax = plt.subplots(figsize=(7, 3.5))

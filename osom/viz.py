@@ -375,6 +375,33 @@ def plot_dp(res: "Results", title: str | None = None, axes=None,
     return fig
 
 
+def plot_crane(res: "Results", title: str | None = None, axes=None, component: str = "vessel") -> "Figure":
+    """The crane on the vessel: joint angles q1 (slew), q2 (boom), q3 (jib) [deg] with their
+    references (dashed), the wire tension (hook load) [kN], and the payload's horizontal
+    offset from the jib tip [m] (its swing), four panels."""
+    c = component
+    _need(res, (f"{c}.q1", f"{c}.q2", f"{c}.q3", f"{c}.tension"), "a crane_vessel run")
+    fig, (ax_q, ax_t, ax_s, ax_d) = _axes(axes, 4)
+    t = res.t
+    for k, label, col in ((1, "slew q1", "C0"), (2, "boom q2", "C1"), (3, "jib q3", "C2")):
+        ax_q.plot(t, np.degrees(res[f"{c}.q{k}"]), color=col, lw=1.3, label=label)
+        ax_q.plot(t, np.degrees(res[f"{c}.q{k}_ref_f"]), color=col, lw=0.9, ls="--")
+    _finish(ax_q, "joint angle [deg]", ncol=3)
+    ax_t.plot(t, np.asarray(res[f"{c}.tension"]) / 1e3, color="C3", lw=1.3, label="wire tension")
+    _finish(ax_t, "hook load [kN]")
+    if f"{c}.payload_N" in res:
+        ax_s.plot(t, res[f"{c}.payload_N"] - res[f"{c}.tip_N"], lw=1.3, label="north")
+        ax_s.plot(t, res[f"{c}.payload_E"] - res[f"{c}.tip_E"], lw=1.3, label="east")
+        _finish(ax_s, "payload - tip [m]", ncol=2)
+        ax_d.plot(t, res[f"{c}.payload_D"], color="C4", lw=1.3, label="payload depth (z down)")
+        ax_d.plot(t, -np.asarray(res[f"{c}.sea_elevation"]) if f"{c}.sea_elevation" in res else 0 * t,
+                  color="0.5", lw=0.8, label="surface at o_b")
+        _finish(ax_d, "down [m]", ncol=2)
+    ax_d.set_xlabel("time [s]")
+    _title(fig, title)
+    return fig
+
+
 def plot_spectrum(sea, title: str | None = None, axes=None, bins: int | None = None) -> "Figure":
     """A sea's spectrum and its components, two panels sharing the frequency axis
     ω [rad/s]: the spectrum S(ω) [m² s/rad] over and a little beyond the

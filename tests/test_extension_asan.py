@@ -18,6 +18,8 @@ CASES = {
     "single_cylinder": lambda: osom.cases.single_cylinder(),
     "relief_valve": lambda: osom.cases.relief_valve(),
     "swing_motor": lambda: osom.cases.swing_motor(),
+    "osom_crane": lambda: osom.cases.osom_crane(nw=10),
+    "winch_load": lambda: osom.cases.winch_load(nw=10, wire_segments=3),
 }
 
 
@@ -541,3 +543,12 @@ def test_core_sea_argument_bad_input():
                 ([0.8], [1.0], [0.0], [0.0], -5.0), "sea"]:
         with pytest.raises((ValueError, TypeError)):
             _core.Simulator(nodes, comps, fluid, bad)
+
+
+def test_poses_of_every_body(case):
+    sim = Simulator(case)
+    poses = sim.poses()
+    for name, (R, r) in poses.items():
+        assert np.allclose(R @ R.T, np.eye(3), atol=1e-12) and np.all(np.isfinite(r)), name
+    with pytest.raises(ValueError):
+        sim._core.poses(0.0, np.zeros(len(sim.state) + 1))

@@ -276,3 +276,15 @@ def test_plot_wave_elevation(vessel_dp):
     hs = [ln for ln in fig.axes[0].get_lines() if ln.get_label().startswith("±Hs/2")]
     assert hs and np.allclose(hs[0].get_ydata(), sea.hs_components() / 2)
     assert len(viz.plot_wave_elevation(sea).axes[0].get_lines()[0].get_xdata()) == 1801   # 0..180 s
+
+
+def test_plot_crane():
+    res = osom.Simulator(osom.cases.crane_slewing(t_end=8.0, t_move=1.0)).run()
+    fig = viz.plot_crane(res, title="slew")
+    assert isinstance(fig, Figure) and len(fig.axes) == 4
+    labels = [a.get_ylabel() for a in fig.axes]
+    assert labels[0] == "joint angle [deg]" and labels[1] == "hook load [kN]"
+    q1 = fig.axes[0].lines[0].get_ydata()
+    assert q1[-1] > 90.0 + 1.0                                 # the slew started
+    with pytest.raises(ValueError):
+        viz.plot_crane(osom.Simulator(osom.cases.single_cylinder(t_end=0.1)).run())
