@@ -114,8 +114,13 @@ typedef struct {
     int nbody_max; const char *const *bodies;
     int  (*nbodies)(const double *p);
     void (*poses)(const osom_io *io, double *pose);
-    /* checks against the model's sea (water depth, ...); NULL = none       */
-    int  (*check_sea)(const double *p, const struct osom_sea_s *sea, char *err, size_t n);
+    /* after the user's initial values (set[k] = 1 for state k) are in x:
+     * make the other states consistent with them (a payload hanging below
+     * a tip that was moved, ...); 0, or -1 and a message; NULL = none     */
+    int  (*settle)(const double *p, double *x, const unsigned char *set, char *err, size_t n);
+    /* checks of the initial state against the model's sea (water depth, ...);
+     * sea may be NULL (calm, deep water); NULL = none                       */
+    int  (*check_sea)(const double *p, const double *x0, const struct osom_sea_s *sea, char *err, size_t n);
 } osom_comp_type;
 
 /* The registry: one table of every component type (names.c). */

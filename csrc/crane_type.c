@@ -36,7 +36,14 @@
  * States (a prefix of the table is used, see cv_nstates): eta (6), nu (6),
  * q (3), q' (3), r_f (3), int e (3), LuGre z (3); with a payload: l, l',
  * payload position and velocity in {n} (6), and 6 per interior wire node.
- * Outputs: eta, nu (for the DP), q, q'.                                      */
+ * Outputs: eta, nu (for the DP), q, q'.
+ *
+ * Signals energy / kinetic_energy / potential_energy: the rigid bodies (with
+ * the hull's added mass), gravity, hydrostatic restoring and ballast, wire
+ * strain and end stops.  Not included: the payload's and wire's buoyancy
+ * potential and added-mass energy, so in water they are a bookkeeping aid,
+ * conserved only in air.  With vessel_fixed = 1 the vessel's own loads and any
+ * linked force provider (a DP) are not applied: the hull does not move.     */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -58,7 +65,7 @@ enum {
     CV_KP1, CV_KP2, CV_KP3, CV_KI1, CV_KI2, CV_KI3, CV_KD1, CV_KD2, CV_KD3,
     CV_TMAX1, CV_TMAX2, CV_TMAX3, CV_VMAX1, CV_VMAX2, CV_VMAX3, CV_TAUREF, CV_GFF,
     CV_FR1, CV_FR2 = CV_FR1 + OSOM_FRICTION_NP, CV_FR3 = CV_FR2 + OSOM_FRICTION_NP,
-    CV_PAYLOAD = CV_FR3 + OSOM_FRICTION_NP, CV_WL, CV_WN, CV_WEA, CV_WC, CV_WMU, CV_WAW, CV_WCDD,
+    CV_PAYLOAD = CV_FR3 + OSOM_FRICTION_NP, CV_WL, CV_WLMIN, CV_WN, CV_WEA, CV_WC, CV_WMU, CV_WAW, CV_WCDD,
     CV_WTS, CV_WVMAX, CV_WAMAX, CV_WTAU, CV_PM, CV_PV, CV_PH, CV_PCD, CV_PA, CV_PCA, CV_STATIC, CV_BALLAST,
     CV_NSCALAR
 };
@@ -120,6 +127,7 @@ static const osom_param_spec cv_params[] = {
     OSOM_JOINT_FRICTION_PARAMS("jib_friction", 0.0, 1e4),
     {"payload", "-", 1, 0, 1, 0, 1, "1: winch, wire and payload at the jib tip"},
     {"wire_length", "m", 10.0, 0, 1e5, 1, 1, "initial paid-out wire length"},
+    {"wire_min_length", "m", 1.0, 0, 1e5, 1, 1, "the winch stops hauling in smoothly near this length"},
     {"wire_segments", "-", 1, 1, CV_MAXSEG, 0, 1, "lumped wire segments (n - 1 interior nodes)"},
     {"wire_ea", "N", 5e8, 0, 1e14, 1, 1, "axial stiffness EA"},
     {"wire_c", "N s", 5e6, 0, 1e14, 0, 1, "damping on the strain rate"},
@@ -296,7 +304,8 @@ static int cv_check(const double *p, char *err, size_t n)
         for (int k = 0; k < (int)p[ot[i] + CV_ARR]; k++) {
             double r = p[ot[i] + CV_ARR + 1 + k];
             if (r < lo || r > hi) {
-                snprintf(err, n, "%s_x[%d] = %g rad is outside the joint limits [%g, %g] rad", jn[i], k, r, lo, hi);
+                snprintf(err, n, "%s_x[%d] = %g rad is outside the joint limits [%s_min, %s_max] = [%g, %g] rad",
+                         jn[i], k, r, jn[i], jn[i], lo, hi);
                 return -1;
             }
         }
@@ -309,6 +318,24 @@ static int cv_check(const double *p, char *err, size_t n)
         }
     }
     if (check_schedule(p, O_WT, O_WV, "winch", err, n)) return -1;
+    static const struct { int i; const char *name; } flags[] = {
+        {CV_FIXED, "vessel_fixed"}, {CV_GFF, "gravity_ff"}, {CV_PAYLOAD, "payload"}, {CV_STATIC, "start_static"},
+        {CV_BALLAST, "ballast"}, {V_HYDRO, "hydrostatics"}, {V_WAVES, "wave_loads"}, {V_SIDES, "side_loads"},
+        {V_DRIFT, "drift_loads"}, {V_PANELSUM, "panel_sum"}};
+    for (size_t k = 0; k < sizeof flags / sizeof flags[0]; k++)
+        if (p[flags[k].i] != 0.0 && p[flags[k].i] != 1.0) {
+            snprintf(err, n, "%s = %g is a switch: allowed 0 or 1", flags[k].name, p[flags[k].i]);
+            return -1;
+        }
+    if (p[CV_PAYLOAD] == 0.0 && (int)p[O_WT] > 0) {
+        snprintf(err, n, "winch_t/winch_v schedule given but payload = 0 (no winch): set payload = 1 or drop the schedule");
+        return -1;
+    }
+    if (p[CV_PAYLOAD] != 0.0 && p[CV_WL] < p[CV_WLMIN]) {
+        snprintf(err, n, "wire_length = %g m is below wire_min_length = %g m: allowed wire_length >= wire_min_length",
+                 p[CV_WL], p[CV_WLMIN]);
+        return -1;
+    }
     if (p[CV_WN] != floor(p[CV_WN])) {
         snprintf(err, n, "wire_segments must be a whole number in [1, %d], got %g", CV_MAXSEG, p[CV_WN]);
         return -1;
@@ -319,19 +346,6 @@ static int cv_check(const double *p, char *err, size_t n)
         return -1;
     }
     return 0;
-}
-
-/* The ballast buoyancy (N): with ballast = 1 (and hydrostatics on) the hull's
- * calm-water displacement also carries the crane links and the payload (in
- * air), as a constant buoyancy through o_b, vertical in {n}; eta = 0 then
- * stays the heave equilibrium and the weights on deck only heel and trim the
- * hull.  Vertical like the weights it balances, so it gives no spurious
- * horizontal force when the hull heels.                                    */
-static double ballast_force(const double *p)
-{
-    if (p[CV_BALLAST] == 0.0 || p[V_HYDRO] == 0.0) return 0.0;
-    double m = p[CV_M0] + p[CV_M1] + p[CV_M2] + (p[CV_PAYLOAD] != 0.0 ? p[CV_PM] : 0.0);
-    return m * p[CV_GRAV];
 }
 
 /* ---- kinematics shared by init, eval and the checks ---------------------- */
@@ -368,78 +382,159 @@ static double winch_cmd(const double *p, const double *u, double t)
     return v + u[9];
 }
 
-/* Static equilibrium in calm water: the hanging payload below the tip, and
- * (with hydrostatics, vessel free) the heave, heel and trim at which the
- * restoring balances the crane's and payload's weight:
- *   rho g A_wp D = W_z,  rho g V GM_T sin(phi) = K,  rho g V GM_L sin(theta) = M,
- * W_z, K, M the vertical load and the moments about o_b of the weights (and
- * the hook load) in {b}; iterated since the loads depend on the attitude.   */
+/* Hang the wire and payload below the tip at the pose in x (calm water):
+ * returns the top tension (N), or -1 if the payload floats (no taut state). */
+static double hang(const double *p, const osom_crane_par *c, double *x, int place_payload)
+{
+    int n = (int)p[CV_WN];
+    osom_wire_par w; osom_payload_par pl; osom_winch_par wi;
+    wire_from_params(p, &w, &pl, &wi);
+    osom_wire_env env = {p[CV_GRAV], p[V_RHO], NULL, NULL};
+    double R[9], rt[3], tip[3], vt[3], J[27], v9[9] = {0}, xn[3 * CV_MAXSEG];
+    osom_rot_zyx(x + S_ETA + 3, R);
+    tip_state(c, x, R, x + S_Q, v9, rt, tip, vt, J);
+    double T = osom_wire_hang(&w, &pl, &env, x[S_L], tip, xn);
+    if (place_payload)
+        for (int k = 0; k < 3; k++) x[S_PX + k] = xn[3 * (n - 1) + k];
+    for (int j = 1; j < n; j++)
+        for (int k = 0; k < 3; k++) x[S_NODE + 6 * (j - 1) + k] = xn[3 * (j - 1) + k];
+    return T;
+}
+
+/* The ballast buoyancy (N).  With ballast = 1 (and hydrostatics on) the
+ * hull's calm-water displacement also carries the crane links and the static
+ * hook load (the payload's weight less its buoyancy, and the wire's lumped
+ * weight) with the crane upright at its initial joint angles: a constant
+ * buoyancy through o_b, vertical in {n}, like the weights it balances.  eta
+ * = 0 then stays the heave equilibrium and the weights on deck only heel and
+ * trim the hull.  Computed once per run (it is a function of the parameters)
+ * and kept in the component's scratch.                                     */
+static double ballast_compute(const double *p)
+{
+    if (p[CV_BALLAST] == 0.0 || p[V_HYDRO] == 0.0) return 0.0;
+    double f = (p[CV_M0] + p[CV_M1] + p[CV_M2]) * p[CV_GRAV];
+    if (p[CV_PAYLOAD] != 0.0) {
+        double x[CV_NX_MAX] = {0};
+        osom_crane_par c;
+        crane_from_params(p, &c);
+        for (int i = 0; i < 3; i++) x[S_Q + i] = p[CV_Q10 + i];
+        x[S_L] = p[CV_WL];
+        double T = hang(p, &c, x, 1);
+        if (T > 0.0) f += T;
+    }
+    return f;
+}
+
+static double ballast_force(const osom_io *io)
+{
+    double *cache = io->work + osom_vessel_type_nwork(io->p);
+    if (cache[0] != 1.0) { cache[1] = ballast_compute(io->p); cache[0] = 1.0; }
+    return cache[1];
+}
+
+static int cv_nwork(const double *p) { return osom_vessel_type_nwork(p) + 2; }
+
+/* The hull's hydrostatics (vessel.c) act about its own axes, consistent with
+ * the bottom-panel wave loads.  The weights on deck are vertical in {n}, so on
+ * a heeled or trimmed hull their moment about o_b has a component about z_b,
+ * which real hydrostatics (buoyancy, vertical too) balances and the body-axis
+ * restoring cannot.  This returns that balancing yaw moment (N m, about z_b):
+ * minus the z_b moment of the links' weights and of the vertical part of the
+ * hook load.  Zero on an even keel; the horizontal (swinging) part of the hook
+ * load and all inertial loads are left alone.                             */
+static double deck_yaw_balance(const osom_crane_par *c, const double q[3], const double R[9], double g,
+                               const double rtip[3], const double f_tip_n[3])
+{
+    osom_crane_pose T[3];
+    osom_crane_poses(c, q, T);
+    double m = 0.0;
+    for (int i = 0; i < 3; i++)
+        m += c->mass[i] * g * (T[i].r_cog[0] * R[7] - T[i].r_cog[1] * R[6]);
+    m += f_tip_n[2] * (rtip[0] * R[7] - rtip[1] * R[6]);
+    return -m;
+}
+
 static void cv_init(const double *p, double *x)
 {
     int nx = cv_nstates(p);
     for (int i = 0; i < nx; i++) x[i] = 0.0;
+    for (int i = 0; i < 3; i++) { x[S_Q + i] = p[CV_Q10 + i]; x[S_RF + i] = p[CV_Q10 + i]; }
+    if (p[CV_PAYLOAD] != 0.0) x[S_L] = p[CV_WL];
+}
+
+/* The start state around the user's initial values.  Static equilibrium in
+ * calm water (start_static = 1, hull free, hydrostatics on): the heave, heel
+ * and trim at which the restoring balances the crane's and payload's weight,
+ *   rho g A_wp D = Z,  rho g V GM_T sin(phi) = K,  rho g V GM_L sin(theta) = M,
+ * with Z, K, M the body-frame load and moments about o_b of the weights, the
+ * hook load and the ballast, iterated since they depend on the attitude; and
+ * the payload and wire nodes hanging still below the tip.  States the user
+ * set are kept.                                                             */
+static int cv_settle(const double *p, double *x, const unsigned char *set, char *err, size_t n)
+{
+    static const char *jn[3] = {"q1", "q2", "q3"};
+    for (int i = 0; i < 3; i++)
+        if (set[S_Q + i]) {
+            snprintf(err, n, "set the initial joint angle with the parameter %s_init, not the state %s "
+                     "(the reference schedule starts from it)", jn[i], jn[i]);
+            return -1;
+        }
+    int payload = p[CV_PAYLOAD] != 0.0;
+    if (payload && set[S_L]) {
+        snprintf(err, n, "set the initial wire length with the parameter wire_length, not the state");
+        return -1;
+    }
     osom_crane_par c;
     crane_from_params(p, &c);
     osom_vessel_par v;
     osom_vessel_from_params(p, &v);
-    for (int i = 0; i < 3; i++) { x[S_Q + i] = p[CV_Q10 + i]; x[S_RF + i] = p[CV_Q10 + i]; }
-    int payload = p[CV_PAYLOAD] != 0.0, n = (int)p[CV_WN];
-    osom_wire_par w; osom_payload_par pl; osom_winch_par wi;
-    wire_from_params(p, &w, &pl, &wi);
-    osom_wire_env env = {p[CV_GRAV], p[V_RHO], NULL, NULL};
-    if (payload) x[S_L] = p[CV_WL];
-    int iters = (p[CV_STATIC] != 0.0 && p[CV_FIXED] == 0.0 && p[V_HYDRO] != 0.0) ? 50 : 1;
+    int iters = (p[CV_STATIC] != 0.0 && p[CV_FIXED] == 0.0 && p[V_HYDRO] != 0.0) ? 60 : 0;
+    int place = payload && !(set[S_PX] || set[S_PX + 1] || set[S_PX + 2]);
+    double fb = ballast_compute(p), T = 0.0;
     for (int it = 0; it < iters; it++) {
-        double R[9], rt[3], tip[3], vt[3], J[27], v9[9] = {0};
+        double R[9], rt[3], tip[3], vt[3], J[27], v9[9] = {0}, Q[9] = {0}, h[9];
         osom_rot_zyx(x + S_ETA + 3, R);
         tip_state(&c, x, R, x + S_Q, v9, rt, tip, vt, J);
-        double Q[9] = {0}, h[9], gb[3] = {R[6] * p[CV_GRAV], R[7] * p[CV_GRAV], R[8] * p[CV_GRAV]};
         if (payload) {
-            double xn[3 * CV_MAXSEG];
-            double T = osom_wire_hang(&w, &pl, &env, p[CV_WL], tip, xn);
-            /* nodes 1..n-1 then the payload, as the states store them */
-            for (int k = 0; k < 3; k++) x[S_PX + k] = xn[3 * (n - 1) + k];
-            for (int j = 1; j < n; j++)
-                for (int k = 0; k < 3; k++) x[S_NODE + 6 * (j - 1) + k] = xn[3 * (j - 1) + k];
+            T = hang(p, &c, x, place);
             if (T > 0.0) {
-                double fn[3] = {0, 0, T}, fb[3];
-                for (int i = 0; i < 3; i++) fb[i] = R[i] * fn[0] + R[3 + i] * fn[1] + R[6 + i] * fn[2];
-                osom_crane_point_force(&c, x + S_Q, 2, rt, fb, Q);
+                double fn[3] = {0, 0, T}, fbd[3];
+                for (int i = 0; i < 3; i++) fbd[i] = R[i] * fn[0] + R[3 + i] * fn[1] + R[6 + i] * fn[2];
+                osom_crane_point_force(&c, x + S_Q, 2, rt, fbd, Q);
             }
         }
-        if (iters == 1) break;
-        double zero[6] = {0}, qd0[3] = {0};
+        double zero[6] = {0}, qd0[3] = {0}, gb[3] = {R[6] * p[CV_GRAV], R[7] * p[CV_GRAV], R[8] * p[CV_GRAV]};
         osom_crane_bias(&c, x + S_Q, zero, qd0, gb, h);
         double rg = v.rho * v.g;
-        /* heave restoring along z_b (vessel.c) balances the body-z load */
-        double fzb = Q[2] - h[2] - ballast_force(p) * R[8];
+        double fzb = Q[2] - h[2] - fb * R[8];              /* heave restoring acts along z_b */
         double s4 = (Q[3] - h[3]) / (rg * v.V * v.GM_T), s5 = (Q[4] - h[4]) / (rg * v.V * v.GM_L);
-        if (s4 > 0.9) s4 = 0.9;
-        if (s4 < -0.9) s4 = -0.9;
-        if (s5 > 0.9) s5 = 0.9;
-        if (s5 < -0.9) s5 = -0.9;
-        x[S_ETA + 2] = fzb / (rg * v.A_wp);
-        x[S_ETA + 3] = asin(s4);
-        x[S_ETA + 4] = asin(s5);
+        if (fabs(s4) > 0.3 || fabs(s5) > 0.3) {
+            snprintf(err, n, "the static start heels the hull by asin(%.3g) and trims it by asin(%.3g), beyond the "
+                     "small-angle hydrostatics (|sin| <= 0.3): lighter payload_mass (%g kg), less outreach "
+                     "(q1_init, q2_init, q3_init) or a larger gm_t", s4, s5, p[CV_PM]);
+            return -1;
+        }
+        if (!set[S_ETA + 2]) x[S_ETA + 2] = fzb / (rg * v.A_wp);
+        if (!set[S_ETA + 3]) x[S_ETA + 3] = asin(s4);
+        if (!set[S_ETA + 4]) x[S_ETA + 4] = asin(s5);
     }
     if (payload) {
-        /* the wire nodes were placed for the final attitude's tip in the
-         * last pass; a final hang makes them exact */
-        double R[9], rt[3], tip[3], vt[3], J[27], v9[9] = {0}, xn[3 * CV_MAXSEG];
-        osom_rot_zyx(x + S_ETA + 3, R);
-        tip_state(&c, x, R, x + S_Q, v9, rt, tip, vt, J);
-        osom_wire_hang(&w, &pl, &env, p[CV_WL], tip, xn);
-        for (int k = 0; k < 3; k++) x[S_PX + k] = xn[3 * (n - 1) + k];
-        for (int j = 1; j < n; j++)
-            for (int k = 0; k < 3; k++) x[S_NODE + 6 * (j - 1) + k] = xn[3 * (j - 1) + k];
+        T = hang(p, &c, x, place);
+        if (!(T > 0.0) && p[CV_GRAV] > 0.0) {
+            snprintf(err, n, "the payload floats (payload_volume %g m^3 times rho_water %g kg/m^3 is at least "
+                     "payload_mass %g kg, or the wire's buoyancy wins): no taut start; allowed payload_mass > "
+                     "rho_water * payload_volume", p[CV_PV], p[V_RHO], p[CV_PM]);
+            return -1;
+        }
     }
+    for (int i = 0; i < 3; i++)
+        if (!set[S_RF + i]) x[S_RF + i] = x[S_Q + i];
+    return 0;
 }
 
-static int cv_check_sea(const double *p, const struct osom_sea_s *sea, char *err, size_t n)
+static int cv_check_sea(const double *p, const double *x, const struct osom_sea_s *sea, char *err, size_t n)
 {
     if (!sea || !isfinite(sea->depth) || p[CV_PAYLOAD] == 0.0) return 0;
-    double x[CV_NX_MAX];
-    cv_init(p, x);
     double bottom = x[S_PX + 2] + 0.5 * p[CV_PH];
     if (bottom > sea->depth) {
         snprintf(err, n, "wire_length = %g m puts the payload's bottom at %g m depth, below the sea floor at "
@@ -504,8 +599,15 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
                 dx[S_NODE + 6 * (j - 1) + 3 + k] = dvn[3 * (j - 1) + k];
             }
         for (int k = 0; k < 3; k++) { dx[S_PX + k] = dxn[3 * (n - 1) + k]; dx[S_PV + k] = dvn[3 * (n - 1) + k]; }
-        osom_winch_deriv(&wi, x[S_LD], winch_cmd(p, io->u, io->t), &dx[S_L], &dx[S_LD]);
-        if (x[S_L] <= 1e-6 && dx[S_L] < 0.0) { dx[S_L] = 0.0; if (dx[S_LD] < 0.0) dx[S_LD] = 0.0; }
+        /* hauling in stops smoothly near wire_min_length: the command fades over
+         * twice the winch's stopping distance vmax tau + vmax^2 / (2 amax) (at least 1 m) */
+        double vc = winch_cmd(p, io->u, io->t);
+        if (vc < 0.0) {
+            double ramp = fmax(1.0, 2.0 * (wi.vmax * wi.tau + 0.5 * wi.vmax * wi.vmax / wi.amax));
+            double s = (x[S_L] - p[CV_WLMIN]) / ramp;
+            vc *= s <= 0.0 ? 0.0 : s >= 1.0 ? 1.0 : s;     /* exponential approach, time constant ramp / vmax */
+        }
+        osom_winch_deriv(&wi, x[S_LD], vc, &dx[S_L], &dx[S_LD]);
         double fb[3];
         const double *fn = dg->wo.f_tip;
         for (int i = 0; i < 3; i++) fb[i] = R[i] * fn[0] + R[3 + i] * fn[1] + R[6 + i] * fn[2];
@@ -552,8 +654,9 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
         memcpy(A, B, sizeof A);
         for (int i = 0; i < 6; i++)
             for (int k = 0; k < 6; k++) A[9 * i + k] += Mv[6 * i + k];
-        double fb = ballast_force(p);                    /* -fb along z_n, in {b} */
+        double fb = ballast_force(io);                   /* -fb along z_n, in {b} */
         for (int i = 0; i < 3; i++) f[i] -= fb * R[6 + i];
+        if (p[V_HYDRO] != 0.0) f[5] += deck_yaw_balance(&c, q, R, g, dg->tip_b, dg->wo.f_tip);
         for (int i = 0; i < 6; i++) b[i] = f[i] + dg->Qw[i] - h[i];
         for (int j = 0; j < 3; j++) b[6 + j] = tq[j] + dg->Qw[6 + j] - h[6 + j];
         if (osom_solve_spd(A, 9, b, a, L) != 0)
@@ -561,14 +664,8 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
         if (osom_eta_dot(eta, nu, dx + S_ETA) != 0)
             for (int i = 0; i < 6; i++) dx[S_ETA + i] = NAN;
         for (int i = 0; i < 6; i++) dx[S_NU + i] = a[i];
-        if (io->sig) {
+        if (io->sig)
             for (int i = 0; i < 6; i++) io->sig[G_WAVE + i] = tw[i];
-            /* the crane's reaction on the hull: what the crane adds to the
-             * vessel's own equation, M_v nu' = f + F_crane */
-            double Ma[6];
-            osom_mat6_mulv(Mv, a, Ma);
-            for (int i = 0; i < 6; i++) io->sig[G_FCRANE + i] = Ma[i] - f[i];
-        }
     } else {
         double A[9], b[3];
         for (int i = 0; i < 3; i++) {
@@ -580,7 +677,18 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
             for (int i = 0; i < 3; i++) a[6 + i] = NAN;
         for (int i = 0; i < 12; i++) dx[i] = 0.0;
         if (io->sig)
-            for (int i = 0; i < 6; i++) { io->sig[G_WAVE + i] = 0.0; io->sig[G_FCRANE + i] = 0.0; }
+            for (int i = 0; i < 6; i++) io->sig[G_WAVE + i] = 0.0;
+    }
+    if (io->sig) {
+        /* the crane's load on the hull at o_b: the vessel rows of the crane's
+         * part of the equations, F = J^T F_wire - h - (B v')  (with the hull
+         * free this is M_v nu' - f, what the crane adds to the vessel's own
+         * equation; with it fixed, the foundation load) */
+        for (int i = 0; i < 6; i++) {
+            double Ba = 0.0;
+            for (int k = 0; k < 9; k++) Ba += B[9 * i + k] * a[k];
+            io->sig[G_FCRANE + i] = dg->Qw[i] - h[i] - Ba;
+        }
     }
     for (int j = 0; j < 3; j++) { dx[S_Q + j] = qd[j]; dx[S_QD + j] = a[6 + j]; }
 }
@@ -618,7 +726,7 @@ static void cv_energy(const osom_io *io, const double *B, const double *Mv, doub
     osom_vessel_par v;
     osom_vessel_from_params(p, &v);
     if (p[V_HYDRO] == 0.0) v.A_wp = v.GM_T = v.GM_L = 0.0;
-    *pe = fixed ? 0.0 : osom_vessel_potential(&v, eta) + ballast_force(p) * eta[2];
+    *pe = fixed ? 0.0 : osom_vessel_potential(&v, eta) + ballast_force(io) * eta[2];
     osom_crane_par c;
     crane_from_params(p, &c);
     osom_crane_pose T[3];
@@ -748,7 +856,7 @@ const osom_comp_type osom_type_crane_vessel = {
     .nu = 10, .inputs = cv_inputs,
     .min_links = 0, .max_links = 4, .link_out = "fx", .link_width = 6,
     .check = cv_check, .init = cv_init, .outputs = cv_outputs, .eval = cv_eval,
-    .breaks = cv_breaks, .nwork = osom_vessel_type_nwork, .nstates = cv_nstates,
+    .breaks = cv_breaks, .nwork = cv_nwork, .nstates = cv_nstates, .settle = cv_settle,
     .check_sea = cv_check_sea,
     .nbody_max = 5, .bodies = cv_bodies, .nbodies = cv_nbodies, .poses = cv_poses,
 };

@@ -350,13 +350,6 @@ int osom_model_finalize(osom_model *m, char *err)
             }
             C->link_out[j] = k;
         }
-        if (C->type->check_sea) {
-            char msg[OSOM_ERRLEN - 128];
-            if (C->type->check_sea(C->p, m->sea, msg, sizeof msg)) {
-                if (err) snprintf(err, OSOM_ERRLEN, "%s '%s': %s", C->type->name, C->name, msg);
-                return -1;
-            }
-        }
     }
     /* counts and offsets */
     int ns = 0, nsig = 0, nout = 0, nin = 0, nu = 0;
@@ -427,8 +420,17 @@ int osom_model_finalize(osom_model *m, char *err)
             if (C->x0_set[k])
                 return fail(err, "component '%s' has no state '%s' with these parameters", C->name,
                             T->states[k].name);
-        for (int k = 0; k < C->nx; k++) {
+        for (int k = 0; k < C->nx; k++)
             if (C->x0_set[k]) x0[k] = C->x0[k];
+        if (T->settle || T->check_sea) {
+            char msg[OSOM_ERRLEN - 128];
+            if ((T->settle && T->settle(C->p, x0, C->x0_set, msg, sizeof msg)) ||
+                (T->check_sea && T->check_sea(C->p, x0, m->sea, msg, sizeof msg))) {
+                if (err) snprintf(err, OSOM_ERRLEN, "%s '%s': %s", T->name, C->name, msg);
+                return -1;
+            }
+        }
+        for (int k = 0; k < C->nx; k++) {
             m->state_name[C->xoff + k] = join(C->name, T->states[k].name);
             m->state_unit[C->xoff + k] = T->states[k].unit;
             m->state_scale[C->xoff + k] = T->states[k].scale;

@@ -397,7 +397,8 @@ def winch_load(hs: float = 6.0, tp: float = 8.0, payload_mass: float = 50e3, wir
 
     Table 3.1: ship heading 0, winch load 50 t, wire 400 m, 180 s, JONSWAP Hs 6 m, Tp 8 s,
     gamma 3, periods 3-21 s, current 0.2 m/s.  The crane holds the load over the
-    stern on the centreline (slew 180 deg, boom 30 deg, jib -30 deg); the payload (a steel body,
+    stern (slew 180 deg, boom 30 deg, jib -30 deg), 8 m to starboard of the centreline where
+    the crane stands, so the hull heels about 3.7 deg; the payload (a steel body,
     volume m / 7850) hangs submerged, with buoyancy, drag and added mass.  `winch_speed`
     lowers (+) or hoists (-) it from 5 s on."""
     case = osom_crane(hs=hs, tp=tp, payload_mass=payload_mass, wire_length=wire_length, slew=180.0, nw=nw,

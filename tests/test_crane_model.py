@@ -167,6 +167,17 @@ def test_joint_accelerations_on_a_fixed_vessel_match_kanes_method(kane_crane):
 
 # -- conservation of the free system ----------------------------------------------------------
 
+def assert_conserved(r, tol):
+    """Energy, linear momentum and angular momentum (about the origin of {n}) of a run
+    stay within tol of their size."""
+    e = r["vessel.energy"]
+    assert abs(e - e[0]).max() < tol * abs(e[0])
+    P = np.stack([r[f"vessel.momentum_{k}"] for k in "NED"])
+    H = np.stack([r[f"vessel.ang_momentum_{k}"] for k in "NED"])
+    assert np.linalg.norm(P - P[:, :1], axis=0).max() < tol * np.linalg.norm(P[:, 0])
+    assert np.linalg.norm(H - H[:, :1], axis=0).max() < tol * np.linalg.norm(H[:, 0])
+
+
 def test_free_vessel_and_crane_conserve_energy_and_momentum():
     """Gravity, hydrodynamics, friction and control off: the vessel and the crane float
     freely, the links swing with the hull.  Over 60 s at rtol 1e-11 the total energy and
@@ -178,12 +189,22 @@ def test_free_vessel_and_crane_conserve_energy_and_momentum():
                       init=init, **PASSIVE, **FREE_HULL)
     r = Simulator(case).run()
     assert np.ptp(r["vessel.psi"]) > 0.5 and np.ptp(r["vessel.q1"]) > 5.0    # it really moves
-    e = r["vessel.energy"]
-    assert abs(e - e[0]).max() < 1e-8 * abs(e[0])
-    P = np.stack([r[f"vessel.momentum_{k}"] for k in "NED"])
-    H = np.stack([r[f"vessel.ang_momentum_{k}"] for k in "NED"])
-    assert np.linalg.norm(P - P[:, :1], axis=0).max() < 1e-8 * np.linalg.norm(P[:, 0])
-    assert np.linalg.norm(H - H[:, :1], axis=0).max() < 1e-8 * np.linalg.norm(H[:, 0])
+    assert_conserved(r, 1e-8)
+
+
+@pytest.mark.parametrize("segments", [1, 3])
+def test_free_vessel_crane_and_payload_on_its_wire_conserve_energy_and_momentum(segments):
+    """As above with the payload on an undamped elastic wire (n lumped segments), no
+    gravity: the payload flies off sideways, the wire goes taut and slack, and pulls the
+    crane and the hull.  Drift below 1e-8 over 30 s at rtol 1e-11 (issue 4)."""
+    case = crane_case(t_end=30.0, dt_out=0.25, rtol=1e-11, gravity=0, stop_k=0, stop_c=0, wire_c=0,
+                      payload_cd=0, payload_volume=0, wire_segments=segments, wire_mu=30.0, wire_ea=1e7,
+                      q2_min=-100, q2_max=100, q3_min=-100, q3_max=100, q2_init=0.5, q3_init=-0.5,
+                      init={"payload_vE": 1.0, "payload_vN": 0.3, "u": 0.2, "r": 0.01},
+                      **PASSIVE, **FREE_HULL)
+    r = Simulator(case).run()
+    assert r["vessel.slack"].max() > 0 and r["vessel.tension"].max() > 1e3     # slack and taut
+    assert_conserved(r, 1e-8)
 
 
 def test_energy_is_conserved_with_gravity_the_wire_and_the_end_stops():
@@ -270,6 +291,40 @@ def test_static_heel_from_a_payload_slewed_to_the_side():
     assert math.sin(phi) == pytest.approx(M / (RHO * G * V * 3.0), rel=0.02)
 
 
+@pytest.mark.parametrize("params", [
+    dict(q1_init=135 * DEG, q2_init=0.5, q3_init=-0.5, wire_length=6.0),                  # aft quarter, in air
+    dict(q1_init=135 * DEG, q2_init=0.5, q3_init=-0.5, wire_length=20.0),                 # payload submerged
+    dict(q1_init=200 * DEG, q2_init=0.5, q3_init=-0.5, wire_length=40.0, wire_segments=3, wire_mu=30.0),
+], ids=["aft-quarter", "submerged", "three-segments"])
+def test_static_start_is_an_equilibrium(params):
+    """The static start is an equilibrium for any slew angle, a submerged payload and a
+    lumped wire: every acceleration below 1e-9 g.  (The weights on deck are vertical, so
+    on the heeled hull the ballast and the hydrostatic yaw balance of crane_type.c must
+    cancel their sway force and yaw moment.)"""
+    sim = Simulator(crane_case(**params))
+    y = sim.initial_state()
+    dy = sim.rhs(0.0, y)
+    names = list(sim.state_names)
+    acc = [dy[i] for i, n in enumerate(names) if n.endswith(("_dot", ".u", ".v", ".w", ".p", ".q", ".r"))
+           or "_v" in n.split(".")[1]]
+    assert len(acc) >= 12
+    assert np.abs(acc).max() < 1e-9 * G
+    assert abs(y[names.index("vessel.phi")]) > 1 * DEG
+
+
+def test_initial_heading_and_position_carry_the_payload_along():
+    """Initial values set on the state (heading 30 deg, position) move the whole rig: the
+    payload hangs below the moved tip, the hook load is the static weight, nothing moves."""
+    case = cases.osom_crane(hs=0.0, ship_heading=30.0, dp=False, current=0.0, t_end=30.0)
+    case.components[0].init.update({"N": 100.0, "E": -50.0})
+    sim = Simulator(case)
+    y = sim.initial_state()
+    assert sim.signals(0.0, y)["vessel.tension"] == pytest.approx(20e3 * G, rel=1e-9)
+    r = sim.run()
+    assert np.ptp(r["vessel.psi"]) < 1e-9 and np.ptp(r["vessel.N"]) < 1e-6
+    assert r["vessel.tension"] == pytest.approx(np.full(len(r.t), 20e3 * G), rel=1e-6)
+
+
 def test_static_heel_is_reached_dynamically():
     """From an upright start (start_static = 0) with heavy roll damping, the hull with the
     crane boom out to starboard settles at phi = moment / (rho g V GM_T) within 2 %."""
@@ -336,7 +391,13 @@ def test_slack_wire_is_reported():
     assert slack.any()
     first = np.argmax(slack)
     assert (~slack[first:]).any()                             # taut again after the fall
-    assert np.all(r["vessel.tension"][slack] == 0.0)
+    # while slack the payload flies freely: the model's acceleration is g, down (in air)
+    sim = Simulator(case)
+    names = list(sim.state_names)
+    k = [names.index(f"vessel.payload_v{c}") for c in "NED"]
+    for i in np.flatnonzero(slack):
+        a = sim.rhs(r.t[i], r.states[i])[k]
+        assert a == pytest.approx([0.0, 0.0, G], rel=1e-12, abs=1e-12)
 
 
 def test_lumped_wire_hangs_with_its_weight():
@@ -361,7 +422,8 @@ def test_the_three_cases_run():
         assert np.isfinite(r["vessel.tension"]).all()
     r = Simulator(cases.crane_slewing(t_end=40.0)).run()
     assert r["vessel.q1"][-1] == pytest.approx(math.pi, abs=0.01)
-    assert np.abs(np.diff(r["vessel.q1_ref_f"]) / np.diff(r.t)).max() <= 0.1 * 1.001     # speed limit
+    # the joint itself (PID-tracked, through the waves) stays within 5 % of the speed limit
+    assert np.abs(r["vessel.q1_dot"]).max() <= 0.1 * 1.05
 
 
 # -- bad input ---------------------------------------------------------------------------------
@@ -388,6 +450,34 @@ def test_bad_crane_input_is_refused(params, words):
     msg = str(e.value)
     for w in words:
         assert w in msg, msg
+
+
+@pytest.mark.parametrize("params, init, words", [
+    (dict(), {"q2": 0.3}, ["q2_init"]),
+    (dict(), {"wire_length": 5.0}, ["wire_length"]),
+    (dict(payload_volume=30.0), {}, ["floats", "payload_volume", "payload_mass"]),
+    (dict(payload_mass=400e3, q1_init=math.pi / 2, q2_init=0.2, q3_init=-0.1), {}, ["payload_mass", "small-angle"]),
+    (dict(payload=0.5), {}, ["payload", "0 or 1"]),
+    (dict(vessel_fixed=0.3), {}, ["vessel_fixed"]),
+    (dict(payload=0, winch_t=[1.0], winch_v=[0.5]), {}, ["winch_t", "payload = 0"]),
+    (dict(wire_length=0.5), {}, ["wire_min_length"]),
+])
+def test_bad_start_is_refused(params, init, words):
+    with pytest.raises(ValueError) as e:
+        crane_case(init=init, **params).validate()
+    for w in words:
+        assert w in str(e.value), str(e.value)
+
+
+def test_hauling_in_stops_at_the_minimum_wire_length():
+    """Hauling in at full speed stops smoothly near wire_min_length (1 m): no solver
+    failure, the length stays above 0.9 m and the winch comes to rest."""
+    case = crane_case(t_end=30.0, dt_out=0.05, vessel_fixed=1, q2_init=0.5, q3_init=-0.5, wire_length=8.0,
+                      payload_volume=0.0, winch_t=[1.0, 1.5], winch_v=[0.0, -1.0])
+    r = Simulator(case).run()
+    l = r["vessel.wire_length"]
+    assert l.min() > 0.9 and l[-1] < 1.05
+    assert abs(r["vessel.wire_speed"][-1]) < 1e-2
 
 
 def test_payload_below_the_sea_floor_is_refused():
