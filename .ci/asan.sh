@@ -38,7 +38,7 @@ cmake --build "$BUILD" -j"$JOBS"
 shopt -s nullglob
 cores=("$BUILD"/_core*.so)
 shopt -u nullglob
-C_TESTS="test_core test_vessel test_dp test_crane test_wire"
+C_TESTS="test_core test_vessel test_dp test_crane test_wire test_geometry"
 missing=""
 for t in $C_TESTS; do [ -x "$BUILD/$t" ] || missing="$missing $t"; done
 if [ "${#cores[@]}" -ne 1 ] || [ -n "$missing" ]; then
