@@ -114,6 +114,12 @@ typedef struct {
     int nbody_max; const char *const *bodies;
     int  (*nbodies)(const double *p);
     void (*poses)(const osom_io *io, double *pose);
+    /* the mesh of body k in its own coordinates: fills *(osom_body *)body
+     * (geometry.h); 0, or -1 and a message; NULL = no mesh                  */
+    int  (*body_mesh)(const double *p, int k, void *body, char *err, size_t n);
+    /* a polyline to draw (a wire): how many points, and where they are in {n} */
+    int  (*nline)(const double *p);
+    void (*line)(const osom_io *io, double *xyz);
     /* after the user's initial values (set[k] = 1 for state k) are in x:
      * make the other states consistent with them (a payload hanging below
      * a tip that was moved, ...); 0, or -1 and a message; NULL = none     */

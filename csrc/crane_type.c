@@ -53,6 +53,7 @@
 #include "vessel_type.h"
 #include "waves.h"
 #include "wire.h"
+#include "geometry.h"
 
 #define CV_MAXSEG 16
 #define DEG (3.14159265358979323846 / 180.0)
@@ -836,6 +837,43 @@ static void cv_poses(const osom_io *io, double *pose)
     }
 }
 
+static int cv_body_mesh(const double *p, int k, void *body, char *err, size_t n)
+{
+    if (k == 0) return osom_vessel_type_hull_mesh(p, body, err, n);
+    osom_body *b = body;
+    osom_mesh m;
+    osom_mesh_init(&m, "", 0.9f, 0.6f, 0.1f);
+    int rc;
+    if (k <= 3) {
+        rc = osom_mesh_crane_part(k - 1, p[CV_L0 + k - 1], p[CV_RAD0 + k - 1], &m, err, n);
+    } else {
+        /* a box of the payload's volume and height (a 2 m cube if it has none) */
+        double h = p[CV_PH] > 0.0 ? p[CV_PH] : 2.0, a = p[CV_PV] > 0.0 ? sqrt(p[CV_PV] / h) : 2.0;
+        double size[3] = {a, a, h};
+        rc = osom_mesh_payload(size, &m, err, n);
+    }
+    if (rc == 0 && osom_body_take(b, &m) < 0) { snprintf(err, n, "out of memory"); rc = -1; }
+    osom_mesh_free(&m);
+    return rc;
+}
+
+/* the wire drawn from the jib tip through its nodes to the payload */
+static int cv_nline(const double *p) { return p[CV_PAYLOAD] != 0.0 ? (int)p[CV_WN] + 1 : 0; }
+
+static void cv_line(const osom_io *io, double *xyz)
+{
+    const double *p = io->p, *x = io->x;
+    int n = (int)p[CV_WN];
+    osom_crane_par c;
+    crane_from_params(p, &c);
+    double R[9], rt[3], vt[3], J[27], v9[9] = {0};
+    osom_rot_zyx(x + 3, R);
+    tip_state(&c, x, R, x + S_Q, v9, rt, xyz, vt, J);
+    for (int j = 1; j < n; j++)
+        for (int k = 0; k < 3; k++) xyz[3 * j + k] = x[S_NODE + 6 * (j - 1) + k];
+    for (int k = 0; k < 3; k++) xyz[3 * n + k] = x[S_PX + k];
+}
+
 static int cv_breaks(const double *p, double *tb, int max)
 {
     const int ot[4] = {O_Q1T, O_Q2T, O_Q3T, O_WT};
@@ -859,4 +897,5 @@ const osom_comp_type osom_type_crane_vessel = {
     .breaks = cv_breaks, .nwork = cv_nwork, .nstates = cv_nstates, .settle = cv_settle,
     .check_sea = cv_check_sea,
     .nbody_max = 5, .bodies = cv_bodies, .nbodies = cv_nbodies, .poses = cv_poses,
+    .body_mesh = cv_body_mesh, .nline = cv_nline, .line = cv_line,
 };

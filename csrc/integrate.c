@@ -462,14 +462,36 @@ static void write_row(osom_data *d, double *row)
 int osom_run(osom_data *d, double t_end, double dt_out, double *rec, long max_rows,
              long *nrows, double *t_fail, char *err)
 {
+    return osom_run_frames(d, t_end, dt_out, rec, max_rows, nrows, t_fail, err, 0.0, NULL, NULL, NULL);
+}
+
+/* advance to t (CVODE: its dense output, the steps are not changed) */
+static int advance_to(osom_data *d, double t, double *t_fail, char *err)
+{
+    int rc = (d->opts.method == OSOM_EULER || d->opts.method == OSOM_RK4)
+                 ? fixed_advance(d, t, t_fail, err)
+                 : cvode_advance(d, t, t_fail, err);
+    if (rc == 0) d->t = t;
+    return rc;
+}
+
+int osom_run_frames(osom_data *d, double t_end, double dt_out, double *rec, long max_rows,
+                    long *nrows, double *t_fail, char *err, double dt_frame, osom_frame_fn frame,
+                    void *ctx, int *frame_failed)
+{
     *nrows = 0;
     *t_fail = d->t;
+    if (frame_failed) *frame_failed = 0;
     if (!isfinite(t_end) || t_end < d->t) {
         if (err) snprintf(err, OSOM_ERRLEN, "t_end = %g is out of range: allowed [t = %g, inf) s", t_end, d->t);
         return -1;
     }
     if (!(dt_out > 0) || !isfinite(dt_out)) {
         if (err) snprintf(err, OSOM_ERRLEN, "dt_out = %g is out of range: allowed (0, inf) s", dt_out);
+        return -1;
+    }
+    if (frame && (!(dt_frame > 0) || !isfinite(dt_frame))) {
+        if (err) snprintf(err, OSOM_ERRLEN, "the frame interval %g s is out of range: allowed (0, inf) s", dt_frame);
         return -1;
     }
     long n = osom_run_rows(d, t_end, dt_out);
@@ -481,19 +503,29 @@ int osom_run(osom_data *d, double t_end, double dt_out, double *rec, long max_ro
     double t0 = d->t;
     if (rec) write_row(d, rec);
     *nrows = 1;
+    /* frames at t0 + j dt_frame up to t_end, from the solver's dense output */
+    long j = 0;
+    double feps = frame ? 1e-9 * dt_frame : 0.0;
+#define FRAME_AT(tf) do { \
+        if (frame(ctx, d, (tf), d->y, err)) { if (frame_failed) *frame_failed = 1; *t_fail = d->t; return -1; } \
+        j++; } while (0)
+    if (frame) FRAME_AT(t0);
     for (long k = 1; k < n; k++) {
         double tout = (k == n - 1) ? t_end : t0 + k * dt_out;
         /* an output within rounding of a breakpoint is taken at it, so the solver
          * restarts at the same place whatever dt_out is */
         for (int i = 0; i < d->m->nbreak; i++)
             if (fabs(tout - d->m->breaks[i]) <= 1e-9 * dt_out) { tout = d->m->breaks[i]; break; }
-        int rc = (d->opts.method == OSOM_EULER || d->opts.method == OSOM_RK4)
-                     ? fixed_advance(d, tout, t_fail, err)
-                     : cvode_advance(d, tout, t_fail, err);
-        if (rc) return -1;
-        d->t = tout;
+        while (frame && t0 + j * dt_frame < tout - feps) {
+            double tf = t0 + j * dt_frame;
+            if (advance_to(d, tf, t_fail, err)) return -1;
+            FRAME_AT(tf);
+        }
+        if (advance_to(d, tout, t_fail, err)) return -1;
         if (rec) write_row(d, rec + k * w);
         *nrows = k + 1;
+        if (frame && fabs(t0 + j * dt_frame - tout) <= feps) FRAME_AT(tout);
     }
+#undef FRAME_AT
     return 0;
 }

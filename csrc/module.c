@@ -23,6 +23,8 @@
 #include "sim.h"
 #include "sim_internal.h"
 #include "waves.h"
+#include "scene.h"
+#include "geometry.h"
 
 typedef struct {
     PyObject_HEAD
@@ -424,6 +426,50 @@ static PyObject *Sim_rhs_impl(SimObject *self, PyObject *args, int want_sig)
 
 static PyObject *Sim_rhs(SimObject *self, PyObject *args) { return Sim_rhs_impl(self, args, 0); }
 
+/* meshes() -> {body: (nodes (n, 3) in body coordinates, z down; triangles (m, 3);
+ * quads (k, 4))}, 0-based node numbers, all parts of a body together */
+static PyObject *Sim_meshes(SimObject *self, PyObject *noargs)
+{
+    (void)noargs;
+    if (!ready(self)) return NULL;
+    PyObject *out = PyDict_New();
+    if (!out) return NULL;
+    for (int b = 0; b < osom_model_nbody(self->m); b++) {
+        osom_body ob;
+        osom_body_init(&ob);
+        char err[OSOM_ERRLEN] = "";
+        if (osom_model_body_mesh(self->m, b, &ob, err, sizeof err)) {
+            osom_body_free(&ob);
+            Py_DECREF(out);
+            PyErr_SetString(PyExc_RuntimeError, err);
+            return NULL;
+        }
+        int nn = 0, nt = 0, nq = 0;
+        osom_body_counts(&ob, &nn, &nt, &nq);
+        npy_intp dn[2] = {nn, 3}, dt[2] = {nt, 3}, dq[2] = {nq, 4};
+        PyObject *N = PyArray_SimpleNew(2, dn, NPY_DOUBLE), *T = PyArray_SimpleNew(2, dt, NPY_INT32),
+                 *Q = PyArray_SimpleNew(2, dq, NPY_INT32);
+        if (!N || !T || !Q) { Py_XDECREF(N); Py_XDECREF(T); Py_XDECREF(Q); osom_body_free(&ob); Py_DECREF(out); return NULL; }
+        double *x = PyArray_DATA((PyArrayObject *)N);
+        int *t = PyArray_DATA((PyArrayObject *)T), *q = PyArray_DATA((PyArrayObject *)Q);
+        int on = 0;
+        for (int p = 0; p < ob.npart; p++) {
+            const osom_mesh *pm = &ob.part[p];
+            memcpy(x + 3 * on, pm->xyz, sizeof(double) * 3 * (size_t)pm->nnode);
+            for (int i = 0; i < 3 * pm->ntri; i++) *t++ = pm->tri[i] + on;
+            for (int i = 0; i < 4 * pm->nquad; i++) *q++ = pm->quad[i] + on;
+            on += pm->nnode;
+        }
+        osom_body_free(&ob);
+        PyObject *tup = Py_BuildValue("(NNN)", N, T, Q);
+        if (!tup || PyDict_SetItemString(out, osom_model_body_name(self->m, b), tup)) {
+            Py_XDECREF(tup); Py_DECREF(out); return NULL;
+        }
+        Py_DECREF(tup);
+    }
+    return out;
+}
+
 /* poses(t, y) -> (names, array (nbody, 12)): R row-major then origin, in {n} */
 static PyObject *Sim_poses(SimObject *self, PyObject *args)
 {
@@ -503,11 +549,94 @@ static PyObject *Sim_set_solver(SimObject *self, PyObject *args, PyObject *kw)
     Py_RETURN_NONE;
 }
 
+/* the scene's frame callback */
+static int scene_frame_cb(void *ctx, osom_data *d, double t, const double *y, char *err)
+{
+    return osom_scene_frame((osom_scene *)ctx, d, t, y, err, OSOM_ERRLEN);
+}
+
+/* scene options from run(...)'s keywords; 0 or -1 with a Python error set.
+ * stl: dict body -> (path, scale, (ox, oy, oz)); the strings stay owned by
+ * the objects kept in *keep (a list). */
+static int scene_options(PyObject *vtf, PyObject *vtk, const char *method, PyObject *carpet, PyObject *stl,
+                         int detached, osom_scene_opts *o, PyObject *keep)
+{
+    osom_scene_defaults(o);
+    o->detached = detached;
+    if (vtf != Py_None) {
+        PyObject *b = PyUnicode_EncodeFSDefault(vtf);
+        if (!b) return -1;
+        PyList_Append(keep, b); Py_DECREF(b);
+        o->vtf = PyBytes_AS_STRING(b);
+    }
+    if (vtk != Py_None) {
+        PyObject *b = PyUnicode_EncodeFSDefault(vtk);
+        if (!b) return -1;
+        PyList_Append(keep, b); Py_DECREF(b);
+        o->vtk = PyBytes_AS_STRING(b);
+    }
+    if (!strcmp(method, "transformations")) o->displacement = 0;
+    else if (!strcmp(method, "displacement")) o->displacement = 1;
+    else {
+        PyErr_Format(PyExc_ValueError, "vtf_method = '%s' is unknown: allowed 'transformations' or 'displacement'", method);
+        return -1;
+    }
+    if (carpet != Py_None) {
+        double c[4];
+        if (!PyArg_ParseTuple(carpet, "dddd", &c[0], &c[1], &c[2], &c[3])) {
+            PyErr_Clear();
+            PyErr_SetString(PyExc_ValueError, "carpet must be (length, width, nx, ny): metres and quad counts, "
+                                              "or None for the default (320, 160, 32, 16)");
+            return -1;
+        }
+        if (!(c[0] >= 0 && c[0] <= 1e6 && c[1] >= 0 && c[1] <= 1e6 && c[2] == floor(c[2]) && c[3] == floor(c[3]) &&
+              (c[0] == 0 || (c[1] > 0 && c[2] >= 1 && c[2] <= 2000 && c[3] >= 1 && c[3] <= 2000)))) {
+            value_error("carpet = (%g, %g, %g, %g): allowed length and width in (0, 1e6] m and whole quad counts "
+                        "in [1, 2000], or length 0 for no carpet", c[0], c[1], c[2], c[3]);
+            return -1;
+        }
+        o->carpet_length = c[0]; o->carpet_width = c[1]; o->carpet_nx = (int)c[2]; o->carpet_ny = (int)c[3];
+    }
+    if (stl != Py_None) {
+        if (!PyDict_Check(stl)) { PyErr_SetString(PyExc_ValueError, "stl must be a dict: body name -> (path, scale, offset)"); return -1; }
+        PyObject *key, *val;
+        Py_ssize_t pos = 0;
+        while (PyDict_Next(stl, &pos, &key, &val)) {
+            if (o->nstl >= OSOM_SCENE_MAX_STL) { PyErr_SetString(PyExc_ValueError, "stl: at most 16 files"); return -1; }
+            PyObject *path = NULL;
+            double scale = 1.0, off[3] = {0, 0, 0};
+            if (!PyArg_ParseTuple(val, "Od(ddd)", &path, &scale, &off[0], &off[1], &off[2])) {
+                PyErr_Clear();
+                PyErr_SetString(PyExc_ValueError, "stl values must be (path, scale, (x, y, z) offset in body coordinates)");
+                return -1;
+            }
+            if (!(scale > 0) || !isfinite(scale) || !isfinite(off[0]) || !isfinite(off[1]) || !isfinite(off[2])) {
+                value_error("stl scale = %g must be finite and > 0, offset finite", scale);
+                return -1;
+            }
+            PyObject *kb = PyUnicode_AsUTF8String(key), *pb = PyUnicode_EncodeFSDefault(path);
+            if (!kb || !pb) { Py_XDECREF(kb); Py_XDECREF(pb); return -1; }
+            PyList_Append(keep, kb); PyList_Append(keep, pb); Py_DECREF(kb); Py_DECREF(pb);
+            o->stl_body[o->nstl] = PyBytes_AS_STRING(kb);
+            o->stl_path[o->nstl] = PyBytes_AS_STRING(pb);
+            o->stl_scale[o->nstl] = scale;
+            memcpy(o->stl_offset[o->nstl], off, sizeof off);
+            o->nstl++;
+        }
+    }
+    return 0;
+}
+
 static PyObject *Sim_run(SimObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = {"t_end", "dt_out", NULL};
-    double t_end, dt_out;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "dd", kwlist, &t_end, &dt_out)) return NULL;
+    static char *kwlist[] = {"t_end", "dt_out", "vtf", "vtk", "fps", "vtf_method", "carpet", "stl", "detached", NULL};
+    double t_end, dt_out, fps = 50.0;
+    PyObject *vtf = Py_None, *vtk = Py_None, *carpet = Py_None, *stl = Py_None;
+    const char *method = "transformations";
+    int detached = 1;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "dd|OOdsOOp", kwlist, &t_end, &dt_out, &vtf, &vtk, &fps, &method,
+                                     &carpet, &stl, &detached))
+        return NULL;
     if (!ready(self)) return NULL;
     double t0 = osom_data_time(self->d);
     if (!isfinite(t_end) || t_end < t0) {
@@ -524,18 +653,45 @@ static PyObject *Sim_run(SimObject *self, PyObject *args, PyObject *kw)
                     dt_out, t_end - t0);
         return NULL;
     }
+    int want_scene = vtf != Py_None || vtk != Py_None;
+    if (want_scene && (!isfinite(fps) || !(fps > 0) || fps > 1e4)) {
+        value_error("fps = %g is out of range: allowed (0, 1e4] frames per simulated second", fps);
+        return NULL;
+    }
+    osom_scene_opts so;
+    osom_scene *scene = NULL;
+    PyObject *keep = PyList_New(0);
+    if (!keep) return NULL;
+    if (want_scene) {
+        if (scene_options(vtf, vtk, method, carpet, stl, detached, &so, keep)) { Py_DECREF(keep); return NULL; }
+        char serr[OSOM_ERRLEN] = "";
+        const double *y0 = osom_data_state(self->d);
+        Py_BEGIN_ALLOW_THREADS
+        scene = osom_scene_open(self->d, t0, y0, &so, serr, sizeof serr);
+        Py_END_ALLOW_THREADS
+        if (!scene) {
+            Py_DECREF(keep);
+            PyErr_SetString(PyExc_OSError, serr);
+            return NULL;
+        }
+    }
     npy_intp dims[2] = {n, 1 + self->m->nstate + self->m->nsignal};
     PyArrayObject *rec = (PyArrayObject *)PyArray_SimpleNew(2, dims, NPY_DOUBLE);
-    if (!rec) return NULL;
+    if (!rec) { osom_scene_close(scene, NULL, NULL, 0); Py_DECREF(keep); return NULL; }
     long nrows = 0;
     double t_fail = t0;
-    char err[OSOM_ERRLEN] = "";
-    int rc;
+    char err[OSOM_ERRLEN] = "", cerr[OSOM_ERRLEN] = "";
+    int rc, frame_failed = 0, crc = 0;
+    osom_scene_stats st;
+    memset(&st, 0, sizeof st);
     self->busy = 1;
     Py_BEGIN_ALLOW_THREADS
-    rc = osom_run(self->d, t_end, dt_out, PyArray_DATA(rec), n, &nrows, &t_fail, err);
+    rc = osom_run_frames(self->d, t_end, dt_out, PyArray_DATA(rec), n, &nrows, &t_fail, err, 1.0 / fps,
+                         scene ? scene_frame_cb : NULL, scene, &frame_failed);
+    if (scene) crc = osom_scene_close(scene, &st, cerr, sizeof cerr);
     Py_END_ALLOW_THREADS
     self->busy = 0;
+    Py_DECREF(keep);
     PyObject *recs = (PyObject *)rec;
     if (nrows < n) {
         /* a failed run keeps the rows it computed */
@@ -547,8 +703,16 @@ static PyObject *Sim_run(SimObject *self, PyObject *args, PyObject *kw)
         Py_DECREF(rec);
         if (!recs) return NULL;
     }
-    PyObject *res = rc ? Py_BuildValue("(Nsd)", recs, err, t_fail) : Py_BuildValue("(NOd)", recs, Py_None, t_fail);
-    return res;
+    /* (records, error or None, t_fail, io error or None, scene stats or None) */
+    const char *ioerr = frame_failed ? err : (crc ? cerr : NULL);
+    const char *solver_err = (rc && !frame_failed) ? err : NULL;
+    PyObject *stats = scene ? Py_BuildValue("{s:i,s:i,s:i,s:L,s:L}", "frames", st.frames, "bodies", st.bodies,
+                                           "nodes", st.nodes, "vtf_bytes", st.vtf_bytes, "vtk_bytes", st.vtk_bytes)
+                            : (Py_INCREF(Py_None), Py_None);
+    if (!stats) { Py_DECREF(recs); return NULL; }
+    PyObject *e1 = solver_err ? PyUnicode_FromString(solver_err) : (Py_INCREF(Py_None), Py_None);
+    PyObject *e2 = ioerr ? PyUnicode_FromString(ioerr) : (Py_INCREF(Py_None), Py_None);
+    return Py_BuildValue("(NNdNN)", recs, e1, t_fail, e2, stats);
 }
 
 static PyObject *Sim_stats(SimObject *self, PyObject *noargs)
@@ -563,9 +727,11 @@ static PyObject *Sim_stats(SimObject *self, PyObject *noargs)
 
 static PyMethodDef Sim_methods[] = {
     {"run", (PyCFunction)(void (*)(void))Sim_run, METH_VARARGS | METH_KEYWORDS,
-     "run(t_end, dt_out) -> (records, error or None, t_fail); records rows are [t, states, signals]"},
+     "run(t_end, dt_out, vtf=None, vtk=None, fps=50, vtf_method='transformations', carpet=None, stl=None, detached=True)"
+     " -> (records, solver error or None, t_fail, I/O error or None, scene stats or None); rows [t, states, signals]"},
     {"rhs", (PyCFunction)Sim_rhs, METH_VARARGS, "rhs(t, y) -> dy/dt"},
     {"signals", (PyCFunction)Sim_signals, METH_VARARGS, "signals(t, y) -> recorded signals at (t, y)"},
+    {"meshes", (PyCFunction)Sim_meshes, METH_NOARGS, "meshes() -> {body: (nodes, triangles, quads)} in body coordinates"},
     {"poses", (PyCFunction)Sim_poses, METH_VARARGS, "poses(t, y) -> (body names, (nbody, 12) array: R row-major, origin; in {n})"},
     {"set_state", (PyCFunction)Sim_set_state, METH_VARARGS, "set_state(t, y)"},
     {"set_input", (PyCFunction)Sim_set_input, METH_VARARGS, "set_input(name, value)"},

@@ -607,3 +607,44 @@ void osom_poses(osom_data *d, double t, const double *y, double *pose)
         C->type->poses(&d->io, pose + 12 * C->bodyoff);
     }
 }
+
+int osom_model_body_mesh(const osom_model *m, int i, void *body, char *err, size_t n)
+{
+    for (int c = 0; c < m->ncomp; c++) {
+        const osom_comp *C = &m->comp[c];
+        if (i < C->bodyoff || i >= C->bodyoff + C->nbody) continue;
+        if (!C->type->body_mesh) {
+            snprintf(err, n, "%s '%s' has no mesh for its body '%s'", C->type->name, C->name,
+                     C->type->bodies[i - C->bodyoff]);
+            return -1;
+        }
+        return C->type->body_mesh(C->p, i - C->bodyoff, body, err, n);
+    }
+    snprintf(err, n, "no body %d", i);
+    return -1;
+}
+
+int osom_model_nline(const osom_model *m)
+{
+    int k = 0;
+    for (int c = 0; c < m->ncomp; c++)
+        if (m->comp[c].type->nline && m->comp[c].type->line) k += m->comp[c].type->nline(m->comp[c].p);
+    return k;
+}
+
+void osom_lines(osom_data *d, double t, const double *y, double *xyz)
+{
+    const osom_model *m = d->m;
+    node_pressures(d, y);
+    int k = 0;
+    for (int c = 0; c < m->ncomp; c++) {
+        const osom_comp *C = &m->comp[c];
+        if (!C->type->nline || !C->type->line) continue;
+        setup_io(d, c, t, y, NULL, NULL);
+        C->type->line(&d->io, xyz + 3 * k);
+        k += C->type->nline(C->p);
+    }
+}
+
+const struct osom_sea_s *osom_model_sea(const osom_model *m) { return m->sea; }
+const osom_model *osom_data_model(const osom_data *d) { return d->m; }

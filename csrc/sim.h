@@ -111,12 +111,36 @@ int osom_model_nbody(const osom_model *m);
 const char *osom_model_body_name(const osom_model *m, int i);
 void osom_poses(osom_data *d, double t, const double *y, double *pose);
 
+/* The mesh of body i (an osom_body of geometry.h, in body coordinates). */
+int osom_model_body_mesh(const osom_model *m, int i, void *body, char *err, size_t n);
+
+/* Polylines to draw (wires): total points, and their positions in {n} at (t, y). */
+int osom_model_nline(const osom_model *m);
+void osom_lines(osom_data *d, double t, const double *y, double *xyz);
+
+/* The model's sea (NULL: calm water). */
+const struct osom_sea_s *osom_model_sea(const osom_model *m);
+
+/* The model of a data block. */
+const osom_model *osom_data_model(const osom_data *d);
+
 /* Integrate from the current time to t_end, writing a row of
  * [t, states..., signals...] every dt_out into rec (room for max_rows rows,
  * the first row at the current time).  *nrows receives the rows written,
  * also on failure.  Returns 0, or -1 with err and *t_fail set.            */
 int osom_run(osom_data *d, double t_end, double dt_out, double *rec, long max_rows,
              long *nrows, double *t_fail, char *err);
+
+/* The same, calling frame(ctx, d, t, y, err) at t0, t0 + dt_frame, ... up to
+ * t_end (for animation).  With CVODE the frames come from its dense output
+ * and do not change the solver's steps, so the records are identical to a
+ * run without frames; with Euler and RK4 a frame time ends a (shorter) step.
+ * A frame returning nonzero stops the run (*frame_failed = 1, the rows so
+ * far kept).  frame may be NULL.                                            */
+typedef int (*osom_frame_fn)(void *ctx, osom_data *d, double t, const double *y, char *err);
+int osom_run_frames(osom_data *d, double t_end, double dt_out, double *rec, long max_rows,
+                    long *nrows, double *t_fail, char *err, double dt_frame, osom_frame_fn frame,
+                    void *ctx, int *frame_failed);
 
 /* Number of rows osom_run will write for (t_end, dt_out). */
 long osom_run_rows(const osom_data *d, double t_end, double dt_out);

@@ -31,6 +31,7 @@
 #include "vessel.h"
 #include "waves.h"
 #include "vessel_type.h"
+#include "geometry.h"
 
 
 static const osom_param_spec vessel_params[] = { OSOM_VESSEL_PARAM_ENTRIES };
@@ -367,6 +368,20 @@ static void vessel_poses(const osom_io *io, double *pose)
     for (int i = 0; i < 3; i++) pose[9 + i] = io->x[i];
 }
 
+/* the hull of the animation: the parametric supply vessel of geometry.c, sized
+ * from the hull's length, beam and draft, the main deck 3 m above the waterline */
+int osom_vessel_type_hull_mesh(const double *p, void *body, char *err, size_t n)
+{
+    double T = draft(p);
+    return osom_mesh_hull(p[V_L], p[V_B], T, T + OSOM_HULL_FREEBOARD, (osom_body *)body, err, n);
+}
+
+static int vessel_body_mesh(const double *p, int k, void *body, char *err, size_t n)
+{
+    (void)k;
+    return osom_vessel_type_hull_mesh(p, body, err, n);
+}
+
 const osom_comp_type osom_type_vessel = {
     .name = "vessel", .doc = "6-DOF vessel: rigid body, hydrostatics, damping, current, wave loads",
     .nports = 0, .ports = NULL,
@@ -377,5 +392,5 @@ const osom_comp_type osom_type_vessel = {
     .nu = 6, .inputs = vessel_inputs,
     .min_links = 0, .max_links = 4, .link_out = "fx", .link_width = 6,
     .check = osom_vessel_type_check, .outputs = vessel_outputs, .eval = vessel_eval, .nwork = osom_vessel_type_nwork,
-    .nbody_max = 1, .bodies = vessel_bodies, .poses = vessel_poses,
+    .nbody_max = 1, .bodies = vessel_bodies, .poses = vessel_poses, .body_mesh = vessel_body_mesh,
 };

@@ -473,6 +473,42 @@ static inline void eval1(const osom_sea *s, double x, double y, double z, double
     if (eta) *eta = e;
 }
 
+void osom_sea_elevation_grid(const osom_sea *s, double t, double x0, double dx, int nx, double y0, double dy,
+                             int ny, double *eta)
+{
+    /* eta_ij = Re sum_c A_c X_ci Y_cj, A_c = a_c e^{i(w t + phase - kx x0 - ky y0)},
+     * X_ci = e^{-i kx dx i}, Y_cj = e^{-i ky dy j}: the phase is linear on the grid,
+     * so no cosine per node (the rotations are carried by recurrence)        */
+    for (long k = 0; k < (long)nx * ny; k++) eta[k] = 0.0;
+    enum { CHUNK = 256 };
+    double xr[CHUNK], xi[CHUNK];
+    for (int c = 0; c < s->n; c++) {
+        double th = s->omega[c] * t + s->phase[c] - s->kx[c] * x0 - s->ky[c] * y0;
+        double ar = s->amp[c] * cos(th), ai = s->amp[c] * sin(th);
+        double qxr = cos(s->kx[c] * dx), qxi = -sin(s->kx[c] * dx);
+        double qyr = cos(s->ky[c] * dy), qyi = -sin(s->ky[c] * dy);
+        for (int i0 = 0; i0 < nx; i0 += CHUNK) {
+            int m = nx - i0 < CHUNK ? nx - i0 : CHUNK;
+            /* X_ci for this chunk of columns, by recurrence from X_c,i0 */
+            double a = cos(s->kx[c] * dx * i0), b = -sin(s->kx[c] * dx * i0);
+            for (int i = 0; i < m; i++) {
+                xr[i] = a; xi[i] = b;
+                double r = a * qxr - b * qxi;
+                b = a * qxi + b * qxr;
+                a = r;
+            }
+            double br = ar, bi = ai;                   /* A_c Y_cj */
+            for (int j = 0; j < ny; j++) {
+                double *row = eta + (long)j * nx + i0;
+                for (int i = 0; i < m; i++) row[i] += br * xr[i] - bi * xi[i];   /* Re(A Y X), vectorises */
+                double r = br * qyr - bi * qyi;
+                bi = br * qyi + bi * qyr;
+                br = r;
+            }
+        }
+    }
+}
+
 double osom_sea_elevation(const osom_sea *s, double x, double y, double t)
 {
     double eta;

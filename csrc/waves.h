@@ -187,6 +187,11 @@ void osom_sea_free(osom_sea *s);
 double osom_sea_m0(const osom_sea *s);
 
 /* Surface elevation at one point and time (m). */
+/* Elevation on a regular grid, x_i = x0 + i dx (i < nx), y_j = y0 + j dy (j < ny),
+ * into eta[j nx + i]: the same sum as osom_sea_elevation, factorised (the phase
+ * is linear on the grid), O(n (nx + ny)) cosines instead of O(n nx ny). */
+void osom_sea_elevation_grid(const osom_sea *s, double t, double x0, double dx, int nx, double y0, double dy,
+                             int ny, double *eta);
 double osom_sea_elevation(const osom_sea *s, double x, double y, double t);
 
 /* Dynamic pressure at one point (z down, m) and time (Pa), density rho. */

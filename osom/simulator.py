@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import time as _time
 
+import os
+
 import numpy as np
 
 from . import _core
@@ -98,25 +100,64 @@ class Simulator:
         return self._core.stats()
 
     # -- integration ----------------------------------------------------------------
-    def run(self, t_end: float | None = None, dt_out: float | None = None) -> Results:
+    def run(self, t_end: float | None = None, dt_out: float | None = None, *, vtf=None, vtk=None,
+            fps: float = 50.0, vtf_method: str = "transformations", carpet=None, stl=None,
+            vtf_detached: bool = True) -> Results:
         """Integrate to ``t_end`` (default the case's), recording every ``dt_out``.
 
-        Raises :class:`SolverError` (with the results so far) if the solver fails."""
+        3D export, streamed while the run goes on (issue 5):
+
+        * ``vtf``: path of a GLview ASCII VTF file.  Every body (hull, crane links,
+          payload) is moved by one 4x3 matrix per frame (``vtf_method="transformations"``,
+          the thesis's first method) or every node is moved (``"displacement"``); the sea
+          is a wave carpet and the wire a line of beams.  The file is valid after every
+          committed frame, so a viewer can reload it during the run and a killed run
+          leaves every committed frame (``vtf_detached``: the file is written by a helper
+          process, so even SIGKILL cannot tear a write).
+        * ``vtk``: folder for a ParaView time series (``scene.pvd`` + one ``.vtu`` a frame).
+        * ``fps``: frames per simulated second (default 50), from the solver's dense output:
+          the records are the same with or without export.
+        * ``carpet``: (length, width, nx, ny) of the wave carpet in metres and quads,
+          default (320, 160, 32, 16) around the vessel; (0, 0, 0, 0) for none.
+        * ``stl``: {"vessel.hull": (path, scale, (x, y, z))} replaces a body's mesh by an
+          ASCII or binary STL file (body coordinates, z down, scaled then offset).
+
+        Coordinates in the files: x north, y west, z up (NED turned 180 deg about north).
+
+        Raises :class:`SolverError` (with the results so far) if the solver fails, and
+        ``OSError`` (with ``.results``, the rows so far) if an export file cannot be written."""
         t_end = self.case.t_end if t_end is None else float(t_end)
         dt_out = self.case.dt_out if dt_out is None else float(dt_out)
+        kw = {}
+        if vtf is not None or vtk is not None:
+            kw = dict(vtf=None if vtf is None else os.fspath(vtf), vtk=None if vtk is None else os.fspath(vtk),
+                      fps=float(fps), vtf_method=str(vtf_method), detached=bool(vtf_detached))
+            if carpet is not None:
+                kw["carpet"] = tuple(float(c) for c in carpet)
+            if stl is not None:
+                kw["stl"] = {str(k): (os.fspath(v[0]), float(v[1]), tuple(float(c) for c in v[2]))
+                             if isinstance(v, (tuple, list)) else (os.fspath(v), 1.0, (0.0, 0.0, 0.0))
+                             for k, v in dict(stl).items()}
         wall = _time.perf_counter()
-        rec, err, t_fail = self._core.run(t_end, dt_out)
+        rec, err, t_fail, io_err, scene = self._core.run(t_end, dt_out, **kw)
         wall = _time.perf_counter() - wall
+        stats = self.stats()
+        if scene is not None:
+            stats["export"] = scene
         res = Results(rec, self._core.state_names, self._core.state_units,
                       self._core.signal_names, self._core.signal_units,
-                      case=self.case.name, wall_time=wall, stats=self.stats())
+                      case=self.case.name, wall_time=wall, stats=stats)
+        if io_err is not None:
+            e = OSError(f"{io_err} (case {self.case.name!r}, t = {t_fail:g} s)")
+            e.results = res
+            raise e
         if err is not None:
             raise SolverError(f"{err} (case {self.case.name!r})", t_fail, res)
         return res
 
     def step(self, dt: float) -> None:
         """Advance by dt without recording."""
-        rec, err, t_fail = self._core.run(self.t + float(dt), float(dt))
+        rec, err, t_fail, _, _ = self._core.run(self.t + float(dt), float(dt))
         if err is not None:
             raise SolverError(err, t_fail, None)
 

@@ -415,12 +415,13 @@ def test_core_double_init_and_uninitialised():
 
 def test_core_run_return_value():
     c = _core.Simulator(*_args())
-    rec, err, t_fail = c.run(0.01, 0.005)
+    rec, err, t_fail, io_err, scene = c.run(0.01, 0.005)
+    assert io_err is None and scene is None
     assert err is None and rec.shape == (3, 1 + len(c.state_names) + len(c.signal_names))
     assert rec.flags["C_CONTIGUOUS"] and rec.dtype == np.float64
     c.set_solver("bdf", 1e-6, 1.0, 0.0, 5)
     c.set_state(0.0, c.initial_state())
-    rec, err, t_fail = c.run(0.5, 0.01)
+    rec, err, t_fail, io_err, scene = c.run(0.5, 0.01)
     assert isinstance(err, str) and "CVODE" in err
     assert 1 <= rec.shape[0] < 51 and 0.0 <= t_fail < 0.5
 
@@ -552,3 +553,18 @@ def test_poses_of_every_body(case):
         assert np.allclose(R @ R.T, np.eye(3), atol=1e-12) and np.all(np.isfinite(r)), name
     with pytest.raises(ValueError):
         sim._core.poses(0.0, np.zeros(len(sim.state) + 1))
+
+
+@pytest.mark.parametrize("detached", [True, False])
+def test_scene_export_streams(tmp_path, detached):
+    """The VTF writer, the writer thread and the ParaView series, both methods (run
+    under ASan by .ci/asan.sh)."""
+    case = osom.cases.crane_slewing(t_end=0.6, t_move=0.1, nw=10) if "nw" in \
+        osom.cases.crane_slewing.__code__.co_varnames else osom.cases.crane_slewing(t_end=0.6, t_move=0.1)
+    for method in ("transformations", "displacement"):
+        res = Simulator(case).run(vtf=tmp_path / f"{method}.vtf", vtk=tmp_path / method, fps=20,
+                                  vtf_method=method, vtf_detached=detached, carpet=(100, 50, 8, 4))
+        assert res.stats["export"]["frames"] == 13
+        assert (tmp_path / method / "scene.pvd").exists()
+    with pytest.raises(OSError):
+        Simulator(case).run(vtf=tmp_path / "no" / "x.vtf", vtf_detached=detached)

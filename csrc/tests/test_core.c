@@ -1976,8 +1976,32 @@ static void test_wave_sea(void)
     osom_sea_free(NULL);
 }
 
+/* the factorised grid elevation equals the point-by-point sum */
+static void test_wave_grid(void)
+{
+    SECTION("wave elevation grid");
+    enum { NC = 40, NX = 17, NY = 9 };
+    double w[NC], a[NC], ph[NC], th[NC];
+    char err[OSOM_ERRLEN];
+    for (int c = 0; c < NC; c++) {
+        w[c] = 0.3 + 0.05 * c; a[c] = 0.1 + 0.01 * (c % 7); ph[c] = 0.37 * c; th[c] = -1.0 + 0.05 * c;
+    }
+    osom_sea *s = osom_sea_new(NC, w, a, ph, th, INFINITY, 9.81, err);
+    CHECK(s != NULL, "short-crested sea");
+    if (!s) return;
+    double eta[NX * NY], worst = 0.0;
+    double x0 = -160.0, dx = 20.0, y0 = -80.0, dy = 20.0, t = 37.5;
+    osom_sea_elevation_grid(s, t, x0, dx, NX, y0, dy, NY, eta);
+    for (int j = 0; j < NY; j++)
+        for (int i = 0; i < NX; i++)
+            worst = fmax(worst, fabs(eta[j * NX + i] - osom_sea_elevation(s, x0 + i * dx, y0 + j * dy, t)));
+    CHECK(worst < 1e-12, "grid = pointwise within 1e-12 m (got %g)", worst);
+    osom_sea_free(s);
+}
+
 int main(void)
 {
+    test_wave_grid();
     test_orifice();
     test_fluid_beta();
     test_end_stop();
