@@ -131,6 +131,8 @@ def cmd_run(args) -> int:
         t_end = case.t_end if args.t_end is None else args.t_end
         if not (t_end > 0 and math.isfinite(t_end)):
             raise ValueError(f"--t-end = {t_end} is out of range: allowed (0, inf) s")
+        if (args.vtf or args.vtk) and not (0 < args.fps <= 1e4):
+            raise ValueError(f"--fps = {args.fps} is out of range: allowed (0, 1e4] frames per simulated second")
     except ValueError as e:
         print(f"osom: error: {e}", file=sys.stderr)
         return 2
@@ -138,13 +140,21 @@ def cmd_run(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     failed = None
     dt_out = case.dt_out if args.dt_out is None else args.dt_out
+    export = {}
+    if args.vtf or args.vtk:
+        export = dict(vtf=args.vtf, vtk=args.vtk, fps=args.fps, vtf_method=args.vtf_method)
     try:
-        res = Simulator(case).run(t_end, dt_out)
+        res = Simulator(case).run(t_end, dt_out, **export)
     except SolverError as e:
         res, failed = e.results, str(e)
     except ValueError as e:
         print(f"osom: error: {e}", file=sys.stderr)
         return 2
+    except OSError as e:
+        if getattr(e, "results", None) is None:
+            print(f"osom: error: {e}", file=sys.stderr)
+            return 2
+        res, failed = e.results, str(e)
     csv = out / f"{case.name}.csv"
     res.to_dataframe().to_csv(csv.with_suffix(".csv.tmp"))
     os.replace(csv.with_suffix(".csv.tmp"), csv)
@@ -154,6 +164,14 @@ def cmd_run(args) -> int:
         summary["error"] = failed
     plots = _plots(case, res, Path(args.plots) if args.plots else out / "plots")
     summary["files"] = [str(csv)] + [str(p) for p in plots]
+    if "export" in res.stats:
+        ex = res.stats["export"]
+        summary["animation frames"] = ex["frames"]
+        if args.vtf:
+            summary["files"].append(str(args.vtf))
+            summary["VTF size [MB]"] = ex["vtf_bytes"] / 1e6
+        if args.vtk:
+            summary["files"].append(str(Path(args.vtk) / "scene.pvd"))
     with open(out / f"{case.name}_summary.json.tmp", "w") as f:
         json.dump(summary, f, indent=2, default=str)
     os.replace(out / f"{case.name}_summary.json.tmp", out / f"{case.name}_summary.json")
@@ -183,6 +201,12 @@ def main(argv=None) -> int:
     r.add_argument("--set", action="append", metavar="KEY=VALUE", help="set a parameter (repeatable)")
     r.add_argument("--out", default="out", help="folder for results and summary (default out/)")
     r.add_argument("--plots", default=None, help="folder for plots (default OUT/plots)")
+    r.add_argument("--vtf", default=None, metavar="PATH",
+                   help="stream a GLview VTF animation of the scene to PATH during the run")
+    r.add_argument("--vtk", default=None, metavar="DIR", help="write a ParaView time series (scene.pvd) to DIR")
+    r.add_argument("--fps", type=float, default=50.0, help="animation frames per simulated second (default 50)")
+    r.add_argument("--vtf-method", default="transformations", choices=("transformations", "displacement"),
+                   help="VTF: one matrix per body and frame (default) or every node moved")
     r.set_defaults(fn=cmd_run)
     args = p.parse_args(argv)
     return args.fn(args)

@@ -402,6 +402,87 @@ def plot_crane(res: "Results", title: str | None = None, axes=None, component: s
     return fig
 
 
+def animate_scene(sim, res: "Results", every: int = 5, carpet=(200.0, 100.0, 20, 10), figsize=(8, 6),
+                  interval: float | None = None, view=(25.0, -60.0), zoom: float = 1.0):
+    """A 3D matplotlib animation of the scene (hull, crane links, payload, wire and sea)
+    for notebooks, drawn from a run's records: the bodies' meshes from the C name table
+    (``sim._core.meshes()``) moved by ``sim.poses`` at every ``every``-th record.
+
+    Returns a ``matplotlib.animation.FuncAnimation``: in a notebook show it with
+    ``IPython.display.HTML(anim.to_jshtml())`` (no ffmpeg needed) or
+    ``anim.to_html5_video()`` (ffmpeg); save a GIF with
+    ``anim.save("scene.gif", writer=matplotlib.animation.PillowWriter(fps=10))``.
+    Coordinates: x north, y west, z up, like the VTF and ParaView files."""
+    import matplotlib.animation as animation
+    from matplotlib.figure import Figure
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
+
+    S = np.diag([1.0, -1.0, -1.0])
+    meshes = sim._core.meshes()
+    idx = np.arange(0, len(res.t), max(1, int(every)))
+    fig = Figure(figsize=figsize)
+    ax = fig.add_subplot(projection="3d")
+    colours = {"hull": "#8a98a8", "column": "#e8a33d", "boom": "#f0b400", "jib": "#f0c800", "payload": "#c0392b"}
+    polys = {}
+    for name, (nodes, tri, quad) in meshes.items():
+        faces = [f for f in tri] + [f for f in quad]
+        pc = Poly3DCollection([], facecolor=colours.get(name.split(".")[-1], "0.6"), edgecolor="none", alpha=1.0)
+        ax.add_collection3d(pc, autolim=False)
+        polys[name] = (pc, nodes @ S.T, faces)
+    sea, grid = getattr(sim.case, "sea", None), None
+    if sea is not None and carpet and carpet[0] > 0:
+        L, W, nx, ny = carpet
+        x = np.linspace(-L / 2, L / 2, int(nx) + 1)
+        y = np.linspace(-W / 2, W / 2, int(ny) + 1)
+        X, Y = np.meshgrid(x, y)
+        grid = (X, Y, Poly3DCollection([], facecolor="#3a7bd5", edgecolor="#2a5ba5", linewidth=0.2, alpha=0.45))
+        ax.add_collection3d(grid[2], autolim=False)
+    wire = Line3DCollection([[(0, 0, 0), (0, 0, 0)]], colors="k", linewidths=1.0)
+    ax.add_collection3d(wire, autolim=False)
+    names = list(sim.state_names)
+    has_wire = "vessel.payload_N" in names
+
+    def frame(k):
+        i = idx[k]
+        P = sim.poses(res.t[i], res.states[i])
+        for name, (pc, nodes, faces) in polys.items():
+            R, r = P[name]
+            w = nodes @ (S @ R @ S).T + S @ r
+            pc.set_verts([w[f] for f in faces])
+        if grid is not None:
+            X, Y, pc = grid
+            x0, y0 = P[next(iter(P))][1][:2]
+            Z = sea.elevation(X.ravel() + x0, Y.ravel() + y0, res.t[i]).reshape(X.shape)
+            Xw, Yw, Zw = X + x0, -(Y + y0), Z
+            quads = [[(Xw[a, b], Yw[a, b], Zw[a, b]), (Xw[a, b + 1], Yw[a, b + 1], Zw[a, b + 1]),
+                      (Xw[a + 1, b + 1], Yw[a + 1, b + 1], Zw[a + 1, b + 1]), (Xw[a + 1, b], Yw[a + 1, b], Zw[a + 1, b])]
+                     for a in range(X.shape[0] - 1) for b in range(X.shape[1] - 1)]
+            pc.set_verts(quads)
+        if has_wire:
+            tip = np.array([res[f"vessel.tip_{c}"][i] for c in "NED"])
+            pay = np.array([res[f"vessel.payload_{c}"][i] for c in "NED"])
+            wire.set_segments([[S @ tip, S @ pay]])
+        ax.set_title(f"t = {res.t[i]:.1f} s")
+        return []
+
+    # a fixed box around the vessel's start, equal scales
+    P0 = sim.poses(res.t[0], res.states[0])
+    c0 = S @ P0[next(iter(P0))][1]
+    half = 60.0 / zoom
+    ax.set_xlim(c0[0] - half, c0[0] + half)
+    ax.set_ylim(c0[1] - half, c0[1] + half)
+    ax.set_zlim(-half / 2, half / 2)
+    ax.set_box_aspect((2, 2, 1))
+    ax.view_init(*view)
+    ax.set_xlabel("north [m]")
+    ax.set_ylabel("west [m]")
+    ax.set_zlabel("up [m]")
+    dt = (res.t[idx[1]] - res.t[idx[0]]) if len(idx) > 1 else 0.1
+    anim = animation.FuncAnimation(fig, frame, frames=len(idx), interval=1000 * dt if interval is None else interval,
+                                   blit=False)
+    return anim
+
+
 def plot_spectrum(sea, title: str | None = None, axes=None, bins: int | None = None) -> "Figure":
     """A sea's spectrum and its components, two panels sharing the frequency axis
     ω [rad/s]: the spectrum S(ω) [m² s/rad] over and a little beyond the

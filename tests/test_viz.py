@@ -288,3 +288,27 @@ def test_plot_crane():
     assert q1[-1] > 90.0 + 1.0                                 # the slew started
     with pytest.raises(ValueError):
         viz.plot_crane(osom.Simulator(osom.cases.single_cylinder(t_end=0.1)).run())
+
+
+def test_animate_scene():
+    """The 3D animation moves the bodies' meshes by the simulated poses: after the last
+    frame the jib's drawn faces are its mesh at the last pose, in the z-up frame."""
+    import matplotlib.animation as animation
+    sim = osom.Simulator(osom.cases.crane_slewing(t_end=4.0, t_move=0.5))
+    res = sim.run(dt_out=0.5)
+    anim = viz.animate_scene(sim, res, every=2, carpet=(60.0, 30.0, 4, 2))
+    assert isinstance(anim, animation.FuncAnimation)
+    n = len(range(0, len(res.t), 2))
+    anim._func(n - 1)
+    meshes = sim._core.meshes()
+    nodes, tri, quad = meshes["vessel.jib"]
+    S = np.diag([1.0, -1.0, -1.0])
+    R, r = sim.poses(res.t[-1], res.states[-1])["vessel.jib"]
+    want = (R @ nodes.T).T @ S.T + S @ r                # S (R x + r): the world, z up
+    faces = list(tri) + list(quad)
+    jib = anim._fig.axes[0].collections[list(meshes).index("vessel.jib")]
+    drawn = np.asarray(jib._faces)                     # (faces, most vertices, 3), padded
+    assert len(drawn) == len(faces)
+    worst = max(np.abs(drawn[k, :len(f)] - want[f]).max() for k, f in enumerate(faces))
+    assert worst < 1e-9
+    assert anim._fig.axes[0].get_title() == f"t = {res.t[-1]:.1f} s"
