@@ -3,8 +3,9 @@
 
     python3 benchmarks/bench_export.py [--quick] [--markdown]
 
-For the default scene (the crane-slewing case: hull, crane links, payload, wire and a
-32 x 16 wave carpet) and for the Table 3.1 winch-load case, 30 s simulated at 50 frames/s:
+For the default scene (hull, crane links, payload, wire and a 32 x 16 wave carpet) of the
+crane operation (calm and in waves), the PID-driven crane-slewing case and the Table 3.1
+winch-load case, 30 s simulated at 50 frames/s:
 
 1. file size and write time per simulated second of the VTF file for both methods
    (transformations, the thesis's first method, and every node displaced), and of the
@@ -60,7 +61,9 @@ def main():
     T = 30.0
     tmp = tempfile.mkdtemp(prefix="osom_bench_export_")
     out = {"machine": machine_info(), "t_end": T, "fps": 50, "rows": []}
-    scenes = [("crane_slewing (default scene)", osom.cases.crane_slewing(t_end=T)),
+    scenes = [("crane_operation, calm (the README's main job)", osom.cases.crane_operation(t_end=T)),
+              ("crane_operation, Hs 2.5 m", osom.cases.crane_operation(hs=2.5, t_end=T)),
+              ("crane_slewing (PID joints, 450x real time)", osom.cases.crane_slewing(t_end=T)),
               ("winch_load (Table 3.1, 50 t on 400 m)", osom.cases.winch_load(t_end=T))]
     variants = [("no export", {}),
                 ("VTF transformations", dict(vtf="t.vtf")),
@@ -68,7 +71,7 @@ def main():
                 ("VTF displacement", dict(vtf="d.vtf", vtf_method="displacement")),
                 ("ParaView series", dict(vtk="pv")),
                 ("VTF transformations, no carpet", dict(vtf="n.vtf", carpet=(0, 0, 0, 0)))]
-    print(f"{'case':40s} {'export':42s} {'wall s':>7s} {'overhead':>9s} {'MB':>8s} {'MB/sim s':>9s}")
+    print(f"{'case':46s} {'export':42s} {'wall s':>7s} {'overhead':>9s} {'MB':>8s} {'MB/sim s':>9s}")
     for cname, case in scenes:
         base = None
         for vname, kw in variants:
@@ -87,7 +90,7 @@ def main():
                        mb_per_sim_s=size / 1e6 / T, write_s_per_sim_s=(wall - base) / T,
                        frames=res.stats.get("export", {}).get("frames", 0))
             out["rows"].append(row)
-            print(f"{cname:40s} {vname:42s} {wall:7.3f} {100 * row['overhead']:8.0f}% {size / 1e6:8.2f} "
+            print(f"{cname:46s} {vname:42s} {wall:7.3f} {100 * row['overhead']:8.0f}% {size / 1e6:8.2f} "
                   f"{row['mb_per_sim_s']:9.3f}")
     shutil.rmtree(tmp, ignore_errors=True)
     with open(os.path.join(HERE, "results_export.json"), "w") as f:

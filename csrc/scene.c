@@ -546,8 +546,12 @@ static int commit_due(osom_scene *s)
     osom_vtf_stats st;
     osom_vtf_get_stats(s->vtf, &st);
     /* rewriting the index costs its size: commit once the new results outweigh
-     * a quarter of it, or after 0.5 s of wall time */
-    return s->vtf_pending_bytes >= st.index_size / 4 || wall_now() - s->last_commit_wall > 0.5;
+     * a quarter of it and either 50 ms of wall time have passed (a viewer
+     * reloading the file needs no more than 20 commits a second) or 1 MB is
+     * waiting; and after 0.5 s in any case */
+    double dt = wall_now() - s->last_commit_wall;
+    return (s->vtf_pending_bytes >= st.index_size / 4 && (dt >= 0.05 || s->vtf_pending_bytes >= (1 << 20))) ||
+           dt > 0.5;
 }
 
 /* write one frame (the writer thread, or the caller without one) */

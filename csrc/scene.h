@@ -59,11 +59,12 @@ void osom_scene_defaults(osom_scene_opts *o);
 osom_scene *osom_scene_open(osom_data *d, double t, const double *y, const osom_scene_opts *o,
                             char *err, size_t n);
 
-/* One frame at (t, y).  0, or -1 and a message (the files keep every earlier
- * frame).  Frames are committed to the VTF file in groups whose size grows
- * with the file so that rewriting its index stays a small share of the work
- * (at most about 1/4 of the index per commit, and at least every 0.5 s of
- * wall time); osom_scene_close commits the rest. */
+/* One frame at (t, y), handed to the writer thread.  0, or -1 and a message
+ * (the files keep every earlier frame).  Frames are committed to the VTF file
+ * in groups: when the new data outweigh a quarter of the index (rewritten at
+ * every commit) and 50 ms of wall time have passed or 1 MB waits, and at
+ * least every 0.5 s;
+ * osom_scene_close commits the rest. */
 int osom_scene_frame(osom_scene *s, osom_data *d, double t, const double *y, char *err, size_t n);
 
 /* Write what is queued, commit, close and free (s may be NULL); the final

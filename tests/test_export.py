@@ -196,7 +196,7 @@ def test_a_full_disk_mid_run_keeps_the_rows_and_a_valid_file(tmp_path):
         import resource, signal, sys
         sys.path.insert(0, {HERE!r})
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
-        resource.setrlimit(resource.RLIMIT_FSIZE, (400_000, 400_000))
+        resource.setrlimit(resource.RLIMIT_FSIZE, (3_000_000, 3_000_000))
         import osom, vtf_reader as vr
         try:
             osom.Simulator(osom.cases.crane_slewing(t_end=20.0)).run(vtf={str(tmp_path / 'f.vtf')!r}, fps=50)
@@ -204,7 +204,7 @@ def test_a_full_disk_mid_run_keeps_the_rows_and_a_valid_file(tmp_path):
             f = vr.read_vtf({str(tmp_path / 'f.vtf')!r})
             print("OSERROR", len(e.results.t), f.nsteps, e)
     """)
-    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120,
+    r = subprocess.run([sys.executable, "-P", "-c", script], capture_output=True, text=True, timeout=120,
                        env=dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(osom.__file__))))
     assert "OSERROR" in r.stdout, r.stdout + r.stderr
     rows, steps, *msg = r.stdout.split("OSERROR")[1].split()
@@ -222,7 +222,7 @@ def test_a_run_killed_with_sigkill_leaves_a_valid_file(tmp_path):
         osom.Simulator(osom.cases.winch_load(t_end=3000.0, nw=50)).run(vtf={str(path)!r}, fps=50,
                                                                         carpet=(0, 0, 0, 0))
     """)
-    p = subprocess.Popen([sys.executable, "-c", script],
+    p = subprocess.Popen([sys.executable, "-P", "-c", script],
                          env=dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(osom.__file__))))
     try:
         seen, t0 = 0, time.time()
