@@ -56,6 +56,7 @@
 #include "geometry.h"
 
 #define CV_MAXSEG 16
+#define CV_LINKW 9             /* read from each link: fx..mz, tau1..tau3 */
 #define DEG (3.14159265358979323846 / 180.0)
 
 enum {
@@ -64,7 +65,7 @@ enum {
     CV_Q10, CV_Q20, CV_Q30, CV_Q1MIN, CV_Q1MAX, CV_Q2MIN, CV_Q2MAX, CV_Q3MIN, CV_Q3MAX,
     CV_KSTOP, CV_CSTOP,
     CV_KP1, CV_KP2, CV_KP3, CV_KI1, CV_KI2, CV_KI3, CV_KD1, CV_KD2, CV_KD3,
-    CV_TMAX1, CV_TMAX2, CV_TMAX3, CV_VMAX1, CV_VMAX2, CV_VMAX3, CV_TAUREF, CV_GFF,
+    CV_TMAX1, CV_TMAX2, CV_TMAX3, CV_VMAX1, CV_VMAX2, CV_VMAX3, CV_TAUREF, CV_GFF, CV_ACT,
     CV_FR1, CV_FR2 = CV_FR1 + OSOM_FRICTION_NP, CV_FR3 = CV_FR2 + OSOM_FRICTION_NP,
     CV_PAYLOAD = CV_FR3 + OSOM_FRICTION_NP, CV_WL, CV_WLMIN, CV_WN, CV_WEA, CV_WC, CV_WMU, CV_WAW, CV_WCDD,
     CV_WTS, CV_WVMAX, CV_WAMAX, CV_WTAU, CV_PM, CV_PV, CV_PH, CV_PCD, CV_PA, CV_PCA, CV_STATIC, CV_BALLAST,
@@ -123,6 +124,7 @@ static const osom_param_spec cv_params[] = {
     {"v_max3", "rad/s", 0.1, 0, 1e3, 1, 1, "jib speed limit of the reference"},
     {"tau_ref", "s", 1.0, 0, 1e4, 1, 1, "reference filter time constant"},
     {"gravity_ff", "-", 1, 0, 1, 0, 1, "1: add the static gravity and wire torques at the current pose"},
+    {"actuation", "-", 0, 0, 1, 0, 1, "0: PID joint torques on the schedules; 1: only linked actuators and inputs"},
     OSOM_JOINT_FRICTION_PARAMS("slew_friction", 0.0, 1e4),
     OSOM_JOINT_FRICTION_PARAMS("boom_friction", 0.0, 1e4),
     OSOM_JOINT_FRICTION_PARAMS("jib_friction", 0.0, 1e4),
@@ -320,7 +322,7 @@ static int cv_check(const double *p, char *err, size_t n)
     }
     if (check_schedule(p, O_WT, O_WV, "winch", err, n)) return -1;
     static const struct { int i; const char *name; } flags[] = {
-        {CV_FIXED, "vessel_fixed"}, {CV_GFF, "gravity_ff"}, {CV_PAYLOAD, "payload"}, {CV_STATIC, "start_static"},
+        {CV_FIXED, "vessel_fixed"}, {CV_GFF, "gravity_ff"}, {CV_ACT, "actuation"}, {CV_PAYLOAD, "payload"}, {CV_STATIC, "start_static"},
         {CV_BALLAST, "ballast"}, {V_HYDRO, "hydrostatics"}, {V_WAVES, "wave_loads"}, {V_SIDES, "side_loads"},
         {V_DRIFT, "drift_loads"}, {V_PANELSUM, "panel_sum"}};
     for (size_t k = 0; k < sizeof flags / sizeof flags[0]; k++)
@@ -617,26 +619,29 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
 
     /* joints: reference filter, PID, feed-forward, end stops, friction */
     double zero6[6] = {0}, zero3[3] = {0}, hs[9];
-    int ff = p[CV_GFF] != 0.0;
+    const int pid = p[CV_ACT] == 0.0;
+    int ff = pid && p[CV_GFF] != 0.0;
     if (ff) osom_crane_bias(&c, q, zero6, zero3, gb, hs);
     double tq[3];
     for (int j = 0; j < 3; j++) {
         double r = joint_ref(p, j, io->t);
         double drf = osom_rate_filter(r, rf[j], p[CV_TAUREF], p[CV_VMAX1 + j]);
         double e = rf[j] - q[j];
-        double u = p[CV_KP1 + j] * e + p[CV_KI1 + j] * ie[j] + p[CV_KD1 + j] * (drf - qd[j]);
+        double u = pid ? p[CV_KP1 + j] * e + p[CV_KI1 + j] * ie[j] + p[CV_KD1 + j] * (drf - qd[j]) : 0.0;
         if (ff) u += hs[6 + j] - dg->Qw[6 + j];
         double um = p[CV_TMAX1 + j];
         int sat = (u >= um && e > 0) || (u <= -um && e < 0);
         if (u > um) u = um;
         if (u < -um) u = -um;
         dx[S_RF + j] = drf;
-        dx[S_IE + j] = (p[CV_KI1 + j] > 0.0 && !sat) ? e : 0.0;
+        dx[S_IE + j] = (pid && p[CV_KI1 + j] > 0.0 && !sat) ? e : 0.0;
         double dz;
         double fr = osom_friction_at(p + CV_FR1 + j * OSOM_FRICTION_NP, qd[j], z[j], &dz);
         dx[S_Z + j] = dz;
         double st = osom_end_stop(q[j], qd[j], p[CV_Q1MIN + 2 * j], p[CV_Q1MAX + 2 * j], p[CV_KSTOP], p[CV_CSTOP]);
-        dg->tau[j] = u + io->u[6 + j];
+        double linked = 0.0;                            /* hydraulic actuators, ... */
+        for (int k = 0; k + CV_LINKW <= io->nin; k += CV_LINKW) linked += io->in[k + 6 + j];
+        dg->tau[j] = u + io->u[6 + j] + linked;
         dg->ref[j] = r;
         dg->fric[j] = fr;
         dg->stop[j] = st;
@@ -650,7 +655,7 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
     double a[9], L[81];
     if (!fixed) {
         double f[6], tw[6], fd[2];
-        osom_vessel_type_rhs(io, &v, eta, nu, f, tw, fd);
+        osom_vessel_type_rhs(io, &v, eta, nu, CV_LINKW, f, tw, fd);
         double A[81], b[9];
         memcpy(A, B, sizeof A);
         for (int i = 0; i < 6; i++)
@@ -892,7 +897,7 @@ const osom_comp_type osom_type_crane_vessel = {
     .nsig = G_NSIG, .signals = cv_signals,
     .nout = 18, .outs = cv_outs,
     .nu = 10, .inputs = cv_inputs,
-    .min_links = 0, .max_links = 4, .link_out = "fx", .link_width = 6,
+    .min_links = 0, .max_links = OSOM_MAX_LINKS, .link_out = "fx", .link_width = CV_LINKW,
     .check = cv_check, .init = cv_init, .outputs = cv_outputs, .eval = cv_eval,
     .breaks = cv_breaks, .nwork = cv_nwork, .nstates = cv_nstates, .settle = cv_settle,
     .check_sea = cv_check_sea,

@@ -60,6 +60,8 @@ static const osom_var_spec dp_signals[] = {
 static const osom_var_spec dp_outs[] = {
     {"fx", "N", 1.0}, {"fy", "N", 1.0}, {"fz", "N", 1.0}, {"mx", "N m", 1.0}, {"my", "N m", 1.0},
     {"mz", "N m", 1.0},
+    /* no joint torques: the DP sits beside the crane's actuators on its links */
+    {"tau1", "N m", 1.0}, {"tau2", "N m", 1.0}, {"tau3", "N m", 1.0},
 };
 static const osom_var_spec dp_inputs[] = { {"n_ref", "m", 1.0}, {"e_ref", "m", 1.0}, {"psi_ref", "rad", 1.0} };
 
@@ -95,6 +97,7 @@ static void dp_outputs(osom_io *io)
     osom_thruster th[3];
     layout(io->p, th);
     osom_thruster_tau6(th, 3, io->x + 12, io->out);
+    io->out[6] = io->out[7] = io->out[8] = 0.0;
 }
 
 static void dp_eval(osom_io *io)
@@ -136,7 +139,7 @@ const osom_comp_type osom_type_dp = {
     .np = D_NP, .params = dp_params,
     .nx = 17, .states = dp_states,
     .nsig = 13, .signals = dp_signals,
-    .nout = 6, .outs = dp_outs,
+    .nout = 9, .outs = dp_outs,
     .nu = 3, .inputs = dp_inputs,
     .min_links = 1, .max_links = 1, .link_out = "N", .link_width = 12,
     .check = dp_check, .outputs = dp_outputs, .eval = dp_eval,

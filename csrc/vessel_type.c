@@ -308,7 +308,7 @@ static void drift_loads(const osom_io *io, const double *eta, double fb[2])
 }
 
 void osom_vessel_type_rhs(const osom_io *io, const osom_vessel_par *v, const double eta[6],
-                          const double nu[6], double f[6], double tw[6], double fd[2])
+                          const double nu[6], int width, double f[6], double tw[6], double fd[2])
 {
     const double *p = io->p;
     for (int i = 0; i < 6; i++) tw[i] = 0.0;
@@ -319,7 +319,7 @@ void osom_vessel_type_rhs(const osom_io *io, const osom_vessel_par *v, const dou
     for (int i = 0; i < 6; i++) tau[i] = tw[i] + io->u[i];
     tau[0] += fd[0];
     tau[1] += fd[1];
-    for (int j = 0; j + 6 <= io->nin; j += 6)          /* linked force providers (DP) */
+    for (int j = 0; j + width <= io->nin; j += width)  /* linked force providers (DP) */
         for (int i = 0; i < 6; i++) tau[i] += io->in[j + i];
     osom_vessel_current_body(p[V_UC], p[V_DIRC], eta[5], nu_c);
     osom_vessel_par vh = *v;
@@ -333,7 +333,7 @@ static void vessel_eval(osom_io *io)
     osom_vessel_par v;
     osom_vessel_from_params(p, &v);
     double tw[6], fd[2], f[6];
-    osom_vessel_type_rhs(io, &v, eta, nu, f, tw, fd);
+    osom_vessel_type_rhs(io, &v, eta, nu, 6, f, tw, fd);
     double M[36];
     osom_vessel_mass(&v, M);
     if (osom_mat6_solve_spd(M, f, io->dx + 6) != 0)

@@ -80,12 +80,12 @@ int osom_vessel_type_nwork(const double *p);
 /* Right-hand side of the vessel's own loads, f (6) such that, alone,
  * (M_RB + M_A) nu' = f: wave and drift loads (written to tw (6) and fd (2)
  * for the signals), the inputs io->u[0..5], the linked force providers
- * (io->in, 6 per link), current, damping, Coriolis and restoring.  eta and nu
+ * (io->in, `width` per link, the first 6 read), current, damping, Coriolis and restoring.  eta and nu
  * are given (the crane vessel passes zeros for a fixed vessel).  The
  * hydrostatic restoring acts along the body axes, consistent with the
  * linear wave loads on the bottom (vessel.c).                               */
 void osom_vessel_type_rhs(const osom_io *io, const osom_vessel_par *v, const double eta[6],
-                          const double nu[6], double f[6], double tw[6], double fd[2]);
+                          const double nu[6], int width, double f[6], double tw[6], double fd[2]);
 
 /* the hull's animation mesh (an osom_body of geometry.h) */
 int osom_vessel_type_hull_mesh(const double *p, void *body, char *err, size_t n);

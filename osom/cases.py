@@ -11,7 +11,7 @@ import math
 from .model import Case, Component, Fluid, Node, SolverSettings
 
 CASES = ["relief_valve", "single_cylinder", "swing_motor", "variable_pump", "vessel_in_waves", "osom_vessel",
-         "visualization_case", "osom_crane", "crane_slewing", "winch_load"]
+         "visualization_case", "osom_crane", "crane_slewing", "winch_load", "crane_operation"]
 __all__ = CASES + ["list_cases", "get"]
 
 G = 9.81
@@ -410,3 +410,144 @@ def winch_load(hs: float = 6.0, tp: float = 8.0, payload_mass: float = 50e3, wir
                      wire_segments=wire_segments, nw=nw, seed=seed, dp=dp, t_end=t_end)
     case.dt_out = 0.1
     return case
+
+
+# -- the whole OSOM: hydraulics drive the crane on the vessel (issue 6) --------------------------
+
+#: default triangle geometry (eq. 5.23): (l_b1, l_b2, b0, sign, l_closed, stroke) per cylinder.
+#: Boom: foot 2.5 m down the column, rod end 3 m along the boom; B = 90 deg + q2.
+#: Jib: foot 2.5 m back along the boom, rod end 2 m along the jib; B = 150 deg + q3.
+BOOM_CYLINDER = (2.5, 3.0, math.pi / 2, 1.0, 3.8, 1.6)
+JIB_CYLINDER = (2.5, 2.0, 150.0 * math.pi / 180.0, 1.0, 2.0, 2.5)
+
+
+def cylinder_length(geometry, q: float) -> float:
+    """Pin-to-pin length of a joint cylinder at joint angle q (rad), eq. 5.23."""
+    l1, l2, b0, s = geometry[:4]
+    return math.sqrt(l1 * l1 + l2 * l2 - 2 * l1 * l2 * math.cos(b0 + s * q))
+
+
+def cylinder_arm(geometry, q: float) -> float:
+    """dL/dq (m/rad): the moment arm of eq. 5.22."""
+    l1, l2, b0, s = geometry[:4]
+    return s * l1 * l2 * math.sin(b0 + s * q) / cylinder_length(geometry, q)
+
+
+def _circuit(prefix, nodes, comps, q_pump, accumulator_volume, p_work, p_relief, actuators):
+    """One hydraulic power unit (Figure 5.2), its components named prefix_*: pump ->
+    check valve -> supply with accumulator, relief valve (cracking at p_relief) and
+    the bypass compensator fed by the logic box over `actuators`."""
+    rho = 870.0
+    r_disc = 0.082
+    k_spring = (p_relief - P_TANK) * math.pi * r_disc ** 2 / 0.1
+    check_area = q_pump / (0.8 * math.sqrt(2 * 1e5 / rho))
+    comp_lift = q_pump / (0.9 * 2 * math.pi * 0.05 * math.sqrt(2 * max(p_work - P_TANK, 1e5) / rho))
+    nodes += [Node(f"{prefix}_pump_out", volume=1e-3, p0=p_work + 1e5), Node(f"{prefix}_supply", volume=5e-3, p0=p_work)]
+    comps += [
+        Component("pump", f"{prefix}_pump", ("tank", f"{prefix}_pump_out"), params={"q_nom": q_pump, "leakage": 5e-12}),
+        Component("check_valve", f"{prefix}_check", (f"{prefix}_pump_out", f"{prefix}_supply"),
+                  params={"area": check_area}),
+        Component("accumulator", f"{prefix}_accumulator", (f"{prefix}_supply",),
+                  params={"volume": accumulator_volume, "p_pre": 0.6 * p_work}),
+        Component("relief_valve", f"{prefix}_relief", (f"{prefix}_supply", "tank"),
+                  params={"r_disc": r_disc, "k_spring": k_spring, "x0": 0.1}),
+        Component("compensator", f"{prefix}_compensator", (f"{prefix}_supply", "tank"), links=tuple(actuators),
+                  init={"x": comp_lift}),
+    ]
+
+
+def crane_operation(hs: float = 0.0, tp: float = 8.0, payload_mass: float = 20e3, wire_length: float = 4.0,
+                    boom_to: float = 45.0, slew_to: float = 180.0, jib_to: float = -45.0,
+                    t_boom: float = 2.0, t_slew: float = 15.0, t_jib: float = 40.0,
+                    kp_boom: float = 3e-3, kp_jib: float = 2e-3, kp_slew: float = 2e-3,
+                    v_cyl: float = 0.1, v_slew: float = 0.1, q_hp: float = 0.04, q_lp: float = 0.04,
+                    acc_hp: float = 0.4, acc_lp: float = 0.35, p_relief_hp: float = 250e5, p_relief_lp: float = 60e5,
+                    dp: bool = True, seed: int = 0, t_end: float = 60.0) -> Case:
+    """The crane operation of Table 6.4 / 6.6 driven by its hydraulics on the moving vessel.
+
+    Lift `payload_mass` (20 t) from the starboard side: the boom rises to 45 deg from
+    t_boom, the slew turns 90 deg to the stern from t_slew, the jib folds 45 deg down to
+    lower the load onto the deck from t_jib.  Two circuits as in 5.2: a high-pressure one
+    for both cylinders (accumulator H 0.4 m^3, pump 0.04 m^3/s) and a low-pressure one for
+    the swing motor (accumulator L 0.35 m^3, pump 0.04 m^3/s), each with check valve,
+    relief valve, compensator fed by its logic box, and a 4/3 valve per actuator under
+    P position controllers with speed limits (`v_cyl` m/s on the rods, `v_slew` rad/s
+    on the slew).  Appendix E's gains (1.3e-2, 6e-3, 9e-3) make the boom oscillate by
+    +-8 deg and the slew overshoot its speed limit 2x with the 20 t load and this
+    cylinder geometry (measured), so the defaults are 3e-3, 2e-3 and 2e-3; pass
+    kp_boom, kp_jib, kp_slew to use the thesis's.  The cylinders drive the boom and the
+    jib through the triangles of eqs. 5.20-5.24 (BOOM_CYLINDER, JIB_CYLINDER), the motor
+    the slew through the 40:1 gearbox.  Waves, vessel, DP, crane, wire, payload and
+    hydraulics are one system in one solver.  hs = 0: calm water (as the thesis); the
+    waves are a case parameter (Hs 2.5 m, Tp 8 s)."""
+    from .waves import Sea
+    sea = None
+    if hs > 0:
+        sea = Sea(hs=hs, tp=tp, gamma=3.0, nw=50, seed=seed, heading=0.0, t_up=21.0, t_dwn=3.0,
+                  discretisation="equal_energy", random_frequency=True)
+    m_b, m_j, c_b, c_j, L_b, L_j = 2.5e3, 1.0e3, 3.0, 2.0, 8.0, 6.0
+    q1, q2, q3 = 90.0 * DEG, 0.0, 0.0
+    # static joint torques at the start (the links and the hanging load, hull upright)
+    tau2 = G * (m_b * c_b + m_j * (L_b + c_j) + payload_mass * (L_b + L_j))
+    tau3 = G * (m_j * c_j + payload_mass * L_j)
+    geo_b, geo_j = BOOM_CYLINDER, JIB_CYLINDER
+    a_pist, a_rod = math.pi * 0.4 ** 2 / 4, math.pi * (0.4 ** 2 - 0.2 ** 2) / 4
+    p_boom = P_TANK + (tau2 / cylinder_arm(geo_b, q2) + P_TANK * (a_pist - a_rod)) / a_pist
+    p_jib = P_TANK + (tau3 / cylinder_arm(geo_j, q3) + P_TANK * (a_pist - a_rod)) / a_pist
+    p_hp = max(p_boom, p_jib) + 4e5
+    p_lp = P_TANK + 10e5
+    nodes = [Node("tank", tank=True, p0=P_TANK)]
+    comps: list = []
+    _circuit("hp", nodes, comps, q_hp, acc_hp, p_hp, p_relief_hp, ("boom_cyl", "jib_cyl"))
+    _circuit("lp", nodes, comps, q_lp, acc_lp, p_lp, p_relief_lp, ("slew_motor",))
+    nodes += [Node("boom_a", volume=1e-3, p0=p_boom), Node("boom_b", volume=1e-3, p0=P_TANK),
+              Node("jib_a", volume=1e-3, p0=p_jib), Node("jib_b", volume=1e-3, p0=P_TANK),
+              Node("slew_a", volume=1e-3, p0=P_TANK), Node("slew_b", volume=1e-3, p0=P_TANK)]
+
+    def cyl_params(geo, joint):
+        l1, l2, b0, s, l0, stroke = geo
+        return {"joint": joint, "l_b1": l1, "l_b2": l2, "b0": b0, "sign": s, "l_closed": l0, "stroke": stroke,
+                "d_piston": 0.4, "d_rod": 0.2}
+
+    x_b0, x_b1 = cylinder_length(geo_b, q2) - geo_b[4], cylinder_length(geo_b, boom_to * DEG) - geo_b[4]
+    x_j0, x_j1 = cylinder_length(geo_j, q3) - geo_j[4], cylinder_length(geo_j, jib_to * DEG) - geo_j[4]
+    ramp = lambda dx, v: max(1.0, abs(dx) / v)   # noqa: E731  (a ramp at the speed limit)
+    comps += [
+        Component("joint_cylinder", "boom_cyl", ("boom_a", "boom_b"), links=("vessel",), params=cyl_params(geo_b, 2)),
+        Component("joint_cylinder", "jib_cyl", ("jib_a", "jib_b"), links=("vessel",), params=cyl_params(geo_j, 3)),
+        Component("joint_motor", "slew_motor", ("slew_a", "slew_b"), links=("vessel",),
+                  params={"displacement": 0.005, "gear_ratio": 40.0}),
+        Component("controller", "boom_ctrl", links=("boom_cyl",),
+                  params={"kp": kp_boom, "tau_ref": 1.0, "v_max": v_cyl, "u_max": 5e-3, "mode": 1, "x_init": x_b0,
+                          "schedule_t": [t_boom, t_boom + ramp(x_b1 - x_b0, v_cyl)], "schedule_x": [x_b0, x_b1]}),
+        Component("controller", "jib_ctrl", links=("jib_cyl",),
+                  params={"kp": kp_jib, "tau_ref": 1.0, "v_max": v_cyl, "u_max": 5e-3, "mode": 1, "x_init": x_j0,
+                          "schedule_t": [t_jib, t_jib + ramp(x_j1 - x_j0, v_cyl)], "schedule_x": [x_j0, x_j1]}),
+        Component("controller", "slew_ctrl", links=("slew_motor",),
+                  params={"kp": kp_slew, "tau_ref": 1.0, "v_max": v_slew, "u_max": 5e-3, "mode": 1, "x_init": q1,
+                          "schedule_t": [t_slew, t_slew + ramp((slew_to - 90.0) * DEG, v_slew)],
+                          "schedule_x": [q1, slew_to * DEG]}),
+        Component("valve43", "boom_valve", ("hp_supply", "tank", "boom_a", "boom_b"), links=("boom_ctrl",)),
+        Component("valve43", "jib_valve", ("hp_supply", "tank", "jib_a", "jib_b"), links=("jib_ctrl",)),
+        Component("valve43", "slew_valve", ("lp_supply", "tank", "slew_a", "slew_b"), links=("slew_ctrl",)),
+    ]
+    links = ["boom_cyl", "jib_cyl", "slew_motor"] + (["dp"] if dp else [])
+    vessel = Component("crane_vessel", "vessel", links=tuple(links),
+                       params={"current_speed": 0.2 if hs > 0 else 0.0, "q1_init": q1, "q2_init": q2, "q3_init": q3,
+                               "actuation": 1, "payload_mass": payload_mass,
+                               "payload_volume": payload_mass / 7850.0, "wire_length": wire_length,
+                               "q2_min": 0.0, "q3_min": -90.0 * DEG,
+                               "slew_friction_model": 2, "slew_friction_b": 1e5,
+                               "boom_friction_model": 2, "boom_friction_b": 1e5,
+                               "jib_friction_model": 2, "jib_friction_b": 1e5})
+    comps.append(vessel)
+    if dp:
+        comps.append(_crane_dp(0.0, 0.1, payload_mass))
+    return Case("crane_operation", nodes, comps, _fluid(False), SolverSettings(), t_end=t_end, dt_out=0.05,
+                description="the crane operation (Table 6.4, 6.6): hydraulics drive the crane on the vessel, one solver",
+                sea=sea, factory="crane_operation",
+                args=dict(hs=hs, tp=tp, payload_mass=payload_mass, wire_length=wire_length, boom_to=boom_to,
+                          slew_to=slew_to, jib_to=jib_to, t_boom=t_boom, t_slew=t_slew, t_jib=t_jib,
+                          kp_boom=kp_boom, kp_jib=kp_jib, kp_slew=kp_slew, v_cyl=v_cyl, v_slew=v_slew,
+                          q_hp=q_hp, q_lp=q_lp, acc_hp=acc_hp, acc_lp=acc_lp, p_relief_hp=p_relief_hp,
+                          p_relief_lp=p_relief_lp, dp=dp, seed=seed, t_end=t_end))

@@ -68,6 +68,9 @@ def _summary(case, res) -> dict:
         s["vessel pitch std [deg]"] = float(np.degrees(np.std(res["vessel.theta"])))
         if "dp.power" in res:
             s["DP power max [kW]"] = float(res["dp.power"].max() / 1e3)
+    for node in ("hp_supply", "lp_supply", "boom_a", "jib_a", "slew_a", "slew_b"):
+        if f"{node}.p" in res and "vessel.q1" in res:
+            s[f"{node} pressure max [bar g]"] = float((res[f"{node}.p"].max() - 1e5) / 1e5)
     if "vessel.q1" in res and "vessel.tension" in res:
         import numpy as np
         for k, name in ((1, "slew"), (2, "boom"), (3, "jib")):

@@ -1,0 +1,72 @@
+#!/usr/bin/env python3
+"""Benchmark of the crane operation driven by its hydraulics (issue 6, in progress).
+
+    python3 benchmarks/bench_operation.py [--quick]
+
+Real-time factor (simulated s / wall s, best of N) of the 60 s crane operation in calm water
+and in waves (Hs 2.5 m, Tp 8 s) with CVODE BDF (the default), and the thesis's fixed-step
+Euler at 0.0004 s as the baseline of the same run (stopped at its first non-finite state).
+Writes benchmarks/results_operation.json.  No timed assertions.
+"""
+from __future__ import annotations
+
+import os
+
+for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
+import argparse
+import json
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+for _p in (ROOT, HERE):
+    if _p not in sys.path:
+        sys.path.append(_p)
+
+import osom  # noqa: E402
+from bench_hydraulics import machine_info, pin_one_core  # noqa: E402
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true")
+    a = ap.parse_args()
+    cpu = pin_one_core()
+    repeat = 1 if a.quick else 3
+    out = {"machine": machine_info(), "cpu": cpu, "rows": []}
+    for label, case in (("calm water", osom.cases.crane_operation(t_end=60.0)),
+                        ("waves Hs 2.5 m, Tp 8 s", osom.cases.crane_operation(hs=2.5, t_end=60.0))):
+        best, st = None, None
+        for _ in range(repeat):
+            sim = osom.Simulator(case)
+            t0 = time.perf_counter()
+            res = sim.run(dt_out=0.1)
+            w = time.perf_counter() - t0
+            if best is None or w < best:
+                best, st = w, res.stats
+        row = dict(case=label, method="bdf", t_end=60.0, wall=best, rtf=60.0 / best, stats=st)
+        out["rows"].append(row)
+        print(f"{label:26s} BDF      RTF {row['rtf']:8.1f}  steps {st['steps']}")
+        # the thesis's explicit Euler at 4e-4 s, over a short window
+        e = case.with_params({"solver.method": "euler", "solver.h": 4e-4})
+        sim = osom.Simulator(e)
+        t0 = time.perf_counter()
+        try:
+            res = sim.run(2.0, 0.1)
+            t_ok, err = res.t[-1], None
+        except osom.SolverError as ex:
+            t_ok, err = ex.t, str(ex)
+        w = time.perf_counter() - t0
+        row = dict(case=label, method="euler 4e-4", t_reached=t_ok, wall=w, rtf=(t_ok / w) if w > 0 else 0.0,
+                   error=err)
+        out["rows"].append(row)
+        print(f"{label:26s} Euler    reached {t_ok:.3f} s of 2 s in {w:.2f} s: {err or 'no failure'}")
+    with open(os.path.join(HERE, "results_operation.json"), "w") as f:
+        json.dump(out, f, indent=1, default=str)
+
+
+if __name__ == "__main__":
+    main()

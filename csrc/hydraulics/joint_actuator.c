@@ -1,0 +1,235 @@
+/* joint_actuator.c - hydraulic actuators that drive the crane's joints (issue 6;
+ * thesis 5.1.11, eqs. 5.20-5.24, and 5.2).
+ *
+ * joint_cylinder: a double-acting cylinder between two points of neighbouring
+ * crane links, at distances L_B1 and L_B2 from the joint.  With the joint
+ * angle q (crane_vessel's q1..q3) the triangle gives the rod length (cosine
+ * rule, eq. 5.23) and its rate:
+ *   B = B0 + s q,   L(q) = sqrt(L_B1^2 + L_B2^2 - 2 L_B1 L_B2 cos B),
+ *   dL/dq = s L_B1 L_B2 sin B / L   (the moment arm r of eq. 5.22),
+ * so the cylinder is a transformer between piston force and joint torque and
+ * between joint rate and piston speed:
+ *   L' = (dL/dq) q',   tau = F (dL/dq),
+ *   F = p_a A_a - p_b A_b - p_amb (A_a - A_b) - F_fric(L').
+ * Chambers: V_a = V0_a + A_a (L - L_0), V_b = V0_b + A_b (L_0 + S - L), L_0
+ * the closed length and S the stroke; inner leakage c (p_a - p_b).  The
+ * piston's own mass is left out (it is small against the links').
+ *
+ * joint_motor: the swing motor on the slew through a gearbox n:1 (thesis
+ * 5.1.7): motor speed n q1', flow D n q1', torque tau = n D (p_a - p_b) -
+ * T_fric, leakage c (p_a - p_b); chamber volumes fixed.
+ *
+ * Both link to the crane_vessel (reading q1..q3, q1'..q3') and provide the
+ * outputs fx..mz (zero: the actuator's forces are internal to the crane) and
+ * tau1..tau3 (its torque on its joint) that the crane reads, plus position,
+ * velocity (of the rod, or of the slew) and load_pressure for the position
+ * controller and the compensator's logic box.                              */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "../physics.h"
+
+/* ---- shared ------------------------------------------------------------- */
+
+static const char *const ja_ports[] = {"A", "B"};
+static const osom_var_spec ja_outs[] = {
+    {"fx", "N", 1.0}, {"fy", "N", 1.0}, {"fz", "N", 1.0}, {"mx", "N m", 1.0}, {"my", "N m", 1.0},
+    {"mz", "N m", 1.0}, {"tau1", "N m", 1.0}, {"tau2", "N m", 1.0}, {"tau3", "N m", 1.0},
+    {"position", "m", 1.0}, {"velocity", "m/s", 1.0}, {"load_pressure", "Pa", 1e5},
+};
+static const osom_var_spec ja_states[] = { {"z", "m", 1e-6}, {"leak_volume", "m^3", 1e-3, 1} };
+
+/* ---- joint_cylinder ------------------------------------------------------- */
+
+enum { JC_JOINT, JC_D, JC_DROD, JC_L1, JC_L2, JC_B0, JC_SIGN, JC_L0, JC_S, JC_V0A, JC_V0B, JC_LEAK, JC_FRIC };
+
+static const osom_param_spec jc_params[] = {
+    {"joint", "-", 2, 1, 3, 0, 1, "crane joint it drives: 2 boom, 3 jib"},
+    {"d_piston", "m", 0.4, 0, 10, 1, 1, "piston diameter (Table 6.2)"},
+    {"d_rod", "m", 0.2, 0, 10, 0, 1, "rod diameter"},
+    {"l_b1", "m", 2.0, 0, 1e3, 1, 1, "joint to the cylinder's foot, L_B1 (eq. 5.23)"},
+    {"l_b2", "m", 3.0, 0, 1e3, 1, 1, "joint to the rod's end on the driven link, L_B2"},
+    {"b0", "rad", 1.2, -10, 10, 0, 1, "triangle angle B at q = 0 (B = b0 + sign q, eq. 5.23)"},
+    {"sign", "-", 1, -1, 1, 0, 1, "+1: B grows with q; -1: B shrinks"},
+    {"l_closed", "m", 1.5, 0, 1e3, 1, 1, "rod length (pin to pin) fully retracted, L_0"},
+    {"stroke", "m", 3.0, 0, 1e3, 1, 1, "stroke S"},
+    {"v0_a", "m^3", 0.005, 0, 100, 1, 1, "dead volume of chamber A (Appendix E)"},
+    {"v0_b", "m^3", 0.005, 0, 100, 1, 1, "dead volume of chamber B"},
+    {"leakage", "m^3/(s Pa)", 5e-12, 0, 1e-3, 0, 1, "inner leakage coefficient A <-> B"},
+    OSOM_FRICTION_PARAMS(0.0, 1e4),
+};
+static const osom_var_spec jc_signals[] = {
+    {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"length", "m", 1.0}, {"arm", "m", 1.0},
+    {"force", "N", 1e3}, {"torque", "N m", 1e3}, {"f_friction", "N", 1e3}, {"power", "W", 1e3},
+};
+
+static double jc_aa(const double *p) { return 0.25 * M_PI * p[JC_D] * p[JC_D]; }
+static double jc_ab(const double *p) { return 0.25 * M_PI * (p[JC_D] * p[JC_D] - p[JC_DROD] * p[JC_DROD]); }
+
+/* rod length and dL/dq at joint angle q */
+void osom_joint_cylinder_geometry(const double *p, double q, double *L, double *dLdq)
+{
+    double B = p[JC_B0] + p[JC_SIGN] * q, l1 = p[JC_L1], l2 = p[JC_L2];
+    double L2 = l1 * l1 + l2 * l2 - 2.0 * l1 * l2 * cos(B);
+    *L = sqrt(L2 > 0.0 ? L2 : 0.0);
+    *dLdq = *L > 1e-12 ? p[JC_SIGN] * l1 * l2 * sin(B) / *L : 0.0;
+}
+
+static int jc_check(const double *p, char *err, size_t n)
+{
+    if (!(p[JC_DROD] < p[JC_D])) {
+        snprintf(err, n, "d_rod (%g m) must be smaller than d_piston (%g m)", p[JC_DROD], p[JC_D]);
+        return -1;
+    }
+    if (p[JC_JOINT] != floor(p[JC_JOINT])) {
+        snprintf(err, n, "joint = %g must be 1, 2 or 3", p[JC_JOINT]);
+        return -1;
+    }
+    if (p[JC_SIGN] != 1.0 && p[JC_SIGN] != -1.0) {
+        snprintf(err, n, "sign = %g must be +1 or -1", p[JC_SIGN]);
+        return -1;
+    }
+    double lmax = p[JC_L1] + p[JC_L2], lmin = fabs(p[JC_L1] - p[JC_L2]);
+    if (p[JC_L0] < lmin || p[JC_L0] + p[JC_S] > lmax) {
+        snprintf(err, n, "l_closed = %g m and stroke = %g m do not fit the triangle: the rod length can only be in "
+                 "[|l_b1 - l_b2|, l_b1 + l_b2] = [%g, %g] m", p[JC_L0], p[JC_S], lmin, lmax);
+        return -1;
+    }
+    return 0;
+}
+
+static void jc_kin(const osom_io *io, double *L, double *dLdq, double *Ld)
+{
+    int j = (int)io->p[JC_JOINT] - 1;
+    double q = io->nin >= 6 ? io->in[j] : 0.0, qd = io->nin >= 6 ? io->in[3 + j] : 0.0;
+    osom_joint_cylinder_geometry(io->p, q, L, dLdq);
+    *Ld = *dLdq * qd;
+}
+
+static double jc_force(const osom_io *io, double Ld, double *ffr, double *dz)
+{
+    const double *p = io->p;
+    double aa = jc_aa(p), ab = jc_ab(p);
+    *ffr = osom_friction_at(p + JC_FRIC, Ld, io->x[0], dz);
+    return io->pn[0] * aa - io->pn[1] * ab - io->fluid->p_tank * (aa - ab) - *ffr;
+}
+
+static void jc_outputs(osom_io *io)
+{
+    double L, dLdq, Ld, ffr, dz;
+    jc_kin(io, &L, &dLdq, &Ld);
+    double F = jc_force(io, Ld, &ffr, &dz);
+    for (int i = 0; i < 9; i++) io->out[i] = 0.0;
+    io->out[6 + (int)io->p[JC_JOINT] - 1] = F * dLdq;
+    io->out[9] = L - io->p[JC_L0];
+    io->out[10] = Ld;
+    io->out[11] = fabs(io->pn[0] - io->pn[1]);
+}
+
+static void jc_eval(osom_io *io)
+{
+    const double *p = io->p;
+    double L, dLdq, Ld, ffr, dz;
+    jc_kin(io, &L, &dLdq, &Ld);
+    double F = jc_force(io, Ld, &ffr, &dz);
+    double aa = jc_aa(p), ab = jc_ab(p), ql = p[JC_LEAK] * (io->pn[0] - io->pn[1]);
+    double va = p[JC_V0A] + aa * (L - p[JC_L0]), vb = p[JC_V0B] + ab * (p[JC_L0] + p[JC_S] - L);
+    /* a rod driven past its stroke keeps a small positive chamber (the joint's
+     * end stops are the crane's, not the cylinder's) */
+    io->vol[0] = va > 0.1 * p[JC_V0A] ? va : 0.1 * p[JC_V0A];
+    io->vol[1] = vb > 0.1 * p[JC_V0B] ? vb : 0.1 * p[JC_V0B];
+    io->dvol[0] = aa * Ld;
+    io->dvol[1] = -ab * Ld;
+    io->q[0] = ql;
+    io->q[1] = -ql;
+    io->dx[0] = dz;
+    io->dx[1] = ql;
+    if (io->sig) {
+        double *s = io->sig;
+        s[0] = io->pn[0]; s[1] = io->pn[1]; s[2] = L; s[3] = dLdq; s[4] = F; s[5] = F * dLdq;
+        s[6] = ffr; s[7] = F * Ld;
+    }
+}
+
+const osom_comp_type osom_type_joint_cylinder = {
+    .name = "joint_cylinder",
+    .doc = "cylinder driving a crane joint through the triangle of eqs. 5.20-5.24",
+    .level = 1,
+    .nports = 2, .ports = ja_ports,
+    .np = sizeof jc_params / sizeof jc_params[0], .params = jc_params,
+    .nx = 2, .states = ja_states,
+    .nsig = sizeof jc_signals / sizeof jc_signals[0], .signals = jc_signals,
+    .nout = sizeof ja_outs / sizeof ja_outs[0], .outs = ja_outs,
+    .nu = 0, .inputs = NULL,
+    .min_links = 1, .max_links = 1, .link_out = "q1", .link_width = 6,
+    .check = jc_check, .outputs = jc_outputs, .eval = jc_eval,
+};
+
+/* ---- joint_motor (the swing motor on the slew) ----------------------------- */
+
+enum { JM_D, JM_N, JM_LEAK, JM_V0A, JM_V0B, JM_FRIC };
+
+static const osom_param_spec jm_params[] = {
+    {"displacement", "m^3/rad", 0.005, 0, 10, 1, 1, "volume displacement per radian (Appendix E)"},
+    {"gear_ratio", "-", 40.0, 0, 1e6, 1, 1, "motor turns per slew turn (40:1)"},
+    {"leakage", "m^3/(s Pa)", 5e-12, 0, 1e-3, 0, 1, "inner leakage coefficient A <-> B"},
+    {"v0_a", "m^3", 0.01, 0, 100, 1, 1, "volume of chamber A with its line"},
+    {"v0_b", "m^3", 0.01, 0, 100, 1, 1, "volume of chamber B with its line"},
+    OSOM_FRICTION_PARAMS(0.0, 1e5),
+};
+static const osom_var_spec jm_signals[] = {
+    {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"torque", "N m", 1e3}, {"t_friction", "N m", 1e3},
+    {"flow", "m^3/s", 1e-3}, {"power", "W", 1e3},
+};
+
+static void jm_torque(const osom_io *io, double *tau, double *tfr, double *dz, double *w)
+{
+    const double *p = io->p;
+    *w = io->nin >= 6 ? io->in[3] : 0.0;                    /* slew rate q1' */
+    *tfr = osom_friction_at(p + JM_FRIC, *w, io->x[0], dz);
+    *tau = p[JM_N] * p[JM_D] * (io->pn[0] - io->pn[1]) - *tfr;
+}
+
+static void jm_outputs(osom_io *io)
+{
+    double tau, tfr, dz, w;
+    jm_torque(io, &tau, &tfr, &dz, &w);
+    for (int i = 0; i < 9; i++) io->out[i] = 0.0;
+    io->out[6] = tau;
+    io->out[9] = io->nin >= 6 ? io->in[0] : 0.0;              /* slew angle (rad) */
+    io->out[10] = w;
+    io->out[11] = fabs(io->pn[0] - io->pn[1]);
+}
+
+static void jm_eval(osom_io *io)
+{
+    const double *p = io->p;
+    double tau, tfr, dz, w;
+    jm_torque(io, &tau, &tfr, &dz, &w);
+    double qm = p[JM_D] * p[JM_N] * w, ql = p[JM_LEAK] * (io->pn[0] - io->pn[1]);
+    io->q[0] = qm + ql;
+    io->q[1] = -(qm + ql);
+    io->vol[0] = p[JM_V0A];
+    io->vol[1] = p[JM_V0B];
+    io->dvol[0] = io->dvol[1] = 0.0;
+    io->dx[0] = dz;
+    io->dx[1] = ql;
+    if (io->sig) {
+        double *s = io->sig;
+        s[0] = io->pn[0]; s[1] = io->pn[1]; s[2] = tau; s[3] = tfr; s[4] = qm; s[5] = tau * w;
+    }
+}
+
+const osom_comp_type osom_type_joint_motor = {
+    .name = "joint_motor",
+    .doc = "swing motor driving the crane's slew through a gearbox (5.1.7)",
+    .level = 1,
+    .nports = 2, .ports = ja_ports,
+    .np = sizeof jm_params / sizeof jm_params[0], .params = jm_params,
+    .nx = 2, .states = ja_states,
+    .nsig = sizeof jm_signals / sizeof jm_signals[0], .signals = jm_signals,
+    .nout = sizeof ja_outs / sizeof ja_outs[0], .outs = ja_outs,
+    .nu = 0, .inputs = NULL,
+    .min_links = 1, .max_links = 1, .link_out = "q1", .link_width = 6,
+    .outputs = jm_outputs, .eval = jm_eval,
+};
