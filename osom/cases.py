@@ -433,7 +433,7 @@ def cylinder_arm(geometry, q: float) -> float:
     return s * l1 * l2 * math.sin(b0 + s * q) / cylinder_length(geometry, q)
 
 
-def _circuit(prefix, nodes, comps, q_pump, accumulator_volume, p_work, p_relief, actuators):
+def _circuit(prefix, nodes, comps, q_pump, accumulator_volume, p_work, p_relief, actuators, p_pre):
     """One hydraulic power unit (Figure 5.2), its components named prefix_*: pump ->
     check valve -> supply with accumulator, relief valve (cracking at p_relief) and
     the bypass compensator fed by the logic box over `actuators`."""
@@ -448,7 +448,7 @@ def _circuit(prefix, nodes, comps, q_pump, accumulator_volume, p_work, p_relief,
         Component("check_valve", f"{prefix}_check", (f"{prefix}_pump_out", f"{prefix}_supply"),
                   params={"area": check_area}),
         Component("accumulator", f"{prefix}_accumulator", (f"{prefix}_supply",),
-                  params={"volume": accumulator_volume, "p_pre": 0.6 * p_work}),
+                  params={"volume": accumulator_volume, "p_pre": p_pre}),
         Component("relief_valve", f"{prefix}_relief", (f"{prefix}_supply", "tank"),
                   params={"r_disc": r_disc, "k_spring": k_spring, "x0": 0.1}),
         Component("compensator", f"{prefix}_compensator", (f"{prefix}_supply", "tank"), links=tuple(actuators),
@@ -498,8 +498,10 @@ def crane_operation(hs: float = 0.0, tp: float = 8.0, payload_mass: float = 20e3
     p_lp = P_TANK + 10e5
     nodes = [Node("tank", tank=True, p0=P_TANK)]
     comps: list = []
-    _circuit("hp", nodes, comps, q_hp, acc_hp, p_hp, p_relief_hp, ("boom_cyl", "jib_cyl"))
-    _circuit("lp", nodes, comps, q_lp, acc_lp, p_lp, p_relief_lp, ("slew_motor",))
+    # pre-charges below each circuit's working range (the supply follows the load
+    # pressure: 140-200 bar and 4-12 bar here), so the accumulators never run empty
+    _circuit("hp", nodes, comps, q_hp, acc_hp, p_hp, p_relief_hp, ("boom_cyl", "jib_cyl"), p_pre=0.6 * p_hp)
+    _circuit("lp", nodes, comps, q_lp, acc_lp, p_lp, p_relief_lp, ("slew_motor",), p_pre=P_TANK + 2e5)
     nodes += [Node("boom_a", volume=1e-3, p0=p_boom), Node("boom_b", volume=1e-3, p0=P_TANK),
               Node("jib_a", volume=1e-3, p0=p_jib), Node("jib_b", volume=1e-3, p0=P_TANK),
               Node("slew_a", volume=1e-3, p0=P_TANK), Node("slew_b", volume=1e-3, p0=P_TANK)]

@@ -83,6 +83,76 @@ def tracking_metrics(res, target: float, t_lift: float = 10.0, t_lower: float = 
     }
 
 
+#: Table 6.5's factors made quantitative: name -> the case parameter perturbed.
+#: "pipe inertia" perturbs the pipes' length (inertia rho L / A, and their friction and
+#: compliance with it); "pipe friction" the oil's viscosity (the Hagen-Poiseuille and
+#: Blasius laws of the pipes; the orifices do not depend on it).
+SENSITIVITY_FACTORS = {
+    "pump flow": "q_pump",
+    "bulk modulus": "fluid.beta",
+    "P gain": "kp",
+    "friction": "cylinder.friction_b",
+    "inner leakage": "cylinder.leakage",
+    "valve spring stiffness": "relief.k_spring",
+    "accumulator volume": "accumulator_volume",
+    "valve nozzle area": "valve.area_max",
+    "flow coefficient": "valve.cd",
+    "pipe inertia": "pipe_length",
+    "pipe friction": "fluid.nu",
+}
+
+
+def sensitivity_metrics(res) -> dict:
+    """Metrics of the sensitivity study on the single cylinder (lift 10-20 s to 2 m):
+    time to 95 % of the target (inf: not reached in the lift), peak system (accumulator)
+    pressure, supply-pressure oscillation amplitude during the lift, and the RMS
+    tracking error of the rod against the filtered reference during the lift."""
+    m = tracking_metrics(res, target=2.0)
+    t = res.t
+    lift = (t >= 10.0) & (t < 20.0)
+    err = res["cylinder.x"][lift] - res["controller.ref_f"][lift]
+    # supply-pressure oscillation amplitude: half the peak-to-peak of the accumulator
+    # pressure during the lift
+    pa = res["accumulator.p"][lift]
+    osc = float(0.5 * np.ptp(pa) / 1e5) if pa.size else float("nan")
+    return {"t95_s": m["t95_s"], "p_peak_bar": m["p_acc_peak_bar"], "p_osc_bar": osc,
+            "tracking_rms_m": float(np.sqrt(np.mean(err ** 2))) if err.size else float("nan")}
+
+
+def sensitivity_base(pipes: bool = True, t_end: float = 25.0):
+    """The base case of the sensitivity study: Table 6.2's single cylinder (30 t) with a
+    pipe in each working line, an inner leakage of 5e-12 m^3/(s Pa), and the 4/3 valve's
+    discharge coefficient at 0.75 (so that +20 % stays below 1)."""
+    from .cases import single_cylinder
+    return single_cylinder(pipes=pipes, t_end=t_end).with_params({"cylinder.leakage": 5e-12, "valve.cd": 0.75})
+
+
+def sensitivity(base=None, factors: dict | None = None, delta: float = 0.2, executor=None,
+                metrics=sensitivity_metrics):
+    """One-at-a-time sensitivity (thesis Table 6.5 made quantitative): every factor at
+    (1 - delta) and (1 + delta) times its base value, all else at the base.  Runs on a
+    local process pool or on ``executor`` (any concurrent.futures.Executor, e.g. a Dask
+    client's ``get_executor()``).  Returns one row per run: factor, parameter, scale,
+    value and the metrics (the base run has factor "base")."""
+    from .sweep import run_cases
+    base = sensitivity_base() if base is None else base
+    factors = SENSITIVITY_FACTORS if factors is None else factors
+    if not (0 < delta < 1):
+        raise ValueError(f"delta = {delta} is out of range: allowed (0, 1)")
+    values = base.params()
+    meta, cases = [("base", None, 1.0, None)], [base]
+    for name, param in factors.items():
+        if param not in values:
+            raise ValueError(f"sensitivity factor {name!r}: the case has no parameter {param!r}")
+        v0 = values[param]
+        for s in (1 - delta, 1 + delta):
+            meta.append((name, param, s, v0 * s))
+            cases.append(base.with_params({param: v0 * s}))     # every error before any run
+    rows = run_cases(cases, metrics, executor=executor)
+    out = [dict(factor=f, parameter=p, scale=s, value=v, **r) for (f, p, s, v), r in zip(meta, rows)]
+    return _df(out)
+
+
 def _df(rows):
     import pandas as pd
     return pd.DataFrame(rows)

@@ -6,7 +6,7 @@ import os
 from concurrent.futures import Executor, ProcessPoolExecutor
 from typing import Any, Callable, Mapping, Sequence
 
-__all__ = ["sweep"]
+__all__ = ["sweep", "run_cases"]
 
 
 def _run_one(case, t_end, dt_out, metrics):
@@ -17,6 +17,7 @@ def _run_one(case, t_end, dt_out, metrics):
         return {"error": str(e)}
     out = dict(metrics(res)) if metrics else {}
     out.setdefault("wall_time", res.wall_time)
+    out.setdefault("error", None)
     return out
 
 
@@ -44,32 +45,42 @@ def sweep(case, grid: Mapping[str, Sequence[Any]], metrics: Callable | None = No
     else:
         raise ValueError(f"mode = {mode!r} is unknown: allowed 'product', 'zip'")
     cases = [case.with_params(dict(zip(keys, p))) for p in points]   # raises before any run
+    rows = run_cases(cases, metrics, executor=executor, t_end=t_end, dt_out=dt_out, progress=progress,
+                     max_workers=max_workers, desc=f"sweep {case.name}")
+    df = pd.DataFrame([{**dict(zip(keys, p)), **r} for p, r in zip(points, rows)])
+    if "error" not in df:
+        df["error"] = None
+    return df
+
+
+def run_cases(cases, metrics: Callable | None = None, executor: Executor | None = None,
+              t_end: float | None = None, dt_out: float | None = None, progress: bool = False,
+              max_workers: int | None = None, desc: str = "cases") -> list:
+    """Run a list of cases (already built and checked) on ``executor`` (None: a local
+    process pool; any ``concurrent.futures.Executor``, e.g. a Dask client's
+    ``client.get_executor()``) and return one dict of metrics per case, in order.  A case
+    whose solver fails, or whose worker dies, keeps its row with an ``error`` entry."""
     own = executor is None
     if own:
         executor = ProcessPoolExecutor(max_workers=max_workers or min(len(cases), os.cpu_count() or 1) or 1)
     try:
-        # each point's own t_end and dt_out unless the caller fixes them for all
+        # each case's own t_end and dt_out unless the caller fixes them for all
         futures = [executor.submit(_run_one, c, c.t_end if t_end is None else t_end,
                                    c.dt_out if dt_out is None else dt_out, metrics) for c in cases]
         it = futures
         if progress:
             try:
                 from tqdm.auto import tqdm
-                it = tqdm(futures, total=len(futures), desc=f"sweep {case.name}", leave=False)
+                it = tqdm(futures, total=len(futures), desc=desc, leave=False)
             except ImportError:
                 pass
         rows = []
-        for p, f in zip(points, it):
-            row = dict(zip(keys, p))
+        for f in it:
             try:
-                row.update(f.result())
+                rows.append(dict(f.result()))
             except Exception as e:   # a worker that died: keep the row
-                row["error"] = f"{type(e).__name__}: {e}"
-            rows.append(row)
+                rows.append({"error": f"{type(e).__name__}: {e}"})
     finally:
         if own:
             executor.shutdown()
-    df = pd.DataFrame(rows)
-    if "error" not in df:
-        df["error"] = None
-    return df
+    return rows

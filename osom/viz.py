@@ -483,6 +483,30 @@ def animate_scene(sim, res: "Results", every: int = 5, carpet=(200.0, 100.0, 20,
     return anim
 
 
+def plot_tornado(df, metric: str, title: str | None = None, ax=None) -> "Figure":
+    """Tornado chart of a one-at-a-time sensitivity study (``osom.studies.sensitivity``):
+    for each factor the change of ``metric`` from the base run at -delta (left colour) and
+    +delta (right colour), sorted by the larger effect."""
+    base = float(df.loc[df.factor == "base", metric].iloc[0])
+    rows = []
+    for f, g in df[df.factor != "base"].groupby("factor", sort=False):
+        lo = float(g.loc[g.scale < 1, metric].iloc[0]) - base
+        hi = float(g.loc[g.scale > 1, metric].iloc[0]) - base
+        rows.append((f, lo, hi))
+    rows.sort(key=lambda r: max(abs(r[1]), abs(r[2])))
+    fig, (a,) = _axes(ax, 1, figsize=(7, 0.45 * len(rows) + 1.5))
+    y = np.arange(len(rows))
+    a.barh(y, [r[1] for r in rows], color="C0", label="-20 %" if abs(df.scale.min() - 0.8) < 1e-9 else "low")
+    a.barh(y, [r[2] for r in rows], color="C3", label="+20 %" if abs(df.scale.max() - 1.2) < 1e-9 else "high")
+    a.set_yticks(y)
+    a.set_yticklabels([r[0] for r in rows])
+    a.axvline(0.0, color="k", lw=0.8)
+    a.set_xlabel(f"change of {metric} from the base ({base:.4g})")
+    a.legend(loc="lower right")
+    _title(fig, title)
+    return fig
+
+
 def plot_spectrum(sea, title: str | None = None, axes=None, bins: int | None = None) -> "Figure":
     """A sea's spectrum and its components, two panels sharing the frequency axis
     ω [rad/s]: the spectrum S(ω) [m² s/rad] over and a little beyond the

@@ -80,3 +80,29 @@ def test_cli_runs_the_operation_with_its_animation(tmp_path):
     summary = json.loads((tmp_path / "crane_operation_summary.json").read_text())
     assert summary["animation frames"] == 151 and vtf.stat().st_size > 1e5
     assert (tmp_path / "plots" / "crane_operation_crane.png").exists()
+
+
+def test_oil_volume_is_conserved_in_the_coupled_case(run):
+    """Every m^3 both pumps displace is found again in the chambers (from the rod lengths
+    the crane's joint angles give), the accumulators (their gas laws), the relief,
+    compensator and tank returns, the leakage and the oil's compression, while the crane
+    moves on the vessel, over the whole 60 s operation: residual below 1e-6 of the pumped
+    volume (measured 1.4e-8 and 3.6e-8 for the two circuits at the default rtol 1e-6;
+    the bookkeeping volumes are quadratures outside the solver's error control, so an
+    accumulator crossing its pre-charge, a kink, once cost 27 % in the low-pressure
+    circuit; the case's pre-charges now sit below the working range)."""
+    _, _, res = run
+
+    def d(name):
+        return res[name][-1] - res[name][0]
+
+    for c, acts in (("hp", ("boom", "jib")), ("lp", ("slew",))):
+        nodes = {f"{c}_pump_out", f"{c}_supply"} | {f"{a}_{s}" for a in acts for s in "ab"}
+        pumped = d(f"{c}_pump.volume") + d(f"{c}_pump.leak_volume")
+        out = (d(f"{c}_pump.leak_volume") + d(f"{c}_relief.volume") + d(f"{c}_compensator.volume")
+               + sum(d(f"{v}_valve.volume_t") for v in acts))
+        stored = d(f"{c}_accumulator.v_oil") + sum(d(f"{n}.v_comp") for n in nodes)
+        if c == "hp":
+            stored += sum(d(f"{a}_cyl.v_a") + d(f"{a}_cyl.v_b") for a in acts)
+        assert pumped > 2.0                           # 0.04 m^3/s for 60 s, less leakage
+        assert abs(pumped - out - stored) / pumped < 1e-6, c

@@ -61,6 +61,7 @@ static const osom_param_spec jc_params[] = {
 static const osom_var_spec jc_signals[] = {
     {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"length", "m", 1.0}, {"arm", "m", 1.0},
     {"force", "N", 1e3}, {"torque", "N m", 1e3}, {"f_friction", "N", 1e3}, {"power", "W", 1e3},
+    {"v_a", "m^3", 1e-3}, {"v_b", "m^3", 1e-3},
 };
 
 static double jc_aa(const double *p) { return 0.25 * M_PI * p[JC_D] * p[JC_D]; }
@@ -147,7 +148,7 @@ static void jc_eval(osom_io *io)
     if (io->sig) {
         double *s = io->sig;
         s[0] = io->pn[0]; s[1] = io->pn[1]; s[2] = L; s[3] = dLdq; s[4] = F; s[5] = F * dLdq;
-        s[6] = ffr; s[7] = F * Ld;
+        s[6] = ffr; s[7] = F * Ld; s[8] = io->vol[0]; s[9] = io->vol[1];
     }
 }
 
