@@ -486,13 +486,15 @@ def animate_scene(sim, res: "Results", every: int = 5, carpet=(200.0, 100.0, 20,
 def plot_tornado(df, metric: str, title: str | None = None, ax=None) -> "Figure":
     """Tornado chart of a one-at-a-time sensitivity study (``osom.studies.sensitivity``):
     for each factor the change of ``metric`` from the base run at -delta (left colour) and
-    +delta (right colour), sorted by the larger effect."""
+    +delta (right colour), sorted by the larger effect.  A non-finite value (a target not
+    reached) draws no bar."""
     base = float(df.loc[df.factor == "base", metric].iloc[0])
     rows = []
     for f, g in df[df.factor != "base"].groupby("factor", sort=False):
-        lo = float(g.loc[g.scale < 1, metric].iloc[0]) - base
-        hi = float(g.loc[g.scale > 1, metric].iloc[0]) - base
-        rows.append((f, lo, hi))
+        lo, hi = g.loc[g.scale < 1, metric], g.loc[g.scale > 1, metric]
+        lo = float(lo.iloc[0]) - base if len(lo) else float("nan")
+        hi = float(hi.iloc[0]) - base if len(hi) else float("nan")
+        rows.append((f, lo if np.isfinite(lo) else 0.0, hi if np.isfinite(hi) else 0.0))
     rows.sort(key=lambda r: max(abs(r[1]), abs(r[2])))
     fig, (a,) = _axes(ax, 1, figsize=(7, 0.45 * len(rows) + 1.5))
     y = np.arange(len(rows))
