@@ -106,3 +106,21 @@ def test_oil_volume_is_conserved_in_the_coupled_case(run):
             stored += sum(d(f"{a}_cyl.v_a") + d(f"{a}_cyl.v_b") for a in acts)
         assert pumped > 2.0                           # 0.04 m^3/s for 60 s, less leakage
         assert abs(pumped - out - stored) / pumped < 1e-6, c
+
+
+def test_bdf_and_fine_fixed_step_rk4_agree():
+    """The coupled system integrated two independent ways over the start of the lift
+    (0-2.5 s; the boom moves from 2 s): CVODE BDF (variable order and step, Newton on a
+    difference-quotient Jacobian) against explicit RK4 at a fixed 2e-6 s (below the
+    stability limit of the stiffest hydraulic mode, about 1.7e6 1/s).  At rtol 1e-9 they
+    agree to 1e-8 rad and 1e-3 bar (measured 8e-11 rad, 7e-7 bar); the default rtol 1e-6
+    stays within 1e-5 rad and 0.1 bar (measured 2e-8 rad, 5e-4 bar)."""
+    base = cases.crane_operation(t_end=2.5)
+    rk4 = Simulator(base.with_params({"solver.method": "rk4", "solver.h": 2e-6})).run(dt_out=0.1)
+    for rtol, tol_q, tol_p in ((1e-9, 1e-8, 1e3), (1e-6, 1e-5, 1e4)):
+        bdf = Simulator(base.with_params({"solver.rtol": rtol})).run(dt_out=0.1)
+        for j in (1, 2, 3):
+            assert np.abs(bdf[f"vessel.q{j}"] - rk4[f"vessel.q{j}"]).max() < tol_q
+        for node in ("hp_supply", "boom_a", "jib_a", "lp_supply", "slew_a"):
+            assert np.abs(bdf[f"{node}.p"] - rk4[f"{node}.p"]).max() < tol_p, (rtol, node)
+    assert np.ptp(rk4["vessel.q2"]) > 1e-3                   # the boom did move
