@@ -101,11 +101,15 @@ int osom_vessel_type_check(const double *p, char *err, size_t n)
 
 static int side_count(const double *p) { return 2 * ((int)p[V_NI] + (int)p[V_NJ]) * (int)p[V_NK]; }
 
-int osom_vessel_type_nwork(const double *p)
+/* scratch: the panel points, then a cache of the last wave and drift loads */
+#define V_CACHE 16
+static int panel_work(const double *p)
 {
     int n = (int)p[V_NI] * (int)p[V_NJ], m = side_count(p);
     return 4 * (n > m ? n : m);
 }
+
+int osom_vessel_type_nwork(const double *p) { return panel_work(p) + V_CACHE; }
 
 /* Froude-Krylov loads on the four walls of the box hull, from the waterline to
  * the keel: panel centres b, outward normals n, force -p n dA, moment b x F.
@@ -313,8 +317,23 @@ void osom_vessel_type_rhs(const osom_io *io, const osom_vessel_par *v, const dou
     const double *p = io->p;
     for (int i = 0; i < 6; i++) tw[i] = 0.0;
     fd[0] = fd[1] = 0.0;
-    if (io->sea && p[V_WAVES] != 0.0) wave_loads(io, eta, tw);
-    if (io->sea && p[V_DRIFT] != 0.0) drift_loads(io, eta, fd);
+    /* The wave loads depend only on (t, eta): a difference-quotient Jacobian column
+     * for any other state repeats the last evaluation, so it is kept (bitwise
+     * equal inputs give the stored result; a pure function, nothing else cached). */
+    double *c = io->work + panel_work(p);        /* [valid, t, eta(6), tw(6), fd(2)] */
+    int hit = c[0] == 1.0 && c[1] == io->t;
+    for (int i = 0; hit && i < 6; i++) hit = c[2 + i] == eta[i];
+    if (hit) {
+        memcpy(tw, c + 8, 6 * sizeof(double));
+        fd[0] = c[14]; fd[1] = c[15];
+    } else {
+        if (io->sea && p[V_WAVES] != 0.0) wave_loads(io, eta, tw);
+        if (io->sea && p[V_DRIFT] != 0.0) drift_loads(io, eta, fd);
+        c[0] = 1.0; c[1] = io->t;
+        memcpy(c + 2, eta, 6 * sizeof(double));
+        memcpy(c + 8, tw, 6 * sizeof(double));
+        c[14] = fd[0]; c[15] = fd[1];
+    }
     double tau[6], nu_c[6];
     for (int i = 0; i < 6; i++) tau[i] = tw[i] + io->u[i];
     tau[0] += fd[0];
