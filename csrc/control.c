@@ -67,20 +67,24 @@ static const osom_var_spec ctrl_signals[] = {
 static const osom_var_spec ctrl_outs[] = { {"u", "m^2", 1e-3} };
 static const osom_var_spec ctrl_inputs[] = { {"ref_offset", "m", 1.0} };
 
-static int ctrl_check(const double *p, char *err, size_t n)
+int osom_schedule_check(const double *t, const char *tname, const double *x, const char *xname, char *err, size_t n)
 {
-    int nt = (int)p[C_T], nx = (int)p[C_X];
+    int nt = (int)t[0], nx = (int)x[0];
     if (nt != nx) {
-        snprintf(err, n, "schedule_t has %d entries but schedule_x has %d: they must match", nt, nx);
+        snprintf(err, n, "%s has %d entries but %s has %d: they must match", tname, nt, xname, nx);
         return -1;
     }
     for (int i = 1; i < nt; i++)
-        if (!(p[C_T + 1 + i] > p[C_T + i])) {
-            snprintf(err, n, "schedule_t must be strictly increasing (entry %d = %g after %g)",
-                     i, p[C_T + 1 + i], p[C_T + i]);
+        if (!(t[1 + i] > t[i])) {
+            snprintf(err, n, "%s must be strictly increasing (entry %d = %g after %g)", tname, i, t[1 + i], t[i]);
             return -1;
         }
     return 0;
+}
+
+static int ctrl_check(const double *p, char *err, size_t n)
+{
+    return osom_schedule_check(p + C_T, "schedule_t", p + C_X, "schedule_x", err, n);
 }
 
 static void ctrl_init(const double *p, double *x)

@@ -256,23 +256,6 @@ static int cv_nstates(const double *p)
     return p[CV_PAYLOAD] != 0.0 ? S_NODE + 6 * ((int)p[CV_WN] - 1) : CV_NX_CRANE;
 }
 
-static int check_schedule(const double *p, int ot, int ox, const char *name, char *err, size_t n)
-{
-    int nt = (int)p[ot], nx = (int)p[ox];
-    if (nt != nx) {
-        snprintf(err, n, "%s_t has %d entries but %s_%s has %d: they must match", name, nt, name,
-                 strcmp(name, "winch") ? "x" : "v", nx);
-        return -1;
-    }
-    for (int i = 1; i < nt; i++)
-        if (!(p[ot + 1 + i] > p[ot + i])) {
-            snprintf(err, n, "%s_t must be strictly increasing (entry %d = %g after %g)", name, i,
-                     p[ot + 1 + i], p[ot + i]);
-            return -1;
-        }
-    return 0;
-}
-
 extern const osom_comp_type osom_type_crane_vessel;
 
 static int cv_check(const double *p, char *err, size_t n)
@@ -303,7 +286,10 @@ static int cv_check(const double *p, char *err, size_t n)
             return -1;
         }
         const int ot[3] = {O_Q1T, O_Q2T, O_Q3T};
-        if (check_schedule(p, ot[i], ot[i] + CV_ARR, jn[i], err, n)) return -1;
+        char tn[8], xn[8];
+        snprintf(tn, sizeof tn, "%s_t", jn[i]);
+        snprintf(xn, sizeof xn, "%s_x", jn[i]);
+        if (osom_schedule_check(p + ot[i], tn, p + ot[i] + CV_ARR, xn, err, n)) return -1;
         for (int k = 0; k < (int)p[ot[i] + CV_ARR]; k++) {
             double r = p[ot[i] + CV_ARR + 1 + k];
             if (r < lo || r > hi) {
@@ -320,7 +306,7 @@ static int cv_check(const double *p, char *err, size_t n)
             return -1;
         }
     }
-    if (check_schedule(p, O_WT, O_WV, "winch", err, n)) return -1;
+    if (osom_schedule_check(p + O_WT, "winch_t", p + O_WV, "winch_v", err, n)) return -1;
     static const struct { int i; const char *name; } flags[] = {
         {CV_FIXED, "vessel_fixed"}, {CV_GFF, "gravity_ff"}, {CV_ACT, "actuation"}, {CV_PAYLOAD, "payload"}, {CV_STATIC, "start_static"},
         {CV_BALLAST, "ballast"}, {V_HYDRO, "hydrostatics"}, {V_WAVES, "wave_loads"}, {V_SIDES, "side_loads"},

@@ -444,23 +444,20 @@ static PyObject *Sim_meshes(SimObject *self, PyObject *noargs)
             PyErr_SetString(PyExc_RuntimeError, err);
             return NULL;
         }
-        int nn = 0, nt = 0, nq = 0;
-        osom_body_counts(&ob, &nn, &nt, &nq);
-        npy_intp dn[2] = {nn, 3}, dt[2] = {nt, 3}, dq[2] = {nq, 4};
+        osom_mesh mm;
+        osom_mesh_init(&mm, "", 0.7f, 0.7f, 0.7f);
+        int rc = osom_body_merge(&ob, "", -1.0, &mm);
+        osom_body_free(&ob);
+        if (rc) { osom_mesh_free(&mm); Py_DECREF(out); return PyErr_NoMemory(); }
+        npy_intp dn[2] = {mm.nnode, 3}, dt[2] = {mm.ntri, 3}, dq[2] = {mm.nquad, 4};
         PyObject *N = PyArray_SimpleNew(2, dn, NPY_DOUBLE), *T = PyArray_SimpleNew(2, dt, NPY_INT32),
                  *Q = PyArray_SimpleNew(2, dq, NPY_INT32);
-        if (!N || !T || !Q) { Py_XDECREF(N); Py_XDECREF(T); Py_XDECREF(Q); osom_body_free(&ob); Py_DECREF(out); return NULL; }
-        double *x = PyArray_DATA((PyArrayObject *)N);
+        if (!N || !T || !Q) { Py_XDECREF(N); Py_XDECREF(T); Py_XDECREF(Q); osom_mesh_free(&mm); Py_DECREF(out); return NULL; }
+        if (mm.nnode) memcpy(PyArray_DATA((PyArrayObject *)N), mm.xyz, sizeof(double) * 3 * (size_t)mm.nnode);
         int *t = PyArray_DATA((PyArrayObject *)T), *q = PyArray_DATA((PyArrayObject *)Q);
-        int on = 0;
-        for (int p = 0; p < ob.npart; p++) {
-            const osom_mesh *pm = &ob.part[p];
-            memcpy(x + 3 * on, pm->xyz, sizeof(double) * 3 * (size_t)pm->nnode);
-            for (int i = 0; i < 3 * pm->ntri; i++) *t++ = pm->tri[i] + on;
-            for (int i = 0; i < 4 * pm->nquad; i++) *q++ = pm->quad[i] + on;
-            on += pm->nnode;
-        }
-        osom_body_free(&ob);
+        for (int i = 0; i < 3 * mm.ntri; i++) t[i] = mm.tri[i];
+        for (int i = 0; i < 4 * mm.nquad; i++) q[i] = mm.quad[i];
+        osom_mesh_free(&mm);
         PyObject *tup = Py_BuildValue("(NNN)", N, T, Q);
         if (!tup || PyDict_SetItemString(out, osom_model_body_name(self->m, b), tup)) {
             Py_XDECREF(tup); Py_DECREF(out); return NULL;

@@ -93,6 +93,11 @@ double osom_friction_at(const double *block, double v, double z, double *dz);
  * from t_i (steps), mode 1 interpolates linearly (ramps).                  */
 double osom_schedule(int n, const double *t, const double *x, int mode, double time);
 
+/* Check a schedule given as two array parameters (each [count, v0, v1, ...]):
+ * equal counts and strictly increasing times; 0, or -1 and a message naming
+ * the parameters. */
+int osom_schedule_check(const double *t, const char *tname, const double *x, const char *xname, char *err, size_t n);
+
 /* Rate-limited first-order filter: dr/dt = vmax tanh((r_in - r)/(tau vmax)),
  * which is (r_in - r)/tau for small errors (eq. 5.15 with k = 1) and never
  * faster than vmax (eq. 5.17).                                             */

@@ -27,9 +27,6 @@ typedef struct {
     int nnode, ntri, nquad;
     double *xyz;               /* body coordinates, already z up (S x)          */
     int *tri, *quad;           /* 0-based                                        */
-    int npart;
-    int part_tri[32], part_quad[32];   /* counts per part (in order)            */
-    char part_name[32][64];
     int vtf_nodes;             /* VTF nodes block                                */
     int vtf_first_eb, vtf_neb; /* its element blocks                             */
 } body_mesh;
@@ -61,7 +58,6 @@ struct osom_scene {
     double *transforms;
     /* commit policy */
     long long vtf_pending_bytes;
-    int pending;
     double last_commit_wall;
     /* ParaView */
     char *vtk_dir;
@@ -80,6 +76,7 @@ struct osom_scene {
 };
 
 static void *writer_main(void *arg);
+static void get_stats(const osom_scene *s, osom_scene_stats *st);
 
 static double wall_now(void)
 {
@@ -118,29 +115,15 @@ static void free_body(body_mesh *b)
     memset(b, 0, sizeof *b);
 }
 
-/* flatten an osom_body (parts) into one node list with per-part faces */
+/* an osom_body's parts as one node list (osom_body_merge, no welding), z up */
 static int flatten(const osom_body *ob, body_mesh *b, char *err, size_t n)
 {
-    int nn = 0, nt = 0, nq = 0;
-    osom_body_counts(ob, &nn, &nt, &nq);
-    if (ob->npart > 32) { snprintf(err, n, "a body has %d parts: at most 32", ob->npart); return -1; }
-    b->xyz = malloc((size_t)(nn ? nn : 1) * 3 * sizeof(double));
-    b->tri = malloc((size_t)(nt ? nt : 1) * 3 * sizeof(int));
-    b->quad = malloc((size_t)(nq ? nq : 1) * 4 * sizeof(int));
-    if (!b->xyz || !b->tri || !b->quad) { snprintf(err, n, "out of memory"); return -1; }
-    int on = 0, ot = 0, oq = 0;
-    b->npart = ob->npart;
-    for (int p = 0; p < ob->npart; p++) {
-        const osom_mesh *m = &ob->part[p];
-        for (int i = 0; i < m->nnode; i++) zup(m->xyz + 3 * i, b->xyz + 3 * (on + i));
-        for (int i = 0; i < 3 * m->ntri; i++) b->tri[3 * ot + i] = m->tri[i] + on;
-        for (int i = 0; i < 4 * m->nquad; i++) b->quad[4 * oq + i] = m->quad[i] + on;
-        b->part_tri[p] = m->ntri;
-        b->part_quad[p] = m->nquad;
-        snprintf(b->part_name[p], sizeof b->part_name[p], "%s", m->name);
-        on += m->nnode; ot += m->ntri; oq += m->nquad;
-    }
-    b->nnode = on; b->ntri = ot; b->nquad = oq;
+    osom_mesh m;
+    osom_mesh_init(&m, "", 0.7f, 0.7f, 0.7f);
+    if (osom_body_merge(ob, "", -1.0, &m)) { osom_mesh_free(&m); snprintf(err, n, "out of memory"); return -1; }
+    for (int i = 0; i < m.nnode; i++) zup(m.xyz + 3 * i, m.xyz + 3 * i);
+    b->nnode = m.nnode; b->ntri = m.ntri; b->nquad = m.nquad;
+    b->xyz = m.xyz; b->tri = m.tri; b->quad = m.quad;          /* the arrays change owner */
     return 0;
 }
 
@@ -602,11 +585,9 @@ static int write_frame(osom_scene *s, double t, char *err, size_t n)
         if (osom_vtf_frame(s->vtf, t, s->o.displacement ? NULL : s->transforms, vec, NULL))
             return vtf_fail(s, err, n, "frame");
         s->vtf_pending_bytes += bytes;
-        s->pending++;
         if (commit_due(s)) {
             if (osom_vtf_flush(s->vtf)) return vtf_fail(s, err, n, "write");
             s->vtf_pending_bytes = 0;
-            s->pending = 0;
             s->last_commit_wall = wall_now();
         }
     }
@@ -695,7 +676,7 @@ int osom_scene_close(osom_scene *s, osom_scene_stats *st, char *err, size_t n)
         pthread_cond_destroy(&s->cv);
         if (s->failed) { if (err) snprintf(err, n, "%s", s->werr); rc = -1; }
     }
-    if (st) osom_scene_get_stats(s, st);
+    if (st) get_stats(s, st);
     if (s->vtf) {
         char e2[512] = "";
         int crc = osom_vtf_close(s->vtf, e2, sizeof e2);
@@ -710,17 +691,12 @@ int osom_scene_close(osom_scene *s, osom_scene_stats *st, char *err, size_t n)
     return rc;
 }
 
-void osom_scene_get_stats(const osom_scene *s, osom_scene_stats *st)
+static void get_stats(const osom_scene *s, osom_scene_stats *st)
 {
     memset(st, 0, sizeof *st);
     st->frames = s->frames;
     st->bodies = s->nbody;
     st->elements_blocks = s->neb;
     for (int b = 0; b < s->nbody; b++) st->nodes += s->body[b].nnode;
-    if (s->vtf) {
-        osom_vtf_stats vs;
-        osom_vtf_get_stats(s->vtf, &vs);
-        st->vtf_bytes = vs.file_size;
-    }
-    st->vtk_bytes = s->vtk_bytes;
+    st->vtk_bytes = s->vtk_bytes;                 /* vtf_bytes: by close, once committed */
 }

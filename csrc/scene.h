@@ -78,6 +78,5 @@ struct osom_scene_stats_s {
     long long vtf_bytes;       /* VTF file size                                     */
     long long vtk_bytes;       /* all ParaView files                                */
 };
-void osom_scene_get_stats(const osom_scene *s, osom_scene_stats *st);
 
 #endif

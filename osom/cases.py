@@ -61,26 +61,29 @@ def relief_valve(r_disc: float = 0.08, k_spring: float | None = None, x0: float 
 
 
 def _hpu(nodes, comps, q_pump, accumulator_volume, p_work, p_pre, relief_r, relief_k, actuators,
-         pump_mode=0):
+         pump_mode=0, prefix=""):
     """Pump -> check valve -> supply node with accumulator, relief valve and
-    the bypass compensator fed by the logic box over ``actuators`` (Figure 5.2)."""
+    the bypass compensator fed by the logic box over ``actuators`` (Figure 5.2).
+    Nodes and components are named ``prefix`` + pump_out, supply, pump, check,
+    accumulator, relief, compensator; the compensator is returned, not added."""
     # check valve sized for 1 bar at the rated flow (Appendix E's 2e-4 m^2 would
     # drop about 150 bar at 0.03 m^3/s); the compensator starts at the lift that
     # passes the whole pump flow, so the run starts near equilibrium.
     rho = 870.0
     check_area = q_pump / (0.8 * math.sqrt(2 * 1e5 / rho))
     comp_lift = q_pump / (0.9 * 2 * math.pi * 0.05 * math.sqrt(2 * max(p_work - P_TANK, 1e5) / rho))
-    nodes += [Node("pump_out", volume=1e-3, p0=p_work + 1e5), Node("supply", volume=5e-3, p0=p_work)]
+    out, sup = f"{prefix}pump_out", f"{prefix}supply"
+    nodes += [Node(out, volume=1e-3, p0=p_work + 1e5), Node(sup, volume=5e-3, p0=p_work)]
     comps += [
-        Component("pump", "pump", ("tank", "pump_out"),
+        Component("pump", f"{prefix}pump", ("tank", out),
                   params={"q_nom": q_pump, "leakage": 5e-12, "mode": pump_mode}),
-        Component("check_valve", "check", ("pump_out", "supply"), params={"area": check_area}),
-        Component("accumulator", "accumulator", ("supply",),
+        Component("check_valve", f"{prefix}check", (out, sup), params={"area": check_area}),
+        Component("accumulator", f"{prefix}accumulator", (sup,),
                   params={"volume": accumulator_volume, "p_pre": p_pre}),
-        Component("relief_valve", "relief", ("supply", "tank"),
+        Component("relief_valve", f"{prefix}relief", (sup, "tank"),
                   params={"r_disc": relief_r, "k_spring": relief_k, "x0": 0.1}),
     ]
-    return Component("compensator", "compensator", ("supply", "tank"), links=tuple(actuators),
+    return Component("compensator", f"{prefix}compensator", (sup, "tank"), links=tuple(actuators),
                      init={"x": comp_lift})
 
 
@@ -434,26 +437,12 @@ def cylinder_arm(geometry, q: float) -> float:
 
 
 def _circuit(prefix, nodes, comps, q_pump, accumulator_volume, p_work, p_relief, actuators, p_pre):
-    """One hydraulic power unit (Figure 5.2), its components named prefix_*: pump ->
-    check valve -> supply with accumulator, relief valve (cracking at p_relief) and
-    the bypass compensator fed by the logic box over `actuators`."""
-    rho = 870.0
+    """One hydraulic power unit (`_hpu`) named prefix_*, its relief valve cracking at
+    p_relief (spring k = (p_relief - p_tank) pi r^2 / x0 on the 0.082 m disc)."""
     r_disc = 0.082
     k_spring = (p_relief - P_TANK) * math.pi * r_disc ** 2 / 0.1
-    check_area = q_pump / (0.8 * math.sqrt(2 * 1e5 / rho))
-    comp_lift = q_pump / (0.9 * 2 * math.pi * 0.05 * math.sqrt(2 * max(p_work - P_TANK, 1e5) / rho))
-    nodes += [Node(f"{prefix}_pump_out", volume=1e-3, p0=p_work + 1e5), Node(f"{prefix}_supply", volume=5e-3, p0=p_work)]
-    comps += [
-        Component("pump", f"{prefix}_pump", ("tank", f"{prefix}_pump_out"), params={"q_nom": q_pump, "leakage": 5e-12}),
-        Component("check_valve", f"{prefix}_check", (f"{prefix}_pump_out", f"{prefix}_supply"),
-                  params={"area": check_area}),
-        Component("accumulator", f"{prefix}_accumulator", (f"{prefix}_supply",),
-                  params={"volume": accumulator_volume, "p_pre": p_pre}),
-        Component("relief_valve", f"{prefix}_relief", (f"{prefix}_supply", "tank"),
-                  params={"r_disc": r_disc, "k_spring": k_spring, "x0": 0.1}),
-        Component("compensator", f"{prefix}_compensator", (f"{prefix}_supply", "tank"), links=tuple(actuators),
-                  init={"x": comp_lift}),
-    ]
+    comps.append(_hpu(nodes, comps, q_pump, accumulator_volume, p_work, p_pre, r_disc, k_spring, actuators,
+                      prefix=f"{prefix}_"))
 
 
 def crane_operation(hs: float = 0.0, tp: float = 8.0, payload_mass: float = 20e3, wire_length: float = 4.0,

@@ -39,6 +39,17 @@ static const osom_var_spec ja_outs[] = {
 };
 static const osom_var_spec ja_states[] = { {"z", "m", 1e-6}, {"leak_volume", "m^3", 1e-3, 1} };
 
+/* the outputs both actuators give: a torque on one joint (1..3), position,
+ * velocity, and |p_a - p_b| for the compensator's logic box */
+static void ja_outputs(osom_io *io, int joint, double tau, double pos, double vel)
+{
+    for (int i = 0; i < 9; i++) io->out[i] = 0.0;
+    io->out[6 + joint - 1] = tau;
+    io->out[9] = pos;
+    io->out[10] = vel;
+    io->out[11] = fabs(io->pn[0] - io->pn[1]);
+}
+
 /* ---- joint_cylinder ------------------------------------------------------- */
 
 enum { JC_JOINT, JC_D, JC_DROD, JC_L1, JC_L2, JC_B0, JC_SIGN, JC_L0, JC_S, JC_V0A, JC_V0B, JC_LEAK, JC_FRIC };
@@ -120,11 +131,7 @@ static void jc_outputs(osom_io *io)
     double L, dLdq, Ld, ffr, dz;
     jc_kin(io, &L, &dLdq, &Ld);
     double F = jc_force(io, Ld, &ffr, &dz);
-    for (int i = 0; i < 9; i++) io->out[i] = 0.0;
-    io->out[6 + (int)io->p[JC_JOINT] - 1] = F * dLdq;
-    io->out[9] = L - io->p[JC_L0];
-    io->out[10] = Ld;
-    io->out[11] = fabs(io->pn[0] - io->pn[1]);
+    ja_outputs(io, (int)io->p[JC_JOINT], F * dLdq, L - io->p[JC_L0], Ld);
 }
 
 static void jc_eval(osom_io *io)
@@ -195,11 +202,7 @@ static void jm_outputs(osom_io *io)
 {
     double tau, tfr, dz, w;
     jm_torque(io, &tau, &tfr, &dz, &w);
-    for (int i = 0; i < 9; i++) io->out[i] = 0.0;
-    io->out[6] = tau;
-    io->out[9] = io->nin >= 6 ? io->in[0] : 0.0;              /* slew angle (rad) */
-    io->out[10] = w;
-    io->out[11] = fabs(io->pn[0] - io->pn[1]);
+    ja_outputs(io, 1, tau, io->nin >= 6 ? io->in[0] : 0.0, w);   /* position: the slew angle (rad) */
 }
 
 static void jm_eval(osom_io *io)
