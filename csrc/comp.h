@@ -127,6 +127,14 @@ typedef struct {
     /* checks of the initial state against the model's sea (water depth, ...);
      * sea may be NULL (calm, deep water); NULL = none                       */
     int  (*check_sea)(const double *p, const double *x0, const struct osom_sea_s *sea, char *err, size_t n);
+    /* Jacobian structure for the sparse Newton matrix (sim.c).  state_deps:
+     * the own states the derivative of own state r reads (own[q] = 1, own
+     * is zeroed by the caller) and whether it also reads the ports or links
+     * (return 1); out_deps: the same for output k.  NULL:
+     * everything may read everything, which is always safe; a missing entry
+     * is not (the Newton matrix would lack it).                             */
+    int  (*state_deps)(const double *p, int r, unsigned char *own);
+    int  (*out_deps)(const double *p, int k, unsigned char *own);
 } osom_comp_type;
 
 /* The registry: one table of every component type (names.c). */

@@ -874,6 +874,35 @@ static int cv_breaks(const double *p, double *tb, int max)
     return k;
 }
 
+/* Jacobian structure.  The accelerations (vessel, joints, wire nodes and
+ * payload) read the mechanical states, the joint controllers' states when
+ * the PID acts, the bristle states of LuGre joints, and the links (actuator
+ * torques, DP thrust).  The kinematics, filters, integrals, friction states
+ * and the winch read own states alone; every output is a state.         */
+static int cv_state_deps(const double *p, int r, unsigned char *own)
+{
+    const int nx = cv_nstates(p);
+    int acc = (r >= S_NU && r < S_NU + 6) || (r >= S_QD && r < S_QD + 3) || (r >= S_PV && r < S_PV + 3) ||
+              (r >= S_NODE && (r - S_NODE) % 6 >= 3);
+    if (!acc) {
+        for (int q = 0; q < nx; q++) own[q] = 1;
+        return 0;
+    }
+    for (int q = 0; q < nx; q++) own[q] = q < S_RF || q >= S_L;
+    if (p[CV_ACT] == 0.0)
+        for (int j = 0; j < 3; j++) own[S_RF + j] = own[S_IE + j] = 1;
+    for (int j = 0; j < 3; j++)
+        if ((int)p[CV_FR1 + j * OSOM_FRICTION_NP] == OSOM_FRIC_LUGRE) own[S_Z + j] = 1;
+    return 1;
+}
+
+static int cv_out_deps(const double *p, int k, unsigned char *own)
+{
+    (void)p;
+    own[k] = 1;                      /* eta, nu, q, q_dot: outputs 0..17 are states 0..17 */
+    return 0;
+}
+
 const osom_comp_type osom_type_crane_vessel = {
     .name = "crane_vessel",
     .doc = "vessel + 3-DOF crane + winch, wire and payload in one mass matrix",
@@ -889,4 +918,5 @@ const osom_comp_type osom_type_crane_vessel = {
     .check_sea = cv_check_sea,
     .nbody_max = 5, .bodies = cv_bodies, .nbodies = cv_nbodies, .poses = cv_poses,
     .body_mesh = cv_body_mesh, .nline = cv_nline, .line = cv_line,
+    .state_deps = cv_state_deps, .out_deps = cv_out_deps,
 };

@@ -100,6 +100,15 @@ static void dp_outputs(osom_io *io)
     io->out[6] = io->out[7] = io->out[8] = 0.0;
 }
 
+/* Jacobian structure: the outputs are the thrusters' forces (states 12..),
+ * nothing else; the reference model reads its own states alone */
+static int dp_out_deps(const double *p, int k, unsigned char *own)
+{
+    (void)p; (void)k;
+    for (int q = 12; q < (int)(sizeof dp_states / sizeof dp_states[0]); q++) own[q] = 1;
+    return 0;
+}
+
 static void dp_eval(osom_io *io)
 {
     const double *p = io->p, *x = io->x;
@@ -142,5 +151,5 @@ const osom_comp_type osom_type_dp = {
     .nout = 9, .outs = dp_outs,
     .nu = 3, .inputs = dp_inputs,
     .min_links = 1, .max_links = 1, .link_out = "N", .link_width = 12,
-    .check = dp_check, .outputs = dp_outputs, .eval = dp_eval,
+    .check = dp_check, .outputs = dp_outputs, .eval = dp_eval, .out_deps = dp_out_deps,
 };

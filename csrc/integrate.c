@@ -15,6 +15,11 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sundials/sundials_types.h>
+#ifdef OSOM_HAVE_KLU
+#include <sunmatrix/sunmatrix_sparse.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#endif
+#include <float.h>
 
 #include "sim.h"
 #include "sim_internal.h"
@@ -23,6 +28,11 @@
 #define OSOM_COMM_NULL SUN_COMM_NULL
 #else
 #define OSOM_COMM_NULL NULL
+#endif
+
+/* smallest system that the automatic choice gives to the sparse solver */
+#ifndef OSOM_SPARSE_MIN
+#define OSOM_SPARSE_MIN 40
 #endif
 
 typedef struct {
@@ -34,6 +44,9 @@ typedef struct {
     SUNLinearSolver LS;
     int             method;      /* method the memory was made for          */
     int             rhs_fail;    /* a non-finite derivative was seen        */
+    int             sparse;      /* KLU with coloured difference quotients  */
+    long            jac_rhs;     /* right-hand sides spent on the Jacobian  */
+    double         *inc;         /* per-column increments and saved y (2n)  */
 } cvode_block;
 
 static void bank_stats(osom_data *d);
@@ -46,6 +59,16 @@ void osom_solver_defaults(osom_solver_opts *o)
     o->atol_scale = 1.0;
     o->h = 0.0;
     o->max_steps = 500000;
+    o->jacobian = OSOM_JAC_AUTO;
+}
+
+int osom_have_sparse(void)
+{
+#ifdef OSOM_HAVE_KLU
+    return 1;
+#else
+    return 0;
+#endif
 }
 
 static void cvode_free(cvode_block *b)
@@ -59,6 +82,7 @@ static void cvode_free(cvode_block *b)
     if (b->yq) N_VDestroy(b->yq);
     if (b->atolq) N_VDestroy(b->atolq);
     if (b->ctx) SUNContext_Free(&b->ctx);
+    free(b->inc);
     free(b);
 }
 
@@ -153,6 +177,15 @@ int osom_data_set_solver(osom_data *d, const osom_solver_opts *o, char *err)
         if (err) snprintf(err, OSOM_ERRLEN, "max_steps = %ld is out of range: allowed >= 1", o->max_steps);
         return -1;
     }
+    if (o->jacobian < OSOM_JAC_AUTO || o->jacobian > OSOM_JAC_SPARSE) {
+        if (err) snprintf(err, OSOM_ERRLEN, "jacobian %d unknown: allowed auto, dense, sparse", o->jacobian);
+        return -1;
+    }
+    if (o->jacobian == OSOM_JAC_SPARSE && !osom_have_sparse()) {
+        if (err) snprintf(err, OSOM_ERRLEN, "jacobian = 'sparse' needs SUNDIALS' KLU solver, which this build "
+                                            "does not have (install libsuitesparse-dev and rebuild)");
+        return -1;
+    }
     d->opts = *o;
     if (d->solver) bank_stats(d);          /* keep the counts of the old solver */
     cvode_free(d->solver);
@@ -170,6 +203,7 @@ void osom_data_stats(const osom_data *d, long stats[5])
         if (CVodeGetNumSteps(b->mem, &v) == 0) stats[0] += v;
         if (CVodeGetNumRhsEvals(b->mem, &v) == 0) stats[1] += v;
         if (CVodeGetNumLinRhsEvals(b->mem, &v) == 0) stats[1] += v;      /* DQ Jacobian */
+        stats[1] += b->jac_rhs;                                             /* coloured DQ */
         if (b->yq && CVodeGetQuadNumRhsEvals(b->mem, &v) == 0) stats[1] += v;
         if (CVodeGetNumJacEvals(b->mem, &v) == 0) stats[2] += v;
         if (CVodeGetNumErrTestFails(b->mem, &v) == 0) stats[3] += v;
@@ -252,6 +286,56 @@ static void cv_silent(int code, const char *mod, const char *fn, char *msg, void
 }
 #endif
 
+#ifdef OSOM_HAVE_KLU
+/* The Jacobian over the model's structural pattern by difference quotients,
+ * one right-hand side per colour: the columns of a colour share no row, so
+ * perturbing them together separates exactly.  Increments as CVODE's dense
+ * difference quotients (cvLsDenseDQJac): max(sqrt(eps) |y_j|, min_inc / w_j). */
+static int cv_jac_sparse(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
+                         N_Vector tmp1, N_Vector tmp2, N_Vector tmp3)
+{
+    (void)tmp3;
+    osom_data *d = ud;
+    cvode_block *b = d->solver;
+    const osom_model *m = d->m;
+    int n = m->ndyn;
+    sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
+    double *val = SUNSparseMatrix_Data(J);
+    for (int j = 0; j <= n; j++) cp[j] = m->jac_colptr[j];          /* SUNMatZero clears the indices */
+    for (int k = 0; k < m->jac_nnz; k++) ri[k] = m->jac_rowind[k];
+    double *yv = N_VGetArrayPointer(y), *fv = N_VGetArrayPointer(fy), *fp = N_VGetArrayPointer(tmp2);
+    double *ew = N_VGetArrayPointer(tmp1);
+    if (CVodeGetErrWeights(b->mem, tmp1) != CV_SUCCESS) return -1;
+    sunrealtype h = 0;
+    CVodeGetCurrentStep(b->mem, &h);
+    double fnorm = N_VWrmsNorm(fy, tmp1);
+    double srur = sqrt(DBL_EPSILON);
+    double min_inc = fnorm != 0.0 ? 1000.0 * fabs(h) * DBL_EPSILON * n * fnorm : 1.0;
+    for (int c = 0; c < m->jac_ncolor; c++) {
+        const int *cols = m->jac_color_cols + m->jac_color_start[c];
+        int nc = m->jac_color_start[c + 1] - m->jac_color_start[c];
+        for (int a = 0; a < nc; a++) {
+            int j = cols[a];
+            double yj = yv[j], inc = fmax(srur * fabs(yj), min_inc / ew[j]);
+            yv[j] = yj + inc;
+            b->inc[j] = yv[j] - yj;                     /* the increment actually made */
+            b->inc[n + j] = yj;
+        }
+        int rc = cv_rhs(t, y, tmp2, d);
+        b->jac_rhs++;
+        for (int a = 0; a < nc; a++) yv[cols[a]] = b->inc[n + cols[a]];
+        if (rc) return rc;
+        for (int a = 0; a < nc; a++) {
+            int j = cols[a];
+            double r = 1.0 / b->inc[j];
+            for (int k = m->jac_colptr[j]; k < m->jac_colptr[j + 1]; k++)
+                val[k] = (fp[m->jac_rowind[k]] - fv[m->jac_rowind[k]]) * r;
+        }
+    }
+    return 0;
+}
+#endif
+
 /* keep the counters of a solver memory that is about to be freed */
 static void bank_stats(osom_data *d)
 {
@@ -320,11 +404,29 @@ static int cvode_start(osom_data *d, char *err)
     /* a fixed first step: CVODES would otherwise size it from the first output
      * time, and the results would depend on dt_out */
     if (CVodeSetInitStep(b->mem, 1e-9) != CV_SUCCESS) goto fail;
-    b->A = SUNDenseMatrix(n, n, b->ctx);
-    if (!b->A) goto oom;
-    b->LS = SUNLinSol_Dense(b->y, b->A, b->ctx);
-    if (!b->LS) goto oom;
-    if (CVodeSetLinearSolver(b->mem, b->LS, b->A) != CV_SUCCESS) goto fail;
+    b->sparse = d->opts.jacobian == OSOM_JAC_SPARSE ||
+                (d->opts.jacobian == OSOM_JAC_AUTO && osom_have_sparse() && n >= OSOM_SPARSE_MIN &&
+                 m->jac_nnz <= 0.5 * (double)n * n);
+#ifdef OSOM_HAVE_KLU
+    if (b->sparse) {
+        b->inc = calloc(2 * (size_t)n, sizeof(double));
+        if (!b->inc) goto oom;
+        b->A = SUNSparseMatrix(n, n, m->jac_nnz, CSC_MAT, b->ctx);
+        if (!b->A) goto oom;
+        b->LS = SUNLinSol_KLU(b->y, b->A, b->ctx);
+        if (!b->LS) goto oom;
+        if (CVodeSetLinearSolver(b->mem, b->LS, b->A) != CV_SUCCESS) goto fail;
+        if (CVodeSetJacFn(b->mem, cv_jac_sparse) != CV_SUCCESS) goto fail;
+    } else
+#endif
+    {
+        b->sparse = 0;
+        b->A = SUNDenseMatrix(n, n, b->ctx);
+        if (!b->A) goto oom;
+        b->LS = SUNLinSol_Dense(b->y, b->A, b->ctx);
+        if (!b->LS) goto oom;
+        if (CVodeSetLinearSolver(b->mem, b->LS, b->A) != CV_SUCCESS) goto fail;
+    }
     d->need_init = 0;
     return 0;
 oom:

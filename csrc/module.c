@@ -372,6 +372,32 @@ static PyObject *Sim_state_scale(SimObject *self, PyObject *noargs)
     return vec(self->m->state_scale, self->m->nstate);
 }
 
+static PyObject *ivec(const int *v, int n)
+{
+    npy_intp dim = n;
+    PyObject *a = PyArray_SimpleNew(1, &dim, NPY_INT);
+    if (a && n > 0) memcpy(PyArray_DATA((PyArrayObject *)a), v, (size_t)n * sizeof(int));
+    return a;
+}
+
+/* the structural Jacobian pattern over the dynamic states and its colouring */
+static PyObject *Sim_jacobian_pattern(SimObject *self, PyObject *noargs)
+{
+    (void)noargs;
+    if (!ready(self)) return NULL;
+    const osom_model *m = self->m;
+    int n = m->ndyn;
+    int *color = malloc(((size_t)n + 1) * sizeof(int));
+    if (!color) return PyErr_NoMemory();
+    for (int c = 0; c < m->jac_ncolor; c++)
+        for (int k = m->jac_color_start[c]; k < m->jac_color_start[c + 1]; k++) color[m->jac_color_cols[k]] = c;
+    PyObject *r = Py_BuildValue("{s:N,s:N,s:N,s:N,s:i}", "states", ivec(m->dyn_idx, n),
+                                "colptr", ivec(m->jac_colptr, n + 1), "rowind", ivec(m->jac_rowind, m->jac_nnz),
+                                "color", ivec(color, n), "ncolor", m->jac_ncolor);
+    free(color);
+    return r;
+}
+
 /* y as a contiguous double vector of length nstate, finite */
 static PyArrayObject *state_arg(SimObject *self, PyObject *o)
 {
@@ -526,12 +552,20 @@ static PyObject *Sim_get_input(SimObject *self, PyObject *args)
 
 static PyObject *Sim_set_solver(SimObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = {"method", "rtol", "atol_scale", "h", "max_steps", NULL};
+    static char *kwlist[] = {"method", "rtol", "atol_scale", "h", "max_steps", "jacobian", NULL};
     osom_solver_opts o;
     osom_solver_defaults(&o);
-    const char *method = "bdf";
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "|sdddl", kwlist, &method, &o.rtol, &o.atol_scale, &o.h, &o.max_steps))
+    const char *method = "bdf", *jac = "auto";
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "|sdddls", kwlist, &method, &o.rtol, &o.atol_scale, &o.h,
+                                     &o.max_steps, &jac))
         return NULL;
+    if (!strcmp(jac, "auto")) o.jacobian = OSOM_JAC_AUTO;
+    else if (!strcmp(jac, "dense")) o.jacobian = OSOM_JAC_DENSE;
+    else if (!strcmp(jac, "sparse")) o.jacobian = OSOM_JAC_SPARSE;
+    else {
+        PyErr_Format(PyExc_ValueError, "solver.jacobian = '%s' is unknown: allowed 'auto', 'dense', 'sparse'", jac);
+        return NULL;
+    }
     if (!ready(self)) return NULL;
     if (!strcmp(method, "bdf")) o.method = OSOM_BDF;
     else if (!strcmp(method, "adams")) o.method = OSOM_ADAMS;
@@ -738,6 +772,8 @@ static PyMethodDef Sim_methods[] = {
     {"initial_state", (PyCFunction)Sim_initial_state, METH_NOARGS, "the model's initial state"},
     {"state_scale", (PyCFunction)Sim_state_scale, METH_NOARGS, "typical magnitude of each state"},
     {"stats", (PyCFunction)Sim_stats, METH_NOARGS, "solver statistics"},
+    {"jacobian_pattern", (PyCFunction)Sim_jacobian_pattern, METH_NOARGS,
+     "structural Jacobian pattern over the dynamic states: dict(states, colptr, rowind, color, ncolor)"},
     {NULL, NULL, 0, NULL},
 };
 
@@ -1244,8 +1280,15 @@ static PyTypeObject WaveType = {
     .tp_getset = Wave_getset,
 };
 
+static PyObject *core_have_sparse(PyObject *self, PyObject *noargs)
+{
+    (void)self; (void)noargs;
+    return PyBool_FromLong(osom_have_sparse());
+}
+
 static PyMethodDef core_methods[] = {
     {"component_types", core_component_types, METH_NOARGS, "the name table of every component type"},
+    {"have_sparse", core_have_sparse, METH_NOARGS, "True when built with SUNDIALS' KLU (solver.jacobian = 'sparse')"},
     {"bench_mass_matrix", core_bench_mass_matrix, METH_VARARGS,
      "bench_mass_matrix(n) -> seconds per call of B(q), the bias, the 9x9 build+solve and the 6x6 vessel solve"},
     {"jonswap", (PyCFunction)(void (*)(void))core_jonswap, METH_VARARGS | METH_KEYWORDS,

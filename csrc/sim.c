@@ -67,6 +67,7 @@ void osom_model_free(osom_model *m)
     free(m->state_unit); free(m->signal_unit); free(m->state_scale);
     free(m->state_quad); free(m->dyn_idx); free(m->quad_idx);
     free(m->y0); free(m->order); free(m->breaks);
+    free(m->jac_colptr); free(m->jac_rowind); free(m->jac_color_start); free(m->jac_color_cols);
     osom_sea_free(m->sea);
     free(m);
 }
@@ -318,6 +319,147 @@ static int out_index(const osom_comp_type *T, const char *name)
     return -1;
 }
 
+/* The structural Jacobian pattern over the dynamic states, from the network
+ * alone: a component's derivatives and flows depend on its own states and,
+ * unless its type says a row is local, on its port pressures and on the
+ * outputs its links read; an output depends on its own states and, unless
+ * local, on the ports and the outputs of the links it reads (outputs are
+ * evaluated by level, so a fixed point closes chains of links); a node's
+ * pressure rate on its own pressure and on everything its components' flows
+ * depend on.  Every entry any state can produce is in it, so a difference
+ * quotient over one colour of columns separates exactly.                */
+static int jac_pattern(osom_model *m)
+{
+    int n = m->ndyn, nc = m->ncomp, rc = -1;
+    int *dpos = malloc(((size_t)m->nstate + 1) * sizeof(int));
+    unsigned char *O = calloc((size_t)m->nout * n + 1, 1);    /* O[k n + j]: output k reads column j */
+    unsigned char *X = calloc((size_t)nc * n + 1, 1);         /* X[c n + j]: ports and links of c    */
+    unsigned char *P = calloc((size_t)n * n + 1, 1);          /* P[j n + i]: row i, column j          */
+    unsigned char *own = calloc((size_t)m->nstate + 1, 1);   /* one row's own-state reads             */
+    int *cnt = NULL, *order = NULL, *forbid = NULL, *color = NULL, *rowptr = NULL, *rowcol = NULL;
+    if (!dpos || !O || !X || !P || !own) goto done;
+    for (int i = 0; i < m->nstate; i++) dpos[i] = -1;
+    for (int i = 0; i < n; i++) dpos[m->dyn_idx[i]] = i;
+    /* outputs: own states, and the ports and links unless local (to a fixed point) */
+    for (int changed = 1; changed;) {
+        changed = 0;
+        for (int c = 0; c < nc; c++) {
+            const osom_comp *C = &m->comp[c];
+            const osom_comp_type *T = C->type;
+            int width = T->link_width > 0 ? T->link_width : 1;
+            unsigned char *x = X + (size_t)c * n;
+            for (int j = 0; j < T->nports; j++) {
+                const osom_node *nd = &m->node[C->ports[j]];
+                if (!nd->tank && dpos[nd->state] >= 0) x[dpos[nd->state]] = 1;
+            }
+            for (int l = 0; l < C->nlinks; l++) {
+                const osom_comp *L = &m->comp[C->links[l]];
+                for (int w = 0; w < width; w++) {
+                    const unsigned char *o = O + (size_t)(L->outoff + C->link_out[l] + w) * n;
+                    for (int i = 0; i < n; i++)
+                        if (o[i] && !x[i]) { x[i] = 1; changed = 1; }
+                }
+            }
+            for (int k = 0; k < T->nout; k++) {
+                unsigned char *o = O + (size_t)(C->outoff + k) * n;
+                int ext = 1;
+                memset(own, 1, (size_t)C->nx);
+                if (T->out_deps) { memset(own, 0, (size_t)C->nx); ext = T->out_deps(C->p, k, own); }
+                for (int q = 0; q < C->nx; q++)
+                    if (own[q] && dpos[C->xoff + q] >= 0 && !o[dpos[C->xoff + q]]) { o[dpos[C->xoff + q]] = 1; changed = 1; }
+                if (!ext) continue;
+                for (int i = 0; i < n; i++)
+                    if (x[i] && !o[i]) { o[i] = 1; changed = 1; }
+            }
+        }
+    }
+    /* rows */
+    for (int c = 0; c < nc; c++) {
+        const osom_comp *C = &m->comp[c];
+        const unsigned char *x = X + (size_t)c * n;
+        for (int k = 0; k < C->nx; k++) {
+            int r = dpos[C->xoff + k];
+            if (r < 0) continue;
+            int ext = 1;
+            memset(own, 1, (size_t)C->nx);
+            if (C->type->state_deps) { memset(own, 0, (size_t)C->nx); ext = C->type->state_deps(C->p, k, own); }
+            for (int q = 0; q < C->nx; q++)
+                if (own[q] && dpos[C->xoff + q] >= 0) P[(size_t)dpos[C->xoff + q] * n + r] = 1;
+            if (ext)
+                for (int j = 0; j < n; j++) if (x[j]) P[(size_t)j * n + r] = 1;
+        }
+        for (int q = 0; q < C->type->nports; q++) {      /* its flows into the port nodes */
+            const osom_node *nd = &m->node[C->ports[q]];
+            int r = nd->tank ? -1 : dpos[nd->state];
+            if (r < 0) continue;
+            for (int j = 0; j < n; j++) if (x[j]) P[(size_t)j * n + r] = 1;
+            for (int k = 0; k < C->nx; k++)
+                if (dpos[C->xoff + k] >= 0) P[(size_t)dpos[C->xoff + k] * n + r] = 1;
+        }
+    }
+    for (int i = 0; i < n; i++) P[(size_t)i * n + i] = 1;
+    /* CSC */
+    int nnz = 0;
+    for (size_t i = 0; i < (size_t)n * n; i++) nnz += P[i];
+    m->jac_colptr = malloc(((size_t)n + 1) * sizeof(int));
+    m->jac_rowind = malloc(((size_t)nnz + 1) * sizeof(int));
+    m->jac_color_start = malloc(((size_t)n + 1) * sizeof(int));
+    m->jac_color_cols = malloc(((size_t)n + 1) * sizeof(int));
+    cnt = calloc((size_t)n + 1, sizeof(int)); order = malloc(((size_t)n + 1) * sizeof(int));
+    forbid = malloc(((size_t)n + 1) * sizeof(int)); color = malloc(((size_t)n + 1) * sizeof(int));
+    rowptr = calloc((size_t)n + 2, sizeof(int)); rowcol = malloc(((size_t)nnz + 1) * sizeof(int));
+    if (!m->jac_colptr || !m->jac_rowind || !m->jac_color_start || !m->jac_color_cols || !cnt || !order ||
+        !forbid || !color || !rowptr || !rowcol) goto done;
+    m->jac_nnz = nnz;
+    int z = 0;
+    for (int j = 0; j < n; j++) {
+        m->jac_colptr[j] = z;
+        for (int i = 0; i < n; i++)
+            if (P[(size_t)j * n + i]) { m->jac_rowind[z++] = i; rowptr[i + 1]++; }
+        cnt[j] = z - m->jac_colptr[j];
+    }
+    m->jac_colptr[n] = z;
+    for (int i = 0; i < n; i++) rowptr[i + 1] += rowptr[i];
+    {
+        int *fill = forbid;                       /* borrowed as a cursor */
+        for (int i = 0; i < n; i++) fill[i] = rowptr[i];
+        for (int j = 0; j < n; j++)
+            for (int k = m->jac_colptr[j]; k < m->jac_colptr[j + 1]; k++) rowcol[fill[m->jac_rowind[k]]++] = j;
+    }
+    /* greedy colouring, densest columns first (stable for equal counts) */
+    for (int j = 0; j < n; j++) order[j] = j;
+    for (int a = 1; a < n; a++) {
+        int v = order[a], b = a;
+        while (b > 0 && cnt[order[b - 1]] < cnt[v]) { order[b] = order[b - 1]; b--; }
+        order[b] = v;
+    }
+    for (int j = 0; j < n; j++) { color[j] = -1; forbid[j] = -1; }
+    int ncol = 0;
+    for (int a = 0; a < n; a++) {
+        int j = order[a];
+        for (int k = m->jac_colptr[j]; k < m->jac_colptr[j + 1]; k++) {
+            int r = m->jac_rowind[k];
+            for (int q = rowptr[r]; q < rowptr[r + 1]; q++)
+                if (color[rowcol[q]] >= 0) forbid[color[rowcol[q]]] = j;
+        }
+        int c = 0;
+        while (forbid[c] == j) c++;
+        color[j] = c;
+        if (c + 1 > ncol) ncol = c + 1;
+    }
+    m->jac_ncolor = ncol;
+    for (int c = 0, w = 0; c < ncol; c++) {
+        m->jac_color_start[c] = w;
+        for (int j = 0; j < n; j++) if (color[j] == c) m->jac_color_cols[w++] = j;
+        m->jac_color_start[c + 1] = w;
+    }
+    rc = 0;
+done:
+    free(dpos); free(O); free(X); free(P); free(own); free(cnt); free(order); free(forbid); free(color);
+    free(rowptr); free(rowcol);
+    return rc;
+}
+
 int osom_model_finalize(osom_model *m, char *err)
 {
     if (m->finalized) return 0;
@@ -467,6 +609,7 @@ int osom_model_finalize(osom_model *m, char *err)
         for (int i = 0; i < ns; i++) { m->state_quad[i] = 0; m->dyn_idx[i] = i; }
         m->ndyn = ns; m->nquad = 0;
     }
+    if (jac_pattern(m)) return fail(err, "out of memory%s%s", "", "");
     /* outputs are evaluated level by level */
     int k = 0;
     for (int lev = 0; lev <= 4; lev++)

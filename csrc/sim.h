@@ -75,6 +75,11 @@ int osom_model_find_input(const osom_model *m, const char *name);
 /* ---- data and evaluation ----------------------------------------------- */
 
 enum { OSOM_BDF = 0, OSOM_ADAMS = 1, OSOM_EULER = 2, OSOM_RK4 = 3 };
+/* Newton matrix of CVODE: chosen by size, dense LU with CVODE's own difference
+ * quotients, or sparse (KLU) with coloured difference quotients over the
+ * model's structural pattern */
+enum { OSOM_JAC_AUTO = 0, OSOM_JAC_DENSE = 1, OSOM_JAC_SPARSE = 2 };
+int osom_have_sparse(void);      /* 1 when built with SUNDIALS' KLU solver */
 
 typedef struct {
     int    method;      /* OSOM_BDF (default), OSOM_ADAMS, OSOM_EULER, OSOM_RK4 */
@@ -82,6 +87,7 @@ typedef struct {
     double atol_scale;  /* absolute tolerance = rtol * atol_scale * state scale  */
     double h;           /* fixed step (Euler, RK4); max step for CVODE if > 0    */
     long   max_steps;   /* CVODE internal steps between outputs                  */
+    int    jacobian;    /* OSOM_JAC_AUTO (default), OSOM_JAC_DENSE, OSOM_JAC_SPARSE */
 } osom_solver_opts;
 
 void osom_solver_defaults(osom_solver_opts *o);

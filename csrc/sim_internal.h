@@ -52,6 +52,14 @@ struct osom_model {
     int        nwork;              /* scratch doubles all components need    */
     int        nbody;              /* rigid bodies (animation)               */
     char     **body_name;
+    /* structural pattern of the Jacobian over the dynamic states (CSC, with
+     * the diagonal), and a column colouring: columns of one colour share no
+     * row, so one perturbed evaluation gives all of them (sim.c)          */
+    int        jac_nnz, jac_ncolor;
+    int       *jac_colptr;         /* ndyn + 1                               */
+    int       *jac_rowind;         /* jac_nnz, sorted within each column     */
+    int       *jac_color_start;    /* jac_ncolor + 1, into jac_color_cols    */
+    int       *jac_color_cols;     /* ndyn columns grouped by colour         */
 };
 
 struct osom_data {

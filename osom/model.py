@@ -69,20 +69,29 @@ class Fluid:
 
 @dataclass
 class SolverSettings:
-    """Integrator: 'bdf' (CVODE, default), 'adams', or fixed-step 'euler' / 'rk4' with step h."""
+    """Integrator: 'bdf' (CVODE, default), 'adams', or fixed-step 'euler' / 'rk4' with step h.
+
+    ``jacobian`` chooses CVODE's Newton matrix: 'dense' (LU, CVODE's own difference
+    quotients, one right-hand side per state), 'sparse' (KLU over the model's structural
+    pattern, one right-hand side per colour of columns that share no row), or 'auto'
+    (the default: sparse for 40 or more dynamic states when the pattern is at most half
+    full and the build has KLU, else dense).  Both give the same solution to the solver's
+    tolerance; only the cost differs."""
 
     method: str = "bdf"
     rtol: float = 1e-6
     atol_scale: float = 1.0
     h: float = 0.0              # fixed step (euler/rk4) or max step (CVODE) if > 0
     max_steps: int = 500000
+    jacobian: str = "auto"      # 'auto', 'dense' or 'sparse' (CVODE's Newton matrix)
 
     def apply(self, core) -> None:
         """Set these options on an osom._core.Simulator (raises ValueError when out of range)."""
         ms = self.max_steps
         if isinstance(ms, bool) or not float(ms).is_integer():
             raise ValueError(f"solver.max_steps = {ms!r} is not a whole number: allowed 1, 2, ...")
-        core.set_solver(str(self.method), float(self.rtol), float(self.atol_scale), float(self.h), int(ms))
+        core.set_solver(str(self.method), float(self.rtol), float(self.atol_scale), float(self.h), int(ms),
+                        jacobian=str(self.jacobian))
 
 
 _CASE_KEYS = ("t_end", "dt_out")
