@@ -250,10 +250,15 @@ static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
     return rhs_gather(d, t, y, ydot, d->m->dyn_idx, d->m->ndyn);
 }
 
+/* the quadratures: osom_rhs_quad leaves out the components that cannot touch
+ * them (no quadrature state, no port), such as the vessel and its waves */
 static int cv_rhsq(sunrealtype t, N_Vector y, N_Vector yqdot, void *ud)
 {
     osom_data *d = ud;
-    return rhs_gather(d, t, y, yqdot, d->m->quad_idx, d->m->nquad);
+    osom_rhs_quad(d, t, full_state(d, y), d->k1);
+    double *v = N_VGetArrayPointer(yqdot);
+    for (int i = 0; i < d->m->nquad; i++) v[i] = d->k1[d->m->quad_idx[i]];
+    return finite_or_flag(d, v, d->m->nquad);
 }
 
 /* copy between d->y and the solver vectors */
@@ -352,6 +357,7 @@ static int cvode_start(osom_data *d, char *err)
     int n = m->ndyn, nq = m->nquad;
     if (b && b->mem && b->method == d->opts.method) {
         bank_stats(d);                   /* CVodeReInit zeroes the counters */
+        b->jac_rhs = 0;                  /* banked with them */
         to_solver(d, b);
         if (CVodeReInit(b->mem, d->t, b->y) != CV_SUCCESS) goto fail;
         if (b->yq && CVodeQuadReInit(b->mem, b->yq) != CV_SUCCESS) goto fail;

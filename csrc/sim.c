@@ -609,6 +609,12 @@ int osom_model_finalize(osom_model *m, char *err)
         for (int i = 0; i < ns; i++) { m->state_quad[i] = 0; m->dyn_idx[i] = i; }
         m->ndyn = ns; m->nquad = 0;
     }
+    for (int c = 0; c < m->ncomp; c++) {
+        osom_comp *C = &m->comp[c];
+        C->quad_free = C->type->nports == 0;
+        for (int k = 0; k < C->nx; k++)
+            if (m->state_quad[C->xoff + k]) C->quad_free = 0;
+    }
     if (jac_pattern(m)) return fail(err, "out of memory%s%s", "", "");
     /* outputs are evaluated level by level */
     int k = 0;
@@ -697,7 +703,7 @@ static void setup_io(osom_data *d, int c, double t, const double *y, double *dy,
     io->work = d->work + C->workoff;
 }
 
-void osom_rhs(osom_data *d, double t, const double *y, double *dy, double *sig)
+static void rhs(osom_data *d, double t, const double *y, double *dy, double *sig, int quad_only)
 {
     const osom_model *m = d->m;
     node_pressures(d, y);
@@ -711,6 +717,7 @@ void osom_rhs(osom_data *d, double t, const double *y, double *dy, double *sig)
     /* pass 2: flows, volumes, capacitances and state derivatives */
     for (int c = 0; c < m->ncomp; c++) {
         const osom_comp *C = &m->comp[c];
+        if (quad_only && C->quad_free) continue;
         setup_io(d, c, t, y, dy, sig);
         C->type->eval(&d->io);
         for (int j = 0; j < C->type->nports; j++) {
@@ -738,6 +745,10 @@ void osom_rhs(osom_data *d, double t, const double *y, double *dy, double *sig)
         }
     }
 }
+
+void osom_rhs(osom_data *d, double t, const double *y, double *dy, double *sig) { rhs(d, t, y, dy, sig, 0); }
+
+void osom_rhs_quad(osom_data *d, double t, const double *y, double *dy) { rhs(d, t, y, dy, NULL, 1); }
 
 void osom_poses(osom_data *d, double t, const double *y, double *pose)
 {

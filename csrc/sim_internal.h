@@ -29,6 +29,7 @@ typedef struct {
     int      nx;                        /* states of this instance           */
     int      nbody, bodyoff;            /* rigid bodies and their first index */
     int      xoff, sigoff, outoff, inoff, uoff, workoff;
+    int      quad_free;                 /* no quadrature state and no port   */
 } osom_comp;
 
 struct osom_model {
@@ -83,5 +84,10 @@ struct osom_data {
     int      need_init;            /* restart the solver before next step    */
     long     stats[5];
 };
+
+/* osom_rhs for the quadratures only: the derivatives at quad_idx are those of
+ * osom_rhs; the evals of quad_free components are skipped (their entries of
+ * dy are left as they were).                                               */
+void osom_rhs_quad(osom_data *d, double t, const double *y, double *dy);
 
 #endif
