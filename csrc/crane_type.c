@@ -577,8 +577,16 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
                 vn[3 * (j - 1) + k] = x[S_NODE + 6 * (j - 1) + 3 + k];
             }
         for (int k = 0; k < 3; k++) { xn[3 * (n - 1) + k] = x[S_PX + k]; vn[3 * (n - 1) + k] = x[S_PV + k]; }
-        if (io->sea)
-            for (int j = 0; j < n; j++) el[j] = osom_sea_elevation(io->sea, xn[3 * j], xn[3 * j + 1], io->t);
+        /* a node higher above the mean surface than the highest crest can be
+         * (the sum of the amplitudes) by half its size is dry whatever the sea
+         * does there: its submerged fraction is 0 with the bound as with the
+         * elevation, so the sum over the components is not needed */
+        if (io->sea) {
+            double dry = -0.5 * fmax(pl.height, x[S_L] > 1e-6 ? x[S_L] : 1e-6) - io->sea->amp_sum;
+            for (int j = 0; j < n; j++)
+                el[j] = xn[3 * j + 2] < dry ? io->sea->amp_sum
+                                            : osom_sea_elevation(io->sea, xn[3 * j], xn[3 * j + 1], io->t);
+        }
         osom_wire_env env = {g, p[V_RHO], NULL, io->sea ? el : NULL};
         double l = x[S_L] > 1e-6 ? x[S_L] : 1e-6;          /* the wire never vanishes */
         osom_wire_deriv(&w, &pl, &env, l, x[S_LD], dg->tip_n, vt, xn, vn, dxn, dvn, &dg->wo);

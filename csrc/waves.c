@@ -418,6 +418,7 @@ osom_sea *osom_sea_new(int n, const double *omega, const double *amplitude, cons
         s->kx[i] = s->k[i] * cos(direction[i]);
         s->ky[i] = s->k[i] * sin(direction[i]);
         s->e2kh[i] = isfinite(s->depth) ? exp(-2.0 * s->k[i] * s->depth) : 0.0;
+        s->amp_sum += s->amp[i];
     }
     return s;
 }

@@ -171,6 +171,7 @@ typedef struct osom_sea_s {
     double *k;                 /* wave number (rad/m)                 (n)        */
     double *kx, *ky;           /* k cos(dir), k sin(dir) (rad/m)      (n each)   */
     double *e2kh;              /* exp(-2 k h) (0 in deep water)       (n)        */
+    double  amp_sum;           /* sum of the amplitudes: no elevation exceeds it */
 } osom_sea;
 
 /* Build a sea from n >= 1 components (copied; k, kx, ky, e2kh derived).
