@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""Work against precision for the 60 s crane operation in waves (issue 6).
+
+    python3 benchmarks/bench_precision.py [--quick]
+
+For each relative tolerance, CVODE BDF with the sparse and the dense Newton matrix: CPU time
+(best of N, one core), real-time factor, steps, and the largest deviation from a reference run
+at rtol 1e-10 (sparse) of the three joint angles (rad) and of the pressures of the supplies and
+the chambers (bar), sampled every 0.1 s.  Writes benchmarks/results_precision.json.  The
+figures are measurements, not assertions.
+"""
+from __future__ import annotations
+
+import os
+
+for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
+import argparse
+import json
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+for _p in (ROOT, HERE):
+    if _p not in sys.path:
+        sys.path.append(_p)
+
+import osom  # noqa: E402
+from bench_hydraulics import machine_info, pin_one_core  # noqa: E402
+
+NODES = ("hp_supply", "boom_a", "boom_b", "jib_a", "jib_b", "lp_supply", "slew_a", "slew_b")
+
+
+def run(case, rtol, jacobian, repeat):
+    c = case.with_params({"solver.rtol": rtol, "solver.jacobian": jacobian})
+    best, res = None, None
+    for _ in range(repeat):
+        sim = osom.Simulator(c)
+        t0 = time.process_time()
+        r = sim.run(dt_out=0.1)
+        w = time.process_time() - t0
+        if best is None or w < best:
+            best, res = w, r
+    return best, res
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true")
+    a = ap.parse_args()
+    cpu = pin_one_core()
+    t_end = 20.0 if a.quick else 60.0
+    repeat = 1 if a.quick else 3
+    case = osom.cases.crane_operation(hs=2.5, t_end=t_end)
+    _, ref = run(case, 1e-10, "sparse", 1)
+    out = {"machine": machine_info(), "cpu": cpu, "t_end": t_end, "reference_rtol": 1e-10, "rows": []}
+    print(f"{'rtol':>7s} {'jacobian':8s} {'cpu s':>7s} {'RTF':>7s} {'steps':>7s} {'max dq (rad)':>13s} {'max dp (bar)':>13s}")
+    for rtol in (1e-4, 1e-5, 1e-6, 1e-7, 1e-8):
+        for jac in ("sparse", "dense"):
+            w, r = run(case, rtol, jac, repeat)
+            dq = max(float(np.abs(r[f"vessel.q{j}"] - ref[f"vessel.q{j}"]).max()) for j in (1, 2, 3))
+            dp = max(float(np.abs(r[f"{n}.p"] - ref[f"{n}.p"]).max()) for n in NODES) / 1e5
+            row = dict(rtol=rtol, jacobian=jac, cpu=w, rtf=t_end / w, steps=r.stats["steps"],
+                       rhs_evals=r.stats["rhs_evals"], max_dq=dq, max_dp_bar=dp)
+            out["rows"].append(row)
+            print(f"{rtol:7.0e} {jac:8s} {w:7.2f} {t_end / w:7.1f} {row['steps']:7d} {dq:13.2e} {dp:13.2e}")
+    with open(os.path.join(HERE, "results_precision.json"), "w") as f:
+        json.dump(out, f, indent=1, default=str)
+
+
+if __name__ == "__main__":
+    main()
