@@ -1,10 +1,19 @@
 /* sim.c - model build, state layout and names, and the one right-hand side.
  *
- * State vector: for every non-tank node its pressure p and its compression
- * volume v_comp (the oil stored by compressibility, for bookkeeping), then
- * every component's own states in the order they were added.
+ * State vector: for every non-tank node its pressure p, its compression
+ * volume v_comp (the oil stored by compressibility, for bookkeeping) and its
+ * compression energy e_comp (J, bookkeeping), then every component's own
+ * states in the order they were added.
  * Node equation (no algebraic loop, the thesis needed one):
- *   (V/beta(p) + C_acc(p)) dp/dt = sum Q_in - dV/dt,   dv_comp/dt = V/beta dp/dt
+ *   (V/beta(p) + C_acc(p)) dp/dt = sum Q_in - dV/dt,   dv_comp/dt = V/beta dp/dt,
+ *   de_comp/dt = (p - p_tank) dv_comp/dt
+ * Energy: multiplying each node's equation by its gauge pressure p - p_tank and
+ * summing gives, exactly, sum over components of sum_ports (p - p_tank)
+ * (q + dvol + cap dp/dt) + sum over nodes de_comp/dt = 0 (a tank port adds
+ * nothing when the tank is at p_tank).  Each component splits its share into
+ * work, losses and stored energy (its `work`, `loss*` quadratures and energy
+ * signals); e_comp is the oil's share, the capacitance (accumulators) not
+ * included.
  */
 #include <math.h>
 #include <stdio.h>
@@ -356,7 +365,7 @@ int osom_model_finalize(osom_model *m, char *err)
     for (int i = 0; i < m->nnode; i++) {
         osom_node *nd = &m->node[i];
         if (nd->tank) { nd->state = -1; continue; }
-        nd->state = ns; ns += 2;
+        nd->state = ns; ns += 3;
         nd->sig = nsig; nsig += 2;
     }
     for (int c = 0; c < m->ncomp; c++) {
@@ -404,12 +413,17 @@ int osom_model_finalize(osom_model *m, char *err)
         m->state_scale[nd->state + 1] = 1e-3;
         m->state_quad[nd->state + 1] = 1;
         m->y0[nd->state + 1] = 0.0;
+        m->state_name[nd->state + 2] = join(nd->name, "e_comp");
+        m->state_unit[nd->state + 2] = "J";
+        m->state_scale[nd->state + 2] = 1e3;
+        m->state_quad[nd->state + 2] = 1;
+        m->y0[nd->state + 2] = 0.0;
         m->signal_name[nd->sig] = join(nd->name, "beta");
         m->signal_unit[nd->sig] = "Pa";
         m->signal_name[nd->sig + 1] = join(nd->name, "volume");
         m->signal_unit[nd->sig + 1] = "m^3";
         nameok &= m->state_name[nd->state] && m->state_name[nd->state + 1] &&
-                  m->signal_name[nd->sig] && m->signal_name[nd->sig + 1];
+                  m->state_name[nd->state + 2] && m->signal_name[nd->sig] && m->signal_name[nd->sig + 1];
     }
     for (int c = 0; c < m->ncomp; c++) {
         osom_comp *C = &m->comp[c];
@@ -588,6 +602,7 @@ void osom_rhs(osom_data *d, double t, const double *y, double *dy, double *sig)
         if (dy) {
             dy[nd->state] = dp;
             dy[nd->state + 1] = cf * dp;
+            dy[nd->state + 2] = (d->pn[i] - m->fluid.p_tank) * cf * dp;
         }
         if (sig) {
             sig[nd->sig] = V / cf;

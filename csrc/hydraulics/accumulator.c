@@ -4,7 +4,12 @@
  * fully expanded, V_g = V0, below the pre-charge); oil volume V0 - V_g.
  * It adds the capacitance dV_oil/dp = V_g / (kappa p) to its node, so the
  * node pressure stays the state and no algebraic loop arises.
- * Port: p.  No state of its own.                                             */
+ * Port: p.  No state of its own.
+ * Energy (signals, closed forms of the gas law, J): e_gas = int p dV_oil, the
+ * work done on the gas since the pre-charge state,
+ *   e_gas = (p V_g - p_pre V0) / (kappa - 1)   (p_pre V0 ln(p / p_pre) at kappa = 1),
+ * and e_stored = e_gas - p_tank V_oil = int (p - p_tank) dV_oil, what the
+ * network (gauge pressures, see sim.c) has given it.                         */
 #include <math.h>
 #include "../physics.h"
 
@@ -18,12 +23,23 @@ static const osom_param_spec acc_params[] = {
 static const char *const acc_ports[] = {"p"};
 static const osom_var_spec acc_signals[] = {
     {"p", "Pa", 1e5}, {"v_oil", "m^3", 1e-3}, {"v_gas", "m^3", 1e-3},
+    {"e_gas", "J", 1e3}, {"e_stored", "J", 1e3},
 };
 
 double osom_accumulator_gas_volume(double v0, double p_pre, double kappa, double p)
 {
     if (p <= p_pre) return v0;
     return v0 * pow(p_pre / p, 1.0 / kappa);
+}
+
+/* int_{V_oil = 0}^{V_oil(p)} p dV_oil: the polytropic compression work */
+static double gas_energy(double v0, double p_pre, double kappa, double p)
+{
+    if (p <= p_pre) return 0.0;
+    double lr = log(p / p_pre);
+    if (kappa == 1.0) return p_pre * v0 * lr;
+    /* (p V_g - p_pre V0)/(kappa - 1) = p_pre V0 ((p/p_pre)^((kappa-1)/kappa) - 1)/(kappa - 1) */
+    return p_pre * v0 * expm1((kappa - 1.0) / kappa * lr) / (kappa - 1.0);
 }
 
 static void acc_eval(osom_io *io)
@@ -34,13 +50,17 @@ static void acc_eval(osom_io *io)
     io->q[0] = 0.0;
     /* the oil it holds is counted by its capacitance, not as node volume */
     io->cap[0] = pr > p[A_PPRE] ? vg / (p[A_KAPPA] * pr) : 0.0;
-    if (io->sig) { io->sig[0] = pr; io->sig[1] = p[A_V0] - vg; io->sig[2] = vg; }
+    if (io->sig) {
+        double eg = gas_energy(p[A_V0], p[A_PPRE], p[A_KAPPA], pr);
+        io->sig[0] = pr; io->sig[1] = p[A_V0] - vg; io->sig[2] = vg;
+        io->sig[3] = eg; io->sig[4] = eg - io->fluid->p_tank * (p[A_V0] - vg);
+    }
 }
 
 const osom_comp_type osom_type_accumulator = {
     .name = "accumulator", .doc = "bladder accumulator with polytropic gas and pre-charge",
     .nports = 1, .ports = acc_ports,
     .np = 3, .params = acc_params,
-    .nsig = 3, .signals = acc_signals,
+    .nsig = 5, .signals = acc_signals,
     .eval = acc_eval,
 };

@@ -17,7 +17,7 @@ static const osom_param_spec cv_params[] = {
     {"area_leak", "m^2", 1e-9, 0, 10, 0, 1, "leakage area when closed"},
 };
 static const char *const cv_ports[] = {"in", "out"};
-static const osom_var_spec cv_states[] = { {"volume", "m^3", 1e-3, 1} };
+static const osom_var_spec cv_states[] = { {"volume", "m^3", 1e-3, 1}, {"loss", "J", 1e3, 1} };
 static const osom_var_spec cv_signals[] = { {"q", "m^3/s", 1e-3}, {"area", "m^2", 1e-4} };
 
 static int cv_check(const double *p, char *err, size_t n)
@@ -49,6 +49,7 @@ static void cv_eval(osom_io *io)
     double q = osom_orifice_q(p[K_CD], a, dp, io->fluid->rho, io->fluid->dp_lam);
     io->q[0] = q; io->q[1] = -q;
     io->dx[0] = q;
+    io->dx[1] = dp * q;
     if (io->sig) { io->sig[0] = q; io->sig[1] = a; }
 }
 
@@ -56,7 +57,7 @@ const osom_comp_type osom_type_check_valve = {
     .name = "check_valve", .doc = "check valve with cracking and full-open pressures and leakage",
     .nports = 2, .ports = cv_ports,
     .np = 5, .params = cv_params,
-    .nx = 1, .states = cv_states,
+    .nx = 2, .states = cv_states,
     .nsig = 2, .signals = cv_signals,
     .check = cv_check, .eval = cv_eval,
 };

@@ -5,7 +5,9 @@
  *   rho l / A  dQ/dt = p_a - p_b - dp_f(Q)
  *   dp_f = k rho l v |v| / (2 d),  k = max(64/Re, 0.316 Re^-1/4)  (Darcy-
  * Weisbach; laminar below Re ~ 1190 where the two laws cross, Blasius above).
- * Ports: a, b.  States: q, volume passed.                                    */
+ * Ports: a, b.  States: q, volume passed, loss = int dp_f Q dt (J, friction).
+ * Energy: (p_a - p_b) Q = dp_f Q + d/dt e_kin, e_kin = rho l Q^2 / (2 A) the
+ * oil's kinetic energy (a signal).                                          */
 #include <math.h>
 #include "../physics.h"
 
@@ -16,8 +18,12 @@ static const osom_param_spec pipe_params[] = {
     {"diameter", "m", 0.05, 0, 10, 1, 1, "inner diameter"},
 };
 static const char *const pipe_ports[] = {"a", "b"};
-static const osom_var_spec pipe_states[] = { {"q", "m^3/s", 1e-3}, {"volume", "m^3", 1e-3, 1} };
-static const osom_var_spec pipe_signals[] = { {"dp_friction", "Pa", 1e5}, {"reynolds", "-", 1e3} };
+static const osom_var_spec pipe_states[] = {
+    {"q", "m^3/s", 1e-3}, {"volume", "m^3", 1e-3, 1}, {"loss", "J", 1e3, 1},
+};
+static const osom_var_spec pipe_signals[] = {
+    {"dp_friction", "Pa", 1e5}, {"reynolds", "-", 1e3}, {"e_kin", "J", 1e3},
+};
 
 /* friction pressure drop for mean velocity v (signed), written so that v = 0
  * is regular: k v|v| = v max(64 nu/d, 0.316 |v|^0.75 (nu/d)^0.25).          */
@@ -37,16 +43,20 @@ static void pipe_eval(osom_io *io)
     double dpf = osom_pipe_friction(v, io->fluid->rho, io->fluid->nu, p[PI_L], p[PI_D]);
     io->dx[0] = a / (io->fluid->rho * p[PI_L]) * (io->pn[0] - io->pn[1] - dpf);
     io->dx[1] = q;
+    io->dx[2] = dpf * q;
     io->q[0] = q; io->q[1] = -q;
     io->vol[0] = io->vol[1] = 0.5 * a * p[PI_L];
-    if (io->sig) { io->sig[0] = dpf; io->sig[1] = fabs(v) * p[PI_D] / io->fluid->nu; }
+    if (io->sig) {
+        io->sig[0] = dpf; io->sig[1] = fabs(v) * p[PI_D] / io->fluid->nu;
+        io->sig[2] = 0.5 * io->fluid->rho * p[PI_L] * q * q / a;
+    }
 }
 
 const osom_comp_type osom_type_pipe = {
     .name = "pipe", .doc = "pipe segment with compliance, friction and fluid inertia",
     .nports = 2, .ports = pipe_ports,
     .np = 2, .params = pipe_params,
-    .nx = 2, .states = pipe_states,
-    .nsig = 2, .signals = pipe_signals,
+    .nx = 3, .states = pipe_states,
+    .nsig = 3, .signals = pipe_signals,
     .eval = pipe_eval,
 };

@@ -11,7 +11,11 @@
  * (compensator): p_pilot = p_tank + max over the linked actuators of their
  * load pressure |p_a - p_b| - the logic box.  The relief valve opens at
  * k x0 / A (eq. 6.2); the compensator holds its inlet dp_set above the pilot.
- * Ports: in, out (tank).  States: x, v, volume discharged.                  */
+ * Ports: in, out (tank).  States: x, v, volume discharged, and loss =
+ * int (p_in - p_out) Q dt (J), the throttling loss in the curtain: all the
+ * power the oil gives the valve.  The disc displaces no oil in this model (no
+ * chamber volume A x), so its kinetic and spring energy and its damping and
+ * bumper losses are not drawn from the network and are not in its balance. */
 #include <math.h>
 #include <stdio.h>
 #include "../physics.h"
@@ -43,7 +47,7 @@ static const osom_param_spec comp_params[] = {
 };
 static const char *const poppet_ports[] = {"in", "out"};
 static const osom_var_spec poppet_states[] = {
-    {"x", "m", 1e-3}, {"v", "m/s", 1e-2}, {"volume", "m^3", 1e-3, 1},
+    {"x", "m", 1e-3}, {"v", "m/s", 1e-2}, {"volume", "m^3", 1e-3, 1}, {"loss", "J", 1e3, 1},
 };
 static const osom_var_spec relief_signals[] = {
     {"q", "m^3/s", 1e-3}, {"p_in", "Pa", 1e5}, {"f_flow", "N", 1e3}, {"p_crack", "Pa", 1e5},
@@ -70,13 +74,14 @@ static void poppet_motion(osom_io *io, double p_ref, double *q_out, double *ff_o
 {
     const double *p = io->p, *x = io->x;
     double area = M_PI * p[R_RDISC] * p[R_RDISC];
-    double ff;
-    double q = poppet_flow(p, io->fluid, x[0], io->pn[0] - io->pn[1], &ff);
+    double ff, dp = io->pn[0] - io->pn[1];
+    double q = poppet_flow(p, io->fluid, x[0], dp, &ff);
     double f = area * (io->pn[0] - p_ref) - p[R_K] * (p[R_X0] + x[0]) - p[R_DAMP] * x[1] - ff
              + osom_end_stop(x[0], x[1], 0.0, p[R_XMAX], p[R_KSTOP], p[R_CSTOP]);
     io->dx[0] = x[1];
     io->dx[1] = f / p[R_MASS];
     io->dx[2] = q;
+    io->dx[3] = dp * q;
     io->q[0] = q; io->q[1] = -q;
     *q_out = q; *ff_out = ff;
 }
@@ -86,7 +91,7 @@ static void poppet_motion(osom_io *io, double p_ref, double *q_out, double *ff_o
 static void poppet_init(const double *p, double *x)
 {
     x[0] = -p[R_K] * p[R_X0] / (p[R_K] + p[R_KSTOP]);
-    x[1] = 0.0; x[2] = 0.0;
+    x[1] = 0.0; x[2] = 0.0; x[3] = 0.0;
 }
 
 static void relief_eval(osom_io *io)
@@ -121,7 +126,7 @@ const osom_comp_type osom_type_relief_valve = {
     .name = "relief_valve", .doc = "pressure relief valve as a dynamic poppet with flow force",
     .nports = 2, .ports = poppet_ports,
     .np = R_NP, .params = relief_params,
-    .nx = 3, .states = poppet_states,
+    .nx = 4, .states = poppet_states,
     .nsig = 4, .signals = relief_signals,
     .init = poppet_init, .eval = relief_eval,
 };
@@ -130,7 +135,7 @@ const osom_comp_type osom_type_compensator = {
     .name = "compensator", .doc = "bypass pressure compensator piloted by the logic box",
     .nports = 2, .ports = poppet_ports,
     .np = R_NP, .params = comp_params,
-    .nx = 3, .states = poppet_states,
+    .nx = 4, .states = poppet_states,
     .nsig = 4, .signals = comp_signals,
     .min_links = 1, .max_links = OSOM_MAX_LINKS, .link_out = "load_pressure",
     .init = poppet_init, .eval = comp_eval,

@@ -5,7 +5,10 @@
  * mode 1: pressure-compensated variable pump, eq. 6.1:
  *         Q = q_nom (p_set - p_out) / dp_reg, limited to [0, q_nom],
  *         less the same leakage.
- * Ports: in (tank side), out.  States: delivered and leaked volumes.        */
+ * Ports: in (tank side), out.  States: delivered and leaked volumes, and two
+ * energy quadratures (J): work = int (p_out - p_in) Q_d dt, the work of the
+ * displacement flow Q_d (the shaft's hydraulic work), and loss_leak =
+ * int (p_out - p_in) Q_leak dt, so the network receives work - loss_leak.   */
 #include "../physics.h"
 
 enum { P_MODE, P_QNOM, P_LEAK, P_PSET, P_DPREG };
@@ -18,12 +21,14 @@ static const osom_param_spec pump_params[] = {
     {"dp_reg", "Pa", 5e5, 0, 1e10, 1, 1, "pressure band over which the compensated pump regulates"},
 };
 static const char *const pump_ports[] = {"in", "out"};
-static const osom_var_spec pump_states[] = { {"volume", "m^3", 1e-3, 1}, {"leak_volume", "m^3", 1e-3, 1} };
+static const osom_var_spec pump_states[] = {
+    {"volume", "m^3", 1e-3, 1}, {"leak_volume", "m^3", 1e-3, 1}, {"work", "J", 1e5, 1}, {"loss_leak", "J", 1e3, 1},
+};
 static const osom_var_spec pump_signals[] = {
     {"q", "m^3/s", 1e-3}, {"q_leak", "m^3/s", 1e-3}, {"power", "W", 1e3}, {"p_out", "Pa", 1e5},
 };
 
-static void pump_init(const double *p, double *x) { (void)p; x[0] = 0.0; x[1] = 0.0; }
+static void pump_init(const double *p, double *x) { (void)p; x[0] = x[1] = x[2] = x[3] = 0.0; }
 
 static void pump_eval(osom_io *io)
 {
@@ -42,6 +47,8 @@ static void pump_eval(osom_io *io)
     io->q[1] = -q;
     io->dx[0] = q;
     io->dx[1] = ql;
+    io->dx[2] = (pout - pin) * qd;
+    io->dx[3] = (pout - pin) * ql;
     if (io->sig) {
         io->sig[0] = q; io->sig[1] = ql; io->sig[2] = q * (pout - pin); io->sig[3] = pout;
     }
@@ -51,7 +58,7 @@ const osom_comp_type osom_type_pump = {
     .name = "pump", .doc = "constant-flow or pressure-compensated pump with leakage",
     .nports = 2, .ports = pump_ports,
     .np = 5, .params = pump_params,
-    .nx = 2, .states = pump_states,
+    .nx = 4, .states = pump_states,
     .nsig = 4, .signals = pump_signals,
     .init = pump_init, .eval = pump_eval,
 };

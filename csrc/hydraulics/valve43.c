@@ -4,7 +4,8 @@
  * "u"): u > 0 opens P->A and B->T, u < 0 opens P->B and A->T, each with area
  * min(|u|, area_max) (the spool stroke limit); closed paths pass the leakage
  * area.  The valve dynamics are taken as instantaneous (as in the thesis).
- * Ports: P, T, A, B.  States: volume in at P, volume out at T.              */
+ * Ports: P, T, A, B.  States: volume in at P, volume out at T, and loss =
+ * int sum dp Q dt over the four paths (J, throttling and leakage).          */
 #include <math.h>
 #include <stdio.h>
 #include "../physics.h"
@@ -17,7 +18,9 @@ static const osom_param_spec v43_params[] = {
     {"area_leak", "m^2", 1e-8, 0, 10, 0, 1, "leakage area of a closed path"},
 };
 static const char *const v43_ports[] = {"P", "T", "A", "B"};
-static const osom_var_spec v43_states[] = { {"volume_p", "m^3", 1e-3, 1}, {"volume_t", "m^3", 1e-3, 1} };
+static const osom_var_spec v43_states[] = {
+    {"volume_p", "m^3", 1e-3, 1}, {"volume_t", "m^3", 1e-3, 1}, {"loss", "J", 1e3, 1},
+};
 static const osom_var_spec v43_signals[] = {
     {"u", "m^2", 1e-3}, {"q_pa", "m^3/s", 1e-3}, {"q_bt", "m^3/s", 1e-3},
     {"q_pb", "m^3/s", 1e-3}, {"q_at", "m^3/s", 1e-3},
@@ -62,6 +65,7 @@ static void v43_eval(osom_io *io)
     io->q[3] = qbt - qpb;
     io->dx[0] = qpa + qpb;
     io->dx[1] = qbt + qat;
+    io->dx[2] = qpa * (pP - pA) + qbt * (pB - pT) + qpb * (pP - pB) + qat * (pA - pT);
     if (io->sig) {
         io->sig[0] = u; io->sig[1] = qpa; io->sig[2] = qbt; io->sig[3] = qpb; io->sig[4] = qat;
     }
@@ -71,7 +75,7 @@ const osom_comp_type osom_type_valve43 = {
     .name = "valve43", .doc = "4/3 directional valve with four orifice paths",
     .nports = 4, .ports = v43_ports,
     .np = 3, .params = v43_params,
-    .nx = 2, .states = v43_states,
+    .nx = 3, .states = v43_states,
     .nsig = 5, .signals = v43_signals,
     .nu = 1, .inputs = v43_inputs,
     .min_links = 0, .max_links = 1, .link_out = "u",

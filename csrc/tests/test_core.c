@@ -1103,7 +1103,8 @@ static void test_closed_volume(void)
     osom_model *m = pump_volume(Q, V, p0, beta, err);
     CHECK(m != NULL, "build: %s", err);
     if (!m) return;
-    CHECK(osom_model_nstate(m) == 4, "states: vol.p, vol.v_comp, pump.volume, pump.leak_volume");
+    CHECK(osom_model_nstate(m) == 7, "states: vol.p, vol.v_comp, vol.e_comp, pump.volume, pump.leak_volume, "
+          "pump.work, pump.loss_leak");
     int ip = state_index(m, "vol.p"), iv = state_index(m, "vol.v_comp"), iq = state_index(m, "pump.volume");
     CHECK(!strcmp(osom_model_state_unit(m, ip), "Pa"), "pressure unit");
     int ib = signal_index(m, "vol.beta");
