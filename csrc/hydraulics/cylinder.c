@@ -8,7 +8,12 @@
  *                       - (m_p + m_load) g + F_stop + f_ext
  * (pressures are absolute; the ambient pressure p_amb = p_tank acts on the rod)
  * with end-stop bumpers at 0 and S and inner leakage c (p_a - p_b).
- * Ports: A, B.  States: x, v, z (LuGre), leak volume.
+ * Ports: A, B.  States: x, v, z (LuGre), leak volume, and energy quadratures
+ * (J): work = int (F_hyd - F_fric) v dt, the work done on piston and load
+ * (kinetic, potential, bumpers, f_ext), loss_friction = int F_fric v dt,
+ * loss_leak = int (p_a - p_b) Q_leak dt.  With gauge pressures (sim.c) the
+ * chambers take (p_a - p_tank)(Q_leak + A_a v) - (p_b - p_tank)(Q_leak + A_b v)
+ * = F_hyd v + (p_a - p_b) Q_leak: the sum of the three rates.
  * Outputs: position, velocity, load_pressure = |p_a - p_b| (logic box).     */
 #include <math.h>
 #include <stdio.h>
@@ -36,6 +41,7 @@ static const osom_param_spec cyl_params[] = {
 static const char *const cyl_ports[] = {"A", "B"};
 static const osom_var_spec cyl_states[] = {
     {"x", "m", 1e-2}, {"v", "m/s", 1e-2}, {"z", "m", 1e-6}, {"leak_volume", "m^3", 1e-3, 1},
+    {"work", "J", 1e5, 1}, {"loss_friction", "J", 1e3, 1}, {"loss_leak", "J", 1e3, 1},
 };
 static const osom_var_spec cyl_signals[] = {
     {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"f_hyd", "N", 1e3}, {"f_friction", "N", 1e3},
@@ -65,6 +71,7 @@ static int cyl_check(const double *p, char *err, size_t n)
 static void cyl_init(const double *p, double *x)
 {
     x[0] = p[Y_XINIT]; x[1] = 0.0; x[2] = 0.0; x[3] = 0.0;
+    x[4] = x[5] = x[6] = 0.0;
 }
 
 static void cyl_outputs(osom_io *io)
@@ -90,6 +97,9 @@ static void cyl_eval(osom_io *io)
     io->dx[1] = (fh - ffr - m * p[Y_G] + fst + io->u[0]) / m;
     io->dx[2] = dz;
     io->dx[3] = ql;
+    io->dx[4] = (fh - ffr) * x[1];
+    io->dx[5] = ffr * x[1];
+    io->dx[6] = ql * (pa - pb);
     io->q[0] = ql;   io->q[1] = -ql;
     io->vol[0] = p[Y_V0A] + aa * x[0];
     io->vol[1] = p[Y_V0B] + ab * (p[Y_S] - x[0]);
@@ -106,7 +116,7 @@ const osom_comp_type osom_type_cylinder = {
     .name = "cylinder", .doc = "double-acting cylinder with dead volumes, bumpers, friction",
     .nports = 2, .ports = cyl_ports,
     .np = Y_FRIC + OSOM_FRICTION_NP, .params = cyl_params,
-    .nx = 4, .states = cyl_states,
+    .nx = 7, .states = cyl_states,
     .nsig = 8, .signals = cyl_signals,
     .nout = 3, .outs = cyl_outs,
     .nu = 1, .inputs = cyl_inputs,

@@ -23,7 +23,14 @@
  * outputs fx..mz (zero: the actuator's forces are internal to the crane) and
  * tau1..tau3 (its torque on its joint) that the crane reads, plus position,
  * velocity (of the rod, or of the slew) and load_pressure for the position
- * controller and the compensator's logic box.                              */
+ * controller and the compensator's logic box.
+ *
+ * States (both): z (LuGre), leak volume, and energy quadratures (J): work =
+ * int tau q' dt, the mechanical work delivered to the crane's joint (F L' for
+ * the cylinder, the same by the transformer), loss_friction = int F_fric L' dt
+ * (T_fric q1' for the motor), loss_leak = int (p_a - p_b) Q_leak dt.  With
+ * gauge pressures (sim.c) the oil gives (p_a - p_tank)(q_a + dV_a/dt) +
+ * (p_b - p_tank)(q_b + dV_b/dt), which is the sum of the three rates.       */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -37,7 +44,10 @@ static const osom_var_spec ja_outs[] = {
     {"mz", "N m", 1.0}, {"tau1", "N m", 1.0}, {"tau2", "N m", 1.0}, {"tau3", "N m", 1.0},
     {"position", "m", 1.0}, {"velocity", "m/s", 1.0}, {"load_pressure", "Pa", 1e5},
 };
-static const osom_var_spec ja_states[] = { {"z", "m", 1e-6}, {"leak_volume", "m^3", 1e-3, 1} };
+static const osom_var_spec ja_states[] = {
+    {"z", "m", 1e-6}, {"leak_volume", "m^3", 1e-3, 1},
+    {"work", "J", 1e5, 1}, {"loss_friction", "J", 1e3, 1}, {"loss_leak", "J", 1e3, 1},
+};
 
 /* the outputs both actuators give: a torque on one joint (1..3), position,
  * velocity, and |p_a - p_b| for the compensator's logic box */
@@ -152,6 +162,9 @@ static void jc_eval(osom_io *io)
     io->q[1] = -ql;
     io->dx[0] = dz;
     io->dx[1] = ql;
+    io->dx[2] = F * Ld;
+    io->dx[3] = ffr * Ld;
+    io->dx[4] = ql * (io->pn[0] - io->pn[1]);
     if (io->sig) {
         double *s = io->sig;
         s[0] = io->pn[0]; s[1] = io->pn[1]; s[2] = L; s[3] = dLdq; s[4] = F; s[5] = F * dLdq;
@@ -165,7 +178,7 @@ const osom_comp_type osom_type_joint_cylinder = {
     .level = 1,
     .nports = 2, .ports = ja_ports,
     .np = sizeof jc_params / sizeof jc_params[0], .params = jc_params,
-    .nx = 2, .states = ja_states,
+    .nx = 5, .states = ja_states,
     .nsig = sizeof jc_signals / sizeof jc_signals[0], .signals = jc_signals,
     .nout = sizeof ja_outs / sizeof ja_outs[0], .outs = ja_outs,
     .nu = 0, .inputs = NULL,
@@ -218,6 +231,9 @@ static void jm_eval(osom_io *io)
     io->dvol[0] = io->dvol[1] = 0.0;
     io->dx[0] = dz;
     io->dx[1] = ql;
+    io->dx[2] = tau * w;
+    io->dx[3] = tfr * w;
+    io->dx[4] = ql * (io->pn[0] - io->pn[1]);
     if (io->sig) {
         double *s = io->sig;
         s[0] = io->pn[0]; s[1] = io->pn[1]; s[2] = tau; s[3] = tfr; s[4] = qm; s[5] = tau * w;
@@ -230,7 +246,7 @@ const osom_comp_type osom_type_joint_motor = {
     .level = 1,
     .nports = 2, .ports = ja_ports,
     .np = sizeof jm_params / sizeof jm_params[0], .params = jm_params,
-    .nx = 2, .states = ja_states,
+    .nx = 5, .states = ja_states,
     .nsig = sizeof jm_signals / sizeof jm_signals[0], .signals = jm_signals,
     .nout = sizeof ja_outs / sizeof ja_outs[0], .outs = ja_outs,
     .nu = 0, .inputs = NULL,

@@ -6,7 +6,10 @@
  *   J_eff w' = n D (p_a - p_b) - T_fric(w) + T_ext,   theta' = w
  *   flows: Q_a = D n w + c (p_a - p_b) drawn from A, returned into B
  * The chamber volumes V0_a, V0_b are fixed (no bumper: the slew turns freely).
- * Ports: A, B.  States: theta, w (output side), z (LuGre), leak volume.     */
+ * Ports: A, B.  States: theta, w (output side), z (LuGre), leak volume, and
+ * energy quadratures (J): work = int (n D (p_a - p_b) - T_fric) w dt, the work
+ * done on the load, loss_friction = int T_fric w dt, loss_leak =
+ * int (p_a - p_b) Q_leak dt; their rates add up to (p_a - p_b) Q_a.         */
 #include <math.h>
 #include "../physics.h"
 
@@ -26,6 +29,7 @@ static const osom_param_spec mot_params[] = {
 static const char *const mot_ports[] = {"A", "B"};
 static const osom_var_spec mot_states[] = {
     {"theta", "rad", 1e-2}, {"omega", "rad/s", 1e-2}, {"z", "rad", 1e-6}, {"leak_volume", "m^3", 1e-3, 1},
+    {"work", "J", 1e5, 1}, {"loss_friction", "J", 1e3, 1}, {"loss_leak", "J", 1e3, 1},
 };
 static const osom_var_spec mot_signals[] = {
     {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"torque", "N m", 1e3}, {"t_friction", "N m", 1e3},
@@ -39,6 +43,7 @@ static const osom_var_spec mot_inputs[] = { {"t_ext", "N m", 1e3} };
 static void mot_init(const double *p, double *x)
 {
     x[0] = p[M_TH0]; x[1] = 0.0; x[2] = 0.0; x[3] = 0.0;
+    x[4] = x[5] = x[6] = 0.0;
 }
 
 static void mot_outputs(osom_io *io)
@@ -63,6 +68,9 @@ static void mot_eval(osom_io *io)
     io->dx[1] = (tq - tfr + io->u[0]) / jeff;
     io->dx[2] = dz;
     io->dx[3] = ql;
+    io->dx[4] = (tq - tfr) * x[1];
+    io->dx[5] = tfr * x[1];
+    io->dx[6] = ql * (pa - pb);
     io->q[0] = qm + ql;
     io->q[1] = -(qm + ql);
     io->vol[0] = p[M_V0A];
@@ -77,7 +85,7 @@ const osom_comp_type osom_type_motor = {
     .name = "motor", .doc = "hydraulic motor with displacement, leakage and gearbox",
     .nports = 2, .ports = mot_ports,
     .np = M_FRIC + OSOM_FRICTION_NP, .params = mot_params,
-    .nx = 4, .states = mot_states,
+    .nx = 7, .states = mot_states,
     .nsig = 6, .signals = mot_signals,
     .nout = 3, .outs = mot_outs,
     .nu = 1, .inputs = mot_inputs,
