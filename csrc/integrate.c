@@ -292,10 +292,34 @@ static void cv_silent(int code, const char *mod, const char *fn, char *msg, void
 #endif
 
 #ifdef OSOM_HAVE_KLU
-/* The Jacobian over the model's structural pattern by difference quotients,
- * one right-hand side per colour: the columns of a colour share no row, so
- * perturbing them together separates exactly.  Increments as CVODE's dense
- * difference quotients (cvLsDenseDQJac): max(sqrt(eps) |y_j|, min_inc / w_j). */
+/* Difference-quotient increments of the sparse Jacobian: CVODE's rule
+ * (cvLsDenseDQJac), max(sqrt(eps) |y_j|, min_inc / w_j), with a floor of
+ * sqrt(eps) times the state's typical magnitude.  Without it a state resting
+ * near zero gets an increment far below what its equation's rounding
+ * resolves: at rtol 1e-9 the relief disc on its seat (v ~ 0, forces ~ 1e5 N)
+ * got ~1e-15 m/s, its Jacobian column was rounding noise, and the crane
+ * operation took every other step as a Newton failure (33375 steps for 4.5 s,
+ * 5356 with the floor).  The dense solver keeps CVODE's own quotients.     */
+static int dq_prepare(osom_data *d, N_Vector fy, N_Vector w, double *min_inc)
+{
+    cvode_block *b = d->solver;
+    if (CVodeGetErrWeights(b->mem, w) != CV_SUCCESS) return -1;
+    sunrealtype h = 0;
+    CVodeGetCurrentStep(b->mem, &h);
+    double fnorm = N_VWrmsNorm(fy, w);
+    *min_inc = fnorm != 0.0 ? 1000.0 * fabs(h) * DBL_EPSILON * d->m->ndyn * fnorm : 1.0;
+    return 0;
+}
+
+static double dq_inc(const osom_model *m, int j, double yj, double min_inc, double w)
+{
+    double srur = sqrt(DBL_EPSILON);
+    return fmax(srur * fmax(fabs(yj), m->state_scale[m->dyn_idx[j]]), min_inc / w);
+}
+
+/* The Jacobian over the model's structural pattern, one right-hand side per
+ * colour: the columns of a colour share no row, so perturbing them together
+ * separates exactly. */
 static int cv_jac_sparse(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
                          N_Vector tmp1, N_Vector tmp2, N_Vector tmp3)
 {
@@ -308,21 +332,17 @@ static int cv_jac_sparse(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, vo
     double *val = SUNSparseMatrix_Data(J);
     for (int j = 0; j <= n; j++) cp[j] = m->jac_colptr[j];          /* SUNMatZero clears the indices */
     for (int k = 0; k < m->jac_nnz; k++) ri[k] = m->jac_rowind[k];
+    double min_inc;
+    if (dq_prepare(d, fy, tmp1, &min_inc)) return -1;
     double *yv = N_VGetArrayPointer(y), *fv = N_VGetArrayPointer(fy), *fp = N_VGetArrayPointer(tmp2);
-    double *ew = N_VGetArrayPointer(tmp1);
-    if (CVodeGetErrWeights(b->mem, tmp1) != CV_SUCCESS) return -1;
-    sunrealtype h = 0;
-    CVodeGetCurrentStep(b->mem, &h);
-    double fnorm = N_VWrmsNorm(fy, tmp1);
-    double srur = sqrt(DBL_EPSILON);
-    double min_inc = fnorm != 0.0 ? 1000.0 * fabs(h) * DBL_EPSILON * n * fnorm : 1.0;
+    const double *ew = N_VGetArrayPointer(tmp1);
     for (int c = 0; c < m->jac_ncolor; c++) {
         const int *cols = m->jac_color_cols + m->jac_color_start[c];
         int nc = m->jac_color_start[c + 1] - m->jac_color_start[c];
         for (int a = 0; a < nc; a++) {
             int j = cols[a];
-            double yj = yv[j], inc = fmax(srur * fabs(yj), min_inc / ew[j]);
-            yv[j] = yj + inc;
+            double yj = yv[j];
+            yv[j] = yj + dq_inc(m, j, yj, min_inc, ew[j]);
             b->inc[j] = yv[j] - yj;                     /* the increment actually made */
             b->inc[n + j] = yj;
         }

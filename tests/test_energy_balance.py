@@ -121,10 +121,11 @@ def test_energy_is_conserved_in_each_circuit_of_the_crane_operation(calm):
     valve 1.081e5; accumulator -2.20e4; motor friction 9.96e3; pump leakage 195; motor
     leakage 37; nodes below 1.2 J; relief 0.
 
-    Residual: -0.61 J (1.5e-8 of the pump's work) and -5e-4 J (2.8e-10).  Over 0-3 s, the
-    worst window measured, it is 6.3e-8 and 3.2e-8; in Hs 2.5 m, 2.1e-8 and 3.0e-8.  The
-    tolerance of 2e-7 is 3x the worst of them; the terms below it are the relief valves (0)
-    and two low-pressure nodes (0.12 and 0.14 J)."""
+    Residual, with the sparse Newton matrix the case uses: -1.8 J (4.4e-8 of the pump's
+    work) and -0.18 J (9.9e-8); over 20 s in Hs 2.5 m, 1.1e-7 and 7.2e-9 (with the dense
+    one they were 1.5e-8 and 2.8e-10; the Newton iterates differ, the rtol is the same).
+    The tolerance of 2e-7 is 2x the worst of them and a fifth of the rtol; the terms below
+    it are the relief valves (0) and two low-pressure nodes (0.12 and 0.14 J)."""
     case, res = calm
     for c in CIRCUITS:
         terms = energy_terms(case, res, f"{c}_pump")
@@ -180,12 +181,13 @@ def test_the_accumulator_and_node_energies_follow_their_closed_forms(calm):
 
 def test_the_residual_is_solver_error_and_falls_with_rtol():
     """'To solver tolerance': from rtol 1e-6 to 1e-9 the residual falls by more than 30x and
-    stays below 1e-9 of the pump's work.  Calm water over 0-3 s (the boom starts at 2 s; at
-    rtol 1e-9 the calm run from 3 s on takes thousands of Newton failures, the same before
-    these states existed, so the window is short), and Hs 2.5 m over 20 s (boom lift and the
-    start of the slew in waves).  Measured, high- and low-pressure circuit: calm 6.3e-8 ->
-    3.3e-11 and 3.2e-8 -> 1.1e-10; waves 2.1e-8 -> 9.4e-11 and 3.0e-8 -> 6.6e-11."""
-    for case in (cases.crane_operation(t_end=3.0), cases.crane_operation(hs=2.5, t_end=20.0)):
+    stays below 1e-9 of the pump's work.  Calm water over the whole 60 s operation, and Hs
+    2.5 m over 20 s (boom lift and the start of the slew in waves).  Measured, high- and
+    low-pressure circuit: calm 4.4e-8 -> 2.4e-11 and 9.9e-8 -> 5.8e-12; waves 1.1e-7 ->
+    6.0e-11 and 7.2e-9 -> 2.4e-10.  (The calm run at rtol 1e-9 used to take thousands of
+    Newton failures from 3 s on: the sparse Jacobian's increment floor removed them, and it
+    now takes 0.7 s.)"""
+    for case in (cases.crane_operation(t_end=60.0), cases.crane_operation(hs=2.5, t_end=20.0)):
         loose, tight = run(case, 1e-6), run(case, 1e-9)
         for c in CIRCUITS:
             pump = f"{c}_pump"

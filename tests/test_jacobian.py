@@ -100,3 +100,17 @@ def test_sparse_and_dense_newton_matrices_give_the_same_solution():
 def test_a_bad_jacobian_choice_is_refused():
     with pytest.raises(ValueError, match="solver.jacobian = 'lu' is unknown: allowed 'auto', 'dense', 'sparse'"):
         Simulator(cases.single_cylinder().with_params({"solver.jacobian": "lu"}))
+
+
+@needs_klu
+def test_the_sparse_quotients_stay_accurate_at_tight_tolerances():
+    """The increments have a floor of sqrt(eps) times each state's typical magnitude.  Without
+    it, at rtol 1e-9 a relief disc resting on its seat (velocity ~0 against forces of 1e5 N)
+    got increments of ~1e-15 m/s, its Jacobian column was rounding noise, and the calm crane
+    operation failed Newton's iteration on every other step from 3.4 s on (11662 failures in
+    4.5 s; CVODE's dense quotients, which have no floor, still do: 36705 in 6 s).  Measured
+    with the floor: 6 failures in 6 s."""
+    case = cases.crane_operation(t_end=6.0).with_params({"solver.rtol": 1e-9, "solver.jacobian": "sparse"})
+    r = Simulator(case).run(dt_out=0.1)
+    assert r.stats["nonlin_fails"] < 100
+    assert r.stats["steps"] < 20000
