@@ -41,6 +41,8 @@ typedef struct {
     int         quad;      /* states only: 1 = bookkeeping integral that no
                               derivative depends on (a quadrature, kept out of
                               the Newton system)                             */
+    int         slow;      /* states only: 1 = slow time scale (the vessel's
+                              pose, the DP), the multirate method's slow part */
 } osom_var_spec;
 
 /* Fluid properties shared by all nodes of a simulator. */

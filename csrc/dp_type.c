@@ -43,12 +43,15 @@ static const osom_param_spec dp_params[] = {
     {"e_set", "m", 0.0, -1e7, 1e7, 0, 1, "setpoint east"},
     {"psi_set", "rad", 0.0, -1e3, 1e3, 0, 1, "setpoint heading"},
 };
+/* all slow (reference model, integrals, thrust lags of seconds): the
+ * multirate method's slow part, with the vessel */
 static const osom_var_spec dp_states[] = {
-    {"n_d", "m", 1.0}, {"e_d", "m", 1.0}, {"psi_d", "rad", 1e-2},
-    {"n_d_dot", "m/s", 1e-2}, {"e_d_dot", "m/s", 1e-2}, {"psi_d_dot", "rad/s", 1e-3},
-    {"n_d_ddot", "m/s^2", 1e-3}, {"e_d_ddot", "m/s^2", 1e-3}, {"psi_d_ddot", "rad/s^2", 1e-4},
-    {"z_x", "m s", 1.0}, {"z_y", "m s", 1.0}, {"z_psi", "rad s", 1e-2},
-    {"f1x", "N", 1e3}, {"f1y", "N", 1e3}, {"f2x", "N", 1e3}, {"f2y", "N", 1e3}, {"f3y", "N", 1e3},
+    {"n_d", "m", 1.0, 0, 1}, {"e_d", "m", 1.0, 0, 1}, {"psi_d", "rad", 1e-2, 0, 1},
+    {"n_d_dot", "m/s", 1e-2, 0, 1}, {"e_d_dot", "m/s", 1e-2, 0, 1}, {"psi_d_dot", "rad/s", 1e-3, 0, 1},
+    {"n_d_ddot", "m/s^2", 1e-3, 0, 1}, {"e_d_ddot", "m/s^2", 1e-3, 0, 1}, {"psi_d_ddot", "rad/s^2", 1e-4, 0, 1},
+    {"z_x", "m s", 1.0, 0, 1}, {"z_y", "m s", 1.0, 0, 1}, {"z_psi", "rad s", 1e-2, 0, 1},
+    {"f1x", "N", 1e3, 0, 1}, {"f1y", "N", 1e3, 0, 1}, {"f2x", "N", 1e3, 0, 1}, {"f2y", "N", 1e3, 0, 1},
+    {"f3y", "N", 1e3, 0, 1},
 };
 static const osom_var_spec dp_signals[] = {
     {"x_cmd", "N", 1e3}, {"y_cmd", "N", 1e3}, {"n_cmd", "N m", 1e3},

@@ -372,6 +372,24 @@ static PyObject *Sim_state_scale(SimObject *self, PyObject *noargs)
     return vec(self->m->state_scale, self->m->nstate);
 }
 
+/* names of the slow states (the multirate method's slow partition) */
+static PyObject *Sim_slow_states(SimObject *self, void *c)
+{
+    (void)c;
+    if (!ready(self)) return NULL;
+    PyObject *l = PyList_New(0);
+    for (int i = 0; l && i < self->m->nstate; i++) {
+        if (!osom_model_state_slow(self->m, i)) continue;
+        PyObject *s = PyUnicode_FromString(osom_model_state_name(self->m, i));
+        if (!s || PyList_Append(l, s)) { Py_XDECREF(s); Py_CLEAR(l); break; }
+        Py_DECREF(s);
+    }
+    if (!l) return NULL;
+    PyObject *t = PyList_AsTuple(l);
+    Py_DECREF(l);
+    return t;
+}
+
 /* y as a contiguous double vector of length nstate, finite */
 static PyArrayObject *state_arg(SimObject *self, PyObject *o)
 {
@@ -749,6 +767,7 @@ static PyGetSetDef Sim_getset[] = {
     {"signal_names", (getter)Sim_names, NULL, "signal names", (void *)2},
     {"signal_units", (getter)Sim_names, NULL, "signal units", (void *)3},
     {"input_names", (getter)Sim_names, NULL, "input names", (void *)4},
+    {"slow_states", (getter)Sim_slow_states, NULL, "names of the slow states (multirate: the slow part)", NULL},
     {NULL, NULL, NULL, NULL, NULL},
 };
 

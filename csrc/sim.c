@@ -65,7 +65,7 @@ void osom_model_free(osom_model *m)
     free_names(m->input_name, m->ninput);
     free_names(m->body_name, m->nbody);
     free(m->state_unit); free(m->signal_unit); free(m->state_scale);
-    free(m->state_quad); free(m->dyn_idx); free(m->quad_idx);
+    free(m->state_quad); free(m->dyn_idx); free(m->quad_idx); free(m->state_slow);
     free(m->y0); free(m->order); free(m->breaks);
     osom_sea_free(m->sea);
     free(m);
@@ -383,12 +383,13 @@ int osom_model_finalize(osom_model *m, char *err)
     m->state_quad = calloc((size_t)ns + 1, sizeof(int));
     m->dyn_idx = calloc((size_t)ns + 1, sizeof(int));
     m->quad_idx = calloc((size_t)ns + 1, sizeof(int));
+    m->state_slow = calloc((size_t)ns + 1, sizeof(int));
     m->signal_name = calloc((size_t)nsig + 1, sizeof(char *));
     m->signal_unit = calloc((size_t)nsig + 1, sizeof(char *));
     m->input_name = calloc((size_t)nu + 1, sizeof(char *));
     m->order = calloc((size_t)m->ncomp + 1, sizeof(int));
     if (!m->state_name || !m->state_unit || !m->state_scale || !m->y0 || !m->signal_name ||
-        !m->state_quad || !m->dyn_idx || !m->quad_idx ||
+        !m->state_quad || !m->dyn_idx || !m->quad_idx || !m->state_slow ||
         !m->signal_unit || !m->input_name || !m->order)
         return fail(err, "out of memory%s%s", "", "");
     int nameok = 1;
@@ -435,6 +436,7 @@ int osom_model_finalize(osom_model *m, char *err)
             m->state_unit[C->xoff + k] = T->states[k].unit;
             m->state_scale[C->xoff + k] = T->states[k].scale;
             m->state_quad[C->xoff + k] = T->states[k].quad ? 1 : 0;
+            m->state_slow[C->xoff + k] = T->states[k].slow && !T->states[k].quad;
             nameok &= m->state_name[C->xoff + k] != NULL;
         }
         for (int k = 0; k < T->nsig; k++) {
@@ -502,6 +504,7 @@ const char *osom_model_signal_unit(const osom_model *m, int i) { return m->signa
 const char *osom_model_input_name(const osom_model *m, int i) { return m->input_name[i]; }
 void osom_model_initial_state(const osom_model *m, double *y0) { memcpy(y0, m->y0, (size_t)m->nstate * sizeof(double)); }
 void osom_model_state_scale(const osom_model *m, double *s) { memcpy(s, m->state_scale, (size_t)m->nstate * sizeof(double)); }
+int osom_model_state_slow(const osom_model *m, int i) { return m->state_slow[i]; }
 
 int osom_model_find_input(const osom_model *m, const char *name)
 {

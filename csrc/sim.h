@@ -69,6 +69,9 @@ const char *osom_model_input_name(const osom_model *m, int i);
 /* initial state (nstate) and absolute tolerance scale of each state */
 void osom_model_initial_state(const osom_model *m, double *y0);
 void osom_model_state_scale(const osom_model *m, double *scale);
+/* 1 if state i is on the slow time scale (the multirate method's slow part:
+ * the vessel's pose and the DP's states, flagged `slow` in their spec), else 0 */
+int osom_model_state_slow(const osom_model *m, int i);
 /* index of a parameter value inside the model: comp.param (scalars only) */
 int osom_model_find_input(const osom_model *m, const char *name);
 

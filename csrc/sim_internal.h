@@ -44,6 +44,7 @@ struct osom_model {
     int       *state_quad;         /* 1: quadrature (bookkeeping) state      */
     int        ndyn, nquad;        /* counts of dynamic and quadrature states*/
     int       *dyn_idx, *quad_idx; /* their indices in the state vector      */
+    int       *state_slow;         /* 1: slow time scale (multirate: slow part) */
     double    *y0;                 /* initial state                          */
     int       *order;              /* components in output (level) order     */
     double    *breaks;             /* sorted times where inputs jump         */

@@ -55,9 +55,12 @@ enum { V_M, V_L, V_B, V_CB, V_CW, V_GMT, V_GML, V_RXX, V_RYY, V_RZZ, V_XG, V_YG,
     {"drift_coeff", "-", 0.5, 0, 1, 0, 1, "drift coefficient: squared reflection coefficient of the hull"}, \
     {"hydrostatics", "-", 1, 0, 1, 0, 1, "1: hydrostatic restoring (0 turns it off, for tests of the free body)"},
 
+/* eta is slow (periods of seconds: the multirate method's slow part); nu is
+ * not: through the crane vessel's shared mass matrix it follows the crane's
+ * joint accelerations (integrate_mri.c)                                     */
 #define OSOM_VESSEL_STATE_ENTRIES \
-    {"N", "m", 1.0}, {"E", "m", 1.0}, {"D", "m", 1e-1}, \
-    {"phi", "rad", 1e-2}, {"theta", "rad", 1e-2}, {"psi", "rad", 1e-2}, \
+    {"N", "m", 1.0, 0, 1}, {"E", "m", 1.0, 0, 1}, {"D", "m", 1e-1, 0, 1}, \
+    {"phi", "rad", 1e-2, 0, 1}, {"theta", "rad", 1e-2, 0, 1}, {"psi", "rad", 1e-2, 0, 1}, \
     {"u", "m/s", 1e-2}, {"v", "m/s", 1e-2}, {"w", "m/s", 1e-2}, \
     {"p", "rad/s", 1e-3}, {"q", "rad/s", 1e-3}, {"r", "rad/s", 1e-3}
 

@@ -62,6 +62,11 @@ class Simulator:
     def input_names(self) -> tuple:
         return self._core.input_names
 
+    @property
+    def slow_states(self) -> tuple:
+        """Names of the slow states: the vessel's and the DP's, the slow part of solver 'mri'."""
+        return self._core.slow_states
+
     def set_state(self, y, t: float | None = None) -> None:
         """Set the state vector (and optionally the time); restarts the solver."""
         self._core.set_state(self.t if t is None else float(t), np.asarray(y, dtype=float))
