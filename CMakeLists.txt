@@ -14,14 +14,15 @@ option(OSOM_C_TESTS "build the C unit tests" OFF)
 # also declares MPI, PETSc and hypre targets that we do not want).
 find_path(SUNDIALS_INCLUDE_DIR cvodes/cvodes.h)
 find_library(SUNDIALS_CVODES sundials_cvodes)
+find_library(SUNDIALS_ARKODE sundials_arkode)
 find_library(SUNDIALS_NVECSERIAL sundials_nvecserial)
 find_library(SUNDIALS_SUNMATDENSE sundials_sunmatrixdense)
 find_library(SUNDIALS_SUNLSDENSE sundials_sunlinsoldense)
 find_library(SUNDIALS_CORE sundials_core)   # SUNDIALS >= 7 only
-foreach(v SUNDIALS_INCLUDE_DIR SUNDIALS_CVODES SUNDIALS_NVECSERIAL SUNDIALS_SUNMATDENSE SUNDIALS_SUNLSDENSE)
+foreach(v SUNDIALS_INCLUDE_DIR SUNDIALS_CVODES SUNDIALS_ARKODE SUNDIALS_NVECSERIAL SUNDIALS_SUNMATDENSE SUNDIALS_SUNLSDENSE)
   if(NOT ${v})
     message(FATAL_ERROR
-      "\nosom needs SUNDIALS (CVODE) and could not find ${v}.\n"
+      "\nosom needs SUNDIALS (CVODES, ARKODE) and could not find ${v}.\n"
       "Install it first:  apt-get install libsundials-dev   (Debian/Ubuntu)\n"
       "                   or set CMAKE_PREFIX_PATH to a SUNDIALS 6.4+/7.x install.\n")
   endif()
@@ -36,7 +37,7 @@ if(_sun_major GREATER_EQUAL 7 AND _sun_mpi)
   set(OSOM_SUNDIALS_MPI_INCLUDES ${MPI_C_INCLUDE_DIRS})
 endif()
 message(STATUS "osom: SUNDIALS ${_sun_major}.x in ${SUNDIALS_INCLUDE_DIR}")
-set(SUNDIALS_LIBS ${SUNDIALS_CVODES} ${SUNDIALS_SUNLSDENSE} ${SUNDIALS_SUNMATDENSE} ${SUNDIALS_NVECSERIAL})
+set(SUNDIALS_LIBS ${SUNDIALS_CVODES} ${SUNDIALS_ARKODE} ${SUNDIALS_SUNLSDENSE} ${SUNDIALS_SUNMATDENSE} ${SUNDIALS_NVECSERIAL})
 if(SUNDIALS_CORE)
   list(APPEND SUNDIALS_LIBS ${SUNDIALS_CORE})
 endif()

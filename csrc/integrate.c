@@ -46,6 +46,7 @@ void osom_solver_defaults(osom_solver_opts *o)
     o->atol_scale = 1.0;
     o->h = 0.0;
     o->max_steps = 500000;
+    o->h_slow = 0.01;
 }
 
 static void cvode_free(cvode_block *b)
@@ -107,6 +108,7 @@ void osom_data_free(osom_data *d)
 {
     if (!d) return;
     cvode_free(d->solver);
+    osom_mri_free(d->mri);
     free(d->y); free(d->u); free(d->pn); free(d->qn); free(d->vn); free(d->dvn); free(d->cn);
     free(d->out); free(d->in); free(d->dx_scratch);
     free(d->k1); free(d->k2); free(d->k3); free(d->k4); free(d->ytmp); free(d->yprev); free(d->work);
@@ -133,7 +135,7 @@ double osom_data_get_input(const osom_data *d, int i) { return d->u[i]; }
 
 int osom_data_set_solver(osom_data *d, const osom_solver_opts *o, char *err)
 {
-    if (o->method < OSOM_BDF || o->method > OSOM_RK4) {
+    if (o->method < OSOM_BDF || o->method > OSOM_MRI) {
         if (err) snprintf(err, OSOM_ERRLEN, "solver method %d unknown", o->method);
         return -1;
     }
@@ -153,10 +155,17 @@ int osom_data_set_solver(osom_data *d, const osom_solver_opts *o, char *err)
         if (err) snprintf(err, OSOM_ERRLEN, "max_steps = %ld is out of range: allowed >= 1", o->max_steps);
         return -1;
     }
+    if (!(o->h_slow > 0 && isfinite(o->h_slow))) {
+        if (err) snprintf(err, OSOM_ERRLEN, "h_slow = %g is out of range: allowed (0, inf) s (the multirate slow step)",
+                          o->h_slow);
+        return -1;
+    }
     d->opts = *o;
-    if (d->solver) bank_stats(d);          /* keep the counts of the old solver */
+    if (d->solver || d->mri) bank_stats(d);   /* keep the counts of the old solver */
     cvode_free(d->solver);
     d->solver = NULL;
+    osom_mri_free(d->mri);
+    d->mri = NULL;
     d->need_init = 1;
     return 0;
 }
@@ -175,6 +184,7 @@ void osom_data_stats(const osom_data *d, long stats[5])
         if (CVodeGetNumErrTestFails(b->mem, &v) == 0) stats[3] += v;
         if (CVodeGetNumNonlinSolvConvFails(b->mem, &v) == 0) stats[4] += v;
     }
+    osom_mri_stats(d, stats);
 }
 
 /* ---- CVODE -------------------------------------------------------------- */
@@ -335,13 +345,14 @@ fail:
     return -1;
 }
 
-static double next_break(const osom_data *d, double t)
+double osom_next_break(const osom_model *m, double t)
 {
-    const osom_model *m = d->m;
     for (int i = 0; i < m->nbreak; i++)
         if (m->breaks[i] > t) return m->breaks[i];   /* reaching one sets t to it exactly */
     return INFINITY;
 }
+
+static double next_break(const osom_data *d, double t) { return osom_next_break(d->m, t); }
 
 /* integrate from d->t to tout with CVODE, restarting at breakpoints */
 static int cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
@@ -470,6 +481,7 @@ static int advance_to(osom_data *d, double t, double *t_fail, char *err)
 {
     int rc = (d->opts.method == OSOM_EULER || d->opts.method == OSOM_RK4)
                  ? fixed_advance(d, t, t_fail, err)
+             : d->opts.method == OSOM_MRI ? osom_mri_advance(d, t, t_fail, err)
                  : cvode_advance(d, t, t_fail, err);
     if (rc == 0) d->t = t;
     return rc;

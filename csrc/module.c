@@ -544,19 +544,21 @@ static PyObject *Sim_get_input(SimObject *self, PyObject *args)
 
 static PyObject *Sim_set_solver(SimObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = {"method", "rtol", "atol_scale", "h", "max_steps", NULL};
+    static char *kwlist[] = {"method", "rtol", "atol_scale", "h", "max_steps", "h_slow", NULL};
     osom_solver_opts o;
     osom_solver_defaults(&o);
     const char *method = "bdf";
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "|sdddl", kwlist, &method, &o.rtol, &o.atol_scale, &o.h, &o.max_steps))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "|sdddld", kwlist, &method, &o.rtol, &o.atol_scale, &o.h, &o.max_steps,
+                                     &o.h_slow))
         return NULL;
     if (!ready(self)) return NULL;
     if (!strcmp(method, "bdf")) o.method = OSOM_BDF;
     else if (!strcmp(method, "adams")) o.method = OSOM_ADAMS;
     else if (!strcmp(method, "euler")) o.method = OSOM_EULER;
     else if (!strcmp(method, "rk4")) o.method = OSOM_RK4;
+    else if (!strcmp(method, "mri")) o.method = OSOM_MRI;
     else {
-        PyErr_Format(PyExc_ValueError, "method = '%s' is unknown: allowed 'bdf', 'adams', 'euler', 'rk4'", method);
+        PyErr_Format(PyExc_ValueError, "method = '%s' is unknown: allowed 'bdf', 'adams', 'euler', 'rk4', 'mri'", method);
         return NULL;
     }
     char err[OSOM_ERRLEN];
@@ -752,7 +754,7 @@ static PyMethodDef Sim_methods[] = {
     {"set_input", (PyCFunction)Sim_set_input, METH_VARARGS, "set_input(name, value)"},
     {"get_input", (PyCFunction)Sim_get_input, METH_VARARGS, "get_input(name) -> value"},
     {"set_solver", (PyCFunction)(void (*)(void))Sim_set_solver, METH_VARARGS | METH_KEYWORDS,
-     "set_solver(method='bdf', rtol=1e-6, atol_scale=1, h=0, max_steps=500000)"},
+     "set_solver(method='bdf', rtol=1e-6, atol_scale=1, h=0, max_steps=500000, h_slow=0.01)"},
     {"initial_state", (PyCFunction)Sim_initial_state, METH_NOARGS, "the model's initial state"},
     {"state_scale", (PyCFunction)Sim_state_scale, METH_NOARGS, "typical magnitude of each state"},
     {"stats", (PyCFunction)Sim_stats, METH_NOARGS, "solver statistics"},

@@ -77,14 +77,18 @@ int osom_model_find_input(const osom_model *m, const char *name);
 
 /* ---- data and evaluation ----------------------------------------------- */
 
-enum { OSOM_BDF = 0, OSOM_ADAMS = 1, OSOM_EULER = 2, OSOM_RK4 = 3 };
+enum { OSOM_BDF = 0, OSOM_ADAMS = 1, OSOM_EULER = 2, OSOM_RK4 = 3, OSOM_MRI = 4 };
 
 typedef struct {
-    int    method;      /* OSOM_BDF (default), OSOM_ADAMS, OSOM_EULER, OSOM_RK4 */
-    double rtol;        /* relative tolerance (CVODE)                            */
+    int    method;      /* OSOM_BDF (default), OSOM_ADAMS, OSOM_EULER, OSOM_RK4,
+                           OSOM_MRI (ARKODE MRIStep multirate)                   */
+    double rtol;        /* relative tolerance (CVODE; MRI's inner stepper)       */
     double atol_scale;  /* absolute tolerance = rtol * atol_scale * state scale  */
-    double h;           /* fixed step (Euler, RK4); max step for CVODE if > 0    */
-    long   max_steps;   /* CVODE internal steps between outputs                  */
+    double h;           /* fixed step (Euler, RK4); max (inner) step for CVODE
+                           and MRI if > 0                                        */
+    long   max_steps;   /* CVODE internal steps between outputs (MRI: slow steps
+                           per output, inner steps per slow stage)               */
+    double h_slow;      /* MRI: the fixed slow step (s), > 0                     */
 } osom_solver_opts;
 
 void osom_solver_defaults(osom_solver_opts *o);

@@ -73,8 +73,22 @@ struct osom_data {
     /* solver */
     osom_solver_opts opts;
     void    *solver;               /* integrate.c's CVODE block              */
+    void    *mri;                  /* integrate_mri.c's MRIStep block        */
     int      need_init;            /* restart the solver before next step    */
     long     stats[5];
 };
+
+/* the first breakpoint after t (INFINITY: none) (integrate.c) */
+double osom_next_break(const osom_model *m, double t);
+
+/* the multirate method (integrate_mri.c): ARKODE MRIStep, the slow states
+ * (the vessel's pose, the DP) explicit at the fixed step opts.h_slow,
+ * everything else in an adaptive implicit inner ARKStep.  advance
+ * integrates from d->t to tout (dense output; restarts at the model's
+ * breakpoints); 0, or -1 with err and *t_fail, d->t and d->y the last good
+ * time and state.                                                           */
+int  osom_mri_advance(osom_data *d, double tout, double *t_fail, char *err);
+void osom_mri_free(void *block);
+void osom_mri_stats(const osom_data *d, long stats[5]);   /* adds its counts */
 
 #endif

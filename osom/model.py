@@ -69,20 +69,24 @@ class Fluid:
 
 @dataclass
 class SolverSettings:
-    """Integrator: 'bdf' (CVODE, default), 'adams', or fixed-step 'euler' / 'rk4' with step h."""
+    """Integrator: 'bdf' (CVODE, default), 'adams', fixed-step 'euler' / 'rk4' with step h,
+    or 'mri' (ARKODE MRIStep multirate: the vessel's pose and the DP's states at the fixed
+    slow step h_slow, everything else in an adaptive implicit inner stepper at rtol)."""
 
     method: str = "bdf"
     rtol: float = 1e-6
     atol_scale: float = 1.0
-    h: float = 0.0              # fixed step (euler/rk4) or max step (CVODE) if > 0
+    h: float = 0.0              # fixed step (euler/rk4) or max (inner) step (CVODE, mri) if > 0
     max_steps: int = 500000
+    h_slow: float = 0.01        # s, the slow step of 'mri'
 
     def apply(self, core) -> None:
         """Set these options on an osom._core.Simulator (raises ValueError when out of range)."""
         ms = self.max_steps
         if isinstance(ms, bool) or not float(ms).is_integer():
             raise ValueError(f"solver.max_steps = {ms!r} is not a whole number: allowed 1, 2, ...")
-        core.set_solver(str(self.method), float(self.rtol), float(self.atol_scale), float(self.h), int(ms))
+        core.set_solver(str(self.method), float(self.rtol), float(self.atol_scale), float(self.h), int(ms),
+                        h_slow=_num("solver.h_slow", self.h_slow))
 
 
 _CASE_KEYS = ("t_end", "dt_out")
