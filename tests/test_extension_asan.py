@@ -231,7 +231,7 @@ def test_set_solver_arguments():
         sim._core.set_solver("bdf", 1e-6, 1.0, float("inf"))
     with pytest.raises(ValueError, match="max_steps"):
         sim._core.set_solver("bdf", 1e-6, 1.0, 0.0, 0)
-    for method, h in (("bdf", 0.0), ("adams", 0.0), ("rk4", 2e-6), ("euler", 1e-6), ("bdf", 1e-4)):
+    for method, h in (("bdf", 0.0), ("adams", 0.0), ("rk4", 2e-6), ("euler", 1e-6), ("bdf", 1e-4), ("mri", 0.0)):
         sim._core.set_solver(method, 1e-6, 1.0, h, 100000)
         res = sim.run(sim.t + 2e-4, 1e-4)
         assert len(res) == 3 and np.all(np.isfinite(res.data))
@@ -291,6 +291,37 @@ def test_forced_failure_many_times():
         assert len(e.value.results) >= 1
     with pytest.raises(osom.SolverError):
         Simulator(bad).step(0.1)
+
+
+def test_multirate_solver_lifecycle(case):
+    """ARKODE MRIStep: made, reset (set_state, breakpoints), replaced by CVODE and made
+    again, out of range, and forced to fail (the simulator then sits at the last completed
+    slow step, no later than the failure)."""
+    sim = Simulator(case)
+    with pytest.raises(ValueError, match="h_slow"):
+        sim._core.set_solver("mri", 1e-6, 1.0, 0.0, 1000, 0.0)
+    with pytest.raises(ValueError, match="h_slow"):
+        sim._core.set_solver("mri", h_slow=float("nan"))
+    sim._core.set_solver("mri", 1e-6, 1.0, 0.0, 500000, 0.005)
+    res = sim.run(0.02, 0.01)
+    assert len(res) == 3 and np.all(np.isfinite(res.data))
+    steps = sim.stats()["steps"]
+    sim.set_state(sim.state)                               # a restart: MRIStepReset
+    res = sim.run(0.04, 0.01)
+    assert np.all(np.isfinite(res.data)) and sim.stats()["steps"] > steps
+    sim._core.set_solver("bdf")
+    sim.run(0.05, 0.01)
+    sim._core.set_solver("mri")
+    res = sim.run(0.06, 0.01)
+    assert np.all(np.isfinite(res.data))
+    bad = Simulator(case.with_params({"solver.method": "mri", "solver.max_steps": 3}))
+    with pytest.raises(osom.SolverError, match="MRIStep failed") as e:
+        bad.run(0.5, 0.01)
+    assert 0.0 <= bad.t <= e.value.t < 0.5 and np.all(np.isfinite(bad.state))
+    assert len(e.value.results) >= 1 and np.all(np.isfinite(e.value.results.data))
+    bad._core.set_solver("mri", 1e-6, 1.0, 0.0, 500000, 0.01)
+    res = bad.run(bad.t + 0.02, 0.01)
+    assert np.all(np.isfinite(res.data))
 
 
 def test_fixed_step_divergence_is_a_solver_error():
