@@ -4,8 +4,10 @@
     python3 benchmarks/bench_operation.py [--quick]
 
 Real-time factor (simulated s / wall s, best of N) of the 60 s crane operation in calm water
-and in waves (Hs 2.5 m, Tp 8 s) with CVODE BDF (the default), and the thesis's fixed-step
-Euler at 0.0004 s as the baseline of the same run (stopped at its first non-finite state).
+and in waves (Hs 2.5 m, Tp 8 s) with CVODE BDF (the default), ARKODE MRIStep multirate
+(solver.method "mri", slow steps h_slow 10 ms and 20 ms; with the largest deviation of its
+joint angles and pressures from the BDF run), and the thesis's fixed-step Euler at 0.0004 s
+as the baseline of the same run (stopped at its first non-finite state).
 Writes benchmarks/results_operation.json.  No timed assertions.
 """
 from __future__ import annotations
@@ -26,8 +28,26 @@ for _p in (ROOT, HERE):
     if _p not in sys.path:
         sys.path.append(_p)
 
+import numpy as np  # noqa: E402
+
 import osom  # noqa: E402
 from bench_hydraulics import machine_info, pin_one_core  # noqa: E402
+
+JOINTS = [f"vessel.q{j}" for j in (1, 2, 3)]
+PRESSURES = [f"{n}.p" for n in ("hp_supply", "boom_a", "jib_a", "lp_supply", "slew_a")]
+
+
+def timed(case, repeat):
+    """(best wall s, its stats, the results) of `repeat` runs of case"""
+    best, st, res = None, None, None
+    for _ in range(repeat):
+        sim = osom.Simulator(case)
+        t0 = time.perf_counter()
+        res = sim.run(dt_out=0.1)
+        w = time.perf_counter() - t0
+        if best is None or w < best:
+            best, st = w, res.stats
+    return best, st, res
 
 
 def main():
@@ -39,17 +59,19 @@ def main():
     out = {"machine": machine_info(), "cpu": cpu, "rows": []}
     for label, case in (("calm water", osom.cases.crane_operation(t_end=60.0)),
                         ("waves Hs 2.5 m, Tp 8 s", osom.cases.crane_operation(hs=2.5, t_end=60.0))):
-        best, st = None, None
-        for _ in range(repeat):
-            sim = osom.Simulator(case)
-            t0 = time.perf_counter()
-            res = sim.run(dt_out=0.1)
-            w = time.perf_counter() - t0
-            if best is None or w < best:
-                best, st = w, res.stats
+        best, st, bdf = timed(case, repeat)
         row = dict(case=label, method="bdf", t_end=60.0, wall=best, rtf=60.0 / best, stats=st)
         out["rows"].append(row)
         print(f"{label:26s} BDF      RTF {row['rtf']:8.1f}  steps {st['steps']}")
+        for h_slow in (0.01, 0.02):
+            best, st, mri = timed(case.with_params({"solver.method": "mri", "solver.h_slow": h_slow}), repeat)
+            dq = max(float(np.abs(mri[k] - bdf[k]).max()) for k in JOINTS)
+            dp = max(float(np.abs(mri[k] - bdf[k]).max()) for k in PRESSURES)
+            row = dict(case=label, method=f"mri h_slow {h_slow}", t_end=60.0, wall=best, rtf=60.0 / best, stats=st,
+                       max_dq_vs_bdf=dq, max_dp_vs_bdf=dp)
+            out["rows"].append(row)
+            print(f"{label:26s} MRI {h_slow * 1e3:2.0f} ms RTF {row['rtf']:8.1f}  steps {st['steps']}  "
+                  f"rhs {st['rhs_evals']}  vs BDF: {dq:.1e} rad, {dp / 1e5:.1e} bar")
         # the thesis's explicit Euler at 4e-4 s, over a short window
         e = case.with_params({"solver.method": "euler", "solver.h": 4e-4})
         sim = osom.Simulator(e)
