@@ -398,6 +398,24 @@ static PyObject *Sim_jacobian_pattern(SimObject *self, PyObject *noargs)
     return r;
 }
 
+/* names of the slow states (the multirate method's slow partition) */
+static PyObject *Sim_slow_states(SimObject *self, void *c)
+{
+    (void)c;
+    if (!ready(self)) return NULL;
+    PyObject *l = PyList_New(0);
+    for (int i = 0; l && i < self->m->nstate; i++) {
+        if (!osom_model_state_slow(self->m, i)) continue;
+        PyObject *s = PyUnicode_FromString(osom_model_state_name(self->m, i));
+        if (!s || PyList_Append(l, s)) { Py_XDECREF(s); Py_CLEAR(l); break; }
+        Py_DECREF(s);
+    }
+    if (!l) return NULL;
+    PyObject *t = PyList_AsTuple(l);
+    Py_DECREF(l);
+    return t;
+}
+
 /* y as a contiguous double vector of length nstate, finite */
 static PyArrayObject *state_arg(SimObject *self, PyObject *o)
 {
@@ -552,12 +570,12 @@ static PyObject *Sim_get_input(SimObject *self, PyObject *args)
 
 static PyObject *Sim_set_solver(SimObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = {"method", "rtol", "atol_scale", "h", "max_steps", "jacobian", NULL};
+    static char *kwlist[] = {"method", "rtol", "atol_scale", "h", "max_steps", "jacobian", "h_slow", NULL};
     osom_solver_opts o;
     osom_solver_defaults(&o);
     const char *method = "bdf", *jac = "auto";
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "|sdddls", kwlist, &method, &o.rtol, &o.atol_scale, &o.h,
-                                     &o.max_steps, &jac))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "|sdddlsd", kwlist, &method, &o.rtol, &o.atol_scale, &o.h,
+                                     &o.max_steps, &jac, &o.h_slow))
         return NULL;
     if (!strcmp(jac, "auto")) o.jacobian = OSOM_JAC_AUTO;
     else if (!strcmp(jac, "dense")) o.jacobian = OSOM_JAC_DENSE;
@@ -571,8 +589,9 @@ static PyObject *Sim_set_solver(SimObject *self, PyObject *args, PyObject *kw)
     else if (!strcmp(method, "adams")) o.method = OSOM_ADAMS;
     else if (!strcmp(method, "euler")) o.method = OSOM_EULER;
     else if (!strcmp(method, "rk4")) o.method = OSOM_RK4;
+    else if (!strcmp(method, "mri")) o.method = OSOM_MRI;
     else {
-        PyErr_Format(PyExc_ValueError, "method = '%s' is unknown: allowed 'bdf', 'adams', 'euler', 'rk4'", method);
+        PyErr_Format(PyExc_ValueError, "method = '%s' is unknown: allowed 'bdf', 'adams', 'euler', 'rk4', 'mri'", method);
         return NULL;
     }
     char err[OSOM_ERRLEN];
@@ -768,7 +787,7 @@ static PyMethodDef Sim_methods[] = {
     {"set_input", (PyCFunction)Sim_set_input, METH_VARARGS, "set_input(name, value)"},
     {"get_input", (PyCFunction)Sim_get_input, METH_VARARGS, "get_input(name) -> value"},
     {"set_solver", (PyCFunction)(void (*)(void))Sim_set_solver, METH_VARARGS | METH_KEYWORDS,
-     "set_solver(method='bdf', rtol=1e-6, atol_scale=1, h=0, max_steps=500000)"},
+     "set_solver(method='bdf', rtol=1e-6, atol_scale=1, h=0, max_steps=500000, h_slow=0.01)"},
     {"initial_state", (PyCFunction)Sim_initial_state, METH_NOARGS, "the model's initial state"},
     {"state_scale", (PyCFunction)Sim_state_scale, METH_NOARGS, "typical magnitude of each state"},
     {"stats", (PyCFunction)Sim_stats, METH_NOARGS, "solver statistics"},
@@ -785,6 +804,7 @@ static PyGetSetDef Sim_getset[] = {
     {"signal_names", (getter)Sim_names, NULL, "signal names", (void *)2},
     {"signal_units", (getter)Sim_names, NULL, "signal units", (void *)3},
     {"input_names", (getter)Sim_names, NULL, "input names", (void *)4},
+    {"slow_states", (getter)Sim_slow_states, NULL, "names of the slow states (multirate: the slow part)", NULL},
     {NULL, NULL, NULL, NULL, NULL},
 };
 

@@ -69,12 +69,15 @@ const char *osom_model_input_name(const osom_model *m, int i);
 /* initial state (nstate) and absolute tolerance scale of each state */
 void osom_model_initial_state(const osom_model *m, double *y0);
 void osom_model_state_scale(const osom_model *m, double *scale);
+/* 1 if state i is on the slow time scale (the multirate method's slow part:
+ * the vessel's pose and the DP's states, flagged `slow` in their spec), else 0 */
+int osom_model_state_slow(const osom_model *m, int i);
 /* index of a parameter value inside the model: comp.param (scalars only) */
 int osom_model_find_input(const osom_model *m, const char *name);
 
 /* ---- data and evaluation ----------------------------------------------- */
 
-enum { OSOM_BDF = 0, OSOM_ADAMS = 1, OSOM_EULER = 2, OSOM_RK4 = 3 };
+enum { OSOM_BDF = 0, OSOM_ADAMS = 1, OSOM_EULER = 2, OSOM_RK4 = 3, OSOM_MRI = 4 };
 /* Newton matrix of CVODE: chosen by size, dense LU with CVODE's own difference
  * quotients, or sparse (KLU) with coloured difference quotients over the
  * model's structural pattern */
@@ -82,11 +85,15 @@ enum { OSOM_JAC_AUTO = 0, OSOM_JAC_DENSE = 1, OSOM_JAC_SPARSE = 2 };
 int osom_have_sparse(void);      /* 1 when built with SUNDIALS' KLU solver */
 
 typedef struct {
-    int    method;      /* OSOM_BDF (default), OSOM_ADAMS, OSOM_EULER, OSOM_RK4 */
-    double rtol;        /* relative tolerance (CVODE)                            */
+    int    method;      /* OSOM_BDF (default), OSOM_ADAMS, OSOM_EULER, OSOM_RK4,
+                           OSOM_MRI (ARKODE MRIStep multirate)                   */
+    double rtol;        /* relative tolerance (CVODE; MRI's inner stepper)       */
     double atol_scale;  /* absolute tolerance = rtol * atol_scale * state scale  */
-    double h;           /* fixed step (Euler, RK4); max step for CVODE if > 0    */
-    long   max_steps;   /* CVODE internal steps between outputs                  */
+    double h;           /* fixed step (Euler, RK4); max (inner) step for CVODE
+                           and MRI if > 0                                        */
+    long   max_steps;   /* CVODE internal steps between outputs (MRI: slow steps
+                           per output, inner steps per slow stage)               */
+    double h_slow;      /* MRI: the fixed slow step (s), > 0                     */
     int    jacobian;    /* OSOM_JAC_AUTO (default), OSOM_JAC_DENSE, OSOM_JAC_SPARSE */
 } osom_solver_opts;
 

@@ -45,6 +45,7 @@ struct osom_model {
     int       *state_quad;         /* 1: quadrature (bookkeeping) state      */
     int        ndyn, nquad;        /* counts of dynamic and quadrature states*/
     int       *dyn_idx, *quad_idx; /* their indices in the state vector      */
+    int       *state_slow;         /* 1: slow time scale (multirate: slow part) */
     double    *y0;                 /* initial state                          */
     int       *order;              /* components in output (level) order     */
     double    *breaks;             /* sorted times where inputs jump         */
@@ -81,6 +82,7 @@ struct osom_data {
     /* solver */
     osom_solver_opts opts;
     void    *solver;               /* integrate.c's CVODE block              */
+    void    *mri;                  /* integrate_mri.c's MRIStep block        */
     int      need_init;            /* restart the solver before next step    */
     long     stats[5];
 };
@@ -89,5 +91,18 @@ struct osom_data {
  * osom_rhs; the evals of quad_free components are skipped (their entries of
  * dy are left as they were).                                               */
 void osom_rhs_quad(osom_data *d, double t, const double *y, double *dy);
+
+/* the first breakpoint after t (INFINITY: none) (integrate.c) */
+double osom_next_break(const osom_model *m, double t);
+
+/* the multirate method (integrate_mri.c): ARKODE MRIStep, the slow states
+ * (the vessel's pose, the DP) explicit at the fixed step opts.h_slow,
+ * everything else in an adaptive implicit inner ARKStep.  advance
+ * integrates from d->t to tout (dense output; restarts at the model's
+ * breakpoints); 0, or -1 with err and *t_fail, d->t and d->y the last good
+ * time and state.                                                           */
+int  osom_mri_advance(osom_data *d, double tout, double *t_fail, char *err);
+void osom_mri_free(void *block);
+void osom_mri_stats(const osom_data *d, long stats[5]);   /* adds its counts */
 
 #endif
