@@ -121,8 +121,8 @@ def test_energy_is_conserved_in_each_circuit_of_the_crane_operation(calm):
     valve 1.081e5; accumulator -2.20e4; motor friction 9.96e3; pump leakage 195; motor
     leakage 37; nodes below 1.2 J; relief 0.
 
-    Residual, with the sparse Newton matrix the case uses: -1.8 J (4.4e-8 of the pump's
-    work) and -0.18 J (9.9e-8); over 20 s in Hs 2.5 m, 1.1e-7 and 7.2e-9 (with the dense
+    Residual, with the sparse Newton matrix the case uses: -0.41 J (9.9e-9 of the pump's
+    work) and -0.025 J (1.3e-8); over 20 s in Hs 2.5 m, 5.4e-8 and 1.1e-7 (with the dense
     one they were 1.5e-8 and 2.8e-10; the Newton iterates differ, the rtol is the same).
     The tolerance of 2e-7 is 2x the worst of them and a fifth of the rtol; the terms below
     it are the relief valves (0) and two low-pressure nodes (0.12 and 0.14 J)."""
@@ -183,8 +183,8 @@ def test_the_residual_is_solver_error_and_falls_with_rtol():
     """'To solver tolerance': from rtol 1e-6 to 1e-9 the residual falls by more than 30x and
     stays below 1e-9 of the pump's work.  Calm water over the whole 60 s operation, and Hs
     2.5 m over 20 s (boom lift and the start of the slew in waves).  Measured, high- and
-    low-pressure circuit: calm 4.4e-8 -> 2.4e-11 and 9.9e-8 -> 5.8e-12; waves 1.1e-7 ->
-    6.0e-11 and 7.2e-9 -> 2.4e-10.  (The calm run at rtol 1e-9 used to take thousands of
+    low-pressure circuit: calm 9.9e-9 -> 5.7e-12 and 1.3e-8 -> 1.7e-11; waves 5.4e-8 ->
+    9.1e-11 and 1.1e-7 -> 1.9e-10.  (The calm run at rtol 1e-9 used to take thousands of
     Newton failures from 3 s on: the sparse Jacobian's increment floor removed them, and it
     now takes 0.7 s.)"""
     for case in (cases.crane_operation(t_end=60.0), cases.crane_operation(hs=2.5, t_end=20.0)):

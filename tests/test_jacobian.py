@@ -109,7 +109,7 @@ def test_the_sparse_quotients_stay_accurate_at_tight_tolerances():
     got increments of ~1e-15 m/s, its Jacobian column was rounding noise, and the calm crane
     operation failed Newton's iteration on every other step from 3.4 s on (11662 failures in
     4.5 s; CVODE's dense quotients, which have no floor, still do: 36705 in 6 s).  Measured
-    with the floor: 6 failures in 6 s."""
+    with the floor: 15 failures in 6 s."""
     case = cases.crane_operation(t_end=6.0).with_params({"solver.rtol": 1e-9, "solver.jacobian": "sparse"})
     r = Simulator(case).run(dt_out=0.1)
     assert r.stats["nonlin_fails"] < 100
