@@ -303,7 +303,8 @@ static void cv_silent(int code, const char *mod, const char *fn, char *msg, void
 
 #ifdef OSOM_HAVE_KLU
 /* Difference-quotient increments of the sparse Jacobian: CVODE's rule
- * (cvLsDenseDQJac), max(sqrt(eps) |y_j|, min_inc / w_j), with a floor of
+ * (cvLsDenseDQJac), max(sqrt(eps) |y_j|, min_inc / w_j) (with h from
+ * CVodeGetCurrentStep, the step to be attempted), and a floor of
  * sqrt(eps) times the state's typical magnitude.  Without it a state resting
  * near zero gets an increment far below what its equation's rounding
  * resolves: at rtol 1e-9 the relief disc on its seat (v ~ 0, forces ~ 1e5 N)
@@ -470,9 +471,15 @@ static int cvode_start(osom_data *d, char *err)
     return 0;
 oom:
     if (err) snprintf(err, OSOM_ERRLEN, "out of memory creating the CVODES solver");
-    return -1;
+    goto drop;
 fail:
     if (err) snprintf(err, OSOM_ERRLEN, "could not set up CVODES");
+drop:
+    /* a half-built solver is not reused: the next start builds a new one
+     * (its counts were banked before a restart, a new one has none) */
+    cvode_free(d->solver);
+    d->solver = NULL;
+    d->need_init = 1;
     return -1;
 }
 

@@ -787,7 +787,7 @@ static PyMethodDef Sim_methods[] = {
     {"set_input", (PyCFunction)Sim_set_input, METH_VARARGS, "set_input(name, value)"},
     {"get_input", (PyCFunction)Sim_get_input, METH_VARARGS, "get_input(name) -> value"},
     {"set_solver", (PyCFunction)(void (*)(void))Sim_set_solver, METH_VARARGS | METH_KEYWORDS,
-     "set_solver(method='bdf', rtol=1e-6, atol_scale=1, h=0, max_steps=500000, h_slow=0.01)"},
+     "set_solver(method='bdf', rtol=1e-6, atol_scale=1, h=0, max_steps=500000, h_slow=0.01, jacobian='auto')"},
     {"initial_state", (PyCFunction)Sim_initial_state, METH_NOARGS, "the model's initial state"},
     {"state_scale", (PyCFunction)Sim_state_scale, METH_NOARGS, "typical magnitude of each state"},
     {"stats", (PyCFunction)Sim_stats, METH_NOARGS, "solver statistics"},
