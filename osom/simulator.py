@@ -104,6 +104,24 @@ class Simulator:
     def stats(self) -> dict:
         return self._core.stats()
 
+    def jacobian_pattern(self) -> dict:
+        """The structural Jacobian pattern behind the sparse Newton matrix (``solver.jacobian``).
+
+        Returns ``states`` (names of the dynamic states, the bookkeeping integrals left out),
+        ``pattern`` (a boolean matrix: ``pattern[i, j]`` when the derivative of state i may
+        depend on state j), ``color`` (each column's colour: columns of one colour share no
+        row, and one right-hand side evaluates them together) and ``ncolor``."""
+        p = self._core.jacobian_pattern()
+        idx = np.asarray(p["states"])
+        n = idx.size
+        pattern = np.zeros((n, n), dtype=bool)
+        colptr, rowind = np.asarray(p["colptr"]), np.asarray(p["rowind"])
+        for j in range(n):
+            pattern[rowind[colptr[j]:colptr[j + 1]], j] = True
+        names = self.state_names
+        return {"states": tuple(names[i] for i in idx), "pattern": pattern,
+                "color": np.asarray(p["color"]), "ncolor": int(p["ncolor"])}
+
     # -- integration ----------------------------------------------------------------
     def run(self, t_end: float | None = None, dt_out: float | None = None, *, vtf=None, vtk=None,
             fps: float = 50.0, vtf_method: str = "transformations", carpet=None, stl=None,

@@ -75,6 +75,11 @@ def test_the_pattern_is_sparse_where_it_should_be():
     assert S.sum() < 0.35 * S.size
     q1dd = dyn.index(sim.state_names.index("vessel.q1_dot"))
     assert S[q1dd].sum() <= 45
+    # the public form: names, the same matrix, no bookkeeping integral among the states
+    pub = sim.jacobian_pattern()
+    assert pub["states"] == tuple(sim.state_names[i] for i in dyn)
+    assert np.array_equal(pub["pattern"], S) and pub["ncolor"] == ncolor
+    assert "hp_pump.volume" not in pub["states"] and "vessel.q1_dot" in pub["states"]
 
 
 @needs_klu
