@@ -50,8 +50,6 @@ typedef struct {
 } cvode_block;
 
 static void bank_stats(osom_data *d);
-static int finite_vec(const double *v, int n);
-
 void osom_solver_defaults(osom_solver_opts *o)
 {
     o->method = OSOM_BDF;
@@ -294,6 +292,18 @@ static void from_solver(osom_data *d, cvode_block *b)
     }
 }
 
+/* difference-quotient increments, SUNDIALS' rule (cvLsDenseDQJac) with an
+ * optional floor typ (sim_internal.h) */
+double osom_dq_min_inc(double h, int n, double fnorm)
+{
+    return fnorm != 0.0 ? 1000.0 * fabs(h) * DBL_EPSILON * n * fnorm : 1.0;
+}
+
+double osom_dq_inc(double yj, double typ, double min_inc, double w)
+{
+    return fmax(sqrt(DBL_EPSILON) * fmax(fabs(yj), typ), min_inc / w);
+}
+
 #if SUNDIALS_VERSION_MAJOR < 7
 static void cv_silent(int code, const char *mod, const char *fn, char *msg, void *ud)
 {
@@ -317,15 +327,8 @@ static int dq_prepare(osom_data *d, N_Vector fy, N_Vector w, double *min_inc)
     if (CVodeGetErrWeights(b->mem, w) != CV_SUCCESS) return -1;
     sunrealtype h = 0;
     CVodeGetCurrentStep(b->mem, &h);
-    double fnorm = N_VWrmsNorm(fy, w);
-    *min_inc = fnorm != 0.0 ? 1000.0 * fabs(h) * DBL_EPSILON * d->m->ndyn * fnorm : 1.0;
+    *min_inc = osom_dq_min_inc(h, d->m->ndyn, N_VWrmsNorm(fy, w));
     return 0;
-}
-
-static double dq_inc(const osom_model *m, int j, double yj, double min_inc, double w)
-{
-    double srur = sqrt(DBL_EPSILON);
-    return fmax(srur * fmax(fabs(yj), m->state_scale[m->dyn_idx[j]]), min_inc / w);
 }
 
 /* The Jacobian over the model's structural pattern, one right-hand side per
@@ -353,7 +356,7 @@ static int cv_jac_sparse(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, vo
         for (int a = 0; a < nc; a++) {
             int j = cols[a];
             double yj = yv[j];
-            yv[j] = yj + dq_inc(m, j, yj, min_inc, ew[j]);
+            yv[j] = yj + osom_dq_inc(yj, m->state_scale[m->dyn_idx[j]], min_inc, ew[j]);
             b->inc[j] = yv[j] - yj;                     /* the increment actually made */
             b->inc[n + j] = yj;
         }
@@ -516,7 +519,7 @@ static int cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
         if (flag < 0) {
             /* CVODES returns its last good state at tret: keep time and state together */
             if (b->yq) { sunrealtype tq; CVodeGetQuad(b->mem, &tq, b->yq); }
-            if (finite_vec(N_VGetArrayPointer(b->y), d->m->ndyn)) from_solver(d, b);
+            if (osom_finite(N_VGetArrayPointer(b->y), d->m->ndyn)) from_solver(d, b);
             else tret = d->t;
             *t_fail = tret;
             d->t = tret;
@@ -538,7 +541,7 @@ static int cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
 
 /* ---- fixed-step explicit methods ---------------------------------------- */
 
-static int finite_vec(const double *v, int n)
+int osom_finite(const double *v, int n)
 {
     for (int i = 0; i < n; i++) if (!isfinite(v[i])) return 0;
     return 1;
@@ -572,7 +575,7 @@ static int fixed_advance(osom_data *d, double tout, double *t_fail, char *err)
         d->stats[0] += 1;
         d->stats[1] += 1;
         d->t = (h == tb - t) ? tb : t + h;
-        if (!finite_vec(y, n)) {
+        if (!osom_finite(y, n)) {
             /* keep the last finite state and its time; report where it diverged */
             memcpy(y, d->yprev, (size_t)n * sizeof(double));
             *t_fail = d->t;

@@ -69,12 +69,6 @@ typedef struct {
     long            nrhs, njac;  /* own counters                             */
 } mri_block;
 
-static int finite_vec(const double *v, int n)
-{
-    for (int i = 0; i < n; i++) if (!isfinite(v[i])) return 0;
-    return 1;
-}
-
 /* ---- right-hand sides ---------------------------------------------------- */
 
 /* the whole model's derivative at (t, y), reused while (t, y) does not change:
@@ -133,21 +127,20 @@ static int jac_fast(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *u
     for (int i = 0; i < n; i++)
         if (!m->state_slow[i]) fnorm += (b->fbase[i] * ew[i]) * (b->fbase[i] * ew[i]);
     fnorm = sqrt(fnorm / n);
-    double srur = sqrt(SUN_UNIT_ROUNDOFF);
-    double minInc = fnorm != 0.0 ? 1000.0 * fabs(h) * SUN_UNIT_ROUNDOFF * n * fnorm : 1.0;
+    double minInc = osom_dq_min_inc(h, n, fnorm);
     SUNMatZero(J);
     memcpy(yp, yv, (size_t)n * sizeof(double));
     for (int k = 0; k < b->ncols; k++) {
         int j = b->cols[k];
         double yj = yv[j];
-        double inc = fmax(srur * fabs(yj), minInc / ew[j]);
+        double inc = osom_dq_inc(yj, 0.0, minInc, ew[j]);       /* no floor */
         yp[j] = yj + inc;
         inc = yp[j] - yj;
         const double *f1 = full_rhs(d, b, t, yp);
         double *col = SUNDenseMatrix_Column(J, j);
         for (int i = 0; i < n; i++) col[i] = m->state_slow[i] ? 0.0 : (f1[i] - b->fbase[i]) / inc;
         yp[j] = yj;
-        if (!finite_vec(col, n)) { b->rhs_fail = 1; return 1; }
+        if (!osom_finite(col, n)) { b->rhs_fail = 1; return 1; }
     }
     b->njac++;
     return 0;

@@ -92,6 +92,14 @@ struct osom_data {
  * dy are left as they were).                                               */
 void osom_rhs_quad(osom_data *d, double t, const double *y, double *dy);
 
+/* integrate.c, shared with integrate_mri.c: all n values finite; the
+ * difference-quotient increments of SUNDIALS' dense DQ Jacobians, the
+ * smallest 1000 |h| eps n ||f||_wrms (1 when f = 0) and a column's
+ * max(sqrt(eps) max(|y_j|, typ), min_inc / w_j), typ a floor (0: none) */
+int    osom_finite(const double *v, int n);
+double osom_dq_min_inc(double h, int n, double fnorm);
+double osom_dq_inc(double yj, double typ, double min_inc, double w);
+
 /* the first breakpoint after t (INFINITY: none) (integrate.c) */
 double osom_next_break(const osom_model *m, double t);
 
