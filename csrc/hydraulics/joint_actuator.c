@@ -60,6 +60,18 @@ static void ja_outputs(osom_io *io, int joint, double tau, double pos, double ve
     io->out[11] = fabs(io->pn[0] - io->pn[1]);
 }
 
+/* the states both actuators share: the bristle state z, and the bookkeeping
+ * of the inner leakage ql (volume and its loss ql dp), the work delivered
+ * to the joint and the friction loss */
+static void ja_states_dot(osom_io *io, double dz, double ql, double work_rate, double friction_rate)
+{
+    io->dx[0] = dz;
+    io->dx[1] = ql;
+    io->dx[2] = work_rate;
+    io->dx[3] = friction_rate;
+    io->dx[4] = ql * (io->pn[0] - io->pn[1]);
+}
+
 /* ---- joint_cylinder ------------------------------------------------------- */
 
 enum { JC_JOINT, JC_D, JC_DROD, JC_L1, JC_L2, JC_B0, JC_SIGN, JC_L0, JC_S, JC_V0A, JC_V0B, JC_LEAK, JC_FRIC };
@@ -160,11 +172,7 @@ static void jc_eval(osom_io *io)
     io->dvol[1] = -ab * Ld;
     io->q[0] = ql;
     io->q[1] = -ql;
-    io->dx[0] = dz;
-    io->dx[1] = ql;
-    io->dx[2] = F * Ld;
-    io->dx[3] = ffr * Ld;
-    io->dx[4] = ql * (io->pn[0] - io->pn[1]);
+    ja_states_dot(io, dz, ql, F * Ld, ffr * Ld);
     if (io->sig) {
         double *s = io->sig;
         s[0] = io->pn[0]; s[1] = io->pn[1]; s[2] = L; s[3] = dLdq; s[4] = F; s[5] = F * dLdq;
@@ -229,11 +237,7 @@ static void jm_eval(osom_io *io)
     io->vol[0] = p[JM_V0A];
     io->vol[1] = p[JM_V0B];
     io->dvol[0] = io->dvol[1] = 0.0;
-    io->dx[0] = dz;
-    io->dx[1] = ql;
-    io->dx[2] = tau * w;
-    io->dx[3] = tfr * w;
-    io->dx[4] = ql * (io->pn[0] - io->pn[1]);
+    ja_states_dot(io, dz, ql, tau * w, tfr * w);
     if (io->sig) {
         double *s = io->sig;
         s[0] = io->pn[0]; s[1] = io->pn[1]; s[2] = tau; s[3] = tfr; s[4] = qm; s[5] = tau * w;
