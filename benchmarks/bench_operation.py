@@ -37,14 +37,14 @@ JOINTS = [f"vessel.q{j}" for j in (1, 2, 3)]
 PRESSURES = [f"{n}.p" for n in ("hp_supply", "boom_a", "jib_a", "lp_supply", "slew_a")]
 
 
-def timed(case, repeat):
-    """(best wall s, its stats, the results) of `repeat` runs of case"""
+def timed(case, repeat, clock=time.perf_counter):
+    """(best time s by `clock`, its stats, the results) of `repeat` runs of case"""
     best, st, res = None, None, None
     for _ in range(repeat):
         sim = osom.Simulator(case)
-        t0 = time.perf_counter()
+        t0 = clock()
         res = sim.run(dt_out=0.1)
-        w = time.perf_counter() - t0
+        w = clock() - t0
         if best is None or w < best:
             best, st = w, res.stats
     return best, st, res

@@ -31,20 +31,15 @@ for _p in (ROOT, HERE):
 
 import osom  # noqa: E402
 from bench_hydraulics import machine_info, pin_one_core  # noqa: E402
+from bench_operation import timed  # noqa: E402
 
 NODES = ("hp_supply", "boom_a", "boom_b", "jib_a", "jib_b", "lp_supply", "slew_a", "slew_b")
 
 
 def run(case, rtol, jacobian, repeat):
-    c = case.with_params({"solver.rtol": rtol, "solver.jacobian": jacobian})
-    best, res = None, None
-    for _ in range(repeat):
-        sim = osom.Simulator(c)
-        t0 = time.process_time()
-        r = sim.run(dt_out=0.1)
-        w = time.process_time() - t0
-        if best is None or w < best:
-            best, res = w, r
+    """(best CPU s, results) of `repeat` runs at this rtol and Newton matrix"""
+    best, _, res = timed(case.with_params({"solver.rtol": rtol, "solver.jacobian": jacobian}), repeat,
+                         time.process_time)
     return best, res
 
 
