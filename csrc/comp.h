@@ -81,6 +81,8 @@ typedef struct {
     double           *work;  /* scratch of nwork(p) doubles, owned by the data */
 } osom_io;
 
+struct osom_jac_local_s;                 /* below */
+
 /* A component type: its name table and its functions. */
 typedef struct {
     const char *name;                    /* type name, e.g. "cylinder"       */
@@ -137,7 +139,33 @@ typedef struct {
      * is not (the Newton matrix would lack it).                             */
     int  (*state_deps)(const double *p, int r, unsigned char *own);
     int  (*out_deps)(const double *p, int k, unsigned char *own);
+    /* Analytic local partial derivatives (solver.jacobian = 'analytic'): io
+     * as for eval (sig NULL); fills jl->J, zeroed by the caller, with the
+     * derivatives of every result of outputs and eval with respect to every
+     * local input (the layout is osom_jac_local's).  Rows of quadrature
+     * states may be left zero.  NULL: sim.c differences the component alone. */
+    void (*jac)(osom_io *io, struct osom_jac_local_s *jl);
 } osom_comp_type;
+
+/* A component's local Jacobian, column-major with leading dimension nrow.
+ * Rows: dx (nx), then q, vol, dvol and cap of each port (nports each), then
+ * out (nout).  Columns: x (nx), pn (nports), in (nin).  The OSOM_JR_* and
+ * OSOM_JC_* macros give the row and column indices, OSOM_J the entry.      */
+typedef struct osom_jac_local_s {
+    double *J;
+    int nrow, ncol, nx, np, nout, nin;
+} osom_jac_local;
+
+#define OSOM_J(jl, r, c)     ((jl)->J[(size_t)(c) * (size_t)(jl)->nrow + (size_t)(r)])
+#define OSOM_JR_DX(jl, k)    (k)
+#define OSOM_JR_Q(jl, j)     ((jl)->nx + (j))
+#define OSOM_JR_VOL(jl, j)   ((jl)->nx + (jl)->np + (j))
+#define OSOM_JR_DVOL(jl, j)  ((jl)->nx + 2 * (jl)->np + (j))
+#define OSOM_JR_CAP(jl, j)   ((jl)->nx + 3 * (jl)->np + (j))
+#define OSOM_JR_OUT(jl, k)   ((jl)->nx + 4 * (jl)->np + (k))
+#define OSOM_JC_X(jl, k)     (k)
+#define OSOM_JC_P(jl, j)     ((jl)->nx + (j))
+#define OSOM_JC_IN(jl, k)    ((jl)->nx + (jl)->np + (k))
 
 /* The registry: one table of every component type (names.c). */
 extern const osom_comp_type *const osom_comp_types[];

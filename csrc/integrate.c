@@ -112,7 +112,7 @@ osom_data *osom_data_new(const osom_model *m, char *err)
     d->yprev = calloc(ns, sizeof(double));
     d->work = calloc((size_t)m->nwork + 1, sizeof(double));
     if (!d->work || !d->yprev || !d->y || !d->u || !d->pn || !d->qn || !d->vn || !d->dvn || !d->cn || !d->out ||
-        !d->in || !d->dx_scratch || !d->k1 || !d->k2 || !d->k3 || !d->k4 || !d->ytmp) {
+        !d->in || !d->dx_scratch || !d->k1 || !d->k2 || !d->k3 || !d->k4 || !d->ytmp || osom_jac_alloc(d)) {
         osom_data_free(d);
         goto oom;
     }
@@ -134,6 +134,7 @@ void osom_data_free(osom_data *d)
     free(d->y); free(d->u); free(d->pn); free(d->qn); free(d->vn); free(d->dvn); free(d->cn);
     free(d->out); free(d->in); free(d->dx_scratch);
     free(d->k1); free(d->k2); free(d->k3); free(d->k4); free(d->ytmp); free(d->yprev); free(d->work);
+    osom_jac_free(d);
     free(d);
 }
 
@@ -177,8 +178,8 @@ int osom_data_set_solver(osom_data *d, const osom_solver_opts *o, char *err)
         if (err) snprintf(err, OSOM_ERRLEN, "max_steps = %ld is out of range: allowed >= 1", o->max_steps);
         return -1;
     }
-    if (o->jacobian < OSOM_JAC_AUTO || o->jacobian > OSOM_JAC_SPARSE) {
-        if (err) snprintf(err, OSOM_ERRLEN, "jacobian %d unknown: allowed auto, dense, sparse", o->jacobian);
+    if (o->jacobian < OSOM_JAC_AUTO || o->jacobian > OSOM_JAC_ANALYTIC) {
+        if (err) snprintf(err, OSOM_ERRLEN, "jacobian %d unknown: allowed auto, dense, sparse, analytic", o->jacobian);
         return -1;
     }
     if (o->jacobian == OSOM_JAC_SPARSE && !osom_have_sparse()) {
@@ -375,6 +376,52 @@ static int cv_jac_sparse(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, vo
 }
 #endif
 
+/* The assembled Jacobian (osom_jacobian): one right-hand side and the
+ * components' local derivatives instead of a difference quotient per colour */
+static int analytic_at(osom_data *d, sunrealtype t, N_Vector y)
+{
+    cvode_block *b = d->solver;
+    int rc = osom_jacobian(d, t, full_state(d, y), 0);
+    b->jac_rhs++;
+    if (rc) b->rhs_fail = 1;
+    return rc;
+}
+
+static int cv_jac_analytic_dense(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
+                                 N_Vector tmp1, N_Vector tmp2, N_Vector tmp3)
+{
+    (void)fy; (void)tmp1; (void)tmp2; (void)tmp3;
+    osom_data *d = ud;
+    int rc = analytic_at(d, t, y), n = d->m->ndyn;
+    if (rc) return rc;
+    for (int j = 0; j < n; j++) {
+        double *col = SM_COLUMN_D(J, j);
+        for (int i = 0; i < n; i++) col[i] = d->jac[(size_t)i * (size_t)n + (size_t)j];
+    }
+    return 0;
+}
+
+#ifdef OSOM_HAVE_KLU
+static int cv_jac_analytic_sparse(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
+                                  N_Vector tmp1, N_Vector tmp2, N_Vector tmp3)
+{
+    (void)fy; (void)tmp1; (void)tmp2; (void)tmp3;
+    osom_data *d = ud;
+    const osom_model *m = d->m;
+    int rc = analytic_at(d, t, y), n = m->ndyn;
+    if (rc) return rc;
+    sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
+    double *val = SUNSparseMatrix_Data(J);
+    for (int j = 0; j <= n; j++) cp[j] = m->jac_colptr[j];
+    for (int j = 0; j < n; j++)
+        for (int k = m->jac_colptr[j]; k < m->jac_colptr[j + 1]; k++) {
+            ri[k] = m->jac_rowind[k];
+            val[k] = d->jac[(size_t)m->jac_rowind[k] * (size_t)n + (size_t)j];
+        }
+    return 0;
+}
+#endif
+
 /* keep the counters of a solver memory that is about to be freed */
 static void bank_stats(osom_data *d)
 {
@@ -444,8 +491,9 @@ static int cvode_start(osom_data *d, char *err)
     /* a fixed first step: CVODES would otherwise size it from the first output
      * time, and the results would depend on dt_out */
     if (CVodeSetInitStep(b->mem, 1e-9) != CV_SUCCESS) goto fail;
+    int analytic = d->opts.jacobian == OSOM_JAC_ANALYTIC;
     b->sparse = d->opts.jacobian == OSOM_JAC_SPARSE ||
-                (d->opts.jacobian == OSOM_JAC_AUTO && osom_have_sparse() && n >= OSOM_SPARSE_MIN &&
+                ((d->opts.jacobian == OSOM_JAC_AUTO || analytic) && osom_have_sparse() && n >= OSOM_SPARSE_MIN &&
                  m->jac_nnz <= 0.5 * (double)n * n);
 #ifdef OSOM_HAVE_KLU
     if (b->sparse) {
@@ -456,7 +504,7 @@ static int cvode_start(osom_data *d, char *err)
         b->LS = SUNLinSol_KLU(b->y, b->A, b->ctx);
         if (!b->LS) goto oom;
         if (CVodeSetLinearSolver(b->mem, b->LS, b->A) != CV_SUCCESS) goto fail;
-        if (CVodeSetJacFn(b->mem, cv_jac_sparse) != CV_SUCCESS) goto fail;
+        if (CVodeSetJacFn(b->mem, analytic ? cv_jac_analytic_sparse : cv_jac_sparse) != CV_SUCCESS) goto fail;
         /* AMD fill-reducing ordering: about 8 % less per step than KLU's default
          * COLAMD on the crane operation (37.7 against 41.5 us in waves) */
         if (SUNLinSol_KLUSetOrdering(b->LS, 0) != 0) goto fail;
@@ -469,6 +517,7 @@ static int cvode_start(osom_data *d, char *err)
         b->LS = SUNLinSol_Dense(b->y, b->A, b->ctx);
         if (!b->LS) goto oom;
         if (CVodeSetLinearSolver(b->mem, b->LS, b->A) != CV_SUCCESS) goto fail;
+        if (analytic && CVodeSetJacFn(b->mem, cv_jac_analytic_dense) != CV_SUCCESS) goto fail;
     }
     d->need_init = 0;
     return 0;

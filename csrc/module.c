@@ -84,10 +84,10 @@ static PyObject *core_component_types(PyObject *self, PyObject *noargs)
         outs = list_of_specs(T->outs, T->nout);
         inputs = list_of_specs(T->inputs, T->nu);
         if (!states || !signals || !outs || !inputs) goto fail;
-        d = Py_BuildValue("{s:s,s:O,s:O,s:O,s:O,s:O,s:O,s:i,s:i,s:z}", "doc", T->doc, "ports", ports,
+        d = Py_BuildValue("{s:s,s:O,s:O,s:O,s:O,s:O,s:O,s:i,s:i,s:z,s:O}", "doc", T->doc, "ports", ports,
                           "params", params, "states", states, "signals", signals, "outputs", outs,
                           "inputs", inputs, "min_links", T->min_links, "max_links", T->max_links,
-                          "link_out", T->link_out);
+                          "link_out", T->link_out, "analytic_jacobian", T->jac ? Py_True : Py_False);
         if (!d || PyDict_SetItemString(out, T->name, d)) goto fail;
         Py_DECREF(d); Py_DECREF(ports); Py_DECREF(params); Py_DECREF(states);
         Py_DECREF(signals); Py_DECREF(outs); Py_DECREF(inputs);
@@ -470,6 +470,29 @@ static PyObject *Sim_rhs_impl(SimObject *self, PyObject *args, int want_sig)
 
 static PyObject *Sim_rhs(SimObject *self, PyObject *args) { return Sim_rhs_impl(self, args, 0); }
 
+/* jacobian(t, y, local_dq=False) -> (ndyn, ndyn) d(dy/dt)/dy over the dynamic
+ * states (the order of jacobian_pattern()['states']), assembled by the chain
+ * rule from the components' partial derivatives */
+static PyObject *Sim_jacobian(SimObject *self, PyObject *args)
+{
+    double t; PyObject *o; int local_dq = 0;
+    if (!PyArg_ParseTuple(args, "dO|p", &t, &o, &local_dq)) return NULL;
+    if (!ready(self)) return NULL;
+    PyArrayObject *y = state_arg(self, o);
+    if (!y) return NULL;
+    int rc = osom_jacobian(self->d, t, PyArray_DATA(y), local_dq);
+    Py_DECREF(y);
+    if (rc) {
+        PyErr_Format(PyExc_ValueError, "the Jacobian at t = %g s is not finite (a derivative or a partial "
+                                       "derivative overflowed at this state)", t);
+        return NULL;
+    }
+    npy_intp dim[2] = {self->m->ndyn, self->m->ndyn};
+    PyObject *r = PyArray_SimpleNew(2, dim, NPY_DOUBLE);
+    if (r) memcpy(PyArray_DATA((PyArrayObject *)r), self->d->jac, sizeof(double) * (size_t)dim[0] * (size_t)dim[1]);
+    return r;
+}
+
 /* meshes() -> {body: (nodes (n, 3) in body coordinates, z down; triangles (m, 3);
  * quads (k, 4))}, 0-based node numbers, all parts of a body together */
 static PyObject *Sim_meshes(SimObject *self, PyObject *noargs)
@@ -580,8 +603,10 @@ static PyObject *Sim_set_solver(SimObject *self, PyObject *args, PyObject *kw)
     if (!strcmp(jac, "auto")) o.jacobian = OSOM_JAC_AUTO;
     else if (!strcmp(jac, "dense")) o.jacobian = OSOM_JAC_DENSE;
     else if (!strcmp(jac, "sparse")) o.jacobian = OSOM_JAC_SPARSE;
+    else if (!strcmp(jac, "analytic")) o.jacobian = OSOM_JAC_ANALYTIC;
     else {
-        PyErr_Format(PyExc_ValueError, "solver.jacobian = '%s' is unknown: allowed 'auto', 'dense', 'sparse'", jac);
+        PyErr_Format(PyExc_ValueError, "solver.jacobian = '%s' is unknown: allowed 'auto', 'dense', 'sparse', 'analytic'",
+                     jac);
         return NULL;
     }
     if (!ready(self)) return NULL;
@@ -780,6 +805,8 @@ static PyMethodDef Sim_methods[] = {
      "run(t_end, dt_out, vtf=None, vtk=None, fps=50, vtf_method='transformations', carpet=None, stl=None, detached=True)"
      " -> (records, solver error or None, t_fail, I/O error or None, scene stats or None); rows [t, states, signals]"},
     {"rhs", (PyCFunction)Sim_rhs, METH_VARARGS, "rhs(t, y) -> dy/dt"},
+    {"jacobian", (PyCFunction)Sim_jacobian, METH_VARARGS,
+     "jacobian(t, y, local_dq=False) -> (ndyn, ndyn) Jacobian over the dynamic states, assembled by the chain rule"},
     {"signals", (PyCFunction)Sim_signals, METH_VARARGS, "signals(t, y) -> recorded signals at (t, y)"},
     {"meshes", (PyCFunction)Sim_meshes, METH_NOARGS, "meshes() -> {body: (nodes, triangles, quads)} in body coordinates"},
     {"poses", (PyCFunction)Sim_poses, METH_VARARGS, "poses(t, y) -> (body names, (nbody, 12) array: R row-major, origin; in {n})"},

@@ -19,6 +19,7 @@ double osom_fluid_beta(const osom_fluid *f, double p);
 
 /* 1 / osom_fluid_beta: the compliance per unit volume (1/Pa). */
 double osom_fluid_compliance(const osom_fluid *f, double p);
+double osom_fluid_dcompliance(const osom_fluid *f, double p);   /* its slope (1/Pa^2) */
 
 /* Turbulent orifice flow Q = cd A sign(dp) sqrt(2|dp|/rho) (eqs. 5.5, 5.7,
  * 5.8), made smooth at dp = 0: below |dp| ~ dp_lam it turns laminar

@@ -15,6 +15,7 @@
  * signals); e_comp is the oil's share, the capacitance (accumulators) not
  * included.
  */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -767,6 +768,246 @@ static void rhs(osom_data *d, double t, const double *y, double *dy, double *sig
 void osom_rhs(osom_data *d, double t, const double *y, double *dy, double *sig) { rhs(d, t, y, dy, sig, 0); }
 
 void osom_rhs_quad(osom_data *d, double t, const double *y, double *dy) { rhs(d, t, y, dy, NULL, 1); }
+
+/* ---- The Jacobian, assembled by the chain rule --------------------------
+ * The twin of rhs(): each component's local partial derivatives (of its
+ * state derivatives, port flows, volumes, volume rates, capacitances and
+ * outputs with respect to its own states, its port pressures and its linked
+ * inputs) are carried to the state vector, outputs in level order so that a
+ * linked input's derivative is known when it is read, and the node law
+ * dp/dt = (Q - dV/dt) / (V kappa(p) + C) is differentiated in closed form.  */
+
+static int comp_rows(const osom_comp *C) { return C->nx + 4 * C->type->nports + C->type->nout; }
+static int comp_cols(const osom_comp *C)
+{
+    return C->nx + C->type->nports + C->nlinks * (C->type->link_width > 0 ? C->type->link_width : 1);
+}
+
+int osom_jac_alloc(osom_data *d)
+{
+    const osom_model *m = d->m;
+    size_t n = (size_t)m->ndyn, tot = 0;
+    int maxr = 1, maxc = 1;
+    d->jac_locoff = calloc((size_t)m->ncomp + 1, sizeof(size_t));
+    if (!d->jac_locoff) return -1;
+    for (int c = 0; c < m->ncomp; c++) {
+        int r = comp_rows(&m->comp[c]), k = comp_cols(&m->comp[c]);
+        d->jac_locoff[c] = tot;
+        tot += (size_t)r * (size_t)k;
+        if (r > maxr) maxr = r;
+        if (k > maxc) maxc = k;
+    }
+    d->jac_locoff[m->ncomp] = tot;
+    d->dyn_of = calloc((size_t)m->nstate + 1, sizeof(int));
+    d->jac = calloc(n * n + 1, sizeof(double));
+    d->jac_f = calloc((size_t)m->nstate + 1, sizeof(double));
+    d->jac_dout = calloc((size_t)m->nout * n + 1, sizeof(double));
+    d->jac_dnode = calloc(4 * (size_t)m->nnode * n + 1, sizeof(double));
+    d->jac_drow = calloc(n + 1, sizeof(double));
+    d->jac_loc = calloc(tot + 1, sizeof(double));
+    d->jac_r0 = calloc((size_t)maxr, sizeof(double));
+    d->jac_r1 = calloc((size_t)maxr, sizeof(double));
+    d->jac_lin = calloc((size_t)maxc, sizeof(double));
+    if (!d->dyn_of || !d->jac || !d->jac_f || !d->jac_dout || !d->jac_dnode || !d->jac_drow ||
+        !d->jac_loc || !d->jac_r0 || !d->jac_r1 || !d->jac_lin)
+        return -1;
+    for (int i = 0; i < m->nstate; i++) d->dyn_of[i] = -1;
+    for (int i = 0; i < m->ndyn; i++) d->dyn_of[m->dyn_idx[i]] = i;
+    return 0;
+}
+
+void osom_jac_free(osom_data *d)
+{
+    free(d->jac_locoff); free(d->dyn_of); free(d->jac); free(d->jac_f); free(d->jac_dout);
+    free(d->jac_dnode); free(d->jac_drow); free(d->jac_loc); free(d->jac_r0); free(d->jac_r1);
+    free(d->jac_lin);
+}
+
+/* io of component c alone, at the local inputs lin = [x, pn, in], its results
+ * written to r in the local row order */
+static void local_io(osom_data *d, int c, double t, const double *lin, double *r, osom_io *io)
+{
+    const osom_model *m = d->m;
+    const osom_comp *C = &m->comp[c];
+    int nx = C->nx, np = C->type->nports;
+    memset(io, 0, sizeof *io);
+    io->t = t;
+    io->p = C->p;
+    io->x = lin;
+    io->dx = r;
+    io->pn = lin + nx;
+    io->q = r + nx; io->vol = r + nx + np; io->dvol = r + nx + 2 * np; io->cap = r + nx + 3 * np;
+    io->in = lin + nx + np;
+    io->nin = comp_cols(C) - nx - np;
+    io->u = d->u + C->uoff;
+    io->out = r + nx + 4 * np;
+    io->sig = NULL;
+    io->fluid = &m->fluid;
+    io->sea = m->sea;
+    io->work = d->work + C->workoff;
+}
+
+static void local_eval(osom_data *d, int c, double t, const double *lin, double *r)
+{
+    const osom_comp *C = &d->m->comp[c];
+    osom_io io;
+    memset(r, 0, (size_t)comp_rows(C) * sizeof(double));
+    local_io(d, c, t, lin, r, &io);
+    if (C->type->outputs) C->type->outputs(&io);
+    C->type->eval(&io);
+    d->jac_comp_evals++;
+}
+
+/* typical magnitude of local input k of component c (the floor of its
+ * difference-quotient increment) */
+static double local_scale(const osom_model *m, int c, int k)
+{
+    const osom_comp *C = &m->comp[c];
+    int nx = C->nx, np = C->type->nports;
+    if (k < nx) return m->state_scale[C->xoff + k];
+    if (k < nx + np) return 1e5;                          /* a node pressure */
+    int width = C->type->link_width > 0 ? C->type->link_width : 1;
+    int j = (k - nx - np) / width, w = (k - nx - np) % width;
+    const osom_comp *L = &m->comp[C->links[j]];
+    return L->type->outs[C->link_out[j] + w].scale;
+}
+
+/* whether local input k of component c depends on the state (columns of
+ * quadratures and tanks are never needed) */
+static int local_live(const osom_data *d, int c, int k)
+{
+    const osom_model *m = d->m;
+    const osom_comp *C = &m->comp[c];
+    int nx = C->nx, np = C->type->nports;
+    if (k < nx) return d->dyn_of[C->xoff + k] >= 0;
+    if (k < nx + np) return !m->node[C->ports[k - nx]].tank;
+    return 1;
+}
+
+static void local_jac(osom_data *d, int c, double t, const double *y, int local_dq)
+{
+    const osom_model *m = d->m;
+    const osom_comp *C = &m->comp[c];
+    int nx = C->nx, np = C->type->nports, nr = comp_rows(C), nc = comp_cols(C);
+    double *lin = d->jac_lin, *J = d->jac_loc + d->jac_locoff[c];
+    for (int k = 0; k < nx; k++) lin[k] = y[C->xoff + k];
+    for (int j = 0; j < np; j++) lin[nx + j] = d->pn[C->ports[j]];
+    int width = C->type->link_width > 0 ? C->type->link_width : 1;
+    for (int j = 0; j < C->nlinks; j++)
+        for (int w = 0; w < width; w++)
+            lin[nx + np + j * width + w] = d->out[m->comp[C->links[j]].outoff + C->link_out[j] + w];
+    memset(J, 0, (size_t)nr * (size_t)nc * sizeof(double));
+    if (C->type->jac && !local_dq) {
+        osom_jac_local jl = { J, nr, nc, nx, np, C->type->nout, nc - nx - np };
+        osom_io io;
+        double *r = d->jac_r0;
+        memset(r, 0, (size_t)nr * sizeof(double));
+        local_io(d, c, t, lin, r, &io);
+        C->type->jac(&io, &jl);
+        return;
+    }
+    local_eval(d, c, t, lin, d->jac_r0);
+    for (int k = 0; k < nc; k++) {
+        if (!local_live(d, c, k)) continue;
+        double v = lin[k];
+        lin[k] = v + sqrt(DBL_EPSILON) * fmax(fabs(v), local_scale(m, c, k));
+        double h = lin[k] - v;                           /* the increment actually made */
+        local_eval(d, c, t, lin, d->jac_r1);
+        lin[k] = v;
+        double *col = J + (size_t)k * (size_t)nr;
+        for (int r = 0; r < nr; r++) col[r] = (d->jac_r1[r] - d->jac_r0[r]) / h;
+    }
+}
+
+/* d(local row r of component c)/dy into d->jac_drow */
+static void local_row(osom_data *d, int c, int r)
+{
+    const osom_model *m = d->m;
+    const osom_comp *C = &m->comp[c];
+    int n = m->ndyn, nx = C->nx, np = C->type->nports, nr = comp_rows(C), nc = comp_cols(C);
+    const double *J = d->jac_loc + d->jac_locoff[c];
+    double *g = d->jac_drow;
+    int width = C->type->link_width > 0 ? C->type->link_width : 1;
+    memset(g, 0, (size_t)n * sizeof(double));
+    for (int k = 0; k < nc; k++) {
+        double a = J[(size_t)k * (size_t)nr + (size_t)r];
+        if (a == 0.0) continue;
+        if (k < nx) {
+            int s = d->dyn_of[C->xoff + k];
+            if (s >= 0) g[s] += a;
+        } else if (k < nx + np) {
+            const osom_node *nd = &m->node[C->ports[k - nx]];
+            if (!nd->tank) g[d->dyn_of[nd->state]] += a;
+        } else {
+            int j = (k - nx - np) / width, w = (k - nx - np) % width;
+            const double *src = d->jac_dout + (size_t)(m->comp[C->links[j]].outoff + C->link_out[j] + w) * (size_t)n;
+            for (int s = 0; s < n; s++) g[s] += a * src[s];
+        }
+    }
+}
+
+int osom_jacobian(osom_data *d, double t, const double *y, int local_dq)
+{
+    const osom_model *m = d->m;
+    size_t n = (size_t)m->ndyn;
+    rhs(d, t, y, d->jac_f, NULL, 0);        /* leaves pn, qn, vn, dvn, cn and out at (t, y) */
+    if (!osom_finite(d->jac_f, m->nstate)) return 1;
+    memset(d->jac, 0, n * n * sizeof(double));
+    memset(d->jac_dout, 0, (size_t)m->nout * n * sizeof(double));
+    memset(d->jac_dnode, 0, 4 * (size_t)m->nnode * n * sizeof(double));
+    for (int c = 0; c < m->ncomp; c++) local_jac(d, c, t, y, local_dq);
+    /* outputs, level by level */
+    for (int k = 0; k < m->ncomp; k++) {
+        int c = m->order[k];
+        const osom_comp *C = &m->comp[c];
+        int r0 = C->nx + 4 * C->type->nports;
+        for (int o = 0; o < C->type->nout; o++) {
+            local_row(d, c, r0 + o);
+            memcpy(d->jac_dout + (size_t)(C->outoff + o) * n, d->jac_drow, n * sizeof(double));
+        }
+    }
+    /* state derivatives and the port contributions to the nodes */
+    for (int c = 0; c < m->ncomp; c++) {
+        const osom_comp *C = &m->comp[c];
+        int nx = C->nx, np = C->type->nports;
+        for (int k = 0; k < nx; k++) {
+            int s = d->dyn_of[C->xoff + k];
+            if (s < 0) continue;
+            local_row(d, c, k);
+            memcpy(d->jac + (size_t)s * n, d->jac_drow, n * sizeof(double));
+        }
+        for (int j = 0; j < np; j++) {
+            int node = C->ports[j];
+            if (m->node[node].tank) continue;
+            for (int kind = 0; kind < 4; kind++) {
+                local_row(d, c, nx + kind * np + j);
+                double *acc = d->jac_dnode + ((size_t)kind * (size_t)m->nnode + (size_t)node) * n;
+                double sgn = kind == 0 ? -1.0 : 1.0;            /* qn = -sum q */
+                for (size_t s = 0; s < n; s++) acc[s] += sgn * d->jac_drow[s];
+            }
+        }
+    }
+    /* the nodes: dp = (qn - dvn) / (V kappa(p) + cn), V = volume + vn */
+    for (int i = 0; i < m->nnode; i++) {
+        const osom_node *nd = &m->node[i];
+        if (nd->tank) continue;
+        int s = d->dyn_of[nd->state];
+        double V = nd->volume + d->vn[i];
+        double kap = osom_fluid_compliance(&m->fluid, d->pn[i]);
+        double dkap = osom_fluid_dcompliance(&m->fluid, d->pn[i]);
+        double den = V * kap + d->cn[i];
+        double dp = (d->qn[i] - d->dvn[i]) / den;
+        const double *dq = d->jac_dnode + (size_t)i * n;
+        const double *dv = d->jac_dnode + ((size_t)m->nnode + (size_t)i) * n;
+        const double *ddv = d->jac_dnode + (2 * (size_t)m->nnode + (size_t)i) * n;
+        const double *dc = d->jac_dnode + (3 * (size_t)m->nnode + (size_t)i) * n;
+        double *row = d->jac + (size_t)s * n;
+        for (size_t k = 0; k < n; k++)
+            row[k] = (dq[k] - ddv[k] - dp * (dv[k] * kap + dc[k])) / den;
+        row[s] -= dp * V * dkap / den;
+    }
+    return osom_finite(d->jac, (int)(n * n)) ? 0 : 1;
+}
 
 void osom_poses(osom_data *d, double t, const double *y, double *pose)
 {

@@ -79,9 +79,10 @@ int osom_model_find_input(const osom_model *m, const char *name);
 
 enum { OSOM_BDF = 0, OSOM_ADAMS = 1, OSOM_EULER = 2, OSOM_RK4 = 3, OSOM_MRI = 4 };
 /* Newton matrix of CVODE: chosen by size, dense LU with CVODE's own difference
- * quotients, or sparse (KLU) with coloured difference quotients over the
- * model's structural pattern */
-enum { OSOM_JAC_AUTO = 0, OSOM_JAC_DENSE = 1, OSOM_JAC_SPARSE = 2 };
+ * quotients, sparse (KLU) with coloured difference quotients over the
+ * model's structural pattern, or analytic: assembled by the chain rule from
+ * the components' partial derivatives (sparse or dense as 'auto' chooses) */
+enum { OSOM_JAC_AUTO = 0, OSOM_JAC_DENSE = 1, OSOM_JAC_SPARSE = 2, OSOM_JAC_ANALYTIC = 3 };
 int osom_have_sparse(void);      /* 1 when built with SUNDIALS' KLU solver */
 
 typedef struct {
@@ -94,7 +95,7 @@ typedef struct {
     long   max_steps;   /* CVODE internal steps between outputs (MRI: slow steps
                            per output, inner steps per slow stage)               */
     double h_slow;      /* MRI: the fixed slow step (s), > 0                     */
-    int    jacobian;    /* OSOM_JAC_AUTO (default), OSOM_JAC_DENSE, OSOM_JAC_SPARSE */
+    int    jacobian;    /* OSOM_JAC_AUTO (default), _DENSE, _SPARSE, _ANALYTIC  */
 } osom_solver_opts;
 
 void osom_solver_defaults(osom_solver_opts *o);

@@ -85,7 +85,31 @@ struct osom_data {
     void    *mri;                  /* integrate_mri.c's MRIStep block        */
     int      need_init;            /* restart the solver before next step    */
     long     stats[5];
+    /* the assembled Jacobian (osom_jacobian, sim.c), allocated with the data */
+    int     *dyn_of;               /* nstate: index among the dynamic states, -1 */
+    double  *jac;                  /* ndyn x ndyn, row-major                 */
+    double  *jac_f;                /* nstate: f at the point                 */
+    double  *jac_dout;             /* nout x ndyn: d(out)/dy                 */
+    double  *jac_dnode;            /* 4 nnode x ndyn: d(qn), d(vn), d(dvn), d(cn) */
+    double  *jac_drow;             /* ndyn                                   */
+    double  *jac_loc;              /* the components' local Jacobians        */
+    size_t  *jac_locoff;           /* ncomp + 1: offsets into jac_loc        */
+    double  *jac_r0, *jac_r1;      /* one component's results (rows)         */
+    double  *jac_lin;              /* one component's inputs (columns)       */
+    long     jac_comp_evals;       /* component evaluations of local quotients */
 };
+
+/* Allocate / free the Jacobian workspace of d (sim.c; 0 or -1). */
+int  osom_jac_alloc(osom_data *d);
+void osom_jac_free(osom_data *d);
+
+/* The Jacobian of the dynamic states' derivatives at (t, y), assembled by
+ * the chain rule from each component's local partial derivatives (its jac
+ * hook, or local_dq = 1 or no hook: forward differences of the component
+ * alone) and the nodes' pressure law; row-major ndyn x ndyn in d->jac.
+ * Evaluates f(t, y) into d->jac_f first; returns 0, or 1 when a value is
+ * not finite.                                                              */
+int osom_jacobian(osom_data *d, double t, const double *y, int local_dq);
 
 /* osom_rhs for the quadratures only: the derivatives at quad_idx are those of
  * osom_rhs; the evals of quad_free components are skipped (their entries of

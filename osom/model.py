@@ -77,15 +77,18 @@ class SolverSettings:
     quotients, one right-hand side per state), 'sparse' (KLU over the model's structural
     pattern, one right-hand side per colour of columns that share no row), or 'auto'
     (the default: sparse for 40 or more dynamic states when the pattern is at most half
-    full and the build has KLU, else dense).  Both give the same solution to the solver's
-    tolerance; only the cost differs."""
+    full and the build has KLU, else dense), or 'analytic' (the Jacobian assembled by the
+    chain rule from each component's partial derivatives, closed-form where the component
+    type has them and a difference quotient of that component alone where it has not; in
+    the matrix 'auto' would choose).  All give the same solution to the solver's
+    tolerance; only the cost differs.  'mri' keeps its own Newton matrix."""
 
     method: str = "bdf"
     rtol: float = 1e-6
     atol_scale: float = 1.0
     h: float = 0.0              # fixed step (euler/rk4) or max (inner) step (CVODE, mri) if > 0
     max_steps: int = 500000
-    jacobian: str = "auto"      # 'auto', 'dense' or 'sparse' (CVODE's Newton matrix)
+    jacobian: str = "auto"      # 'auto', 'dense', 'sparse' or 'analytic' (CVODE's Newton matrix)
     h_slow: float = 0.01        # s, the slow step of 'mri'
 
     def apply(self, core) -> None:

@@ -104,6 +104,20 @@ class Simulator:
     def stats(self) -> dict:
         return self._core.stats()
 
+    def jacobian(self, t: float | None = None, y=None, *, local_dq: bool = False) -> np.ndarray:
+        """The Jacobian d(dy/dt)/dy over the dynamic states at (t, y), default now.
+
+        Rows and columns follow ``jacobian_pattern()["states"]`` (the bookkeeping integrals
+        are left out).  It is assembled by the chain rule, as ``solver.jacobian =
+        'analytic'`` uses it: each component's partial derivatives (closed-form where its
+        type has them; with ``local_dq`` or without them, forward differences of that
+        component alone) carried through the links and the nodes' pressure law.  Its
+        eigenvalues are the linearised system's modes (hydraulic natural frequencies,
+        vessel periods)."""
+        t = self.t if t is None else float(t)
+        y = self.state if y is None else np.asarray(y, dtype=float)
+        return self._core.jacobian(t, y, bool(local_dq))
+
     def jacobian_pattern(self) -> dict:
         """The structural Jacobian pattern behind the sparse Newton matrix (``solver.jacobian``).
 

@@ -103,7 +103,7 @@ def test_sparse_and_dense_newton_matrices_give_the_same_solution():
 
 
 def test_a_bad_jacobian_choice_is_refused():
-    with pytest.raises(ValueError, match="solver.jacobian = 'lu' is unknown: allowed 'auto', 'dense', 'sparse'"):
+    with pytest.raises(ValueError, match="solver.jacobian = 'lu' is unknown: allowed 'auto', 'dense', 'sparse', 'analytic'"):
         Simulator(cases.single_cylinder().with_params({"solver.jacobian": "lu"}))
 
 

@@ -24,6 +24,19 @@ double osom_fluid_compliance(const osom_fluid *f, double p)
     return 1.0 / f->beta;
 }
 
+/* d(compliance)/dp: the softplus has slope 1 / (1 + e^(-p/p_min)).        */
+double osom_fluid_dcompliance(const osom_fluid *f, double p)
+{
+    double r = p / f->p_min;
+    double pp = positive_pressure(p, f->p_min);
+    double dpp = r > 30.0 ? 1.0 : 1.0 / (1.0 + exp(-(r > -600.0 ? r : -600.0)));
+    if (f->variable_beta)
+        return -f->air_ratio / (1.4 * pp * pp) * dpp;
+    if (pp < f->p_cav)
+        return -f->p_cav / (pp * pp * f->beta) * dpp;
+    return 0.0;
+}
+
 double osom_fluid_beta(const osom_fluid *f, double p) { return 1.0 / osom_fluid_compliance(f, p); }
 
 /* Q = cd A sqrt(2/rho) * dp / (dp^2 + dp_lam^2)^(1/4).  For |dp| >> dp_lam it

@@ -18,9 +18,19 @@ static void orf_eval(osom_io *io)
     if (io->sig) io->sig[0] = q;
 }
 
+/* Q(p_a - p_b): dQ/dp_a = -dQ/dp_b = Q'; port b takes -Q */
+static void orf_jac(osom_io *io, osom_jac_local *jl)
+{
+    double g = osom_orifice_dq(io->p[0], io->p[1], io->pn[0] - io->pn[1], io->fluid->rho, io->fluid->dp_lam);
+    OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_P(jl, 0)) = g;
+    OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_P(jl, 1)) = -g;
+    OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_P(jl, 0)) = -g;
+    OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_P(jl, 1)) = g;
+}
+
 const osom_comp_type osom_type_orifice = {
     .name = "orifice", .doc = "fixed turbulent orifice",
     .nports = 2, .ports = orf_ports, .np = 2, .params = orf_params,
     .nx = 2, .states = orf_states, .nsig = 1, .signals = orf_signals,
-    .eval = orf_eval,
+    .eval = orf_eval, .jac = orf_jac,
 };
