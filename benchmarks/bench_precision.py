@@ -3,7 +3,8 @@
 
     python3 benchmarks/bench_precision.py [--quick]
 
-For each relative tolerance, CVODE BDF with the sparse and the dense Newton matrix: CPU time
+For each relative tolerance, CVODE BDF with the sparse, the dense and the analytic (assembled
+by the chain rule, in the sparse matrix) Newton matrix: CPU time
 (best of N, one core), real-time factor, steps, and the largest deviation from a reference run
 at rtol 1e-10 (sparse) of the three joint angles (rad) and of the pressures of the supplies and
 the chambers (bar), sampled every 0.1 s.  Writes benchmarks/results_precision.json.  The
@@ -55,7 +56,7 @@ def main():
     out = {"machine": machine_info(), "cpu": cpu, "t_end": t_end, "reference_rtol": 1e-10, "rows": []}
     print(f"{'rtol':>7s} {'jacobian':8s} {'cpu s':>7s} {'RTF':>7s} {'steps':>7s} {'max dq (rad)':>13s} {'max dp (bar)':>13s}")
     for rtol in (1e-4, 1e-5, 1e-6, 1e-7, 1e-8):
-        for jac in ("sparse", "dense"):
+        for jac in ("sparse", "dense", "analytic"):
             w, r = run(case, rtol, jac, repeat)
             dq = max(float(np.abs(r[f"vessel.q{j}"] - ref[f"vessel.q{j}"]).max()) for j in (1, 2, 3))
             dp = max(float(np.abs(r[f"{n}.p"] - ref[f"{n}.p"]).max()) for n in NODES) / 1e5

@@ -324,6 +324,37 @@ def test_multirate_solver_lifecycle(case):
     assert np.all(np.isfinite(res.data))
 
 
+def test_assembled_jacobian_lifecycle(case):
+    """The assembled Jacobian: with closed-form partials and with every component differenced
+    alone, bad arguments, and runs with solver.jacobian = 'analytic' (dense or sparse matrix),
+    restarted and replaced by another choice."""
+    sim = Simulator(case)
+    n = len(sim.jacobian_pattern()["states"])
+    J = sim.jacobian()
+    assert J.shape == (n, n) and np.all(np.isfinite(J))
+    D = sim.jacobian(local_dq=True)
+    assert D.shape == (n, n) and np.all(np.isfinite(D))
+    with pytest.raises(ValueError):
+        sim._core.jacobian(0.0, np.zeros(3))
+    with pytest.raises(TypeError):
+        sim._core.jacobian("t", sim.state)
+    y = sim.state
+    y[-1] = np.inf
+    with pytest.raises(ValueError):
+        sim._core.jacobian(0.0, y)
+    sim._core.set_solver("bdf", jacobian="analytic")
+    res = sim.run(0.05, 0.01)
+    assert np.all(np.isfinite(res.data))
+    sim.set_state(sim.state)
+    res = sim.run(0.1, 0.01)
+    assert np.all(np.isfinite(res.data)) and sim.stats()["jac_evals"] >= 1
+    sim._core.set_solver("bdf", jacobian="sparse" if _core.have_sparse() else "dense")
+    res = sim.run(0.15, 0.01)
+    assert np.all(np.isfinite(res.data))
+    with pytest.raises(ValueError, match="analytic"):
+        sim._core.set_solver("bdf", jacobian="exact")
+
+
 def test_fixed_step_divergence_is_a_solver_error():
     case = osom.cases.relief_valve().with_params({"solver.method": "euler", "solver.h": 1e-2})
     sim = Simulator(case)
