@@ -57,10 +57,21 @@ static void acc_eval(osom_io *io)
     }
 }
 
+/* C = V_g / (kappa p) with V_g ~ p^(-1/kappa): dC/dp = -(1 + 1/kappa) C / p
+ * above the pre-charge, 0 below (C jumps from 0 to V0 / (kappa p_pre) there) */
+static void acc_jac(osom_io *io, osom_jac_local *jl)
+{
+    const double *p = io->p;
+    double pr = io->pn[0];
+    if (!(pr > p[A_PPRE])) return;
+    double cap = osom_accumulator_gas_volume(p[A_V0], p[A_PPRE], p[A_KAPPA], pr) / (p[A_KAPPA] * pr);
+    OSOM_J(jl, OSOM_JR_CAP(jl, 0), OSOM_JC_P(jl, 0)) = -(1.0 + 1.0 / p[A_KAPPA]) * cap / pr;
+}
+
 const osom_comp_type osom_type_accumulator = {
     .name = "accumulator", .doc = "bladder accumulator with polytropic gas and pre-charge",
     .nports = 1, .ports = acc_ports,
     .np = 3, .params = acc_params,
     .nsig = 5, .signals = acc_signals,
-    .eval = acc_eval,
+    .eval = acc_eval, .jac = acc_jac,
 };

@@ -54,11 +54,29 @@ static void pump_eval(osom_io *io)
     }
 }
 
+/* Q = Q_d(p_out) - c (p_out - p_in); Q_d' = -q_nom / dp_reg where the
+ * compensated pump regulates (0 <= r <= 1, the unclamped branch), else 0.
+ * Its four states are quadratures: their rows stay zero.                  */
+static void pump_jac(osom_io *io, osom_jac_local *jl)
+{
+    const double *p = io->p;
+    double dqd = 0.0;
+    if (p[P_MODE] != 0.0) {
+        double r = (p[P_PSET] - io->pn[1]) / p[P_DPREG];
+        if (r >= 0.0 && r <= 1.0) dqd = -p[P_QNOM] / p[P_DPREG];
+    }
+    double d_in = p[P_LEAK], d_out = dqd - p[P_LEAK];
+    OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_P(jl, 0)) = d_in;
+    OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_P(jl, 1)) = d_out;
+    OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_P(jl, 0)) = -d_in;
+    OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_P(jl, 1)) = -d_out;
+}
+
 const osom_comp_type osom_type_pump = {
     .name = "pump", .doc = "constant-flow or pressure-compensated pump with leakage",
     .nports = 2, .ports = pump_ports,
     .np = 5, .params = pump_params,
     .nx = 4, .states = pump_states,
     .nsig = 4, .signals = pump_signals,
-    .init = pump_init, .eval = pump_eval,
+    .init = pump_init, .eval = pump_eval, .jac = pump_jac,
 };
