@@ -41,6 +41,14 @@ double osom_check_valve_area(double p_close, double p_open, double area, double 
     return leak + (area - leak) * s * s * (3.0 - 2.0 * s);
 }
 
+/* dA/ddp of osom_check_valve_area: the smoothstep's 6 s (1 - s) / (p_open - p_close) */
+static double cv_darea(double p_close, double p_open, double area, double leak, double dp)
+{
+    double s = (dp - p_close) / (p_open - p_close);
+    if (s <= 0.0 || s >= 1.0) return 0.0;
+    return (area - leak) * 6.0 * s * (1.0 - s) / (p_open - p_close);
+}
+
 static void cv_eval(osom_io *io)
 {
     const double *p = io->p;
@@ -53,11 +61,26 @@ static void cv_eval(osom_io *io)
     if (io->sig) { io->sig[0] = q; io->sig[1] = a; }
 }
 
+/* Q = A(dp) q1(dp), q1 the orifice flow per unit area: dQ/ddp = A q1' + A' q1 */
+static void cv_jac(osom_io *io, osom_jac_local *jl)
+{
+    const double *p = io->p;
+    const osom_fluid *f = io->fluid;
+    double dp = io->pn[0] - io->pn[1];
+    double a = osom_check_valve_area(p[K_PCLOSE], p[K_POPEN], p[K_AREA], p[K_LEAK], dp);
+    double g = osom_orifice_dq(p[K_CD], a, dp, f->rho, f->dp_lam)
+             + cv_darea(p[K_PCLOSE], p[K_POPEN], p[K_AREA], p[K_LEAK], dp) * osom_orifice_q(p[K_CD], 1.0, dp, f->rho, f->dp_lam);
+    OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_P(jl, 0)) = g;
+    OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_P(jl, 1)) = -g;
+    OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_P(jl, 0)) = -g;
+    OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_P(jl, 1)) = g;
+}
+
 const osom_comp_type osom_type_check_valve = {
     .name = "check_valve", .doc = "check valve with cracking and full-open pressures and leakage",
     .nports = 2, .ports = cv_ports,
     .np = 5, .params = cv_params,
     .nx = 2, .states = cv_states,
     .nsig = 2, .signals = cv_signals,
-    .check = cv_check, .eval = cv_eval,
+    .check = cv_check, .eval = cv_eval, .jac = cv_jac,
 };

@@ -34,6 +34,16 @@ double osom_pipe_friction(double v, double rho, double nu, double l, double d)
     return rho * l / (2.0 * d) * v * (lam > tur ? lam : tur);
 }
 
+/* d dp_f / dv of osom_pipe_friction: rho l / (2 d) times 64 nu / d (laminar)
+ * or 1.75 times the turbulent factor (it grows as |v|^0.75); the slope jumps
+ * by 1.75 where the two laws cross                                          */
+static double pipe_dfriction(double v, double rho, double nu, double l, double d)
+{
+    double lam = 64.0 * nu / d;
+    double tur = 0.316 * pow(fabs(v), 0.75) * pow(nu / d, 0.25);
+    return rho * l / (2.0 * d) * (lam > tur ? lam : 1.75 * tur);
+}
+
 static void pipe_eval(osom_io *io)
 {
     const double *p = io->p;
@@ -52,11 +62,25 @@ static void pipe_eval(osom_io *io)
     }
 }
 
+/* rho l / A Q' = p_a - p_b - dp_f(Q / A); ports take +-Q; volumes are constant */
+static void pipe_jac(osom_io *io, osom_jac_local *jl)
+{
+    const double *p = io->p;
+    double a = 0.25 * M_PI * p[PI_D] * p[PI_D];
+    double g = a / (io->fluid->rho * p[PI_L]);
+    double dfv = pipe_dfriction(io->x[0] / a, io->fluid->rho, io->fluid->nu, p[PI_L], p[PI_D]);
+    OSOM_J(jl, OSOM_JR_DX(jl, 0), OSOM_JC_X(jl, 0)) = -g * dfv / a;
+    OSOM_J(jl, OSOM_JR_DX(jl, 0), OSOM_JC_P(jl, 0)) = g;
+    OSOM_J(jl, OSOM_JR_DX(jl, 0), OSOM_JC_P(jl, 1)) = -g;
+    OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_X(jl, 0)) = 1.0;
+    OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_X(jl, 0)) = -1.0;
+}
+
 const osom_comp_type osom_type_pipe = {
     .name = "pipe", .doc = "pipe segment with compliance, friction and fluid inertia",
     .nports = 2, .ports = pipe_ports,
     .np = 2, .params = pipe_params,
     .nx = 3, .states = pipe_states,
     .nsig = 3, .signals = pipe_signals,
-    .eval = pipe_eval,
+    .eval = pipe_eval, .jac = pipe_jac,
 };
