@@ -33,6 +33,11 @@ double osom_orifice_dq(double cd, double area, double dp, double rho, double dp_
  * k * penetration + c * penetration rate, never pulling.                   */
 double osom_end_stop(double x, double v, double lo, double hi, double k, double c);
 
+/* Its partial derivatives d/dx and d/dv (of the branch it evaluates: -k and
+ * -c while it pushes, 0 inside [lo, hi] or where it is cut off at zero).   */
+void osom_end_stop_d(double x, double v, double lo, double hi, double k, double c,
+                     double *dfdx, double *dfdv);
+
 /* friction.c ------------------------------------------------------------- */
 
 enum { OSOM_FRIC_NONE = 0, OSOM_FRIC_COULOMB = 1, OSOM_FRIC_VISCOUS = 2,

@@ -72,3 +72,13 @@ double osom_end_stop(double x, double v, double lo, double hi, double k, double 
     }
     return f;
 }
+
+void osom_end_stop_d(double x, double v, double lo, double hi, double k, double c,
+                     double *dfdx, double *dfdv)
+{
+    int on = 0;                         /* the branches of osom_end_stop */
+    if (x < lo) on = k * (lo - x) - c * v >= 0.0;
+    else if (x > hi) on = -k * (x - hi) - c * v <= 0.0;
+    *dfdx = on ? -k : 0.0;
+    *dfdv = on ? -c : 0.0;
+}

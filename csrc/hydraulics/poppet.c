@@ -105,13 +105,21 @@ static void relief_eval(osom_io *io)
     }
 }
 
-/* the logic box: the largest load pressure among the linked actuators */
-double osom_logic_box(int n, const double *load_pressures)
+/* which load pressure the logic box picks: the first largest above 0, -1 none */
+static int logic_box_pick(int n, const double *load_pressures)
 {
     double m = 0.0;
+    int k = -1;
     for (int i = 0; i < n; i++)
-        if (load_pressures[i] > m) m = load_pressures[i];
-    return m;
+        if (load_pressures[i] > m) { m = load_pressures[i]; k = i; }
+    return k;
+}
+
+/* the logic box: the largest load pressure among the linked actuators (0 if none is positive) */
+double osom_logic_box(int n, const double *load_pressures)
+{
+    int k = logic_box_pick(n, load_pressures);
+    return k >= 0 ? load_pressures[k] : 0.0;
 }
 
 static void comp_eval(osom_io *io)
@@ -122,13 +130,64 @@ static void comp_eval(osom_io *io)
     if (io->sig) { io->sig[0] = q; io->sig[1] = io->pn[0]; io->sig[2] = ff; io->sig[3] = pilot; }
 }
 
+/* the poppet's partials, p_ref a constant: m v' = A (p_in - p_ref) - k (x0 + x)
+ * - c v - F(x, dp) + F_stop(x, v), Q = A_op(x) q1(dp) with q1 = Q / A_op, and
+ * F = k_flow rho sign(Q) Q q1; the rows of volume and loss stay zero        */
+static void poppet_jac(osom_io *io, osom_jac_local *jl)
+{
+    const double *p = io->p, *x = io->x;
+    const osom_fluid *fl = io->fluid;
+    double dp = io->pn[0] - io->pn[1];
+    double a = osom_poppet_area(p[R_RDISC], x[0]);
+    double q1 = osom_orifice_q(p[R_CD], 1.0, dp, fl->rho, fl->dp_lam);
+    double dq_dx = a > 0.0 ? 2.0 * M_PI * p[R_RDISC] * q1 : 0.0;
+    double dq_ddp = osom_orifice_dq(p[R_CD], a, dp, fl->rho, fl->dp_lam);
+    double df_dx = 0.0, df_ddp = 0.0;               /* of the flow force */
+    if (a > 0.0) {
+        double q = osom_orifice_q(p[R_CD], a, dp, fl->rho, fl->dp_lam);
+        double kr = (q < 0.0 ? -1.0 : 1.0) * p[R_KFLOW] * fl->rho;
+        df_dx = kr * dq_dx * q1;
+        df_ddp = kr * (dq_ddp * q1 + q * osom_orifice_dq(p[R_CD], 1.0, dp, fl->rho, fl->dp_lam));
+    }
+    double ds_dx, ds_dv;
+    osom_end_stop_d(x[0], x[1], 0.0, p[R_XMAX], p[R_KSTOP], p[R_CSTOP], &ds_dx, &ds_dv);
+    double area = M_PI * p[R_RDISC] * p[R_RDISC], m = p[R_MASS];
+    OSOM_J(jl, OSOM_JR_DX(jl, 0), OSOM_JC_X(jl, 1)) = 1.0;
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_X(jl, 0)) = (-p[R_K] - df_dx + ds_dx) / m;
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_X(jl, 1)) = (-p[R_DAMP] + ds_dv) / m;
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_P(jl, 0)) = (area - df_ddp) / m;
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_P(jl, 1)) = df_ddp / m;
+    for (int j = 0; j < 2; j++) {
+        double sg = j == 0 ? 1.0 : -1.0;              /* port b takes -Q */
+        OSOM_J(jl, OSOM_JR_Q(jl, j), OSOM_JC_X(jl, 0)) = sg * dq_dx;
+        OSOM_J(jl, OSOM_JR_Q(jl, j), OSOM_JC_P(jl, 0)) = sg * dq_ddp;
+        OSOM_J(jl, OSOM_JR_Q(jl, j), OSOM_JC_P(jl, 1)) = -sg * dq_ddp;
+    }
+}
+
+/* relief valve: p_ref = p_out adds -A / m to d v' / d p_out */
+static void relief_jac(osom_io *io, osom_jac_local *jl)
+{
+    poppet_jac(io, jl);
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_P(jl, 1)) -= M_PI * io->p[R_RDISC] * io->p[R_RDISC] / io->p[R_MASS];
+}
+
+/* compensator: p_ref = p_tank + the picked load pressure, d v' / d in_k = -A / m */
+static void comp_jac(osom_io *io, osom_jac_local *jl)
+{
+    poppet_jac(io, jl);
+    int k = logic_box_pick(io->nin, io->in);
+    if (k >= 0)
+        OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_IN(jl, k)) = -M_PI * io->p[R_RDISC] * io->p[R_RDISC] / io->p[R_MASS];
+}
+
 const osom_comp_type osom_type_relief_valve = {
     .name = "relief_valve", .doc = "pressure relief valve as a dynamic poppet with flow force",
     .nports = 2, .ports = poppet_ports,
     .np = R_NP, .params = relief_params,
     .nx = 4, .states = poppet_states,
     .nsig = 4, .signals = relief_signals,
-    .init = poppet_init, .eval = relief_eval,
+    .init = poppet_init, .eval = relief_eval, .jac = relief_jac,
 };
 
 const osom_comp_type osom_type_compensator = {
@@ -138,5 +197,5 @@ const osom_comp_type osom_type_compensator = {
     .nx = 4, .states = poppet_states,
     .nsig = 4, .signals = comp_signals,
     .min_links = 1, .max_links = OSOM_MAX_LINKS, .link_out = "load_pressure",
-    .init = poppet_init, .eval = comp_eval,
+    .init = poppet_init, .eval = comp_eval, .jac = comp_jac,
 };
