@@ -46,14 +46,21 @@ void osom_valve43_areas(double u, double amax, double leak, double a[4])
     a[2] = a[3] = u < 0 ? open : leak;
 }
 
+/* the command u (input plus linked controller) and the four path areas */
+static double v43_command(const osom_io *io, double a[4])
+{
+    double u = io->u[0];
+    for (int i = 0; i < io->nin; i++) u += io->in[i];
+    osom_valve43_areas(u, io->p[V_AMAX], io->p[V_LEAK], a);
+    return u;
+}
+
 static void v43_eval(osom_io *io)
 {
     const double *p = io->p;
     const osom_fluid *f = io->fluid;
-    double u = io->u[0];
-    for (int i = 0; i < io->nin; i++) u += io->in[i];
     double a[4];
-    osom_valve43_areas(u, p[V_AMAX], p[V_LEAK], a);
+    double u = v43_command(io, a);
     double pP = io->pn[0], pT = io->pn[1], pA = io->pn[2], pB = io->pn[3];
     double qpa = osom_orifice_q(p[V_CD], a[0], pP - pA, f->rho, f->dp_lam);
     double qbt = osom_orifice_q(p[V_CD], a[1], pB - pT, f->rho, f->dp_lam);
@@ -71,6 +78,37 @@ static void v43_eval(osom_io *io)
     }
 }
 
+/* Q_k = a_k(u) q1(dp_k), q1 the flow per unit area: dQ_k/ddp_k = a_k q1',
+ * dQ_k/du = a_k' q1 with a_k' = sign(u) on the opened pair while
+ * leak <= |u| < area_max, else 0; u = u_input + in, so d/din = d/du.
+ * Path k runs from port from[k] to port to[k]; the states are quadratures. */
+static void v43_jac(osom_io *io, osom_jac_local *jl)
+{
+    static const int from[4] = {0, 3, 0, 2}, to[4] = {2, 1, 3, 1};   /* P->A, B->T, P->B, A->T */
+    const double *p = io->p;
+    const osom_fluid *f = io->fluid;
+    double a[4];
+    double u = v43_command(io, a);
+    double open = fabs(u) < p[V_AMAX] ? fabs(u) : p[V_AMAX];
+    double dopen = fabs(u) < p[V_AMAX] && !(open < p[V_LEAK]) ? (u > 0 ? 1.0 : -1.0) : 0.0;
+    for (int k = 0; k < 4; k++) {
+        int i = from[k], o = to[k];
+        double dp = io->pn[i] - io->pn[o];
+        double g = osom_orifice_dq(p[V_CD], a[k], dp, f->rho, f->dp_lam);
+        double da = (k < 2 ? u > 0 : u < 0) ? dopen : 0.0;
+        double gu = a[k] > 0.0 ? da * osom_orifice_q(p[V_CD], 1.0, dp, f->rho, f->dp_lam) : 0.0;
+        /* Q_k leaves node i (q_i += Q_k) and enters node o (q_o -= Q_k) */
+        OSOM_J(jl, OSOM_JR_Q(jl, i), OSOM_JC_P(jl, i)) += g;
+        OSOM_J(jl, OSOM_JR_Q(jl, i), OSOM_JC_P(jl, o)) -= g;
+        OSOM_J(jl, OSOM_JR_Q(jl, o), OSOM_JC_P(jl, i)) -= g;
+        OSOM_J(jl, OSOM_JR_Q(jl, o), OSOM_JC_P(jl, o)) += g;
+        for (int c = 0; c < io->nin; c++) {
+            OSOM_J(jl, OSOM_JR_Q(jl, i), OSOM_JC_IN(jl, c)) += gu;
+            OSOM_J(jl, OSOM_JR_Q(jl, o), OSOM_JC_IN(jl, c)) -= gu;
+        }
+    }
+}
+
 const osom_comp_type osom_type_valve43 = {
     .name = "valve43", .doc = "4/3 directional valve with four orifice paths",
     .nports = 4, .ports = v43_ports,
@@ -79,5 +117,5 @@ const osom_comp_type osom_type_valve43 = {
     .nsig = 5, .signals = v43_signals,
     .nu = 1, .inputs = v43_inputs,
     .min_links = 0, .max_links = 1, .link_out = "u",
-    .check = v43_check, .eval = v43_eval,
+    .check = v43_check, .eval = v43_eval, .jac = v43_jac,
 };
