@@ -37,6 +37,14 @@ double osom_rate_filter(double r_in, double r, double tau, double vmax)
     return vmax * tanh((r_in - r) / (tau * vmax));
 }
 
+double osom_rate_filter_d(double r_in, double r, double tau, double vmax)
+{
+    if (!(vmax > 0.0) || isinf(vmax))
+        return 1.0 / tau;
+    double s = tanh((r_in - r) / (tau * vmax));
+    return (1.0 - s * s) / tau;
+}
+
 /* parameter indices (scalar offsets; the two arrays come last) */
 enum { C_KP, C_KI, C_KD, C_TD, C_TAU_REF, C_VMAX, C_TAU_MEAS, C_UMAX,
        C_MODE, C_X0, C_SCALE, C_T, C_X = C_T + 1 + OSOM_MAX_ARRAY };

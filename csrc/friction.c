@@ -55,3 +55,67 @@ double osom_friction_at(const double *block, double v, double z, double *dz)
     memcpy(&fp, block, sizeof fp);
     return osom_friction(&fp, v, z, dz);
 }
+
+/* ---- partial derivatives ------------------------------------------------- */
+
+/* d tanh(v/eps)/dv = (1 - tanh^2) / eps */
+static double smooth_sign_d(double v, double eps)
+{
+    double s = smooth_sign(v, eps);
+    return (1.0 - s * s) / eps;
+}
+
+/* b, or d/dv [b |v|^delta tanh(v/eps)] = b (delta |v|^(delta-1) |tanh| + |v|^delta tanh') */
+static double viscous_d(const osom_friction_par *fp, double v)
+{
+    if (fp->delta == 1.0)
+        return fp->b;
+    if (v == 0.0)
+        return 0.0;                      /* ~ |v|^delta v / eps: flat at 0 */
+    double a = fabs(v);
+    return fp->b * (fp->delta * pow(a, fp->delta - 1.0) * fabs(smooth_sign(v, fp->v_eps))
+                    + pow(a, fp->delta) * smooth_sign_d(v, fp->v_eps));
+}
+
+void osom_friction_d(const osom_friction_par *fp, double v, double z, osom_friction_partials *d)
+{
+    memset(d, 0, sizeof *d);
+    switch ((int)fp->model) {
+    case OSOM_FRIC_COULOMB:                          /* fc tanh' */
+        d->f_v = fp->fc * smooth_sign_d(v, fp->v_eps);
+        return;
+    case OSOM_FRIC_VISCOUS:
+        d->f_v = viscous_d(fp, v);
+        return;
+    case OSOM_FRIC_STRIBECK:
+    case OSOM_FRIC_LUGRE: {
+        double r = v / fp->vs, e = exp(-r * r);
+        double g = fp->fc + (fp->fs - fp->fc) * e;
+        double g_v = -2.0 * r / fp->vs * (fp->fs - fp->fc) * e;   /* dg/dv */
+        if ((int)fp->model == OSOM_FRIC_STRIBECK) {  /* g' s + g s' + viscous' */
+            d->f_v = g_v * smooth_sign(v, fp->v_eps) + g * smooth_sign_d(v, fp->v_eps) + viscous_d(fp, v);
+            return;
+        }
+        if (g <= 0.0) {                              /* relaxing bristles, viscous force */
+            d->dz_z = -fp->sigma0 / (fp->sigma1 > 0 ? fp->sigma1 : 1.0);
+            d->f_v = viscous_d(fp, v);
+            return;
+        }
+        /* dz = v - sigma0 |v| z / g;  F = sigma0 z + sigma1 dz + viscous */
+        d->dz_v = 1.0 - fp->sigma0 * z * (osom_dabs(v) * g - fabs(v) * g_v) / (g * g);
+        d->dz_z = -fp->sigma0 * fabs(v) / g;
+        d->f_v = fp->sigma1 * d->dz_v + viscous_d(fp, v);
+        d->f_z = fp->sigma0 + fp->sigma1 * d->dz_z;
+        return;
+    }
+    default:
+        return;
+    }
+}
+
+void osom_friction_at_d(const double *block, double v, double z, osom_friction_partials *d)
+{
+    osom_friction_par fp;
+    memcpy(&fp, block, sizeof fp);
+    osom_friction_d(&fp, v, z, d);
+}

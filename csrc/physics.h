@@ -33,6 +33,17 @@ double osom_orifice_dq(double cd, double area, double dp, double rho, double dp_
  * k * penetration + c * penetration rate, never pulling.                   */
 double osom_end_stop(double x, double v, double lo, double hi, double k, double c);
 
+/* Its partial derivatives dF/dx (*fx) and dF/dv (*fv): (-k, -c) on a stop
+ * while it pushes, 0 inside [lo, hi] or where the force is clipped to 0.   */
+void osom_end_stop_d(double x, double v, double lo, double hi, double k, double c, double *fx, double *fv);
+
+/* d|x|/dx: sign(x), 0 at x = 0 (the mean of the one-sided slopes). */
+double osom_dabs(double x);
+
+/* The partials of a two-port actuator's inner leakage q_A = -q_B = c (p_A - p_B)
+ * and of its output out_lp = |p_A - p_B| (the logic box's load pressure). */
+void osom_jac_leak_load_pressure(const osom_io *io, osom_jac_local *jl, double c, int out_lp);
+
 /* friction.c ------------------------------------------------------------- */
 
 enum { OSOM_FRIC_NONE = 0, OSOM_FRIC_COULOMB = 1, OSOM_FRIC_VISCOUS = 2,
@@ -58,6 +69,12 @@ double osom_friction(const osom_friction_par *fp, double v, double z, double *dz
 
 /* The same, reading the block from an actuator's parameter vector. */
 double osom_friction_at(const double *block, double v, double z, double *dz);
+
+/* Partial derivatives of osom_friction: of the force F and of the bristle
+ * rate dz/dt, each with respect to v and z.                                */
+typedef struct { double f_v, f_z, dz_v, dz_z; } osom_friction_partials;
+void osom_friction_d(const osom_friction_par *fp, double v, double z, osom_friction_partials *d);
+void osom_friction_at_d(const double *block, double v, double z, osom_friction_partials *d);
 
 /* Number of parameter slots the friction block takes. */
 #define OSOM_FRICTION_NP 9
@@ -103,5 +120,8 @@ int osom_schedule_check(const double *t, const char *tname, const double *x, con
  * which is (r_in - r)/tau for small errors (eq. 5.15 with k = 1) and never
  * faster than vmax (eq. 5.17).                                             */
 double osom_rate_filter(double r_in, double r, double tau, double vmax);
+
+/* d osom_rate_filter / d r_in (= -d/dr): sech^2((r_in - r)/(tau vmax)) / tau. */
+double osom_rate_filter_d(double r_in, double r, double tau, double vmax);
 
 #endif

@@ -72,3 +72,29 @@ double osom_end_stop(double x, double v, double lo, double hi, double k, double 
     }
     return f;
 }
+
+/* the branch osom_end_stop takes: (-k, -c) while the stop pushes, else 0 */
+void osom_end_stop_d(double x, double v, double lo, double hi, double k, double c, double *fx, double *fv)
+{
+    int pushing = 0;
+    if (x < lo)
+        pushing = k * (lo - x) - c * v >= 0.0;
+    else if (x > hi)
+        pushing = -k * (x - hi) - c * v <= 0.0;
+    *fx = pushing ? -k : 0.0;
+    *fv = pushing ? -c : 0.0;
+}
+
+double osom_dabs(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+
+/* q_A = -q_B = c (p_A - p_B);  out_lp = |p_A - p_B| */
+void osom_jac_leak_load_pressure(const osom_io *io, osom_jac_local *jl, double c, int out_lp)
+{
+    double s = osom_dabs(io->pn[0] - io->pn[1]);
+    for (int j = 0; j < 2; j++) {
+        double sj = j == 0 ? 1.0 : -1.0;             /* d(p_A - p_B)/dp_j */
+        OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_P(jl, j)) = c * sj;
+        OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_P(jl, j)) = -c * sj;
+        OSOM_J(jl, OSOM_JR_OUT(jl, out_lp), OSOM_JC_P(jl, j)) = s * sj;
+    }
+}
