@@ -112,6 +112,33 @@ static void cyl_eval(osom_io *io)
     }
 }
 
+/* x' = v, m v' = F_hyd(p_a, p_b) - F_fric(v, z) + F_stop(x, v) + ..., z' = dz(v, z);
+ * V_a = V0_a + A_a x, V_b = V0_b + A_b (S - x), dV_a = A_a v, dV_b = -A_b v */
+static void cyl_jac(osom_io *io, osom_jac_local *jl)
+{
+    const double *p = io->p, *x = io->x;
+    double aa = area_a(p), ab = area_b(p), m = p[Y_MP] + p[Y_ML];
+    osom_friction_partials fr;
+    double sx, sv;
+    osom_friction_at_d(p + Y_FRIC, x[1], x[2], &fr);
+    osom_end_stop_d(x[0], x[1], 0.0, p[Y_S], p[Y_KSTOP], p[Y_CSTOP], &sx, &sv);
+    OSOM_J(jl, OSOM_JR_DX(jl, 0), OSOM_JC_X(jl, 1)) = 1.0;
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_X(jl, 0)) = sx / m;
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_X(jl, 1)) = (sv - fr.f_v) / m;
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_X(jl, 2)) = -fr.f_z / m;
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_P(jl, 0)) = aa / m;
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_P(jl, 1)) = -ab / m;
+    OSOM_J(jl, OSOM_JR_DX(jl, 2), OSOM_JC_X(jl, 1)) = fr.dz_v;
+    OSOM_J(jl, OSOM_JR_DX(jl, 2), OSOM_JC_X(jl, 2)) = fr.dz_z;
+    OSOM_J(jl, OSOM_JR_VOL(jl, 0), OSOM_JC_X(jl, 0)) = aa;
+    OSOM_J(jl, OSOM_JR_VOL(jl, 1), OSOM_JC_X(jl, 0)) = -ab;
+    OSOM_J(jl, OSOM_JR_DVOL(jl, 0), OSOM_JC_X(jl, 1)) = aa;
+    OSOM_J(jl, OSOM_JR_DVOL(jl, 1), OSOM_JC_X(jl, 1)) = -ab;
+    OSOM_J(jl, OSOM_JR_OUT(jl, 0), OSOM_JC_X(jl, 0)) = 1.0;
+    OSOM_J(jl, OSOM_JR_OUT(jl, 1), OSOM_JC_X(jl, 1)) = 1.0;
+    osom_jac_leak_load_pressure(io, jl, p[Y_LEAK], 2);
+}
+
 const osom_comp_type osom_type_cylinder = {
     .name = "cylinder", .doc = "double-acting cylinder with dead volumes, bumpers, friction",
     .nports = 2, .ports = cyl_ports,
@@ -121,5 +148,5 @@ const osom_comp_type osom_type_cylinder = {
     .nout = 3, .outs = cyl_outs,
     .nu = 1, .inputs = cyl_inputs,
     .check = cyl_check, .init = cyl_init,
-    .outputs = cyl_outputs, .eval = cyl_eval,
+    .outputs = cyl_outputs, .eval = cyl_eval, .jac = cyl_jac,
 };

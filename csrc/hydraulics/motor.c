@@ -81,6 +81,28 @@ static void mot_eval(osom_io *io)
     }
 }
 
+/* theta' = w, J_eff w' = n D (p_a - p_b) - T_fric(w, z) + T_ext, z' = dz(w, z);
+ * q_A = -q_B = D n w + c (p_a - p_b) */
+static void mot_jac(osom_io *io, osom_jac_local *jl)
+{
+    const double *p = io->p;
+    double n = p[M_N], D = p[M_D], jeff = p[M_J] + n * n * p[M_JM];
+    osom_friction_partials fr;
+    osom_friction_at_d(p + M_FRIC, io->x[1], io->x[2], &fr);
+    OSOM_J(jl, OSOM_JR_DX(jl, 0), OSOM_JC_X(jl, 1)) = 1.0;
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_X(jl, 1)) = -fr.f_v / jeff;
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_X(jl, 2)) = -fr.f_z / jeff;
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_P(jl, 0)) = n * D / jeff;
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_P(jl, 1)) = -n * D / jeff;
+    OSOM_J(jl, OSOM_JR_DX(jl, 2), OSOM_JC_X(jl, 1)) = fr.dz_v;
+    OSOM_J(jl, OSOM_JR_DX(jl, 2), OSOM_JC_X(jl, 2)) = fr.dz_z;
+    osom_jac_leak_load_pressure(io, jl, p[M_LEAK], 2);
+    OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_X(jl, 1)) = D * n;
+    OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_X(jl, 1)) = -D * n;
+    OSOM_J(jl, OSOM_JR_OUT(jl, 0), OSOM_JC_X(jl, 0)) = 1.0;
+    OSOM_J(jl, OSOM_JR_OUT(jl, 1), OSOM_JC_X(jl, 1)) = 1.0;
+}
+
 const osom_comp_type osom_type_motor = {
     .name = "motor", .doc = "hydraulic motor with displacement, leakage and gearbox",
     .nports = 2, .ports = mot_ports,
@@ -89,5 +111,5 @@ const osom_comp_type osom_type_motor = {
     .nsig = 6, .signals = mot_signals,
     .nout = 3, .outs = mot_outs,
     .nu = 1, .inputs = mot_inputs,
-    .init = mot_init, .outputs = mot_outputs, .eval = mot_eval,
+    .init = mot_init, .outputs = mot_outputs, .eval = mot_eval, .jac = mot_jac,
 };
