@@ -180,6 +180,51 @@ static void jc_eval(osom_io *io)
     }
 }
 
+/* d(dL/dq)/dq = (s^2 l1 l2 cos B - (dL/dq)^2) / L, 0 where the geometry takes dL/dq = 0 */
+static double jc_d2L(const double *p, double q, double L, double dLdq)
+{
+    double B = p[JC_B0] + p[JC_SIGN] * q;
+    return L > 1e-12 ? (p[JC_SIGN] * p[JC_SIGN] * p[JC_L1] * p[JC_L2] * cos(B) - dLdq * dLdq) / L : 0.0;
+}
+
+/* with the rod speed v = L'(q) q' and F = p_a A_a - p_b A_b - ... - F_fric(v, z):
+ * tau = F L', z' = dz(v, z), V_a = V0_a + A_a (L - L_0) above its floor,
+ * V_b = V0_b + A_b (L_0 + S - L) above its floor, dV_a = A_a v, dV_b = -A_b v */
+static void jc_jac(osom_io *io, osom_jac_local *jl)
+{
+    const double *p = io->p;
+    int j = (int)p[JC_JOINT] - 1, cq = OSOM_JC_IN(jl, j), cqd = OSOM_JC_IN(jl, 3 + j);
+    int rtau = OSOM_JR_OUT(jl, 6 + j), cz = OSOM_JC_X(jl, 0);
+    double L, dL, Ld, ffr, dz;
+    jc_kin(io, &L, &dL, &Ld);
+    double F = jc_force(io, Ld, &ffr, &dz), aa = jc_aa(p), ab = jc_ab(p);
+    osom_friction_partials fr;
+    osom_friction_at_d(p + JC_FRIC, Ld, io->x[0], &fr);
+    OSOM_J(jl, OSOM_JR_DX(jl, 0), cz) = fr.dz_z;
+    OSOM_J(jl, rtau, cz) = -fr.f_z * dL;
+    OSOM_J(jl, rtau, OSOM_JC_P(jl, 0)) = aa * dL;
+    OSOM_J(jl, rtau, OSOM_JC_P(jl, 1)) = -ab * dL;
+    osom_jac_leak_load_pressure(io, jl, p[JC_LEAK], 11);
+    if (io->nin < 6)
+        return;                                          /* q = q' = 0, no link */
+    double d2L = jc_d2L(p, io->in[j], L, dL);
+    double v_q = d2L * io->in[3 + j], v_qd = dL;         /* dv/dq, dv/dq' */
+    double va = p[JC_V0A] + aa * (L - p[JC_L0]), vb = p[JC_V0B] + ab * (p[JC_L0] + p[JC_S] - L);
+    OSOM_J(jl, OSOM_JR_DX(jl, 0), cq) = fr.dz_v * v_q;
+    OSOM_J(jl, OSOM_JR_DX(jl, 0), cqd) = fr.dz_v * v_qd;
+    OSOM_J(jl, rtau, cq) = -fr.f_v * v_q * dL + F * d2L;
+    OSOM_J(jl, rtau, cqd) = -fr.f_v * v_qd * dL;
+    OSOM_J(jl, OSOM_JR_OUT(jl, 9), cq) = dL;
+    OSOM_J(jl, OSOM_JR_OUT(jl, 10), cq) = v_q;
+    OSOM_J(jl, OSOM_JR_OUT(jl, 10), cqd) = v_qd;
+    OSOM_J(jl, OSOM_JR_VOL(jl, 0), cq) = va > 0.1 * p[JC_V0A] ? aa * dL : 0.0;
+    OSOM_J(jl, OSOM_JR_VOL(jl, 1), cq) = vb > 0.1 * p[JC_V0B] ? -ab * dL : 0.0;
+    OSOM_J(jl, OSOM_JR_DVOL(jl, 0), cq) = aa * v_q;
+    OSOM_J(jl, OSOM_JR_DVOL(jl, 0), cqd) = aa * v_qd;
+    OSOM_J(jl, OSOM_JR_DVOL(jl, 1), cq) = -ab * v_q;
+    OSOM_J(jl, OSOM_JR_DVOL(jl, 1), cqd) = -ab * v_qd;
+}
+
 const osom_comp_type osom_type_joint_cylinder = {
     .name = "joint_cylinder",
     .doc = "cylinder driving a crane joint through the triangle of eqs. 5.20-5.24",
@@ -191,7 +236,7 @@ const osom_comp_type osom_type_joint_cylinder = {
     .nout = sizeof ja_outs / sizeof ja_outs[0], .outs = ja_outs,
     .nu = 0, .inputs = NULL,
     .min_links = 1, .max_links = 1, .link_out = "q1", .link_width = 6,
-    .check = jc_check, .outputs = jc_outputs, .eval = jc_eval,
+    .check = jc_check, .outputs = jc_outputs, .eval = jc_eval, .jac = jc_jac,
 };
 
 /* ---- joint_motor (the swing motor on the slew) ----------------------------- */
@@ -244,6 +289,30 @@ static void jm_eval(osom_io *io)
     }
 }
 
+/* with the slew rate w = q1': tau = n D (p_a - p_b) - T_fric(w, z), z' = dz(w, z),
+ * q_A = -q_B = D n w + c (p_a - p_b); position q1, velocity w */
+static void jm_jac(osom_io *io, osom_jac_local *jl)
+{
+    const double *p = io->p;
+    int rtau = OSOM_JR_OUT(jl, 6), cz = OSOM_JC_X(jl, 0), cw = OSOM_JC_IN(jl, 3);
+    double nD = p[JM_N] * p[JM_D];
+    osom_friction_partials fr;
+    osom_friction_at_d(p + JM_FRIC, io->nin >= 6 ? io->in[3] : 0.0, io->x[0], &fr);
+    OSOM_J(jl, OSOM_JR_DX(jl, 0), cz) = fr.dz_z;
+    OSOM_J(jl, rtau, cz) = -fr.f_z;
+    OSOM_J(jl, rtau, OSOM_JC_P(jl, 0)) = nD;
+    OSOM_J(jl, rtau, OSOM_JC_P(jl, 1)) = -nD;
+    osom_jac_leak_load_pressure(io, jl, p[JM_LEAK], 11);
+    if (io->nin < 6)
+        return;                                          /* q1 = w = 0, no link */
+    OSOM_J(jl, OSOM_JR_DX(jl, 0), cw) = fr.dz_v;
+    OSOM_J(jl, rtau, cw) = -fr.f_v;
+    OSOM_J(jl, OSOM_JR_OUT(jl, 9), OSOM_JC_IN(jl, 0)) = 1.0;
+    OSOM_J(jl, OSOM_JR_OUT(jl, 10), cw) = 1.0;
+    OSOM_J(jl, OSOM_JR_Q(jl, 0), cw) = p[JM_D] * p[JM_N];
+    OSOM_J(jl, OSOM_JR_Q(jl, 1), cw) = -p[JM_D] * p[JM_N];
+}
+
 const osom_comp_type osom_type_joint_motor = {
     .name = "joint_motor",
     .doc = "swing motor driving the crane's slew through a gearbox (5.1.7)",
@@ -255,5 +324,5 @@ const osom_comp_type osom_type_joint_motor = {
     .nout = sizeof ja_outs / sizeof ja_outs[0], .outs = ja_outs,
     .nu = 0, .inputs = NULL,
     .min_links = 1, .max_links = 1, .link_out = "q1", .link_width = 6,
-    .outputs = jm_outputs, .eval = jm_eval,
+    .outputs = jm_outputs, .eval = jm_eval, .jac = jm_jac,
 };
