@@ -112,13 +112,21 @@ static double ctrl_reference(const osom_io *io)
 
 /* u = kp e + ki ie + kd de/dt, de/dt from the filter state d_f:
  * d_f' = (e - d_f)/td, de/dt ~ (e - d_f)/td.                               */
-static double ctrl_command(const osom_io *io, double *e_out)
+static double ctrl_unsaturated(const osom_io *io, double *e_out)
 {
     const double *p = io->p, *x = io->x;
     double e = x[0] - x[1];
     double de = (e - x[3]) / p[C_TD];
-    double u = p[C_KP] * e + p[C_KI] * x[2] + p[C_KD] * de;
-    double um = p[C_UMAX];
+    *e_out = e;
+    return p[C_KP] * e + p[C_KI] * x[2] + p[C_KD] * de;
+}
+
+/* the same, saturated at +-u_max */
+static double ctrl_command(const osom_io *io, double *e_out)
+{
+    double e;
+    double u = ctrl_unsaturated(io, &e);
+    double um = io->p[C_UMAX];
     if (u > um) u = um;
     if (u < -um) u = -um;
     if (e_out) *e_out = e;
@@ -147,6 +155,32 @@ static void ctrl_eval(osom_io *io)
     }
 }
 
+/* u = sat(kp e + ki ie + kd (e - d_f)/td), e = r_f - y_f (flat when saturated);
+ * r_f' = rate filter, y_f' = (scale y - y_f)/tau_meas, ie' = e or 0, d_f' = (e - d_f)/td */
+static void ctrl_jac(osom_io *io, osom_jac_local *jl)
+{
+    const double *p = io->p;
+    double e, um = p[C_UMAX];
+    double ur = ctrl_unsaturated(io, &e), u = ctrl_command(io, NULL);
+    int lin = !(ur > um || ur < -um);                      /* the command is not clipped */
+    int sat = (u >= um && e > 0) || (u <= -um && e < 0);   /* as ctrl_eval's integrator */
+    double du[4] = { p[C_KP] + p[C_KD] / p[C_TD], -(p[C_KP] + p[C_KD] / p[C_TD]), p[C_KI], -p[C_KD] / p[C_TD] };
+    for (int k = 0; k < 4; k++)
+        OSOM_J(jl, OSOM_JR_OUT(jl, 0), OSOM_JC_X(jl, k)) = lin ? du[k] : 0.0;
+    OSOM_J(jl, OSOM_JR_DX(jl, 0), OSOM_JC_X(jl, 0)) =
+        -osom_rate_filter_d(ctrl_reference(io), io->x[0], p[C_TAU_REF], p[C_VMAX]);
+    OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_X(jl, 1)) = -1.0 / p[C_TAU_MEAS];
+    if (io->nin > 0)
+        OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_IN(jl, 0)) = p[C_SCALE] / p[C_TAU_MEAS];
+    if (p[C_KI] > 0 && !sat) {
+        OSOM_J(jl, OSOM_JR_DX(jl, 2), OSOM_JC_X(jl, 0)) = 1.0;
+        OSOM_J(jl, OSOM_JR_DX(jl, 2), OSOM_JC_X(jl, 1)) = -1.0;
+    }
+    OSOM_J(jl, OSOM_JR_DX(jl, 3), OSOM_JC_X(jl, 0)) = 1.0 / p[C_TD];
+    OSOM_J(jl, OSOM_JR_DX(jl, 3), OSOM_JC_X(jl, 1)) = -1.0 / p[C_TD];
+    OSOM_J(jl, OSOM_JR_DX(jl, 3), OSOM_JC_X(jl, 3)) = -1.0 / p[C_TD];
+}
+
 static int ctrl_breaks(const double *p, double *tb, int max)
 {
     /* steps jump and ramps kink at every breakpoint */
@@ -168,5 +202,5 @@ const osom_comp_type osom_type_controller = {
     .nu = 1, .inputs = ctrl_inputs,
     .min_links = 1, .max_links = 1, .link_out = "position",
     .check = ctrl_check, .init = ctrl_init,
-    .outputs = ctrl_outputs, .eval = ctrl_eval, .breaks = ctrl_breaks,
+    .outputs = ctrl_outputs, .eval = ctrl_eval, .breaks = ctrl_breaks, .jac = ctrl_jac,
 };
