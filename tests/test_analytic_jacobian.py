@@ -141,7 +141,9 @@ def test_the_hydraulic_types_have_closed_form_partials():
     vessel, the crane on it and the DP are differenced alone (documented in ARCHITECTURE)."""
     types = component_types()
     closed = {name for name, t in types.items() if t["analytic_jacobian"]}
-    assert {"orifice"} <= closed
+    assert closed == {"pump", "accumulator", "check_valve", "relief_valve", "compensator", "valve43",
+                      "cylinder", "motor", "pipe", "orifice", "controller", "joint_cylinder", "joint_motor"}
+    assert set(types) - closed == {"vessel", "dp", "crane_vessel"}
 
 
 @needs_klu
