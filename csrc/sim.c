@@ -787,7 +787,7 @@ int osom_jac_alloc(osom_data *d)
 {
     const osom_model *m = d->m;
     size_t n = (size_t)m->ndyn, tot = 0;
-    int maxr = 1, maxc = 1;
+    int maxr = 1;
     d->jac_locoff = calloc((size_t)m->ncomp + 1, sizeof(size_t));
     if (!d->jac_locoff) return -1;
     for (int c = 0; c < m->ncomp; c++) {
@@ -795,7 +795,6 @@ int osom_jac_alloc(osom_data *d)
         d->jac_locoff[c] = tot;
         tot += (size_t)r * (size_t)k;
         if (r > maxr) maxr = r;
-        if (k > maxc) maxc = k;
     }
     d->jac_locoff[m->ncomp] = tot;
     d->dyn_of = calloc((size_t)m->nstate + 1, sizeof(int));
@@ -805,11 +804,20 @@ int osom_jac_alloc(osom_data *d)
     d->jac_dnode = calloc(4 * (size_t)m->nnode * n + 1, sizeof(double));
     d->jac_drow = calloc(n + 1, sizeof(double));
     d->jac_loc = calloc(tot + 1, sizeof(double));
-    d->jac_r0 = calloc((size_t)maxr, sizeof(double));
+    size_t rows = 0, cols = 0;
+    d->jac_rowoff = calloc((size_t)m->ncomp + 1, sizeof(size_t));
+    d->jac_coloff = calloc((size_t)m->ncomp + 1, sizeof(size_t));
+    if (!d->jac_rowoff || !d->jac_coloff) return -1;
+    for (int c = 0; c < m->ncomp; c++) {
+        d->jac_rowoff[c] = rows; rows += (size_t)comp_rows(&m->comp[c]);
+        d->jac_coloff[c] = cols; cols += (size_t)comp_cols(&m->comp[c]);
+    }
+    d->jac_r0 = calloc(rows + 1, sizeof(double));
     d->jac_r1 = calloc((size_t)maxr, sizeof(double));
-    d->jac_lin = calloc((size_t)maxc, sizeof(double));
+    d->jac_lin = calloc(cols + 1, sizeof(double));
+    d->jac_colstate = calloc(cols + 1, 1);
     if (!d->dyn_of || !d->jac || !d->jac_f || !d->jac_dout || !d->jac_dnode || !d->jac_drow ||
-        !d->jac_loc || !d->jac_r0 || !d->jac_r1 || !d->jac_lin)
+        !d->jac_loc || !d->jac_r0 || !d->jac_r1 || !d->jac_lin || !d->jac_colstate)
         return -1;
     for (int i = 0; i < m->nstate; i++) d->dyn_of[i] = -1;
     for (int i = 0; i < m->ndyn; i++) d->dyn_of[m->dyn_idx[i]] = i;
@@ -820,7 +828,7 @@ void osom_jac_free(osom_data *d)
 {
     free(d->jac_locoff); free(d->dyn_of); free(d->jac); free(d->jac_f); free(d->jac_dout);
     free(d->jac_dnode); free(d->jac_drow); free(d->jac_loc); free(d->jac_r0); free(d->jac_r1);
-    free(d->jac_lin);
+    free(d->jac_lin); free(d->jac_rowoff); free(d->jac_coloff); free(d->jac_colstate);
 }
 
 /* io of component c alone, at the local inputs lin = [x, pn, in], its results
@@ -884,38 +892,96 @@ static int local_live(const osom_data *d, int c, int k)
     return 1;
 }
 
+/* where link input k (k >= nx + nports) of component c comes from: the
+ * global index of the output it reads */
+static int link_source(const osom_model *m, int c, int k)
+{
+    const osom_comp *C = &m->comp[c];
+    int width = C->type->link_width > 0 ? C->type->link_width : 1;
+    int j = (k - C->nx - C->type->nports) / width, w = (k - C->nx - C->type->nports) % width;
+    return m->comp[C->links[j]].outoff + C->link_out[j] + w;
+}
+
+static int dout_zero(const osom_data *d, int o)
+{
+    const double *r = d->jac_dout + (size_t)o * (size_t)d->m->ndyn;
+    for (int s = 0; s < d->m->ndyn; s++)
+        if (r[s] != 0.0) return 0;
+    return 1;
+}
+
+/* column k of component c's local Jacobian by a forward quotient of the
+ * component alone, from its stored inputs and base results */
+static void local_column(osom_data *d, int c, double t, int k)
+{
+    const osom_model *m = d->m;
+    int nr = comp_rows(&m->comp[c]);
+    double *lin = d->jac_lin + d->jac_coloff[c], *r0 = d->jac_r0 + d->jac_rowoff[c];
+    double *col = d->jac_loc + d->jac_locoff[c] + (size_t)k * (size_t)nr;
+    double v = lin[k];
+    lin[k] = v + sqrt(DBL_EPSILON) * fmax(fabs(v), local_scale(m, c, k));
+    double h = lin[k] - v;                               /* the increment actually made */
+    local_eval(d, c, t, lin, d->jac_r1);
+    lin[k] = v;
+    for (int r = 0; r < nr; r++) col[r] = (d->jac_r1[r] - r0[r]) / h;
+}
+
+/* Column states: 0 not needed or done, 1 waiting for its link's source.  A
+ * link column whose source output does not depend on the state contributes
+ * nothing through the chain rule and is not differenced (the crane vessel
+ * reads nine values from each actuator, of which one varies). */
+enum { COL_DONE = 0, COL_WAIT = 1 };
+
+/* Phase 1 for component c (in level order): its inputs, and its local
+ * Jacobian, from the hook or by quotients of the columns whose need is
+ * known (link columns whose source is of a lower level, whose outputs'
+ * derivatives are already assembled); the others wait for phase 2.  By the
+ * level rule, the outputs read only lower-level links.                    */
 static void local_jac(osom_data *d, int c, double t, const double *y, int local_dq)
 {
     const osom_model *m = d->m;
     const osom_comp *C = &m->comp[c];
     int nx = C->nx, np = C->type->nports, nr = comp_rows(C), nc = comp_cols(C);
-    double *lin = d->jac_lin, *J = d->jac_loc + d->jac_locoff[c];
+    double *lin = d->jac_lin + d->jac_coloff[c], *J = d->jac_loc + d->jac_locoff[c];
+    unsigned char *cs = d->jac_colstate + d->jac_coloff[c];
     for (int k = 0; k < nx; k++) lin[k] = y[C->xoff + k];
     for (int j = 0; j < np; j++) lin[nx + j] = d->pn[C->ports[j]];
-    int width = C->type->link_width > 0 ? C->type->link_width : 1;
-    for (int j = 0; j < C->nlinks; j++)
-        for (int w = 0; w < width; w++)
-            lin[nx + np + j * width + w] = d->out[m->comp[C->links[j]].outoff + C->link_out[j] + w];
+    for (int k = nx + np; k < nc; k++) lin[k] = d->out[link_source(m, c, k)];
     memset(J, 0, (size_t)nr * (size_t)nc * sizeof(double));
+    memset(cs, COL_DONE, (size_t)nc);
     if (C->type->jac && !local_dq) {
         osom_jac_local jl = { J, nr, nc, nx, np, C->type->nout, nc - nx - np };
         osom_io io;
-        double *r = d->jac_r0;
+        double *r = d->jac_r1;
         memset(r, 0, (size_t)nr * sizeof(double));
         local_io(d, c, t, lin, r, &io);
         C->type->jac(&io, &jl);
         return;
     }
-    local_eval(d, c, t, lin, d->jac_r0);
+    local_eval(d, c, t, lin, d->jac_r0 + d->jac_rowoff[c]);
     for (int k = 0; k < nc; k++) {
         if (!local_live(d, c, k)) continue;
-        double v = lin[k];
-        lin[k] = v + sqrt(DBL_EPSILON) * fmax(fabs(v), local_scale(m, c, k));
-        double h = lin[k] - v;                           /* the increment actually made */
-        local_eval(d, c, t, lin, d->jac_r1);
-        lin[k] = v;
-        double *col = J + (size_t)k * (size_t)nr;
-        for (int r = 0; r < nr; r++) col[r] = (d->jac_r1[r] - d->jac_r0[r]) / h;
+        if (k >= nx + np) {
+            int width = C->type->link_width > 0 ? C->type->link_width : 1;
+            const osom_comp *L = &m->comp[C->links[(k - nx - np) / width]];
+            if (L->type->level >= C->type->level) { cs[k] = COL_WAIT; continue; }
+            if (dout_zero(d, link_source(m, c, k))) continue;
+        }
+        local_column(d, c, t, k);
+    }
+}
+
+/* Phase 2: the waiting link columns of component c, now that every output's
+ * derivative is known */
+static void local_jac_rest(osom_data *d, int c, double t)
+{
+    const osom_model *m = d->m;
+    int nc = comp_cols(&m->comp[c]);
+    unsigned char *cs = d->jac_colstate + d->jac_coloff[c];
+    for (int k = 0; k < nc; k++) {
+        if (cs[k] != COL_WAIT) continue;
+        cs[k] = COL_DONE;
+        if (!dout_zero(d, link_source(m, c, k))) local_column(d, c, t, k);
     }
 }
 
@@ -955,11 +1021,11 @@ int osom_jacobian(osom_data *d, double t, const double *y, int local_dq)
     memset(d->jac, 0, n * n * sizeof(double));
     memset(d->jac_dout, 0, (size_t)m->nout * n * sizeof(double));
     memset(d->jac_dnode, 0, 4 * (size_t)m->nnode * n * sizeof(double));
-    for (int c = 0; c < m->ncomp; c++) local_jac(d, c, t, y, local_dq);
-    /* outputs, level by level */
+    /* local Jacobians and the outputs' derivatives, level by level */
     for (int k = 0; k < m->ncomp; k++) {
         int c = m->order[k];
         const osom_comp *C = &m->comp[c];
+        local_jac(d, c, t, y, local_dq);
         int r0 = C->nx + 4 * C->type->nports;
         for (int o = 0; o < C->type->nout; o++) {
             local_row(d, c, r0 + o);
@@ -970,6 +1036,7 @@ int osom_jacobian(osom_data *d, double t, const double *y, int local_dq)
     for (int c = 0; c < m->ncomp; c++) {
         const osom_comp *C = &m->comp[c];
         int nx = C->nx, np = C->type->nports;
+        local_jac_rest(d, c, t);
         for (int k = 0; k < nx; k++) {
             int s = d->dyn_of[C->xoff + k];
             if (s < 0) continue;

@@ -94,8 +94,11 @@ struct osom_data {
     double  *jac_drow;             /* ndyn                                   */
     double  *jac_loc;              /* the components' local Jacobians        */
     size_t  *jac_locoff;           /* ncomp + 1: offsets into jac_loc        */
-    double  *jac_r0, *jac_r1;      /* one component's results (rows)         */
-    double  *jac_lin;              /* one component's inputs (columns)       */
+    size_t  *jac_rowoff, *jac_coloff; /* ncomp + 1: each component's rows, columns */
+    double  *jac_r0;               /* the components' base results (rows)    */
+    double  *jac_r1;               /* one component's perturbed results      */
+    double  *jac_lin;              /* the components' inputs (columns)       */
+    unsigned char *jac_colstate;   /* per column: done, or waiting for its link */
     long     jac_comp_evals;       /* component evaluations of local quotients */
 };
 
