@@ -44,6 +44,44 @@ def run(case, rtol, jacobian, repeat):
     return best, res
 
 
+def jacobian_cost(case, t, repeat=5, calls=100):
+    """CPU us of one Jacobian at the state at time t: the assembled one (closed-form hooks,
+    and every component differenced alone) against the coloured quotients (one right-hand
+    side at y and one per colour with that colour's columns perturbed, as cv_jac_sparse
+    does; the wave loads are recomputed only where a colour moves the vessel's pose)"""
+    sim = osom.Simulator(case)
+    sim.run(t_end=t, dt_out=t)
+    t, y, core = sim.t, sim.state, sim._core
+    pat = sim.jacobian_pattern()
+    full = list(sim.state_names)
+    cols = np.array([full.index(n) for n in pat["states"]])
+    scale = core.state_scale()
+    perturbed = []
+    for c in range(pat["ncolor"]):
+        yc = y.copy()
+        j = cols[pat["color"] == c]
+        yc[j] += 1.5e-8 * np.maximum(np.abs(y[j]), scale[j])
+        perturbed.append(yc)
+
+    def coloured():
+        core.rhs(t, y)
+        for yc in perturbed:
+            core.rhs(t, yc)
+
+    def best(f):
+        b = float("inf")
+        for _ in range(repeat):
+            t0 = time.process_time()
+            for _ in range(calls):
+                f()
+            b = min(b, (time.process_time() - t0) / calls)
+        return b * 1e6
+
+    return {"t": t, "ncolor": pat["ncolor"], "coloured_us": best(coloured),
+            "assembled_us": best(lambda: core.jacobian(t, y, False)),
+            "assembled_local_dq_us": best(lambda: core.jacobian(t, y, True))}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
@@ -64,6 +102,10 @@ def main():
                        rhs_evals=r.stats["rhs_evals"], max_dq=dq, max_dp_bar=dp)
             out["rows"].append(row)
             print(f"{rtol:7.0e} {jac:8s} {w:7.2f} {t_end / w:7.1f} {row['steps']:7d} {dq:13.2e} {dp:13.2e}")
+    out["jacobian_cost"] = jc = jacobian_cost(case, 5.0)
+    print(f"one Jacobian at t = 5 s: coloured quotients ({jc['ncolor'] + 1} right-hand sides) "
+          f"{jc['coloured_us']:.0f} us; assembled {jc['assembled_us']:.0f} us "
+          f"(every component differenced alone: {jc['assembled_local_dq_us']:.0f} us)")
     with open(os.path.join(HERE, "results_precision.json"), "w") as f:
         json.dump(out, f, indent=1, default=str)
 
