@@ -122,7 +122,11 @@ def two_chamber_case(x0, v_node_a, v_node_b, beta, d_piston, d_rod, mass):
 def test_the_hydraulic_natural_frequency_comes_out_of_the_jacobian():
     """A mass m on a piston between two closed oil columns is a spring of stiffness
     k = beta (A_a^2 / V_a + A_b^2 / V_b) (Merritt's hydraulic spring): its eigenvalues are
-    +-i sqrt(k / m).  V_a = V_node + V0_a + A_a x, V_b = V_node + V0_b + A_b (S - x)."""
+    +-i sqrt(k / m).  V_a = V_node + V0_a + A_a x, V_b = V_node + V0_b + A_b (S - x).
+
+    With the cylinder's closed-form partials the frequency is exact to rounding (1.4e-16
+    measured), so the tolerance is 1e-12; the cylinder's own forward quotients would give
+    5e-10 and fail it."""
     beta, d, dr, m, x0 = 1.4e9, 0.2, 0.1, 2000.0, 0.7
     case = two_chamber_case(x0, 1e-3, 2e-3, beta, d, dr, m)
     sim = Simulator(case)
@@ -132,8 +136,10 @@ def test_the_hydraulic_natural_frequency_comes_out_of_the_jacobian():
     ev = np.linalg.eigvals(sim.jacobian(0.0, sim.state))
     osc = ev[np.abs(ev.imag) > 1.0]
     assert osc.size == 2
-    assert abs(np.abs(osc.imag).max() - omega) < 1e-9 * omega
-    assert np.abs(osc.real).max() < 1e-9 * omega       # no damping in this circuit
+    assert abs(np.abs(osc.imag).max() - omega) < 1e-12 * omega
+    assert np.abs(osc.real).max() < 1e-12 * omega      # no damping in this circuit
+    quotients = np.linalg.eigvals(sim.jacobian(0.0, sim.state, local_dq=True))
+    assert abs(np.abs(quotients.imag).max() - omega) < 1e-7 * omega
 
 
 def test_the_hydraulic_types_have_closed_form_partials():
