@@ -44,6 +44,17 @@ def run(case, rtol, jacobian, repeat):
     return best, res
 
 
+def pipe_chain(npipes):
+    """a pump feeding npipes pipe segments in series into an orifice: 2 npipes + 1 states"""
+    from osom.model import Case, Component, Fluid, Node, SolverSettings
+    nodes = [Node("tank", tank=True, p0=1e5)] + [Node(f"n{i}", volume=1e-4, p0=1e5) for i in range(npipes + 1)]
+    comps = [Component("pump", "pump", ("tank", "n0"))]
+    comps += [Component("pipe", f"pipe{i}", (f"n{i}", f"n{i + 1}"), params={"length": 1.0, "diameter": 0.05})
+              for i in range(npipes)]
+    comps += [Component("orifice", "orifice", (f"n{npipes}", "tank"), params={"area": 1e-4})]
+    return Case("pipe_chain", nodes, comps, Fluid(), SolverSettings(), t_end=0.01, dt_out=0.01)
+
+
 def jacobian_cost(case, t, repeat=5, calls=100):
     """CPU us of one Jacobian at the state at time t: the assembled one (closed-form hooks,
     and every component differenced alone) against the coloured quotients (one right-hand
@@ -99,10 +110,21 @@ def main():
             dq = max(float(np.abs(r[f"vessel.q{j}"] - ref[f"vessel.q{j}"]).max()) for j in (1, 2, 3))
             dp = max(float(np.abs(r[f"{n}.p"] - ref[f"{n}.p"]).max()) for n in NODES) / 1e5
             row = dict(rtol=rtol, jacobian=jac, cpu=w, rtf=t_end / w, steps=r.stats["steps"],
-                       rhs_evals=r.stats["rhs_evals"], max_dq=dq, max_dp_bar=dp)
+                       rhs_evals=r.stats["rhs_evals"], jac_evals=r.stats["jac_evals"],
+                       nonlin_fails=r.stats["nonlin_fails"], max_dq=dq, max_dp_bar=dp)
             out["rows"].append(row)
             print(f"{rtol:7.0e} {jac:8s} {w:7.2f} {t_end / w:7.1f} {row['steps']:7d} {dq:13.2e} {dp:13.2e}")
     out["jacobian_cost"] = jc = jacobian_cost(case, 5.0)
+    out["jacobian_cost_single_cylinder"] = js = jacobian_cost(osom.cases.single_cylinder(), 5.0, calls=2000)
+    chain = {}
+    for jac in ("sparse", "analytic"):
+        w, _, r = timed(pipe_chain(1500).with_params({"solver.jacobian": jac}), repeat, time.process_time)
+        chain[jac] = {"cpu": w, "steps": r.stats["steps"], "jac_evals": r.stats["jac_evals"]}
+    out["pipe_chain_3001_states"] = chain
+    print(f"single cylinder, one Jacobian: CVODE-style quotients ({js['ncolor'] + 1} right-hand sides) "
+          f"{js['coloured_us']:.1f} us; assembled {js['assembled_us']:.1f} us")
+    print(f"pipe chain, 3001 states, 0.01 s: sparse {chain['sparse']['cpu']:.3f} s, "
+          f"analytic {chain['analytic']['cpu']:.3f} s")
     print(f"one Jacobian at t = 5 s: coloured quotients ({jc['ncolor'] + 1} right-hand sides) "
           f"{jc['coloured_us']:.0f} us; assembled {jc['assembled_us']:.0f} us "
           f"(every component differenced alone: {jc['assembled_local_dq_us']:.0f} us)")

@@ -112,7 +112,7 @@ osom_data *osom_data_new(const osom_model *m, char *err)
     d->yprev = calloc(ns, sizeof(double));
     d->work = calloc((size_t)m->nwork + 1, sizeof(double));
     if (!d->work || !d->yprev || !d->y || !d->u || !d->pn || !d->qn || !d->vn || !d->dvn || !d->cn || !d->out ||
-        !d->in || !d->dx_scratch || !d->k1 || !d->k2 || !d->k3 || !d->k4 || !d->ytmp || osom_jac_alloc(d)) {
+        !d->in || !d->dx_scratch || !d->k1 || !d->k2 || !d->k3 || !d->k4 || !d->ytmp) {
         osom_data_free(d);
         goto oom;
     }
@@ -378,12 +378,11 @@ static int cv_jac_sparse(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, vo
 
 /* The assembled Jacobian (osom_jacobian): one right-hand side and the
  * components' local derivatives instead of a difference quotient per colour */
-static int analytic_at(osom_data *d, sunrealtype t, N_Vector y)
+static int analytic_rc(osom_data *d, int rc)
 {
     cvode_block *b = d->solver;
-    int rc = osom_jacobian(d, t, full_state(d, y), 0);
     b->jac_rhs++;
-    if (rc) b->rhs_fail = 1;
+    if (rc > 0) b->rhs_fail = 1;         /* recoverable: CVODES cuts the step */
     return rc;
 }
 
@@ -392,13 +391,7 @@ static int cv_jac_analytic_dense(sunrealtype t, N_Vector y, N_Vector fy, SUNMatr
 {
     (void)fy; (void)tmp1; (void)tmp2; (void)tmp3;
     osom_data *d = ud;
-    int rc = analytic_at(d, t, y), n = d->m->ndyn;
-    if (rc) return rc;
-    for (int j = 0; j < n; j++) {
-        double *col = SM_COLUMN_D(J, j);
-        for (int i = 0; i < n; i++) col[i] = d->jac[(size_t)i * (size_t)n + (size_t)j];
-    }
-    return 0;
+    return analytic_rc(d, osom_jacobian(d, t, full_state(d, y), 0, SM_DATA_D(J), 0, NULL));
 }
 
 #ifdef OSOM_HAVE_KLU
@@ -408,17 +401,10 @@ static int cv_jac_analytic_sparse(sunrealtype t, N_Vector y, N_Vector fy, SUNMat
     (void)fy; (void)tmp1; (void)tmp2; (void)tmp3;
     osom_data *d = ud;
     const osom_model *m = d->m;
-    int rc = analytic_at(d, t, y), n = m->ndyn;
-    if (rc) return rc;
     sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
-    double *val = SUNSparseMatrix_Data(J);
-    for (int j = 0; j <= n; j++) cp[j] = m->jac_colptr[j];
-    for (int j = 0; j < n; j++)
-        for (int k = m->jac_colptr[j]; k < m->jac_colptr[j + 1]; k++) {
-            ri[k] = m->jac_rowind[k];
-            val[k] = d->jac[(size_t)m->jac_rowind[k] * (size_t)n + (size_t)j];
-        }
-    return 0;
+    for (int j = 0; j <= m->ndyn; j++) cp[j] = m->jac_colptr[j];     /* SUNMatZero clears the indices */
+    for (int k = 0; k < m->jac_nnz; k++) ri[k] = m->jac_rowind[k];
+    return analytic_rc(d, osom_jacobian(d, t, full_state(d, y), 0, NULL, 0, SUNSparseMatrix_Data(J)));
 }
 #endif
 
@@ -492,6 +478,7 @@ static int cvode_start(osom_data *d, char *err)
      * time, and the results would depend on dt_out */
     if (CVodeSetInitStep(b->mem, 1e-9) != CV_SUCCESS) goto fail;
     int analytic = d->opts.jacobian == OSOM_JAC_ANALYTIC;
+    if (analytic && osom_jac_prepare(d)) goto oom;
     b->sparse = d->opts.jacobian == OSOM_JAC_SPARSE ||
                 ((d->opts.jacobian == OSOM_JAC_AUTO || analytic) && osom_have_sparse() && n >= OSOM_SPARSE_MIN &&
                  m->jac_nnz <= 0.5 * (double)n * n);

@@ -478,18 +478,27 @@ static PyObject *Sim_jacobian(SimObject *self, PyObject *args)
     double t; PyObject *o; int local_dq = 0;
     if (!PyArg_ParseTuple(args, "dO|p", &t, &o, &local_dq)) return NULL;
     if (!ready(self)) return NULL;
-    PyArrayObject *y = state_arg(self, o);
-    if (!y) return NULL;
-    int rc = osom_jacobian(self->d, t, PyArray_DATA(y), local_dq);
-    Py_DECREF(y);
-    if (rc) {
-        PyErr_Format(PyExc_ValueError, "the Jacobian at t = %g s is not finite (a derivative or a partial "
-                                       "derivative overflowed at this state)", t);
+    if (!isfinite(t)) {
+        PyErr_Format(PyExc_ValueError, "t = %R is out of range: allowed a finite time (s)", PyTuple_GET_ITEM(args, 0));
         return NULL;
     }
+    PyArrayObject *y = state_arg(self, o);
+    if (!y) return NULL;
     npy_intp dim[2] = {self->m->ndyn, self->m->ndyn};
     PyObject *r = PyArray_SimpleNew(2, dim, NPY_DOUBLE);
-    if (r) memcpy(PyArray_DATA((PyArrayObject *)r), self->d->jac, sizeof(double) * (size_t)dim[0] * (size_t)dim[1]);
+    if (!r) { Py_DECREF(y); return NULL; }
+    int rc = osom_jacobian(self->d, t, PyArray_DATA(y), local_dq, PyArray_DATA((PyArrayObject *)r), 1, NULL);
+    Py_DECREF(y);
+    if (rc < 0) { Py_DECREF(r); return PyErr_NoMemory(); }
+    if (rc > 0) {
+        char msg[OSOM_ERRLEN];
+        int b = self->d->jac_bad_row;
+        snprintf(msg, sizeof msg, "the Jacobian at t = %g s is not finite: the derivative of '%s' or its partial "
+                 "derivatives overflow at this state", t, b >= 0 ? self->m->state_name[self->m->dyn_idx[b]] : "?");
+        Py_DECREF(r);
+        PyErr_SetString(PyExc_ValueError, msg);
+        return NULL;
+    }
     return r;
 }
 

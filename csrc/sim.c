@@ -32,6 +32,9 @@ static int fail(char *err, const char *fmt, const char *a, const char *b)
     return -1;
 }
 
+/* values read per link (consecutive outputs of the linked component) */
+static int link_w(const osom_comp_type *T) { return T->link_width > 0 ? T->link_width : 1; }
+
 static void *grow(void *p, int n, size_t sz)
 {
     /* grow to hold n elements, in steps of 16 */
@@ -356,7 +359,7 @@ static int jac_pattern(osom_model *m)
         for (int c = 0; c < nc; c++) {
             const osom_comp *C = &m->comp[c];
             const osom_comp_type *T = C->type;
-            int width = T->link_width > 0 ? T->link_width : 1;
+            int width = link_w(T);
             unsigned char *x = X + (size_t)c * n;
             for (int j = 0; j < T->nports; j++) {
                 const osom_node *nd = &m->node[C->ports[j]];
@@ -493,7 +496,7 @@ int osom_model_finalize(osom_model *m, char *err)
             }
             const osom_comp *L = &m->comp[C->links[j]];
             int k = out_index(L->type, C->type->link_out);
-            int width = C->type->link_width > 0 ? C->type->link_width : 1;
+            int width = link_w(C->type);
             if (k >= 0 && k + width > L->type->nout) k = -1;
             if (k < 0) {
                 if (err) snprintf(err, OSOM_ERRLEN, "%s '%s' links to %s '%s', which has no output '%s'",
@@ -519,7 +522,7 @@ int osom_model_finalize(osom_model *m, char *err)
         C->xoff = ns; ns += C->nx;
         C->sigoff = nsig; nsig += C->type->nsig;
         C->outoff = nout; nout += C->type->nout;
-        C->inoff = nin; nin += C->nlinks * (C->type->link_width > 0 ? C->type->link_width : 1);
+        C->inoff = nin; nin += C->nlinks * link_w(C->type);
         C->uoff = nu; nu += C->type->nu;
         C->workoff = m->nwork;
         m->nwork += C->type->nwork ? C->type->nwork(C->p) : 0;
@@ -701,7 +704,7 @@ static void setup_io(osom_data *d, int c, double t, const double *y, double *dy,
         d->port_p[j] = d->pn[C->ports[j]];
         d->port_q[j] = d->port_v[j] = d->port_dv[j] = d->port_c[j] = 0.0;
     }
-    int width = C->type->link_width > 0 ? C->type->link_width : 1;
+    int width = link_w(C->type);
     for (int j = 0; j < C->nlinks; j++)
         for (int w = 0; w < width; w++)
             d->in[C->inoff + j * width + w] = d->out[m->comp[C->links[j]].outoff + C->link_out[j] + w];
@@ -719,6 +722,16 @@ static void setup_io(osom_data *d, int c, double t, const double *y, double *dy,
     io->fluid = &m->fluid;
     io->sea = m->sea;
     io->work = d->work + C->workoff;
+}
+
+/* the node law of node i from the summed port contributions in d:
+ * dp/dt = (qn - dvn) / den, den = V kappa(p) + cn, V = volume + vn        */
+static double node_rate(const osom_model *m, const osom_data *d, int i, double *V, double *kap, double *den)
+{
+    *V = m->node[i].volume + d->vn[i];
+    *kap = osom_fluid_compliance(&m->fluid, d->pn[i]);
+    *den = *V * *kap + d->cn[i];
+    return (d->qn[i] - d->dvn[i]) / *den;
 }
 
 static void rhs(osom_data *d, double t, const double *y, double *dy, double *sig, int quad_only)
@@ -750,9 +763,9 @@ static void rhs(osom_data *d, double t, const double *y, double *dy, double *sig
     for (int i = 0; i < m->nnode; i++) {
         const osom_node *nd = &m->node[i];
         if (nd->tank) continue;
-        double V = nd->volume + d->vn[i];
-        double cf = V * osom_fluid_compliance(&m->fluid, d->pn[i]);
-        double dp = (d->qn[i] - d->dvn[i]) / (cf + d->cn[i]);
+        double V, kap, den;
+        double dp = node_rate(m, d, i, &V, &kap, &den);
+        double cf = V * kap;
         if (dy) {
             dy[nd->state] = dp;
             dy[nd->state + 1] = cf * dp;
@@ -775,60 +788,117 @@ void osom_rhs_quad(osom_data *d, double t, const double *y, double *dy) { rhs(d,
  * outputs with respect to its own states, its port pressures and its linked
  * inputs) are carried to the state vector, outputs in level order so that a
  * linked input's derivative is known when it is read, and the node law
- * dp/dt = (Q - dV/dt) / (V kappa(p) + C) is differentiated in closed form.  */
+ * dp/dt = (Q - dV/dt) / (V kappa(p) + C) is differentiated in closed form.
+ * Every row is built in a sparse accumulator (a dense scratch row and the
+ * list of entries it touched) and the outputs' rows are kept sparse, so the
+ * work grows with the entries, not with the square of the state count.     */
 
 static int comp_rows(const osom_comp *C) { return C->nx + 4 * C->type->nports + C->type->nout; }
-static int comp_cols(const osom_comp *C)
+static int comp_cols(const osom_comp *C) { return C->nx + C->type->nports + C->nlinks * link_w(C->type); }
+
+/* the link and lane of link column k (k >= nx + nports) of component C */
+static void link_lane(const osom_comp *C, int k, int *j, int *w)
 {
-    return C->nx + C->type->nports + C->nlinks * (C->type->link_width > 0 ? C->type->link_width : 1);
+    int width = link_w(C->type), i = k - C->nx - C->type->nports;
+    *j = i / width;
+    *w = i % width;
 }
 
-int osom_jac_alloc(osom_data *d)
+/* the workspace, made on first use (a model that never asks for the
+ * assembled Jacobian never pays for it); 0 or -1 (out of memory) */
+static int jac_alloc(osom_data *d)
 {
+    if (d->jac_ready) return 0;
     const osom_model *m = d->m;
-    size_t n = (size_t)m->ndyn, tot = 0;
+    size_t n = (size_t)m->ndyn, tot = 0, rows = 0, cols = 0;
     int maxr = 1;
     d->jac_locoff = calloc((size_t)m->ncomp + 1, sizeof(size_t));
-    if (!d->jac_locoff) return -1;
-    for (int c = 0; c < m->ncomp; c++) {
-        int r = comp_rows(&m->comp[c]), k = comp_cols(&m->comp[c]);
-        d->jac_locoff[c] = tot;
-        tot += (size_t)r * (size_t)k;
-        if (r > maxr) maxr = r;
-    }
-    d->jac_locoff[m->ncomp] = tot;
-    d->dyn_of = calloc((size_t)m->nstate + 1, sizeof(int));
-    d->jac = calloc(n * n + 1, sizeof(double));
-    d->jac_f = calloc((size_t)m->nstate + 1, sizeof(double));
-    d->jac_dout = calloc((size_t)m->nout * n + 1, sizeof(double));
-    d->jac_dnode = calloc(4 * (size_t)m->nnode * n + 1, sizeof(double));
-    d->jac_drow = calloc(n + 1, sizeof(double));
-    d->jac_loc = calloc(tot + 1, sizeof(double));
-    size_t rows = 0, cols = 0;
     d->jac_rowoff = calloc((size_t)m->ncomp + 1, sizeof(size_t));
     d->jac_coloff = calloc((size_t)m->ncomp + 1, sizeof(size_t));
-    if (!d->jac_rowoff || !d->jac_coloff) return -1;
+    if (!d->jac_locoff || !d->jac_rowoff || !d->jac_coloff) return -1;
     for (int c = 0; c < m->ncomp; c++) {
-        d->jac_rowoff[c] = rows; rows += (size_t)comp_rows(&m->comp[c]);
-        d->jac_coloff[c] = cols; cols += (size_t)comp_cols(&m->comp[c]);
+        int r = comp_rows(&m->comp[c]), k = comp_cols(&m->comp[c]);
+        d->jac_locoff[c] = tot; tot += (size_t)r * (size_t)k;
+        d->jac_rowoff[c] = rows; rows += (size_t)r;
+        d->jac_coloff[c] = cols; cols += (size_t)k;
+        if (r > maxr) maxr = r;
     }
+    d->dyn_of = calloc((size_t)m->nstate + 1, sizeof(int));
+    d->jac_f = calloc((size_t)m->nstate + 1, sizeof(double));
+    d->jac_loc = calloc(tot + 1, sizeof(double));
     d->jac_r0 = calloc(rows + 1, sizeof(double));
     d->jac_r1 = calloc((size_t)maxr, sizeof(double));
     d->jac_lin = calloc(cols + 1, sizeof(double));
     d->jac_colstate = calloc(cols + 1, 1);
-    if (!d->dyn_of || !d->jac || !d->jac_f || !d->jac_dout || !d->jac_dnode || !d->jac_drow ||
-        !d->jac_loc || !d->jac_r0 || !d->jac_r1 || !d->jac_lin || !d->jac_colstate)
+    d->jac_g = calloc(n + 1, sizeof(double));
+    d->jac_touch = calloc(n + 1, sizeof(int));
+    d->jac_mark = calloc(n + 1, 1);
+    d->jac_dout_start = calloc((size_t)m->nout + 1, sizeof(size_t));
+    d->jac_dout_len = calloc((size_t)m->nout + 1, sizeof(int));
+    d->jac_dout_idx = calloc((size_t)m->nout * n + 1, sizeof(int));
+    d->jac_dout_val = calloc((size_t)m->nout * n + 1, sizeof(double));
+    /* the pattern by rows (CSR), with each entry's place in the CSC values */
+    d->jac_rowptr = calloc(n + 1, sizeof(int));
+    d->jac_rowcol = calloc((size_t)m->jac_nnz + 1, sizeof(int));
+    d->jac_rowk = calloc((size_t)m->jac_nnz + 1, sizeof(int));
+    /* each node's ports: (component, port) pairs */
+    d->jac_nodeadj = calloc((size_t)m->nnode + 1, sizeof(int));
+    int nport = 0;
+    for (int c = 0; c < m->ncomp; c++) nport += m->comp[c].type->nports;
+    d->jac_adj = calloc((size_t)nport + 1, sizeof(int));
+    if (!d->dyn_of || !d->jac_f || !d->jac_loc || !d->jac_r0 || !d->jac_r1 || !d->jac_lin ||
+        !d->jac_colstate || !d->jac_g || !d->jac_touch || !d->jac_mark || !d->jac_dout_start ||
+        !d->jac_dout_len || !d->jac_dout_idx || !d->jac_dout_val || !d->jac_rowptr || !d->jac_rowcol ||
+        !d->jac_rowk || !d->jac_nodeadj || !d->jac_adj)
         return -1;
     for (int i = 0; i < m->nstate; i++) d->dyn_of[i] = -1;
     for (int i = 0; i < m->ndyn; i++) d->dyn_of[m->dyn_idx[i]] = i;
+    for (int k = 0; k < m->jac_nnz; k++) d->jac_rowptr[m->jac_rowind[k] + 1]++;
+    for (size_t i = 0; i < n; i++) d->jac_rowptr[i + 1] += d->jac_rowptr[i];
+    int *fill = d->jac_touch;                        /* scratch, cleared again below */
+    for (size_t i = 0; i < n; i++) fill[i] = d->jac_rowptr[i];
+    for (size_t j = 0; j < n; j++)
+        for (int k = m->jac_colptr[j]; k < m->jac_colptr[j + 1]; k++) {
+            int r = m->jac_rowind[k];
+            d->jac_rowcol[fill[r]] = (int)j;
+            d->jac_rowk[fill[r]++] = k;
+        }
+    memset(fill, 0, (n + 1) * sizeof(int));
+    for (int c = 0; c < m->ncomp; c++)
+        for (int j = 0; j < m->comp[c].type->nports; j++) d->jac_nodeadj[m->comp[c].ports[j]]++;
+    for (int i = 1; i <= m->nnode; i++) d->jac_nodeadj[i] += d->jac_nodeadj[i - 1];
+    for (int c = m->ncomp - 1; c >= 0; c--)          /* start offsets, by counting down */
+        for (int j = m->comp[c].type->nports - 1; j >= 0; j--)
+            d->jac_adj[--d->jac_nodeadj[m->comp[c].ports[j]]] = c * OSOM_MAX_PORTS + j;
+    d->jac_ready = 1;
     return 0;
 }
 
 void osom_jac_free(osom_data *d)
 {
-    free(d->jac_locoff); free(d->dyn_of); free(d->jac); free(d->jac_f); free(d->jac_dout);
-    free(d->jac_dnode); free(d->jac_drow); free(d->jac_loc); free(d->jac_r0); free(d->jac_r1);
-    free(d->jac_lin); free(d->jac_rowoff); free(d->jac_coloff); free(d->jac_colstate);
+    free(d->jac_locoff); free(d->jac_rowoff); free(d->jac_coloff); free(d->dyn_of); free(d->jac_f);
+    free(d->jac_loc); free(d->jac_r0); free(d->jac_r1); free(d->jac_lin); free(d->jac_colstate);
+    free(d->jac_g); free(d->jac_touch); free(d->jac_mark); free(d->jac_dout_start); free(d->jac_dout_len);
+    free(d->jac_dout_idx); free(d->jac_dout_val); free(d->jac_rowptr); free(d->jac_rowcol); free(d->jac_rowk);
+    free(d->jac_nodeadj); free(d->jac_adj);
+}
+
+int osom_jac_prepare(osom_data *d) { return jac_alloc(d); }
+
+/* the sparse accumulator */
+static void acc_clear(osom_data *d)
+{
+    for (int t = 0; t < d->jac_ntouch; t++) {
+        d->jac_g[d->jac_touch[t]] = 0.0;
+        d->jac_mark[d->jac_touch[t]] = 0;
+    }
+    d->jac_ntouch = 0;
+}
+
+static void acc_add(osom_data *d, int s, double a)
+{
+    if (!d->jac_mark[s]) { d->jac_mark[s] = 1; d->jac_touch[d->jac_ntouch++] = s; }
+    d->jac_g[s] += a;
 }
 
 /* io of component c alone, at the local inputs lin = [x, pn, in], its results
@@ -863,7 +933,15 @@ static void local_eval(osom_data *d, int c, double t, const double *lin, double 
     local_io(d, c, t, lin, r, &io);
     if (C->type->outputs) C->type->outputs(&io);
     C->type->eval(&io);
-    d->jac_comp_evals++;
+}
+
+/* the global index of the output that link column k of component c reads */
+static int link_source(const osom_model *m, int c, int k)
+{
+    const osom_comp *C = &m->comp[c];
+    int j, w;
+    link_lane(C, k, &j, &w);
+    return m->comp[C->links[j]].outoff + C->link_out[j] + w;
 }
 
 /* typical magnitude of local input k of component c (the floor of its
@@ -874,10 +952,9 @@ static double local_scale(const osom_model *m, int c, int k)
     int nx = C->nx, np = C->type->nports;
     if (k < nx) return m->state_scale[C->xoff + k];
     if (k < nx + np) return 1e5;                          /* a node pressure */
-    int width = C->type->link_width > 0 ? C->type->link_width : 1;
-    int j = (k - nx - np) / width, w = (k - nx - np) % width;
-    const osom_comp *L = &m->comp[C->links[j]];
-    return L->type->outs[C->link_out[j] + w].scale;
+    int j, w;
+    link_lane(C, k, &j, &w);
+    return m->comp[C->links[j]].type->outs[C->link_out[j] + w].scale;
 }
 
 /* whether local input k of component c depends on the state (columns of
@@ -892,21 +969,11 @@ static int local_live(const osom_data *d, int c, int k)
     return 1;
 }
 
-/* where link input k (k >= nx + nports) of component c comes from: the
- * global index of the output it reads */
-static int link_source(const osom_model *m, int c, int k)
-{
-    const osom_comp *C = &m->comp[c];
-    int width = C->type->link_width > 0 ? C->type->link_width : 1;
-    int j = (k - C->nx - C->type->nports) / width, w = (k - C->nx - C->type->nports) % width;
-    return m->comp[C->links[j]].outoff + C->link_out[j] + w;
-}
-
 static int dout_zero(const osom_data *d, int o)
 {
-    const double *r = d->jac_dout + (size_t)o * (size_t)d->m->ndyn;
-    for (int s = 0; s < d->m->ndyn; s++)
-        if (r[s] != 0.0) return 0;
+    const double *v = d->jac_dout_val + d->jac_dout_start[o];
+    for (int e = 0; e < d->jac_dout_len[o]; e++)
+        if (v[e] != 0.0) return 0;
     return 1;
 }
 
@@ -922,6 +989,7 @@ static void local_column(osom_data *d, int c, double t, int k)
     lin[k] = v + sqrt(DBL_EPSILON) * fmax(fabs(v), local_scale(m, c, k));
     double h = lin[k] - v;                               /* the increment actually made */
     local_eval(d, c, t, lin, d->jac_r1);
+    d->jac_comp_evals++;
     lin[k] = v;
     for (int r = 0; r < nr; r++) col[r] = (d->jac_r1[r] - r0[r]) / h;
 }
@@ -959,12 +1027,13 @@ static void local_jac(osom_data *d, int c, double t, const double *y, int local_
         return;
     }
     local_eval(d, c, t, lin, d->jac_r0 + d->jac_rowoff[c]);
+    d->jac_comp_evals++;
     for (int k = 0; k < nc; k++) {
         if (!local_live(d, c, k)) continue;
         if (k >= nx + np) {
-            int width = C->type->link_width > 0 ? C->type->link_width : 1;
-            const osom_comp *L = &m->comp[C->links[(k - nx - np) / width]];
-            if (L->type->level >= C->type->level) { cs[k] = COL_WAIT; continue; }
+            int j, w;
+            link_lane(C, k, &j, &w);
+            if (m->comp[C->links[j]].type->level >= C->type->level) { cs[k] = COL_WAIT; continue; }
             if (dout_zero(d, link_source(m, c, k))) continue;
         }
         local_column(d, c, t, k);
@@ -985,95 +1054,118 @@ static void local_jac_rest(osom_data *d, int c, double t)
     }
 }
 
-/* d(local row r of component c)/dy into d->jac_drow */
-static void local_row(osom_data *d, int c, int r)
+/* add scale * d(local row r of component c)/dy to the accumulator */
+static void local_row(osom_data *d, int c, int r, double scale)
 {
     const osom_model *m = d->m;
     const osom_comp *C = &m->comp[c];
-    int n = m->ndyn, nx = C->nx, np = C->type->nports, nr = comp_rows(C), nc = comp_cols(C);
+    int nx = C->nx, np = C->type->nports, nr = comp_rows(C), nc = comp_cols(C);
     const double *J = d->jac_loc + d->jac_locoff[c];
-    double *g = d->jac_drow;
-    int width = C->type->link_width > 0 ? C->type->link_width : 1;
-    memset(g, 0, (size_t)n * sizeof(double));
     for (int k = 0; k < nc; k++) {
-        double a = J[(size_t)k * (size_t)nr + (size_t)r];
+        double a = scale * J[(size_t)k * (size_t)nr + (size_t)r];
         if (a == 0.0) continue;
         if (k < nx) {
             int s = d->dyn_of[C->xoff + k];
-            if (s >= 0) g[s] += a;
+            if (s >= 0) acc_add(d, s, a);
         } else if (k < nx + np) {
             const osom_node *nd = &m->node[C->ports[k - nx]];
-            if (!nd->tank) g[d->dyn_of[nd->state]] += a;
+            if (!nd->tank) acc_add(d, d->dyn_of[nd->state], a);
         } else {
-            int j = (k - nx - np) / width, w = (k - nx - np) % width;
-            const double *src = d->jac_dout + (size_t)(m->comp[C->links[j]].outoff + C->link_out[j] + w) * (size_t)n;
-            for (int s = 0; s < n; s++) g[s] += a * src[s];
+            int o = link_source(m, c, k);
+            const int *idx = d->jac_dout_idx + d->jac_dout_start[o];
+            const double *val = d->jac_dout_val + d->jac_dout_start[o];
+            for (int e = 0; e < d->jac_dout_len[o]; e++) acc_add(d, idx[e], a * val[e]);
         }
     }
 }
 
-int osom_jacobian(osom_data *d, double t, const double *y, int local_dq)
+/* the accumulator as row s of the target; 0, or 1 if a value is not finite */
+static int emit_row(osom_data *d, int s, double *dense, int rowmajor, double *csc)
+{
+    size_t n = (size_t)d->m->ndyn;
+    int bad = 0;
+    for (int t = 0; t < d->jac_ntouch; t++) {
+        int c = d->jac_touch[t];
+        double v = d->jac_g[c];
+        if (!isfinite(v)) bad = 1;
+        if (dense) dense[rowmajor ? (size_t)s * n + (size_t)c : (size_t)c * n + (size_t)s] = v;
+    }
+    if (csc)
+        for (int k = d->jac_rowptr[s]; k < d->jac_rowptr[s + 1]; k++)
+            csc[d->jac_rowk[k]] = d->jac_g[d->jac_rowcol[k]];
+    if (bad && d->jac_bad_row < 0) d->jac_bad_row = s;
+    acc_clear(d);
+    return bad;
+}
+
+int osom_jacobian(osom_data *d, double t, const double *y, int local_dq, double *dense, int rowmajor,
+                  double *csc)
 {
     const osom_model *m = d->m;
     size_t n = (size_t)m->ndyn;
+    if (jac_alloc(d)) return -1;
+    d->jac_bad_row = -1;
     rhs(d, t, y, d->jac_f, NULL, 0);        /* leaves pn, qn, vn, dvn, cn and out at (t, y) */
-    if (!osom_finite(d->jac_f, m->nstate)) return 1;
-    memset(d->jac, 0, n * n * sizeof(double));
-    memset(d->jac_dout, 0, (size_t)m->nout * n * sizeof(double));
-    memset(d->jac_dnode, 0, 4 * (size_t)m->nnode * n * sizeof(double));
+    if (!osom_finite(d->jac_f, m->nstate)) {
+        for (int i = 0; i < m->ndyn && d->jac_bad_row < 0; i++)
+            if (!isfinite(d->jac_f[m->dyn_idx[i]])) d->jac_bad_row = i;
+        return 1;
+    }
+    if (dense) memset(dense, 0, n * n * sizeof(double));
+    int bad = 0;
     /* local Jacobians and the outputs' derivatives, level by level */
+    size_t fill = 0;
     for (int k = 0; k < m->ncomp; k++) {
         int c = m->order[k];
         const osom_comp *C = &m->comp[c];
         local_jac(d, c, t, y, local_dq);
         int r0 = C->nx + 4 * C->type->nports;
         for (int o = 0; o < C->type->nout; o++) {
-            local_row(d, c, r0 + o);
-            memcpy(d->jac_dout + (size_t)(C->outoff + o) * n, d->jac_drow, n * sizeof(double));
+            local_row(d, c, r0 + o, 1.0);
+            int g = C->outoff + o;
+            d->jac_dout_start[g] = fill;
+            d->jac_dout_len[g] = d->jac_ntouch;
+            for (int e = 0; e < d->jac_ntouch; e++) {
+                d->jac_dout_idx[fill] = d->jac_touch[e];
+                d->jac_dout_val[fill++] = d->jac_g[d->jac_touch[e]];
+                if (!isfinite(d->jac_g[d->jac_touch[e]])) bad = 1;
+            }
+            acc_clear(d);
         }
     }
-    /* state derivatives and the port contributions to the nodes */
+    /* the components' state derivatives */
     for (int c = 0; c < m->ncomp; c++) {
         const osom_comp *C = &m->comp[c];
-        int nx = C->nx, np = C->type->nports;
         local_jac_rest(d, c, t);
-        for (int k = 0; k < nx; k++) {
+        for (int k = 0; k < C->nx; k++) {
             int s = d->dyn_of[C->xoff + k];
             if (s < 0) continue;
-            local_row(d, c, k);
-            memcpy(d->jac + (size_t)s * n, d->jac_drow, n * sizeof(double));
-        }
-        for (int j = 0; j < np; j++) {
-            int node = C->ports[j];
-            if (m->node[node].tank) continue;
-            for (int kind = 0; kind < 4; kind++) {
-                local_row(d, c, nx + kind * np + j);
-                double *acc = d->jac_dnode + ((size_t)kind * (size_t)m->nnode + (size_t)node) * n;
-                double sgn = kind == 0 ? -1.0 : 1.0;            /* qn = -sum q */
-                for (size_t s = 0; s < n; s++) acc[s] += sgn * d->jac_drow[s];
-            }
+            local_row(d, c, k, 1.0);
+            bad |= emit_row(d, s, dense, rowmajor, csc);
         }
     }
-    /* the nodes: dp = (qn - dvn) / (V kappa(p) + cn), V = volume + vn */
+    /* the nodes: dp = (qn - dvn) / den, den = V kappa(p) + cn, V = volume + vn:
+     * d dp = (d qn - d dvn - dp (kappa d vn + V kappa' d p + d cn)) / den, and
+     * qn = -sum q over the node's ports */
     for (int i = 0; i < m->nnode; i++) {
         const osom_node *nd = &m->node[i];
         if (nd->tank) continue;
         int s = d->dyn_of[nd->state];
-        double V = nd->volume + d->vn[i];
-        double kap = osom_fluid_compliance(&m->fluid, d->pn[i]);
+        double V, kap, den;
+        double dp = node_rate(m, d, i, &V, &kap, &den);
         double dkap = osom_fluid_dcompliance(&m->fluid, d->pn[i]);
-        double den = V * kap + d->cn[i];
-        double dp = (d->qn[i] - d->dvn[i]) / den;
-        const double *dq = d->jac_dnode + (size_t)i * n;
-        const double *dv = d->jac_dnode + ((size_t)m->nnode + (size_t)i) * n;
-        const double *ddv = d->jac_dnode + (2 * (size_t)m->nnode + (size_t)i) * n;
-        const double *dc = d->jac_dnode + (3 * (size_t)m->nnode + (size_t)i) * n;
-        double *row = d->jac + (size_t)s * n;
-        for (size_t k = 0; k < n; k++)
-            row[k] = (dq[k] - ddv[k] - dp * (dv[k] * kap + dc[k])) / den;
-        row[s] -= dp * V * dkap / den;
+        for (int a = d->jac_nodeadj[i]; a < d->jac_nodeadj[i + 1]; a++) {
+            int c = d->jac_adj[a] / OSOM_MAX_PORTS, j = d->jac_adj[a] % OSOM_MAX_PORTS;
+            int nx = m->comp[c].nx, np = m->comp[c].type->nports;
+            local_row(d, c, nx + j, -1.0 / den);                     /* q */
+            local_row(d, c, nx + np + j, -dp * kap / den);           /* vol */
+            local_row(d, c, nx + 2 * np + j, -1.0 / den);            /* dvol */
+            local_row(d, c, nx + 3 * np + j, -dp / den);             /* cap */
+        }
+        acc_add(d, s, -dp * V * dkap / den);
+        bad |= emit_row(d, s, dense, rowmajor, csc);
     }
-    return osom_finite(d->jac, (int)(n * n)) ? 0 : 1;
+    return bad;
 }
 
 void osom_poses(osom_data *d, double t, const double *y, double *pose)

@@ -85,13 +85,10 @@ struct osom_data {
     void    *mri;                  /* integrate_mri.c's MRIStep block        */
     int      need_init;            /* restart the solver before next step    */
     long     stats[5];
-    /* the assembled Jacobian (osom_jacobian, sim.c), allocated with the data */
+    /* the assembled Jacobian (osom_jacobian, sim.c), made on first use */
+    int      jac_ready;            /* the workspace below exists             */
     int     *dyn_of;               /* nstate: index among the dynamic states, -1 */
-    double  *jac;                  /* ndyn x ndyn, row-major                 */
     double  *jac_f;                /* nstate: f at the point                 */
-    double  *jac_dout;             /* nout x ndyn: d(out)/dy                 */
-    double  *jac_dnode;            /* 4 nnode x ndyn: d(qn), d(vn), d(dvn), d(cn) */
-    double  *jac_drow;             /* ndyn                                   */
     double  *jac_loc;              /* the components' local Jacobians        */
     size_t  *jac_locoff;           /* ncomp + 1: offsets into jac_loc        */
     size_t  *jac_rowoff, *jac_coloff; /* ncomp + 1: each component's rows, columns */
@@ -99,20 +96,36 @@ struct osom_data {
     double  *jac_r1;               /* one component's perturbed results      */
     double  *jac_lin;              /* the components' inputs (columns)       */
     unsigned char *jac_colstate;   /* per column: done, or waiting for its link */
+    double  *jac_g;                /* ndyn: the sparse accumulator's values  */
+    int     *jac_touch, jac_ntouch;/* the entries it holds                   */
+    unsigned char *jac_mark;       /* ndyn: entry held                       */
+    size_t  *jac_dout_start;       /* nout: each output's derivative row ...  */
+    int     *jac_dout_len;         /* ... its length ...                     */
+    int     *jac_dout_idx;         /* ... and its entries (nout x ndyn pool) */
+    double  *jac_dout_val;
+    int     *jac_rowptr, *jac_rowcol, *jac_rowk; /* the pattern by rows, and
+                                      each entry's place in the CSC values  */
+    int     *jac_nodeadj, *jac_adj;/* each node's (component, port) pairs    */
+    int      jac_bad_row;          /* first dynamic state whose row is not finite */
     long     jac_comp_evals;       /* component evaluations of local quotients */
 };
 
-/* Allocate / free the Jacobian workspace of d (sim.c; 0 or -1). */
-int  osom_jac_alloc(osom_data *d);
+/* The Jacobian workspace of d (sim.c): made on first use, or ahead by
+ * prepare (0, or -1: out of memory); freed with the data.                  */
+int  osom_jac_prepare(osom_data *d);
 void osom_jac_free(osom_data *d);
 
 /* The Jacobian of the dynamic states' derivatives at (t, y), assembled by
  * the chain rule from each component's local partial derivatives (its jac
  * hook, or local_dq = 1 or no hook: forward differences of the component
- * alone) and the nodes' pressure law; row-major ndyn x ndyn in d->jac.
- * Evaluates f(t, y) into d->jac_f first; returns 0, or 1 when a value is
- * not finite.                                                              */
-int osom_jacobian(osom_data *d, double t, const double *y, int local_dq);
+ * alone) and the nodes' pressure law.  Written to dense (ndyn x ndyn,
+ * row-major if rowmajor, else column-major; zeroed first) and/or to csc
+ * (the values of the structural pattern, CSC as jac_colptr/jac_rowind);
+ * either may be NULL.  Evaluates f(t, y) into d->jac_f first.  Returns 0;
+ * 1 when a value is not finite (d->jac_bad_row: the first such row); -1
+ * out of memory.                                                           */
+int osom_jacobian(osom_data *d, double t, const double *y, int local_dq, double *dense, int rowmajor,
+                  double *csc);
 
 /* osom_rhs for the quadratures only: the derivatives at quad_idx are those of
  * osom_rhs; the evals of quad_free components are skipped (their entries of

@@ -163,8 +163,8 @@ def test_analytic_and_coloured_newton_matrices_give_the_same_solution():
         assert np.abs(s[f"vessel.q{k}"] - a[f"vessel.q{k}"]).max() < 1e-8
     for node in ("hp_supply", "boom_a", "jib_a", "lp_supply", "slew_a"):
         assert np.abs(s[f"{node}.p"] - a[f"{node}.p"]).max() < 1e2, node
-    # one right-hand side per Jacobian instead of one per colour
-    assert a.stats["rhs_evals"] < s.stats["rhs_evals"]
+    # the assembled matrix was used (its component evaluations are not in rhs_evals)
+    assert a.stats["jac_evals"] > 0
 
 
 def test_analytic_with_the_dense_matrix_agrees_on_the_single_cylinder():
@@ -179,5 +179,17 @@ def test_the_jacobian_refuses_a_bad_state():
     sim = Simulator(cases.single_cylinder())
     y = sim.state
     y[0] = np.nan
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError):                 # refused before any evaluation
+        sim.jacobian(0.0, y)
+    with pytest.raises(ValueError, match="t = nan is out of range"):
+        sim.jacobian(float("nan"))
+
+
+def test_a_jacobian_that_is_not_finite_names_the_state():
+    """The vessel pitched to 90 degrees: the Euler-angle rates are singular (tan theta),
+    so the derivatives are not finite and the error names the first such state."""
+    sim = Simulator(cases.osom_vessel())
+    y = sim.state
+    y[sim.state_names.index("vessel.theta")] = math.pi / 2
+    with pytest.raises(ValueError, match=r"the Jacobian at t = 0 s is not finite: the derivative of 'vessel\.[A-Za-z]+'"):
         sim.jacobian(0.0, y)

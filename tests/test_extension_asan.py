@@ -355,6 +355,19 @@ def test_assembled_jacobian_lifecycle(case):
         sim._core.set_solver("bdf", jacobian="exact")
 
 
+def test_assembled_jacobian_of_the_crane_operation():
+    """The crane operation exercises what the small cases do not: the joint actuators'
+    six-wide links, the crane vessel's nine-wide links (most of them skipped), the columns
+    that wait for a higher-level source, and the sparse matrix."""
+    case = osom.cases.crane_operation(hs=2.5, t_end=0.05)
+    sim = Simulator(case.with_params({"solver.jacobian": "analytic"}))
+    res = sim.run(dt_out=0.01)
+    assert np.all(np.isfinite(res.data)) and res.stats["jac_evals"] >= 1
+    for local in (False, True):
+        J = sim.jacobian(local_dq=local)
+        assert np.all(np.isfinite(J))
+
+
 def test_fixed_step_divergence_is_a_solver_error():
     case = osom.cases.relief_valve().with_params({"solver.method": "euler", "solver.h": 1e-2})
     sim = Simulator(case)

@@ -254,3 +254,45 @@ def test_pipe_partials_laminar_and_turbulent(label, q):
     i = names.index("pipe.q")
     assert J[i, i] == pytest.approx(expect, rel=1e-12)
     assert vals[0] != 0
+
+
+def orifice_slope(cd, area, dp, rho=870.0, dp_lam=1e3):
+    """d/d dp of cd A sqrt(2/rho) dp / (dp^2 + dp_lam^2)^(1/4), written out here"""
+    r = dp * dp + dp_lam * dp_lam
+    return cd * area * math.sqrt(2.0 / rho) * (r ** -0.25 - 0.5 * dp * dp * r ** -1.25)
+
+
+@pytest.mark.parametrize("u", [0.0, 3e-9, 2e-3, -2e-3])
+def test_valve43_every_path_entry_against_the_orifice_law(u):
+    """A 4/3 valve alone between three closed volumes and the tank, so that each of its
+    pressure entries is a whole path's: J[n, m] = a_nm q'(p_n - p_m) / (V_n / beta) for
+    nodes n != m joined by a path of area a_nm (the leakage area when it is closed), and
+    the diagonal minus the sum of the paths leaving n.  The reference is the orifice law's
+    slope written out above, not a quotient, so the leakage entries of the closed paths
+    (1e-8 m^2 against 2e-3 m^2 open) are checked to 1e-9 of their own size, where the
+    row-relative comparison of the other tests cannot see them."""
+    has_hook("valve43")
+    beta, V = 1.6e9, {"P": 2e-3, "A": 1e-3, "B": 1.5e-3}
+    p = {"P": 120e5, "A": 70e5, "B": 30e5, "T": 1e5}
+    nodes = [Node("T", tank=True, p0=p["T"])] + [Node(k, volume=V[k], p0=p[k]) for k in ("P", "A", "B")]
+    comps = [Component("valve43", "valve", ("P", "T", "A", "B"), params={"area_leak": 1e-8, "area_max": 5e-3})]
+    sim = Simulator(case("valve", nodes, comps, Fluid(beta=beta)))
+    sim.set_input("valve.u", u)
+    J = sim.jacobian(0.0, sim.state)
+    names = list(sim.jacobian_pattern()["states"])
+    open_ = min(abs(u), 5e-3) if abs(u) >= 1e-8 else 1e-8
+    a = {("P", "A"): open_ if u > 0 else 1e-8, ("B", "T"): open_ if u > 0 else 1e-8,
+         ("P", "B"): open_ if u < 0 else 1e-8, ("A", "T"): open_ if u < 0 else 1e-8}
+    for n in ("P", "A", "B"):
+        diag = 0.0
+        for (x, z), area in a.items():
+            if n not in (x, z):
+                continue
+            other = z if n == x else x
+            g = orifice_slope(0.9, area, p[n] - p[other]) * beta / V[n]
+            diag -= g
+            if other != "T":
+                got = J[names.index(f"{n}.p"), names.index(f"{other}.p")]
+                assert got == pytest.approx(g, rel=1e-9), (u, n, other, got, g)
+        got = J[names.index(f"{n}.p"), names.index(f"{n}.p")]
+        assert got == pytest.approx(diag, rel=1e-9), (u, n, got, diag)
