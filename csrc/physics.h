@@ -44,6 +44,10 @@ double osom_dabs(double x);
  * and of its output out_lp = |p_A - p_B| (the logic box's load pressure). */
 void osom_jac_leak_load_pressure(const osom_io *io, osom_jac_local *jl, double c, int out_lp);
 
+/* A flow Q(p_i - p_o) through a component from its port i to its port o
+ * (q_i = Q, q_o = -Q) with slope g = dQ/d(p_i - p_o): adds its four entries. */
+void osom_jac_path(osom_jac_local *jl, int i, int o, double g);
+
 /* friction.c ------------------------------------------------------------- */
 
 enum { OSOM_FRIC_NONE = 0, OSOM_FRIC_COULOMB = 1, OSOM_FRIC_VISCOUS = 2,

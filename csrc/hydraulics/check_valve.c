@@ -70,10 +70,7 @@ static void cv_jac(osom_io *io, osom_jac_local *jl)
     double a = osom_check_valve_area(p[K_PCLOSE], p[K_POPEN], p[K_AREA], p[K_LEAK], dp);
     double g = osom_orifice_dq(p[K_CD], a, dp, f->rho, f->dp_lam)
              + cv_darea(p[K_PCLOSE], p[K_POPEN], p[K_AREA], p[K_LEAK], dp) * osom_orifice_q(p[K_CD], 1.0, dp, f->rho, f->dp_lam);
-    OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_P(jl, 0)) = g;
-    OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_P(jl, 1)) = -g;
-    OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_P(jl, 0)) = -g;
-    OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_P(jl, 1)) = g;
+    osom_jac_path(jl, 0, 1, g);
 }
 
 const osom_comp_type osom_type_check_valve = {

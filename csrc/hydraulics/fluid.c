@@ -98,3 +98,11 @@ void osom_jac_leak_load_pressure(const osom_io *io, osom_jac_local *jl, double c
         OSOM_J(jl, OSOM_JR_OUT(jl, out_lp), OSOM_JC_P(jl, j)) = s * sj;
     }
 }
+
+void osom_jac_path(osom_jac_local *jl, int i, int o, double g)
+{
+    OSOM_J(jl, OSOM_JR_Q(jl, i), OSOM_JC_P(jl, i)) += g;
+    OSOM_J(jl, OSOM_JR_Q(jl, i), OSOM_JC_P(jl, o)) -= g;
+    OSOM_J(jl, OSOM_JR_Q(jl, o), OSOM_JC_P(jl, i)) -= g;
+    OSOM_J(jl, OSOM_JR_Q(jl, o), OSOM_JC_P(jl, o)) += g;
+}

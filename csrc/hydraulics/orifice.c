@@ -22,10 +22,7 @@ static void orf_eval(osom_io *io)
 static void orf_jac(osom_io *io, osom_jac_local *jl)
 {
     double g = osom_orifice_dq(io->p[0], io->p[1], io->pn[0] - io->pn[1], io->fluid->rho, io->fluid->dp_lam);
-    OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_P(jl, 0)) = g;
-    OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_P(jl, 1)) = -g;
-    OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_P(jl, 0)) = -g;
-    OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_P(jl, 1)) = g;
+    osom_jac_path(jl, 0, 1, g);
 }
 
 const osom_comp_type osom_type_orifice = {

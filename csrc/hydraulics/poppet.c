@@ -157,12 +157,9 @@ static void poppet_jac(osom_io *io, osom_jac_local *jl)
     OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_X(jl, 1)) = (-p[R_DAMP] + ds_dv) / m;
     OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_P(jl, 0)) = (area - df_ddp) / m;
     OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_P(jl, 1)) = df_ddp / m;
-    for (int j = 0; j < 2; j++) {
-        double sg = j == 0 ? 1.0 : -1.0;              /* port b takes -Q */
-        OSOM_J(jl, OSOM_JR_Q(jl, j), OSOM_JC_X(jl, 0)) = sg * dq_dx;
-        OSOM_J(jl, OSOM_JR_Q(jl, j), OSOM_JC_P(jl, 0)) = sg * dq_ddp;
-        OSOM_J(jl, OSOM_JR_Q(jl, j), OSOM_JC_P(jl, 1)) = -sg * dq_ddp;
-    }
+    OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_X(jl, 0)) = dq_dx;   /* port b takes -Q */
+    OSOM_J(jl, OSOM_JR_Q(jl, 1), OSOM_JC_X(jl, 0)) = -dq_dx;
+    osom_jac_path(jl, 0, 1, dq_ddp);
 }
 
 /* relief valve: p_ref = p_out adds -A / m to d v' / d p_out */

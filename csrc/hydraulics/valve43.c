@@ -98,10 +98,7 @@ static void v43_jac(osom_io *io, osom_jac_local *jl)
         double da = (k < 2 ? u > 0 : u < 0) ? dopen : 0.0;
         double gu = a[k] > 0.0 ? da * osom_orifice_q(p[V_CD], 1.0, dp, f->rho, f->dp_lam) : 0.0;
         /* Q_k leaves node i (q_i += Q_k) and enters node o (q_o -= Q_k) */
-        OSOM_J(jl, OSOM_JR_Q(jl, i), OSOM_JC_P(jl, i)) += g;
-        OSOM_J(jl, OSOM_JR_Q(jl, i), OSOM_JC_P(jl, o)) -= g;
-        OSOM_J(jl, OSOM_JR_Q(jl, o), OSOM_JC_P(jl, i)) -= g;
-        OSOM_J(jl, OSOM_JR_Q(jl, o), OSOM_JC_P(jl, o)) += g;
+        osom_jac_path(jl, i, o, g);
         for (int c = 0; c < io->nin; c++) {
             OSOM_J(jl, OSOM_JR_Q(jl, i), OSOM_JC_IN(jl, c)) += gu;
             OSOM_J(jl, OSOM_JR_Q(jl, o), OSOM_JC_IN(jl, c)) -= gu;
