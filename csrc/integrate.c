@@ -120,6 +120,7 @@ osom_data *osom_data_new(const osom_model *m, char *err)
     d->t = 0.0;
     osom_solver_defaults(&d->opts);
     d->need_init = 1;
+    d->jac_bad_row = d->jac_level_comp = -1;
     return d;
 oom:
     if (err) snprintf(err, OSOM_ERRLEN, "out of memory creating simulator data");
@@ -561,8 +562,14 @@ static int cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
             d->t = tret;
             if (err) {
                 const char *name = CVodeGetReturnFlagName(flag);
-                snprintf(err, OSOM_ERRLEN, "CVODE failed at t = %.9g s: %s%s", (double)tret, name,
-                         b->rhs_fail ? " (the right-hand side returned non-finite values)" : "");
+                if (d->jac_level_comp >= 0)
+                    snprintf(err, OSOM_ERRLEN, "CVODE failed at t = %.9g s: %s (the assembled Jacobian found that the "
+                             "outputs of '%s' read a link of its own or a higher level, which the level rule forbids; "
+                             "use solver.jacobian = 'sparse' or 'dense')", (double)tret, name,
+                             d->m->comp[d->jac_level_comp].name);
+                else
+                    snprintf(err, OSOM_ERRLEN, "CVODE failed at t = %.9g s: %s%s", (double)tret, name,
+                             b->rhs_fail ? " (the right-hand side returned non-finite values)" : "");
                 free((void *)name);
             }
             d->need_init = 1;

@@ -489,7 +489,13 @@ static PyObject *Sim_jacobian(SimObject *self, PyObject *args)
     if (!r) { Py_DECREF(y); return NULL; }
     int rc = osom_jacobian(self->d, t, PyArray_DATA(y), local_dq, PyArray_DATA((PyArrayObject *)r), 1, NULL);
     Py_DECREF(y);
-    if (rc < 0) { Py_DECREF(r); return PyErr_NoMemory(); }
+    if (rc == -1) { Py_DECREF(r); return PyErr_NoMemory(); }
+    if (rc == -2) {
+        Py_DECREF(r);
+        PyErr_Format(PyExc_RuntimeError, "the outputs of '%s' read a link of its own or a higher level, which the "
+                     "level rule of the assembled Jacobian forbids", self->m->comp[self->d->jac_level_comp].name);
+        return NULL;
+    }
     if (rc > 0) {
         char msg[OSOM_ERRLEN];
         int b = self->d->jac_bad_row;

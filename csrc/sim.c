@@ -1047,10 +1047,18 @@ static void local_jac_rest(osom_data *d, int c, double t)
     const osom_model *m = d->m;
     int nc = comp_cols(&m->comp[c]);
     unsigned char *cs = d->jac_colstate + d->jac_coloff[c];
+    const osom_comp *C = &m->comp[c];
+    int nr = comp_rows(C), r0 = C->nx + 4 * C->type->nports;
     for (int k = 0; k < nc; k++) {
         if (cs[k] != COL_WAIT) continue;
         cs[k] = COL_DONE;
-        if (!dout_zero(d, link_source(m, c, k))) local_column(d, c, t, k);
+        if (dout_zero(d, link_source(m, c, k))) continue;
+        local_column(d, c, t, k);
+        /* the level rule says the outputs cannot read this link: if they do, the
+         * outputs' derivatives assembled in phase 1 lack this column */
+        const double *col = d->jac_loc + d->jac_locoff[c] + (size_t)k * (size_t)nr;
+        for (int o = 0; o < C->type->nout; o++)
+            if (col[r0 + o] != 0.0 && d->jac_level_comp < 0) d->jac_level_comp = c;
     }
 }
 
@@ -1105,6 +1113,7 @@ int osom_jacobian(osom_data *d, double t, const double *y, int local_dq, double 
     size_t n = (size_t)m->ndyn;
     if (jac_alloc(d)) return -1;
     d->jac_bad_row = -1;
+    d->jac_level_comp = -1;
     rhs(d, t, y, d->jac_f, NULL, 0);        /* leaves pn, qn, vn, dvn, cn and out at (t, y) */
     if (!osom_finite(d->jac_f, m->nstate)) {
         for (int i = 0; i < m->ndyn && d->jac_bad_row < 0; i++)
@@ -1165,6 +1174,7 @@ int osom_jacobian(osom_data *d, double t, const double *y, int local_dq, double 
         acc_add(d, s, -dp * V * dkap / den);
         bad |= emit_row(d, s, dense, rowmajor, csc);
     }
+    if (d->jac_level_comp >= 0) return -2;
     return bad;
 }
 
