@@ -3,7 +3,7 @@
 
     python3 benchmarks/bench_modes.py [--quick]
 
-The eigenvalues of the assembled Jacobian (``Simulator.jacobian``, in the states' typical
+The modes of the assembled Jacobian (``Simulator.modes``: eigenvalues in the states' typical
 magnitudes) along the crane operation, the oscillatory ones between 0.5 and 500 Hz with
 their damping ratios and the states that carry them; then the chamber pressures' spectra
 in calm water and in waves (Hs 2.5 m, Tp 8 s) over the last 10 s, by frequency band, and
@@ -35,23 +35,11 @@ NODES = ("boom_a.p", "jib_a.p", "slew_a.p")
 
 
 def modes(sim, t_points):
-    names = sim.jacobian_pattern()["states"]
-    full = list(sim.state_names)
-    s = sim._core.state_scale()[[full.index(n) for n in names]]
     rows = []
     for T in t_points:
         sim.run(t_end=T, dt_out=T - sim.t)
-        J = sim.jacobian() * s[None, :] / s[:, None]
-        w, V = np.linalg.eig(J)
-        for i in np.argsort(w.imag):
-            lam = w[i]
-            f = lam.imag / (2 * np.pi)
-            if not 0.5 <= f <= 500.0:
-                continue
-            v = np.abs(V[:, i])
-            top = np.argsort(v)[::-1][:3]
-            rows.append(dict(t=T, f_hz=f, zeta=float(-lam.real / abs(lam)),
-                             states=[(names[k], float(v[k] / v.max())) for k in top]))
+        for md in sim.modes(f_min=0.5, f_max=500.0):
+            rows.append(dict(t=T, f_hz=md["f_hz"], zeta=md["zeta"], states=md["states"]))
     return rows
 
 

@@ -1,9 +1,9 @@
 """The Simulator: a compiled case with its state, and the Results of a run."""
 from __future__ import annotations
 
-import time as _time
-
+import math
 import os
+import time as _time
 
 import numpy as np
 
@@ -117,6 +117,33 @@ class Simulator:
         t = self.t if t is None else float(t)
         y = self.state if y is None else np.asarray(y, dtype=float)
         return self._core.jacobian(t, y, bool(local_dq))
+
+    def modes(self, t: float | None = None, y=None, *, f_min: float = 0.0, f_max: float = math.inf,
+              top: int = 3) -> list[dict]:
+        """The oscillatory modes of the system linearised at (t, y), default now.
+
+        The eigenvalues lambda of ``jacobian(t, y)`` with Im(lambda) > 0 (one of each conjugate
+        pair) and a frequency in [f_min, f_max] Hz, lowest first.  Each mode is a dict:
+        ``f_hz`` and ``omega`` (Im lambda, rad/s), ``period_s``, ``zeta`` (the damping ratio
+        -Re lambda / |lambda|; negative for a growing mode), ``eigenvalue``, and ``states``:
+        the `top` states that carry it, with their share of the eigenvector measured in the
+        states' typical magnitudes (1 for the largest)."""
+        names = self.jacobian_pattern()["states"]
+        full = list(self.state_names)
+        scale = self._core.state_scale()[[full.index(n) for n in names]]
+        J = self.jacobian(t, y) * scale[None, :] / scale[:, None]
+        lam, vec = np.linalg.eig(J)
+        out = []
+        for i in np.argsort(lam.imag):
+            f = lam[i].imag / (2 * math.pi)
+            if lam[i].imag <= 0 or not f_min <= f <= f_max:
+                continue
+            v = np.abs(vec[:, i])
+            k = np.argsort(v)[::-1][:top]
+            out.append({"f_hz": f, "omega": lam[i].imag, "period_s": 1.0 / f,
+                        "zeta": float(-lam[i].real / abs(lam[i])), "eigenvalue": complex(lam[i]),
+                        "states": [(names[j], float(v[j] / v.max())) for j in k]})
+        return out
 
     def jacobian_pattern(self) -> dict:
         """The structural Jacobian pattern behind the sparse Newton matrix (``solver.jacobian``).

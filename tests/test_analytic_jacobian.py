@@ -193,3 +193,33 @@ def test_a_jacobian_that_is_not_finite_names_the_state():
     y[sim.state_names.index("vessel.theta")] = math.pi / 2
     with pytest.raises(ValueError, match=r"the Jacobian at t = 0 s is not finite: the derivative of 'vessel\.[A-Za-z]+'"):
         sim.jacobian(0.0, y)
+
+
+def test_the_vessels_modes_come_out_of_the_jacobian():
+    """The undamped vessel at rest in calm water: heave, roll and pitch at
+    omega^2 = restoring / (inertia + added inertia), with the vessel model's values
+    (test_vessel_model: m + A33 = 2 m, I44 + A44 = 1.3 I44, I55 + A55 = 2 I55; restoring
+    rho g C_w L B, rho g V GM_T and rho g V GM_L with GM_T 3 m and GM_L 400 m), no damping.
+    The vessel has no closed-form partials: its forward quotients (sqrt(eps) steps) are
+    good to about 1e-8 here, and the tolerance is 1e-6."""
+    rho, g, m, L, B, cw = 1025.0, 9.81, 2350e3, 107.0, 22.0, 0.85
+    undamped = {"zeta_heave": 0.0, "zeta_roll": 0.0, "zeta_pitch": 0.0, "t_surge": math.inf,
+                "t_sway": math.inf, "t_yaw": math.inf, "cd_x": 0.0, "cd_y": 0.0}
+    sim = Simulator(Case("vessel", [], [Component("vessel", "vessel", params=undamped)],
+                         solver=SolverSettings()))
+    V = m / rho
+    expect = {
+        "heave": math.sqrt(rho * g * cw * L * B / (2.0 * m)),
+        "roll": math.sqrt(rho * g * V * 3.0 / (1.3 * m * 7.7 ** 2)),
+        "pitch": math.sqrt(rho * g * V * 400.0 / (2.0 * m * 26.75 ** 2)),
+    }
+    modes = sim.modes()
+    carrier = {"heave": ("vessel.D", "vessel.w"), "roll": ("vessel.phi", "vessel.p"),
+               "pitch": ("vessel.theta", "vessel.q")}
+    assert len(modes) == 3
+    for name, omega in expect.items():
+        mode = [md for md in modes if md["states"][0][0] in carrier[name]]
+        assert len(mode) == 1, (name, modes)
+        assert mode[0]["omega"] == pytest.approx(omega, rel=1e-6), name
+        assert abs(mode[0]["zeta"]) < 1e-6, name
+        assert mode[0]["period_s"] == pytest.approx(2 * math.pi / omega, rel=1e-6)
