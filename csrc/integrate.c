@@ -120,7 +120,7 @@ osom_data *osom_data_new(const osom_model *m, char *err)
     d->t = 0.0;
     osom_solver_defaults(&d->opts);
     d->need_init = 1;
-    d->jac_bad_row = d->jac_level_comp = -1;
+    d->jac_bad_row = d->jac_bad_comp = d->jac_level_comp = -1;
     return d;
 oom:
     if (err) snprintf(err, OSOM_ERRLEN, "out of memory creating simulator data");
@@ -548,6 +548,7 @@ static int cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
         }
         sunrealtype tret = d->t;
         b->rhs_fail = 0;
+        d->jac_level_comp = -1;              /* set only by this call's Jacobians */
         int flag = CVode(b->mem, target, b->y, &tret, CV_NORMAL);
         if (flag >= 0 && b->yq) {
             sunrealtype tq;

@@ -498,9 +498,13 @@ static PyObject *Sim_jacobian(SimObject *self, PyObject *args)
     }
     if (rc > 0) {
         char msg[OSOM_ERRLEN];
-        int b = self->d->jac_bad_row;
-        snprintf(msg, sizeof msg, "the Jacobian at t = %g s is not finite: the derivative of '%s' or its partial "
-                 "derivatives overflow at this state", t, b >= 0 ? self->m->state_name[self->m->dyn_idx[b]] : "?");
+        int b = self->d->jac_bad_row, c = self->d->jac_bad_comp;
+        if (b >= 0)
+            snprintf(msg, sizeof msg, "the Jacobian at t = %g s is not finite: the derivative of '%s' or its partial "
+                     "derivatives overflow at this state", t, self->m->state_name[b]);
+        else
+            snprintf(msg, sizeof msg, "the Jacobian at t = %g s is not finite: the partial derivatives of the outputs "
+                     "of '%s' overflow at this state", t, c >= 0 ? self->m->comp[c].name : "?");
         Py_DECREF(r);
         PyErr_SetString(PyExc_ValueError, msg);
         return NULL;

@@ -815,7 +815,7 @@ static int jac_alloc(osom_data *d)
     d->jac_locoff = calloc((size_t)m->ncomp + 1, sizeof(size_t));
     d->jac_rowoff = calloc((size_t)m->ncomp + 1, sizeof(size_t));
     d->jac_coloff = calloc((size_t)m->ncomp + 1, sizeof(size_t));
-    if (!d->jac_locoff || !d->jac_rowoff || !d->jac_coloff) return -1;
+    if (!d->jac_locoff || !d->jac_rowoff || !d->jac_coloff) { osom_jac_free(d); return -1; }
     for (int c = 0; c < m->ncomp; c++) {
         int r = comp_rows(&m->comp[c]), k = comp_cols(&m->comp[c]);
         d->jac_locoff[c] = tot; tot += (size_t)r * (size_t)k;
@@ -849,8 +849,10 @@ static int jac_alloc(osom_data *d)
     if (!d->dyn_of || !d->jac_f || !d->jac_loc || !d->jac_r0 || !d->jac_r1 || !d->jac_lin ||
         !d->jac_colstate || !d->jac_g || !d->jac_touch || !d->jac_mark || !d->jac_dout_start ||
         !d->jac_dout_len || !d->jac_dout_idx || !d->jac_dout_val || !d->jac_rowptr || !d->jac_rowcol ||
-        !d->jac_rowk || !d->jac_nodeadj || !d->jac_adj)
+        !d->jac_rowk || !d->jac_nodeadj || !d->jac_adj) {
+        osom_jac_free(d);                            /* nothing half made is kept */
         return -1;
+    }
     for (int i = 0; i < m->nstate; i++) d->dyn_of[i] = -1;
     for (int i = 0; i < m->ndyn; i++) d->dyn_of[m->dyn_idx[i]] = i;
     for (int k = 0; k < m->jac_nnz; k++) d->jac_rowptr[m->jac_rowind[k] + 1]++;
@@ -874,14 +876,18 @@ static int jac_alloc(osom_data *d)
     return 0;
 }
 
+#define JAC_FREE(p) do { free(p); (p) = NULL; } while (0)
 void osom_jac_free(osom_data *d)
 {
-    free(d->jac_locoff); free(d->jac_rowoff); free(d->jac_coloff); free(d->dyn_of); free(d->jac_f);
-    free(d->jac_loc); free(d->jac_r0); free(d->jac_r1); free(d->jac_lin); free(d->jac_colstate);
-    free(d->jac_g); free(d->jac_touch); free(d->jac_mark); free(d->jac_dout_start); free(d->jac_dout_len);
-    free(d->jac_dout_idx); free(d->jac_dout_val); free(d->jac_rowptr); free(d->jac_rowcol); free(d->jac_rowk);
-    free(d->jac_nodeadj); free(d->jac_adj);
+    JAC_FREE(d->jac_locoff); JAC_FREE(d->jac_rowoff); JAC_FREE(d->jac_coloff); JAC_FREE(d->dyn_of);
+    JAC_FREE(d->jac_f); JAC_FREE(d->jac_loc); JAC_FREE(d->jac_r0); JAC_FREE(d->jac_r1); JAC_FREE(d->jac_lin);
+    JAC_FREE(d->jac_colstate); JAC_FREE(d->jac_g); JAC_FREE(d->jac_touch); JAC_FREE(d->jac_mark);
+    JAC_FREE(d->jac_dout_start); JAC_FREE(d->jac_dout_len); JAC_FREE(d->jac_dout_idx); JAC_FREE(d->jac_dout_val);
+    JAC_FREE(d->jac_rowptr); JAC_FREE(d->jac_rowcol); JAC_FREE(d->jac_rowk); JAC_FREE(d->jac_nodeadj);
+    JAC_FREE(d->jac_adj);
+    d->jac_ready = 0;
 }
+#undef JAC_FREE
 
 int osom_jac_prepare(osom_data *d) { return jac_alloc(d); }
 
@@ -1024,6 +1030,14 @@ static void local_jac(osom_data *d, int c, double t, const double *y, int local_
         memset(r, 0, (size_t)nr * sizeof(double));
         local_io(d, c, t, lin, r, &io);
         C->type->jac(&io, &jl);
+        /* the level rule: no output may depend on a link of its own or a higher level */
+        for (int k = nx + np; k < nc; k++) {
+            int j, w;
+            link_lane(C, k, &j, &w);
+            if (m->comp[C->links[j]].type->level < C->type->level) continue;
+            for (int o = 0; o < C->type->nout; o++)
+                if (OSOM_J(&jl, OSOM_JR_OUT(&jl, o), k) != 0.0 && d->jac_level_comp < 0) d->jac_level_comp = c;
+        }
         return;
     }
     local_eval(d, c, t, lin, d->jac_r0 + d->jac_rowoff[c]);
@@ -1101,7 +1115,7 @@ static int emit_row(osom_data *d, int s, double *dense, int rowmajor, double *cs
     if (csc)
         for (int k = d->jac_rowptr[s]; k < d->jac_rowptr[s + 1]; k++)
             csc[d->jac_rowk[k]] = d->jac_g[d->jac_rowcol[k]];
-    if (bad && d->jac_bad_row < 0) d->jac_bad_row = s;
+    if (bad && d->jac_bad_row < 0) d->jac_bad_row = d->m->dyn_idx[s];
     acc_clear(d);
     return bad;
 }
@@ -1112,12 +1126,13 @@ int osom_jacobian(osom_data *d, double t, const double *y, int local_dq, double 
     const osom_model *m = d->m;
     size_t n = (size_t)m->ndyn;
     if (jac_alloc(d)) return -1;
-    d->jac_bad_row = -1;
+    d->jac_bad_row = d->jac_bad_comp = -1;
     d->jac_level_comp = -1;
+    memset(d->jac_dout_len, 0, (size_t)m->nout * sizeof(int));
     rhs(d, t, y, d->jac_f, NULL, 0);        /* leaves pn, qn, vn, dvn, cn and out at (t, y) */
     if (!osom_finite(d->jac_f, m->nstate)) {
-        for (int i = 0; i < m->ndyn && d->jac_bad_row < 0; i++)
-            if (!isfinite(d->jac_f[m->dyn_idx[i]])) d->jac_bad_row = i;
+        for (int i = 0; i < m->nstate && d->jac_bad_row < 0; i++)
+            if (!isfinite(d->jac_f[i])) d->jac_bad_row = i;
         return 1;
     }
     if (dense) memset(dense, 0, n * n * sizeof(double));
@@ -1137,7 +1152,10 @@ int osom_jacobian(osom_data *d, double t, const double *y, int local_dq, double 
             for (int e = 0; e < d->jac_ntouch; e++) {
                 d->jac_dout_idx[fill] = d->jac_touch[e];
                 d->jac_dout_val[fill++] = d->jac_g[d->jac_touch[e]];
-                if (!isfinite(d->jac_g[d->jac_touch[e]])) bad = 1;
+                if (!isfinite(d->jac_g[d->jac_touch[e]])) {
+                    bad = 1;
+                    if (d->jac_bad_comp < 0) d->jac_bad_comp = c;
+                }
             }
             acc_clear(d);
         }

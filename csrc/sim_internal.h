@@ -106,7 +106,8 @@ struct osom_data {
     int     *jac_rowptr, *jac_rowcol, *jac_rowk; /* the pattern by rows, and
                                       each entry's place in the CSC values  */
     int     *jac_nodeadj, *jac_adj;/* each node's (component, port) pairs    */
-    int      jac_bad_row;          /* first dynamic state whose row is not finite */
+    int      jac_bad_row;          /* first state whose row (or value) is not finite, -1 */
+    int      jac_bad_comp;         /* or the component whose outputs' derivatives are not */
     int      jac_level_comp;       /* a component whose outputs read a link of
                                       its own or a higher level (-2), or -1   */
     long     jac_comp_evals;       /* component evaluations of local quotients */
@@ -124,7 +125,8 @@ void osom_jac_free(osom_data *d);
  * row-major if rowmajor, else column-major; zeroed first) and/or to csc
  * (the values of the structural pattern, CSC as jac_colptr/jac_rowind);
  * either may be NULL.  Evaluates f(t, y) into d->jac_f first.  Returns 0;
- * 1 when a value is not finite (d->jac_bad_row: the first such row); -1
+ * 1 when a value is not finite (d->jac_bad_row: the first such state, or
+ * d->jac_bad_comp: a component whose outputs' derivatives are not); -1
  * out of memory; -2 when a component's outputs read a link to its own or a
  * higher level (d->jac_level_comp), which the level rule forbids.          */
 int osom_jacobian(osom_data *d, double t, const double *y, int local_dq, double *dense, int rowmajor,

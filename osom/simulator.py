@@ -123,26 +123,28 @@ class Simulator:
         """The oscillatory modes of the system linearised at (t, y), default now.
 
         The eigenvalues lambda of ``jacobian(t, y)`` with Im(lambda) > 0 (one of each conjugate
-        pair) and a frequency in [f_min, f_max] Hz, lowest first.  Each mode is a dict:
-        ``f_hz`` and ``omega`` (Im lambda, rad/s), ``period_s``, ``zeta`` (the damping ratio
-        -Re lambda / |lambda|; negative for a growing mode), ``eigenvalue``, and ``states``:
-        the `top` states that carry it, with their share of the eigenvector measured in the
-        states' typical magnitudes (1 for the largest)."""
-        names = self.jacobian_pattern()["states"]
-        full = list(self.state_names)
-        scale = self._core.state_scale()[[full.index(n) for n in names]]
+        pair) and a frequency in [f_min, f_max] Hz, lowest first.  A pair with Im(lambda) below
+        1e-5 |lambda| is left out: it is a real double eigenvalue (the DP's critically damped
+        reference model) split by rounding, not an oscillation.  Each mode is a dict: ``f_hz``
+        and ``omega`` (Im lambda, rad/s), ``period_s``, ``zeta`` (the damping ratio
+        -Re lambda / |lambda|; negative for a growing mode), ``eigenvalue``, and ``states``: up
+        to `top` states that carry it, with their share of the eigenvector measured in the
+        states' typical magnitudes (1 for the largest; states with no share left out)."""
+        idx = np.asarray(self._core.jacobian_pattern()["states"])
+        names = self.state_names
+        scale = self._core.state_scale()[idx]
         J = self.jacobian(t, y) * scale[None, :] / scale[:, None]
         lam, vec = np.linalg.eig(J)
         out = []
         for i in np.argsort(lam.imag):
             f = lam[i].imag / (2 * math.pi)
-            if lam[i].imag <= 0 or not f_min <= f <= f_max:
+            if lam[i].imag <= 1e-5 * abs(lam[i]) or not f_min <= f <= f_max:
                 continue
             v = np.abs(vec[:, i])
-            k = np.argsort(v)[::-1][:top]
+            k = [j for j in np.argsort(v)[::-1][:top] if v[j] > 0.0]
             out.append({"f_hz": f, "omega": lam[i].imag, "period_s": 1.0 / f,
                         "zeta": float(-lam[i].real / abs(lam[i])), "eigenvalue": complex(lam[i]),
-                        "states": [(names[j], float(v[j] / v.max())) for j in k]})
+                        "states": [(names[idx[j]], float(v[j] / v.max())) for j in k]})
         return out
 
     def jacobian_pattern(self) -> dict:

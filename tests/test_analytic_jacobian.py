@@ -200,8 +200,10 @@ def test_the_vessels_modes_come_out_of_the_jacobian():
     omega^2 = restoring / (inertia + added inertia), with the vessel model's values
     (test_vessel_model: m + A33 = 2 m, I44 + A44 = 1.3 I44, I55 + A55 = 2 I55; restoring
     rho g C_w L B, rho g V GM_T and rho g V GM_L with GM_T 3 m and GM_L 400 m), no damping.
-    The vessel has no closed-form partials: its forward quotients (sqrt(eps) steps) are
-    good to about 1e-8 here, and the tolerance is 1e-6."""
+    The vessel has no closed-form partials and is differenced alone; its forces are linear
+    in these states at rest, so its forward quotients are exact here (1e-16 measured).  The
+    tolerance, 1e-6, is that of a quotient on a law curved on the scale of its step.  The
+    unrestrained surge, sway and yaw give zero eigenvalues, below f_min."""
     rho, g, m, L, B, cw = 1025.0, 9.81, 2350e3, 107.0, 22.0, 0.85
     undamped = {"zeta_heave": 0.0, "zeta_roll": 0.0, "zeta_pitch": 0.0, "t_surge": math.inf,
                 "t_sway": math.inf, "t_yaw": math.inf, "cd_x": 0.0, "cd_y": 0.0}
@@ -213,7 +215,7 @@ def test_the_vessels_modes_come_out_of_the_jacobian():
         "roll": math.sqrt(rho * g * V * 3.0 / (1.3 * m * 7.7 ** 2)),
         "pitch": math.sqrt(rho * g * V * 400.0 / (2.0 * m * 26.75 ** 2)),
     }
-    modes = sim.modes()
+    modes = sim.modes(f_min=1e-3)
     carrier = {"heave": ("vessel.D", "vessel.w"), "roll": ("vessel.phi", "vessel.p"),
                "pitch": ("vessel.theta", "vessel.q")}
     assert len(modes) == 3
@@ -223,3 +225,19 @@ def test_the_vessels_modes_come_out_of_the_jacobian():
         assert mode[0]["omega"] == pytest.approx(omega, rel=1e-6), name
         assert abs(mode[0]["zeta"]) < 1e-6, name
         assert mode[0]["period_s"] == pytest.approx(2 * math.pi / omega, rel=1e-6)
+
+
+def test_modes_leave_out_a_real_double_eigenvalue_split_by_rounding():
+    """The DP's critically damped reference model has real double poles; rounding splits
+    them into pairs with an imaginary part of about 1e-9 Hz.  They are not modes."""
+    sim = Simulator(cases.crane_operation(hs=2.5, t_end=0.05))
+    sim.run(dt_out=0.05)
+    idx = np.asarray(sim._core.jacobian_pattern()["states"])
+    s = sim._core.state_scale()[idx]
+    lam = np.linalg.eigvals(sim.jacobian() * s[None, :] / s[:, None])
+    split = lam[(lam.imag > 0) & (lam.imag < 1e-5 * np.abs(lam))]
+    assert split.size > 0                           # the artefact is there in the raw eigenvalues
+    modes = sim.modes()
+    assert modes
+    assert min(m["omega"] / abs(m["eigenvalue"]) for m in modes) >= 1e-5
+    assert not any(abs(m["eigenvalue"] - z) < 1e-12 for m in modes for z in split)
