@@ -323,6 +323,16 @@ static void cv_silent(int code, const char *mod, const char *fn, char *msg, void
  * got ~1e-15 m/s, its Jacobian column was rounding noise, and the crane
  * operation took every other step as a Newton failure (33375 steps for 4.5 s,
  * 5356 with the floor).  The dense solver keeps CVODE's own quotients.     */
+/* the model's structural pattern as the indices of the CSC matrix J (which
+ * SUNMatZero clears), and J's values in that order */
+static double *pattern_values(const osom_model *m, SUNMatrix J)
+{
+    sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
+    for (int j = 0; j <= m->ndyn; j++) cp[j] = m->jac_colptr[j];
+    for (int k = 0; k < m->jac_nnz; k++) ri[k] = m->jac_rowind[k];
+    return SUNSparseMatrix_Data(J);
+}
+
 static int dq_prepare(osom_data *d, N_Vector fy, N_Vector w, double *min_inc)
 {
     cvode_block *b = d->solver;
@@ -344,10 +354,7 @@ static int cv_jac_sparse(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, vo
     cvode_block *b = d->solver;
     const osom_model *m = d->m;
     int n = m->ndyn;
-    sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
-    double *val = SUNSparseMatrix_Data(J);
-    for (int j = 0; j <= n; j++) cp[j] = m->jac_colptr[j];          /* SUNMatZero clears the indices */
-    for (int k = 0; k < m->jac_nnz; k++) ri[k] = m->jac_rowind[k];
+    double *val = pattern_values(m, J);
     double min_inc;
     if (dq_prepare(d, fy, tmp1, &min_inc)) return -1;
     double *yv = N_VGetArrayPointer(y), *fv = N_VGetArrayPointer(fy), *fp = N_VGetArrayPointer(tmp2);
@@ -401,11 +408,7 @@ static int cv_jac_analytic_sparse(sunrealtype t, N_Vector y, N_Vector fy, SUNMat
 {
     (void)fy; (void)tmp1; (void)tmp2; (void)tmp3;
     osom_data *d = ud;
-    const osom_model *m = d->m;
-    sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
-    for (int j = 0; j <= m->ndyn; j++) cp[j] = m->jac_colptr[j];     /* SUNMatZero clears the indices */
-    for (int k = 0; k < m->jac_nnz; k++) ri[k] = m->jac_rowind[k];
-    return analytic_rc(d, osom_jacobian(d, t, full_state(d, y), 0, NULL, 0, SUNSparseMatrix_Data(J)));
+    return analytic_rc(d, osom_jacobian(d, t, full_state(d, y), 0, NULL, 0, pattern_values(d->m, J)));
 }
 #endif
 

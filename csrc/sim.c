@@ -81,6 +81,8 @@ void osom_model_free(osom_model *m)
     free(m->state_quad); free(m->dyn_idx); free(m->quad_idx); free(m->state_slow);
     free(m->y0); free(m->order); free(m->breaks);
     free(m->jac_colptr); free(m->jac_rowind); free(m->jac_color_start); free(m->jac_color_cols);
+    free(m->jac_rowptr); free(m->jac_rowcol); free(m->jac_rowk); free(m->dyn_pos);
+    free(m->node_port_start); free(m->node_ports);
     osom_sea_free(m->sea);
     free(m);
 }
@@ -344,15 +346,13 @@ static int out_index(const osom_comp_type *T, const char *name)
 static int jac_pattern(osom_model *m)
 {
     int n = m->ndyn, nc = m->ncomp, rc = -1;
-    int *dpos = malloc(((size_t)m->nstate + 1) * sizeof(int));
+    const int *dpos = m->dyn_pos;
     unsigned char *O = calloc((size_t)m->nout * n + 1, 1);    /* O[k n + j]: output k reads column j */
     unsigned char *X = calloc((size_t)nc * n + 1, 1);         /* X[c n + j]: ports and links of c    */
     unsigned char *P = calloc((size_t)n * n + 1, 1);          /* P[j n + i]: row i, column j          */
     unsigned char *own = calloc((size_t)m->nstate + 1, 1);   /* one row's own-state reads             */
-    int *cnt = NULL, *order = NULL, *forbid = NULL, *color = NULL, *rowptr = NULL, *rowcol = NULL;
-    if (!dpos || !O || !X || !P || !own) goto done;
-    for (int i = 0; i < m->nstate; i++) dpos[i] = -1;
-    for (int i = 0; i < n; i++) dpos[m->dyn_idx[i]] = i;
+    int *cnt = NULL, *order = NULL, *forbid = NULL, *color = NULL;
+    if (!O || !X || !P || !own) goto done;
     /* outputs: own states, and the ports and links unless local (to a fixed point) */
     for (int changed = 1; changed;) {
         changed = 0;
@@ -420,9 +420,12 @@ static int jac_pattern(osom_model *m)
     m->jac_color_cols = malloc(((size_t)n + 1) * sizeof(int));
     cnt = calloc((size_t)n + 1, sizeof(int)); order = malloc(((size_t)n + 1) * sizeof(int));
     forbid = malloc(((size_t)n + 1) * sizeof(int)); color = malloc(((size_t)n + 1) * sizeof(int));
-    rowptr = calloc((size_t)n + 2, sizeof(int)); rowcol = malloc(((size_t)nnz + 1) * sizeof(int));
+    m->jac_rowptr = calloc((size_t)n + 2, sizeof(int));
+    m->jac_rowcol = malloc(((size_t)nnz + 1) * sizeof(int));
+    m->jac_rowk = malloc(((size_t)nnz + 1) * sizeof(int));
+    int *rowptr = m->jac_rowptr, *rowcol = m->jac_rowcol;
     if (!m->jac_colptr || !m->jac_rowind || !m->jac_color_start || !m->jac_color_cols || !cnt || !order ||
-        !forbid || !color || !rowptr || !rowcol) goto done;
+        !forbid || !color || !rowptr || !rowcol || !m->jac_rowk) goto done;
     m->jac_nnz = nnz;
     int z = 0;
     for (int j = 0; j < n; j++) {
@@ -437,7 +440,11 @@ static int jac_pattern(osom_model *m)
         int *fill = forbid;                       /* borrowed as a cursor */
         for (int i = 0; i < n; i++) fill[i] = rowptr[i];
         for (int j = 0; j < n; j++)
-            for (int k = m->jac_colptr[j]; k < m->jac_colptr[j + 1]; k++) rowcol[fill[m->jac_rowind[k]]++] = j;
+            for (int k = m->jac_colptr[j]; k < m->jac_colptr[j + 1]; k++) {
+                int r = m->jac_rowind[k];
+                m->jac_rowk[fill[r]] = k;                 /* its place in the CSC values */
+                rowcol[fill[r]++] = j;
+            }
     }
     /* greedy colouring, densest columns first (stable for equal counts) */
     for (int j = 0; j < n; j++) order[j] = j;
@@ -468,9 +475,40 @@ static int jac_pattern(osom_model *m)
     }
     rc = 0;
 done:
-    free(dpos); free(O); free(X); free(P); free(own); free(cnt); free(order); free(forbid); free(color);
-    free(rowptr); free(rowcol);
+    free(O); free(X); free(P); free(own); free(cnt); free(order); free(forbid); free(color);
     return rc;
+}
+
+static int comp_rows(const osom_comp *C) { return C->nx + 4 * C->type->nports + C->type->nout; }
+static int comp_cols(const osom_comp *C) { return C->nx + C->type->nports + C->nlinks * link_w(C->type); }
+
+/* The assembled Jacobian's layout (sim.c, osom_jacobian): each component's
+ * local rows, columns and entries in the workspace, and each node's ports
+ * as (component, port) pairs.                                              */
+static int jac_layout(osom_model *m)
+{
+    m->jac_nrows = m->jac_ncols = m->jac_nloc = 0;
+    m->jac_maxrows = 1;
+    int nport = 0;
+    for (int c = 0; c < m->ncomp; c++) {
+        osom_comp *C = &m->comp[c];
+        int r = comp_rows(C), k = comp_cols(C);
+        C->jrow = m->jac_nrows; m->jac_nrows += (size_t)r;
+        C->jcol = m->jac_ncols; m->jac_ncols += (size_t)k;
+        C->jloc = m->jac_nloc; m->jac_nloc += (size_t)r * (size_t)k;
+        if (r > m->jac_maxrows) m->jac_maxrows = r;
+        nport += C->type->nports;
+    }
+    m->node_port_start = calloc((size_t)m->nnode + 1, sizeof(int));
+    m->node_ports = calloc((size_t)nport + 1, sizeof(int));
+    if (!m->node_port_start || !m->node_ports) return -1;
+    for (int c = 0; c < m->ncomp; c++)
+        for (int j = 0; j < m->comp[c].type->nports; j++) m->node_port_start[m->comp[c].ports[j]]++;
+    for (int i = 1; i <= m->nnode; i++) m->node_port_start[i] += m->node_port_start[i - 1];
+    for (int c = m->ncomp - 1; c >= 0; c--)          /* start offsets, by counting down */
+        for (int j = m->comp[c].type->nports - 1; j >= 0; j--)
+            m->node_ports[--m->node_port_start[m->comp[c].ports[j]]] = c * OSOM_MAX_PORTS + j;
+    return 0;
 }
 
 int osom_model_finalize(osom_model *m, char *err)
@@ -635,7 +673,11 @@ int osom_model_finalize(osom_model *m, char *err)
         for (int k = 0; k < C->nx; k++)
             if (m->state_quad[C->xoff + k]) C->quad_free = 0;
     }
-    if (jac_pattern(m)) return fail(err, "out of memory%s%s", "", "");
+    m->dyn_pos = malloc(((size_t)ns + 1) * sizeof(int));
+    if (!m->dyn_pos) return fail(err, "out of memory%s%s", "", "");
+    for (int i = 0; i < ns; i++) m->dyn_pos[i] = -1;
+    for (int i = 0; i < m->ndyn; i++) m->dyn_pos[m->dyn_idx[i]] = i;
+    if (jac_pattern(m) || jac_layout(m)) return fail(err, "out of memory%s%s", "", "");
     /* outputs are evaluated level by level */
     int k = 0;
     for (int lev = 0; lev <= 4; lev++)
@@ -793,9 +835,6 @@ void osom_rhs_quad(osom_data *d, double t, const double *y, double *dy) { rhs(d,
  * list of entries it touched) and the outputs' rows are kept sparse, so the
  * work grows with the entries, not with the square of the state count.     */
 
-static int comp_rows(const osom_comp *C) { return C->nx + 4 * C->type->nports + C->type->nout; }
-static int comp_cols(const osom_comp *C) { return C->nx + C->type->nports + C->nlinks * link_w(C->type); }
-
 /* the link and lane of link column k (k >= nx + nports) of component C */
 static void link_lane(const osom_comp *C, int k, int *j, int *w)
 {
@@ -810,26 +849,13 @@ static int jac_alloc(osom_data *d)
 {
     if (d->jac_ready) return 0;
     const osom_model *m = d->m;
-    size_t n = (size_t)m->ndyn, tot = 0, rows = 0, cols = 0;
-    int maxr = 1;
-    d->jac_locoff = calloc((size_t)m->ncomp + 1, sizeof(size_t));
-    d->jac_rowoff = calloc((size_t)m->ncomp + 1, sizeof(size_t));
-    d->jac_coloff = calloc((size_t)m->ncomp + 1, sizeof(size_t));
-    if (!d->jac_locoff || !d->jac_rowoff || !d->jac_coloff) { osom_jac_free(d); return -1; }
-    for (int c = 0; c < m->ncomp; c++) {
-        int r = comp_rows(&m->comp[c]), k = comp_cols(&m->comp[c]);
-        d->jac_locoff[c] = tot; tot += (size_t)r * (size_t)k;
-        d->jac_rowoff[c] = rows; rows += (size_t)r;
-        d->jac_coloff[c] = cols; cols += (size_t)k;
-        if (r > maxr) maxr = r;
-    }
-    d->dyn_of = calloc((size_t)m->nstate + 1, sizeof(int));
+    size_t n = (size_t)m->ndyn;
     d->jac_f = calloc((size_t)m->nstate + 1, sizeof(double));
-    d->jac_loc = calloc(tot + 1, sizeof(double));
-    d->jac_r0 = calloc(rows + 1, sizeof(double));
-    d->jac_r1 = calloc((size_t)maxr, sizeof(double));
-    d->jac_lin = calloc(cols + 1, sizeof(double));
-    d->jac_colstate = calloc(cols + 1, 1);
+    d->jac_loc = calloc(m->jac_nloc + 1, sizeof(double));
+    d->jac_r0 = calloc(m->jac_nrows + 1, sizeof(double));
+    d->jac_r1 = calloc((size_t)m->jac_maxrows, sizeof(double));
+    d->jac_lin = calloc(m->jac_ncols + 1, sizeof(double));
+    d->jac_colstate = calloc(m->jac_ncols + 1, 1);
     d->jac_g = calloc(n + 1, sizeof(double));
     d->jac_touch = calloc(n + 1, sizeof(int));
     d->jac_mark = calloc(n + 1, 1);
@@ -837,41 +863,12 @@ static int jac_alloc(osom_data *d)
     d->jac_dout_len = calloc((size_t)m->nout + 1, sizeof(int));
     d->jac_dout_idx = calloc((size_t)m->nout * n + 1, sizeof(int));
     d->jac_dout_val = calloc((size_t)m->nout * n + 1, sizeof(double));
-    /* the pattern by rows (CSR), with each entry's place in the CSC values */
-    d->jac_rowptr = calloc(n + 1, sizeof(int));
-    d->jac_rowcol = calloc((size_t)m->jac_nnz + 1, sizeof(int));
-    d->jac_rowk = calloc((size_t)m->jac_nnz + 1, sizeof(int));
-    /* each node's ports: (component, port) pairs */
-    d->jac_nodeadj = calloc((size_t)m->nnode + 1, sizeof(int));
-    int nport = 0;
-    for (int c = 0; c < m->ncomp; c++) nport += m->comp[c].type->nports;
-    d->jac_adj = calloc((size_t)nport + 1, sizeof(int));
-    if (!d->dyn_of || !d->jac_f || !d->jac_loc || !d->jac_r0 || !d->jac_r1 || !d->jac_lin ||
-        !d->jac_colstate || !d->jac_g || !d->jac_touch || !d->jac_mark || !d->jac_dout_start ||
-        !d->jac_dout_len || !d->jac_dout_idx || !d->jac_dout_val || !d->jac_rowptr || !d->jac_rowcol ||
-        !d->jac_rowk || !d->jac_nodeadj || !d->jac_adj) {
+    if (!d->jac_f || !d->jac_loc || !d->jac_r0 || !d->jac_r1 || !d->jac_lin || !d->jac_colstate || !d->jac_g ||
+        !d->jac_touch || !d->jac_mark || !d->jac_dout_start || !d->jac_dout_len || !d->jac_dout_idx ||
+        !d->jac_dout_val) {
         osom_jac_free(d);                            /* nothing half made is kept */
         return -1;
     }
-    for (int i = 0; i < m->nstate; i++) d->dyn_of[i] = -1;
-    for (int i = 0; i < m->ndyn; i++) d->dyn_of[m->dyn_idx[i]] = i;
-    for (int k = 0; k < m->jac_nnz; k++) d->jac_rowptr[m->jac_rowind[k] + 1]++;
-    for (size_t i = 0; i < n; i++) d->jac_rowptr[i + 1] += d->jac_rowptr[i];
-    int *fill = d->jac_touch;                        /* scratch, cleared again below */
-    for (size_t i = 0; i < n; i++) fill[i] = d->jac_rowptr[i];
-    for (size_t j = 0; j < n; j++)
-        for (int k = m->jac_colptr[j]; k < m->jac_colptr[j + 1]; k++) {
-            int r = m->jac_rowind[k];
-            d->jac_rowcol[fill[r]] = (int)j;
-            d->jac_rowk[fill[r]++] = k;
-        }
-    memset(fill, 0, (n + 1) * sizeof(int));
-    for (int c = 0; c < m->ncomp; c++)
-        for (int j = 0; j < m->comp[c].type->nports; j++) d->jac_nodeadj[m->comp[c].ports[j]]++;
-    for (int i = 1; i <= m->nnode; i++) d->jac_nodeadj[i] += d->jac_nodeadj[i - 1];
-    for (int c = m->ncomp - 1; c >= 0; c--)          /* start offsets, by counting down */
-        for (int j = m->comp[c].type->nports - 1; j >= 0; j--)
-            d->jac_adj[--d->jac_nodeadj[m->comp[c].ports[j]]] = c * OSOM_MAX_PORTS + j;
     d->jac_ready = 1;
     return 0;
 }
@@ -879,12 +876,9 @@ static int jac_alloc(osom_data *d)
 #define JAC_FREE(p) do { free(p); (p) = NULL; } while (0)
 void osom_jac_free(osom_data *d)
 {
-    JAC_FREE(d->jac_locoff); JAC_FREE(d->jac_rowoff); JAC_FREE(d->jac_coloff); JAC_FREE(d->dyn_of);
     JAC_FREE(d->jac_f); JAC_FREE(d->jac_loc); JAC_FREE(d->jac_r0); JAC_FREE(d->jac_r1); JAC_FREE(d->jac_lin);
     JAC_FREE(d->jac_colstate); JAC_FREE(d->jac_g); JAC_FREE(d->jac_touch); JAC_FREE(d->jac_mark);
     JAC_FREE(d->jac_dout_start); JAC_FREE(d->jac_dout_len); JAC_FREE(d->jac_dout_idx); JAC_FREE(d->jac_dout_val);
-    JAC_FREE(d->jac_rowptr); JAC_FREE(d->jac_rowcol); JAC_FREE(d->jac_rowk); JAC_FREE(d->jac_nodeadj);
-    JAC_FREE(d->jac_adj);
     d->jac_ready = 0;
 }
 #undef JAC_FREE
@@ -970,7 +964,7 @@ static int local_live(const osom_data *d, int c, int k)
     const osom_model *m = d->m;
     const osom_comp *C = &m->comp[c];
     int nx = C->nx, np = C->type->nports;
-    if (k < nx) return d->dyn_of[C->xoff + k] >= 0;
+    if (k < nx) return m->dyn_pos[C->xoff + k] >= 0;
     if (k < nx + np) return !m->node[C->ports[k - nx]].tank;
     return 1;
 }
@@ -989,13 +983,12 @@ static void local_column(osom_data *d, int c, double t, int k)
 {
     const osom_model *m = d->m;
     int nr = comp_rows(&m->comp[c]);
-    double *lin = d->jac_lin + d->jac_coloff[c], *r0 = d->jac_r0 + d->jac_rowoff[c];
-    double *col = d->jac_loc + d->jac_locoff[c] + (size_t)k * (size_t)nr;
+    double *lin = d->jac_lin + m->comp[c].jcol, *r0 = d->jac_r0 + m->comp[c].jrow;
+    double *col = d->jac_loc + m->comp[c].jloc + (size_t)k * (size_t)nr;
     double v = lin[k];
     lin[k] = v + sqrt(DBL_EPSILON) * fmax(fabs(v), local_scale(m, c, k));
     double h = lin[k] - v;                               /* the increment actually made */
     local_eval(d, c, t, lin, d->jac_r1);
-    d->jac_comp_evals++;
     lin[k] = v;
     for (int r = 0; r < nr; r++) col[r] = (d->jac_r1[r] - r0[r]) / h;
 }
@@ -1016,8 +1009,8 @@ static void local_jac(osom_data *d, int c, double t, const double *y, int local_
     const osom_model *m = d->m;
     const osom_comp *C = &m->comp[c];
     int nx = C->nx, np = C->type->nports, nr = comp_rows(C), nc = comp_cols(C);
-    double *lin = d->jac_lin + d->jac_coloff[c], *J = d->jac_loc + d->jac_locoff[c];
-    unsigned char *cs = d->jac_colstate + d->jac_coloff[c];
+    double *lin = d->jac_lin + m->comp[c].jcol, *J = d->jac_loc + m->comp[c].jloc;
+    unsigned char *cs = d->jac_colstate + m->comp[c].jcol;
     for (int k = 0; k < nx; k++) lin[k] = y[C->xoff + k];
     for (int j = 0; j < np; j++) lin[nx + j] = d->pn[C->ports[j]];
     for (int k = nx + np; k < nc; k++) lin[k] = d->out[link_source(m, c, k)];
@@ -1040,8 +1033,7 @@ static void local_jac(osom_data *d, int c, double t, const double *y, int local_
         }
         return;
     }
-    local_eval(d, c, t, lin, d->jac_r0 + d->jac_rowoff[c]);
-    d->jac_comp_evals++;
+    local_eval(d, c, t, lin, d->jac_r0 + m->comp[c].jrow);
     for (int k = 0; k < nc; k++) {
         if (!local_live(d, c, k)) continue;
         if (k >= nx + np) {
@@ -1060,7 +1052,7 @@ static void local_jac_rest(osom_data *d, int c, double t)
 {
     const osom_model *m = d->m;
     int nc = comp_cols(&m->comp[c]);
-    unsigned char *cs = d->jac_colstate + d->jac_coloff[c];
+    unsigned char *cs = d->jac_colstate + m->comp[c].jcol;
     const osom_comp *C = &m->comp[c];
     int nr = comp_rows(C), r0 = C->nx + 4 * C->type->nports;
     for (int k = 0; k < nc; k++) {
@@ -1070,7 +1062,7 @@ static void local_jac_rest(osom_data *d, int c, double t)
         local_column(d, c, t, k);
         /* the level rule says the outputs cannot read this link: if they do, the
          * outputs' derivatives assembled in phase 1 lack this column */
-        const double *col = d->jac_loc + d->jac_locoff[c] + (size_t)k * (size_t)nr;
+        const double *col = d->jac_loc + m->comp[c].jloc + (size_t)k * (size_t)nr;
         for (int o = 0; o < C->type->nout; o++)
             if (col[r0 + o] != 0.0 && d->jac_level_comp < 0) d->jac_level_comp = c;
     }
@@ -1082,16 +1074,16 @@ static void local_row(osom_data *d, int c, int r, double scale)
     const osom_model *m = d->m;
     const osom_comp *C = &m->comp[c];
     int nx = C->nx, np = C->type->nports, nr = comp_rows(C), nc = comp_cols(C);
-    const double *J = d->jac_loc + d->jac_locoff[c];
+    const double *J = d->jac_loc + m->comp[c].jloc;
     for (int k = 0; k < nc; k++) {
         double a = scale * J[(size_t)k * (size_t)nr + (size_t)r];
         if (a == 0.0) continue;
         if (k < nx) {
-            int s = d->dyn_of[C->xoff + k];
+            int s = m->dyn_pos[C->xoff + k];
             if (s >= 0) acc_add(d, s, a);
         } else if (k < nx + np) {
             const osom_node *nd = &m->node[C->ports[k - nx]];
-            if (!nd->tank) acc_add(d, d->dyn_of[nd->state], a);
+            if (!nd->tank) acc_add(d, m->dyn_pos[nd->state], a);
         } else {
             int o = link_source(m, c, k);
             const int *idx = d->jac_dout_idx + d->jac_dout_start[o];
@@ -1113,8 +1105,8 @@ static int emit_row(osom_data *d, int s, double *dense, int rowmajor, double *cs
         if (dense) dense[rowmajor ? (size_t)s * n + (size_t)c : (size_t)c * n + (size_t)s] = v;
     }
     if (csc)
-        for (int k = d->jac_rowptr[s]; k < d->jac_rowptr[s + 1]; k++)
-            csc[d->jac_rowk[k]] = d->jac_g[d->jac_rowcol[k]];
+        for (int k = d->m->jac_rowptr[s]; k < d->m->jac_rowptr[s + 1]; k++)
+            csc[d->m->jac_rowk[k]] = d->jac_g[d->m->jac_rowcol[k]];
     if (bad && d->jac_bad_row < 0) d->jac_bad_row = d->m->dyn_idx[s];
     acc_clear(d);
     return bad;
@@ -1165,7 +1157,7 @@ int osom_jacobian(osom_data *d, double t, const double *y, int local_dq, double 
         const osom_comp *C = &m->comp[c];
         local_jac_rest(d, c, t);
         for (int k = 0; k < C->nx; k++) {
-            int s = d->dyn_of[C->xoff + k];
+            int s = m->dyn_pos[C->xoff + k];
             if (s < 0) continue;
             local_row(d, c, k, 1.0);
             bad |= emit_row(d, s, dense, rowmajor, csc);
@@ -1177,12 +1169,12 @@ int osom_jacobian(osom_data *d, double t, const double *y, int local_dq, double 
     for (int i = 0; i < m->nnode; i++) {
         const osom_node *nd = &m->node[i];
         if (nd->tank) continue;
-        int s = d->dyn_of[nd->state];
+        int s = m->dyn_pos[nd->state];
         double V, kap, den;
         double dp = node_rate(m, d, i, &V, &kap, &den);
         double dkap = osom_fluid_dcompliance(&m->fluid, d->pn[i]);
-        for (int a = d->jac_nodeadj[i]; a < d->jac_nodeadj[i + 1]; a++) {
-            int c = d->jac_adj[a] / OSOM_MAX_PORTS, j = d->jac_adj[a] % OSOM_MAX_PORTS;
+        for (int a = m->node_port_start[i]; a < m->node_port_start[i + 1]; a++) {
+            int c = m->node_ports[a] / OSOM_MAX_PORTS, j = m->node_ports[a] % OSOM_MAX_PORTS;
             int nx = m->comp[c].nx, np = m->comp[c].type->nports;
             local_row(d, c, nx + j, -1.0 / den);                     /* q */
             local_row(d, c, nx + np + j, -dp * kap / den);           /* vol */

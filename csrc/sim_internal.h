@@ -30,6 +30,9 @@ typedef struct {
     int      nbody, bodyoff;            /* rigid bodies and their first index */
     int      xoff, sigoff, outoff, inoff, uoff, workoff;
     int      quad_free;                 /* no quadrature state and no port   */
+    size_t   jrow, jcol, jloc;          /* its local Jacobian's rows, columns and
+                                           entries in the assembled Jacobian's
+                                           workspace (sim.c)                  */
 } osom_comp;
 
 struct osom_model {
@@ -62,6 +65,14 @@ struct osom_model {
     int       *jac_rowind;         /* jac_nnz, sorted within each column     */
     int       *jac_color_start;    /* jac_ncolor + 1, into jac_color_cols    */
     int       *jac_color_cols;     /* ndyn columns grouped by colour         */
+    int       *jac_rowptr;         /* the pattern by rows (CSR): ndyn + 1,    */
+    int       *jac_rowcol;         /* each entry's column                     */
+    int       *jac_rowk;           /* and its place in the CSC values         */
+    int       *dyn_pos;            /* nstate: index among the dynamic states, -1 */
+    int       *node_port_start;    /* nnode + 1: each node's ports in ...    */
+    int       *node_ports;         /* ... (component * OSOM_MAX_PORTS + port) */
+    size_t     jac_nrows, jac_ncols, jac_nloc;  /* the components' local rows, columns, entries */
+    int        jac_maxrows;        /* one component's most local rows        */
 };
 
 struct osom_data {
@@ -87,11 +98,8 @@ struct osom_data {
     long     stats[5];
     /* the assembled Jacobian (osom_jacobian, sim.c), made on first use */
     int      jac_ready;            /* the workspace below exists             */
-    int     *dyn_of;               /* nstate: index among the dynamic states, -1 */
     double  *jac_f;                /* nstate: f at the point                 */
     double  *jac_loc;              /* the components' local Jacobians        */
-    size_t  *jac_locoff;           /* ncomp + 1: offsets into jac_loc        */
-    size_t  *jac_rowoff, *jac_coloff; /* ncomp + 1: each component's rows, columns */
     double  *jac_r0;               /* the components' base results (rows)    */
     double  *jac_r1;               /* one component's perturbed results      */
     double  *jac_lin;              /* the components' inputs (columns)       */
@@ -103,14 +111,10 @@ struct osom_data {
     int     *jac_dout_len;         /* ... its length ...                     */
     int     *jac_dout_idx;         /* ... and its entries (nout x ndyn pool) */
     double  *jac_dout_val;
-    int     *jac_rowptr, *jac_rowcol, *jac_rowk; /* the pattern by rows, and
-                                      each entry's place in the CSC values  */
-    int     *jac_nodeadj, *jac_adj;/* each node's (component, port) pairs    */
     int      jac_bad_row;          /* first state whose row (or value) is not finite, -1 */
     int      jac_bad_comp;         /* or the component whose outputs' derivatives are not */
     int      jac_level_comp;       /* a component whose outputs read a link of
                                       its own or a higher level (-2), or -1   */
-    long     jac_comp_evals;       /* component evaluations of local quotients */
 };
 
 /* The Jacobian workspace of d (sim.c): made on first use, or ahead by
