@@ -45,6 +45,14 @@ double osom_rate_filter_d(double r_in, double r, double tau, double vmax)
     return (1.0 - s * s) / tau;
 }
 
+double osom_clip_command(double u, double u_max, double e, int *hold)
+{
+    *hold = (u >= u_max && e > 0) || (u <= -u_max && e < 0);
+    if (u > u_max) u = u_max;
+    if (u < -u_max) u = -u_max;
+    return u;
+}
+
 /* parameter indices (scalar offsets; the two arrays come last) */
 enum { C_KP, C_KI, C_KD, C_TD, C_TAU_REF, C_VMAX, C_TAU_MEAS, C_UMAX,
        C_MODE, C_X0, C_SCALE, C_T, C_X = C_T + 1 + OSOM_MAX_ARRAY };
@@ -121,19 +129,19 @@ static double ctrl_unsaturated(const osom_io *io, double *e_out)
     return p[C_KP] * e + p[C_KI] * x[2] + p[C_KD] * de;
 }
 
-/* the same, saturated at +-u_max */
-static double ctrl_command(const osom_io *io, double *e_out)
+/* the same, saturated at +-u_max, and whether the integrator is held */
+static double ctrl_command(const osom_io *io, double *e_out, int *hold)
 {
     double e;
-    double u = ctrl_unsaturated(io, &e);
-    double um = io->p[C_UMAX];
-    if (u > um) u = um;
-    if (u < -um) u = -um;
+    int h;
+    double ur = ctrl_unsaturated(io, &e);
+    double u = osom_clip_command(ur, io->p[C_UMAX], e, &h);
     if (e_out) *e_out = e;
+    if (hold) *hold = h;
     return u;
 }
 
-static void ctrl_outputs(osom_io *io) { io->out[0] = ctrl_command(io, NULL); }
+static void ctrl_outputs(osom_io *io) { io->out[0] = ctrl_command(io, NULL, NULL); }
 
 static void ctrl_eval(osom_io *io)
 {
@@ -141,12 +149,11 @@ static void ctrl_eval(osom_io *io)
     double ref = ctrl_reference(io);
     double meas = io->nin > 0 ? p[C_SCALE] * io->in[0] : 0.0;
     double e;
-    double u = ctrl_command(io, &e);
+    int sat;
+    double u = ctrl_command(io, &e, &sat);
     io->dx[0] = osom_rate_filter(ref, x[0], p[C_TAU_REF], p[C_VMAX]);
     io->dx[1] = (meas - x[1]) / p[C_TAU_MEAS];
     /* conditional integration: stop integrating into a saturated output */
-    double um = p[C_UMAX];
-    int sat = (u >= um && e > 0) || (u <= -um && e < 0);
     io->dx[2] = (p[C_KI] > 0 && !sat) ? e : 0.0;
     io->dx[3] = (e - x[3]) / p[C_TD];
     if (io->sig) {
@@ -161,9 +168,10 @@ static void ctrl_jac(osom_io *io, osom_jac_local *jl)
 {
     const double *p = io->p;
     double e, um = p[C_UMAX];
-    double ur = ctrl_unsaturated(io, &e), u = ctrl_command(io, NULL);
+    int sat;                                               /* as ctrl_eval's integrator */
+    double ur = ctrl_unsaturated(io, &e);
+    osom_clip_command(ur, um, e, &sat);
     int lin = !(ur > um || ur < -um);                      /* the command is not clipped */
-    int sat = (u >= um && e > 0) || (u <= -um && e < 0);   /* as ctrl_eval's integrator */
     double du[4] = { p[C_KP] + p[C_KD] / p[C_TD], -(p[C_KP] + p[C_KD] / p[C_TD]), p[C_KI], -p[C_KD] / p[C_TD] };
     for (int k = 0; k < 4; k++)
         OSOM_J(jl, OSOM_JR_OUT(jl, 0), OSOM_JC_X(jl, k)) = lin ? du[k] : 0.0;

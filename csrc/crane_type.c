@@ -624,9 +624,8 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
         double u = pid ? p[CV_KP1 + j] * e + p[CV_KI1 + j] * ie[j] + p[CV_KD1 + j] * (drf - qd[j]) : 0.0;
         if (ff) u += hs[6 + j] - dg->Qw[6 + j];
         double um = p[CV_TMAX1 + j];
-        int sat = (u >= um && e > 0) || (u <= -um && e < 0);
-        if (u > um) u = um;
-        if (u < -um) u = -um;
+        int sat;
+        u = osom_clip_command(u, um, e, &sat);
         dx[S_RF + j] = drf;
         dx[S_IE + j] = (pid && p[CV_KI1 + j] > 0.0 && !sat) ? e : 0.0;
         double dz;

@@ -20,6 +20,17 @@ static double viscous(const osom_friction_par *fp, double v)
     return fp->b * pow(fabs(v), fp->delta) * smooth_sign(v, fp->v_eps);
 }
 
+/* the Stribeck curve g(v) = fc + (fs - fc) exp(-(v/vs)^2), and dg/dv (or NULL) */
+static double stribeck(const osom_friction_par *fp, double v, double *g_v)
+{
+    double r = v / fp->vs, e = exp(-r * r);
+    if (g_v) *g_v = -2.0 * r / fp->vs * (fp->fs - fp->fc) * e;
+    return fp->fc + (fp->fs - fp->fc) * e;
+}
+
+/* without dry friction (g <= 0) the bristles relax: dz/dt = -z sigma0 / this */
+static double relax_den(const osom_friction_par *fp) { return fp->sigma1 > 0 ? fp->sigma1 : 1.0; }
+
 double osom_friction(const osom_friction_par *fp, double v, double z, double *dz)
 {
     *dz = 0.0;
@@ -28,17 +39,13 @@ double osom_friction(const osom_friction_par *fp, double v, double z, double *dz
         return fp->fc * smooth_sign(v, fp->v_eps);
     case OSOM_FRIC_VISCOUS:                          /* eq. 5.19 */
         return viscous(fp, v);
-    case OSOM_FRIC_STRIBECK: {
-        double r = v / fp->vs;
-        double g = fp->fc + (fp->fs - fp->fc) * exp(-r * r);
-        return g * smooth_sign(v, fp->v_eps) + viscous(fp, v);
-    }
+    case OSOM_FRIC_STRIBECK:
+        return stribeck(fp, v, NULL) * smooth_sign(v, fp->v_eps) + viscous(fp, v);
     case OSOM_FRIC_LUGRE: {
-        double r = v / fp->vs;
-        double g = fp->fc + (fp->fs - fp->fc) * exp(-r * r);
+        double g = stribeck(fp, v, NULL);
         if (g <= 0.0) {
             /* no dry friction: the bristles relax, only viscous remains */
-            *dz = -z * fp->sigma0 / (fp->sigma1 > 0 ? fp->sigma1 : 1.0);
+            *dz = -z * fp->sigma0 / relax_den(fp);
             return viscous(fp, v);
         }
         *dz = v - fp->sigma0 * fabs(v) * z / g;
@@ -89,15 +96,13 @@ void osom_friction_d(const osom_friction_par *fp, double v, double z, osom_frict
         return;
     case OSOM_FRIC_STRIBECK:
     case OSOM_FRIC_LUGRE: {
-        double r = v / fp->vs, e = exp(-r * r);
-        double g = fp->fc + (fp->fs - fp->fc) * e;
-        double g_v = -2.0 * r / fp->vs * (fp->fs - fp->fc) * e;   /* dg/dv */
+        double g_v, g = stribeck(fp, v, &g_v);
         if ((int)fp->model == OSOM_FRIC_STRIBECK) {  /* g' s + g s' + viscous' */
             d->f_v = g_v * smooth_sign(v, fp->v_eps) + g * smooth_sign_d(v, fp->v_eps) + viscous_d(fp, v);
             return;
         }
         if (g <= 0.0) {                              /* relaxing bristles, viscous force */
-            d->dz_z = -fp->sigma0 / (fp->sigma1 > 0 ? fp->sigma1 : 1.0);
+            d->dz_z = -fp->sigma0 / relax_den(fp);
             d->f_v = viscous_d(fp, v);
             return;
         }

@@ -128,4 +128,9 @@ double osom_rate_filter(double r_in, double r, double tau, double vmax);
 /* d osom_rate_filter / d r_in (= -d/dr): sech^2((r_in - r)/(tau vmax)) / tau. */
 double osom_rate_filter_d(double r_in, double r, double tau, double vmax);
 
+/* A command u clipped to [-u_max, u_max]; *hold = 1 when conditional
+ * integration stops the integrator (the clipped command pushes the way the
+ * error e does, so integrating would wind it up).                           */
+double osom_clip_command(double u, double u_max, double e, int *hold);
+
 #endif

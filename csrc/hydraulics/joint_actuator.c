@@ -148,6 +148,22 @@ static double jc_force(const osom_io *io, double Ld, double *ffr, double *dz)
     return io->pn[0] * aa - io->pn[1] * ab - io->fluid->p_tank * (aa - ab) - *ffr;
 }
 
+/* the chamber volumes at rod length L, V_a = V0_a + A_a (L - L_0) and
+ * V_b = V0_b + A_b (L_0 + S - L), and their slopes dV/dL (or NULL): a rod
+ * driven past its stroke keeps a small positive chamber, 0.1 V0 (the joint's
+ * end stops are the crane's, not the cylinder's), where the slope is 0     */
+static void jc_chambers(const double *p, double L, double vol[2], double dvdL[2])
+{
+    double aa = jc_aa(p), ab = jc_ab(p);
+    double va = p[JC_V0A] + aa * (L - p[JC_L0]), vb = p[JC_V0B] + ab * (p[JC_L0] + p[JC_S] - L);
+    vol[0] = va > 0.1 * p[JC_V0A] ? va : 0.1 * p[JC_V0A];
+    vol[1] = vb > 0.1 * p[JC_V0B] ? vb : 0.1 * p[JC_V0B];
+    if (dvdL) {
+        dvdL[0] = va > 0.1 * p[JC_V0A] ? aa : 0.0;
+        dvdL[1] = vb > 0.1 * p[JC_V0B] ? -ab : 0.0;
+    }
+}
+
 static void jc_outputs(osom_io *io)
 {
     double L, dLdq, Ld, ffr, dz;
@@ -163,11 +179,7 @@ static void jc_eval(osom_io *io)
     jc_kin(io, &L, &dLdq, &Ld);
     double F = jc_force(io, Ld, &ffr, &dz);
     double aa = jc_aa(p), ab = jc_ab(p), ql = p[JC_LEAK] * (io->pn[0] - io->pn[1]);
-    double va = p[JC_V0A] + aa * (L - p[JC_L0]), vb = p[JC_V0B] + ab * (p[JC_L0] + p[JC_S] - L);
-    /* a rod driven past its stroke keeps a small positive chamber (the joint's
-     * end stops are the crane's, not the cylinder's) */
-    io->vol[0] = va > 0.1 * p[JC_V0A] ? va : 0.1 * p[JC_V0A];
-    io->vol[1] = vb > 0.1 * p[JC_V0B] ? vb : 0.1 * p[JC_V0B];
+    jc_chambers(p, L, io->vol, NULL);
     io->dvol[0] = aa * Ld;
     io->dvol[1] = -ab * Ld;
     io->q[0] = ql;
@@ -209,7 +221,8 @@ static void jc_jac(osom_io *io, osom_jac_local *jl)
         return;                                          /* q = q' = 0, no link */
     double d2L = jc_d2L(p, io->in[j], L, dL);
     double v_q = d2L * io->in[3 + j], v_qd = dL;         /* dv/dq, dv/dq' */
-    double va = p[JC_V0A] + aa * (L - p[JC_L0]), vb = p[JC_V0B] + ab * (p[JC_L0] + p[JC_S] - L);
+    double vol[2], dvdL[2];
+    jc_chambers(p, L, vol, dvdL);
     OSOM_J(jl, OSOM_JR_DX(jl, 0), cq) = fr.dz_v * v_q;
     OSOM_J(jl, OSOM_JR_DX(jl, 0), cqd) = fr.dz_v * v_qd;
     OSOM_J(jl, rtau, cq) = -fr.f_v * v_q * dL + F * d2L;
@@ -217,8 +230,8 @@ static void jc_jac(osom_io *io, osom_jac_local *jl)
     OSOM_J(jl, OSOM_JR_OUT(jl, 9), cq) = dL;
     OSOM_J(jl, OSOM_JR_OUT(jl, 10), cq) = v_q;
     OSOM_J(jl, OSOM_JR_OUT(jl, 10), cqd) = v_qd;
-    OSOM_J(jl, OSOM_JR_VOL(jl, 0), cq) = va > 0.1 * p[JC_V0A] ? aa * dL : 0.0;
-    OSOM_J(jl, OSOM_JR_VOL(jl, 1), cq) = vb > 0.1 * p[JC_V0B] ? -ab * dL : 0.0;
+    OSOM_J(jl, OSOM_JR_VOL(jl, 0), cq) = dvdL[0] * dL;
+    OSOM_J(jl, OSOM_JR_VOL(jl, 1), cq) = dvdL[1] * dL;
     OSOM_J(jl, OSOM_JR_DVOL(jl, 0), cq) = aa * v_q;
     OSOM_J(jl, OSOM_JR_DVOL(jl, 0), cqd) = aa * v_qd;
     OSOM_J(jl, OSOM_JR_DVOL(jl, 1), cq) = -ab * v_q;

@@ -30,17 +30,28 @@ static const osom_var_spec pump_signals[] = {
 
 static void pump_init(const double *p, double *x) { (void)p; x[0] = x[1] = x[2] = x[3] = 0.0; }
 
-static void pump_eval(osom_io *io)
+/* the delivered flow Q_d = q_nom, or for the compensated pump q_nom r with
+ * r = (p_set - p_out) / dp_reg clamped to [0, 1] (eq. 6.1), and its slope
+ * dQ_d/dp_out (or NULL): -q_nom / dp_reg where it regulates, else 0        */
+static double pump_delivery(const double *p, double pout, double *slope)
 {
-    const double *p = io->p;
-    double pin = io->pn[0], pout = io->pn[1];
     double qd = p[P_QNOM];
+    if (slope) *slope = 0.0;
     if (p[P_MODE] != 0.0) {
         double r = (p[P_PSET] - pout) / p[P_DPREG];
+        if (slope && r >= 0.0 && r <= 1.0) *slope = -p[P_QNOM] / p[P_DPREG];
         if (r < 0.0) r = 0.0;
         if (r > 1.0) r = 1.0;
         qd *= r;
     }
+    return qd;
+}
+
+static void pump_eval(osom_io *io)
+{
+    const double *p = io->p;
+    double pin = io->pn[0], pout = io->pn[1];
+    double qd = pump_delivery(p, pout, NULL);
     double ql = p[P_LEAK] * (pout - pin);
     double q = qd - ql;
     io->q[0] = q;
@@ -60,11 +71,8 @@ static void pump_eval(osom_io *io)
 static void pump_jac(osom_io *io, osom_jac_local *jl)
 {
     const double *p = io->p;
-    double dqd = 0.0;
-    if (p[P_MODE] != 0.0) {
-        double r = (p[P_PSET] - io->pn[1]) / p[P_DPREG];
-        if (r >= 0.0 && r <= 1.0) dqd = -p[P_QNOM] / p[P_DPREG];
-    }
+    double dqd;
+    pump_delivery(p, io->pn[1], &dqd);
     double d_in = p[P_LEAK], d_out = dqd - p[P_LEAK];
     OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_P(jl, 0)) = d_in;
     OSOM_J(jl, OSOM_JR_Q(jl, 0), OSOM_JC_P(jl, 1)) = d_out;
