@@ -737,6 +737,22 @@ static void node_pressures(osom_data *d, const double *y)
     }
 }
 
+/* the part of an io that is the component's whatever its buffers: its
+ * parameters, inputs, scratch and the model's fluid and sea (sig NULL) */
+static void bind_io(osom_io *io, osom_data *d, int c, double t)
+{
+    const osom_model *m = d->m;
+    const osom_comp *C = &m->comp[c];
+    io->t = t;
+    io->p = C->p;
+    io->nin = C->nlinks * link_w(C->type);
+    io->u = d->u + C->uoff;
+    io->sig = NULL;
+    io->fluid = &m->fluid;
+    io->sea = m->sea;
+    io->work = d->work + C->workoff;
+}
+
 static void setup_io(osom_data *d, int c, double t, const double *y, double *dy, double *sig)
 {
     const osom_model *m = d->m;
@@ -750,20 +766,14 @@ static void setup_io(osom_data *d, int c, double t, const double *y, double *dy,
     for (int j = 0; j < C->nlinks; j++)
         for (int w = 0; w < width; w++)
             d->in[C->inoff + j * width + w] = d->out[m->comp[C->links[j]].outoff + C->link_out[j] + w];
-    io->t = t;
-    io->p = C->p;
+    bind_io(io, d, c, t);
     io->x = y + C->xoff;
     io->dx = dy ? dy + C->xoff : d->dx_scratch;
     io->pn = d->port_p;
     io->q = d->port_q; io->vol = d->port_v; io->dvol = d->port_dv; io->cap = d->port_c;
     io->in = d->in + C->inoff;
-    io->nin = C->nlinks * width;
-    io->u = d->u + C->uoff;
     io->out = d->out + C->outoff;
     io->sig = sig ? sig + C->sigoff : NULL;
-    io->fluid = &m->fluid;
-    io->sea = m->sea;
-    io->work = d->work + C->workoff;
 }
 
 /* the node law of node i from the summed port contributions in d:
@@ -905,24 +915,16 @@ static void acc_add(osom_data *d, int s, double a)
  * written to r in the local row order */
 static void local_io(osom_data *d, int c, double t, const double *lin, double *r, osom_io *io)
 {
-    const osom_model *m = d->m;
-    const osom_comp *C = &m->comp[c];
+    const osom_comp *C = &d->m->comp[c];
     int nx = C->nx, np = C->type->nports;
     memset(io, 0, sizeof *io);
-    io->t = t;
-    io->p = C->p;
+    bind_io(io, d, c, t);
     io->x = lin;
     io->dx = r;
     io->pn = lin + nx;
     io->q = r + nx; io->vol = r + nx + np; io->dvol = r + nx + 2 * np; io->cap = r + nx + 3 * np;
     io->in = lin + nx + np;
-    io->nin = comp_cols(C) - nx - np;
-    io->u = d->u + C->uoff;
     io->out = r + nx + 4 * np;
-    io->sig = NULL;
-    io->fluid = &m->fluid;
-    io->sea = m->sea;
-    io->work = d->work + C->workoff;
 }
 
 static void local_eval(osom_data *d, int c, double t, const double *lin, double *r)
