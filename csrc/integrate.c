@@ -237,12 +237,9 @@ static double *full_state(osom_data *d, N_Vector y)
 
 static int finite_or_flag(osom_data *d, const double *v, int n)
 {
-    for (int i = 0; i < n; i++)
-        if (!isfinite(v[i])) {
-            ((cvode_block *)d->solver)->rhs_fail = 1;
-            return 1;                        /* recoverable: CVODES cuts the step */
-        }
-    return 0;
+    if (osom_finite(v, n)) return 0;
+    ((cvode_block *)d->solver)->rhs_fail = 1;
+    return 1;                                /* recoverable: CVODES cuts the step */
 }
 
 /* the full right-hand side at the solver's y, gathered at n indices into out */
