@@ -29,6 +29,12 @@ double osom_orifice_q(double cd, double area, double dp, double rho, double dp_l
 /* d Q / d dp of osom_orifice_q (for tests and analytic Jacobians). */
 double osom_orifice_dq(double cd, double area, double dp, double rho, double dp_lam);
 
+/* A check valve's opening between its leakage area and its full area: the
+ * share s(dp) (0 below p_close, 1 above p_open, a C1 smoothstep between; *ds
+ * its slope) and the area leak + (area - leak) s (check_valve.c).          */
+double osom_check_valve_fraction(double p_close, double p_open, double dp, double *ds);
+double osom_check_valve_area(double p_close, double p_open, double area, double leak, double dp);
+
 /* Stiff one-sided end stop: force pushing back into [lo, hi] when x leaves it,
  * k * penetration + c * penetration rate, never pulling.                   */
 double osom_end_stop(double x, double v, double lo, double hi, double k, double c);

@@ -33,6 +33,20 @@ static int cv_check(const double *p, char *err, size_t n)
     return 0;
 }
 
+/* The opened share s of the way from the leakage area to the full area: 0 up
+ * to p_close, 1 from p_open, the C1 smoothstep 3 s^2 - 2 s^3 between; *ds =
+ * its slope ds/ddp.  Shared with the 4/3 valve's load checks.             */
+double osom_check_valve_fraction(double p_close, double p_open, double dp, double *ds)
+{
+    double s = (dp - p_close) / (p_open - p_close);
+    if (s <= 0.0 || s >= 1.0) {
+        *ds = 0.0;
+        return s <= 0.0 ? 0.0 : 1.0;
+    }
+    *ds = 6.0 * s * (1.0 - s) / (p_open - p_close);
+    return s * s * (3.0 - 2.0 * s);
+}
+
 double osom_check_valve_area(double p_close, double p_open, double area, double leak, double dp)
 {
     double s = (dp - p_close) / (p_open - p_close);

@@ -10,12 +10,14 @@
 #include <stdio.h>
 #include "../physics.h"
 
-enum { V_CD, V_AMAX, V_LEAK };
+enum { V_CD, V_AMAX, V_LEAK, V_LCHECK, V_CHKOPEN, V_NP };
 
 static const osom_param_spec v43_params[] = {
     {"cd", "-", 0.9, 0, 1, 1, 1, "discharge coefficient (Appendix E)"},
     {"area_max", "m^2", 5e-3, 0, 10, 1, 1, "largest opening, set by the spool stroke"},
     {"area_leak", "m^2", 1e-8, 0, 10, 0, 1, "leakage area of a closed path"},
+    {"load_check", "-", 0, 0, 1, 0, 1, "1: load-drop check valves in P->A and P->B (no flow back into P)"},
+    {"check_p_open", "Pa", 0.5e5, 0, 1e8, 1, 1, "pressure drop at which a load check is fully open"},
 };
 static const char *const v43_ports[] = {"P", "T", "A", "B"};
 static const osom_var_spec v43_states[] = {
@@ -31,6 +33,10 @@ static int v43_check(const double *p, char *err, size_t n)
 {
     if (p[V_LEAK] > p[V_AMAX]) {
         snprintf(err, n, "area_leak (%g m^2) must not exceed area_max (%g m^2)", p[V_LEAK], p[V_AMAX]);
+        return -1;
+    }
+    if (p[V_LCHECK] != 0.0 && p[V_LCHECK] != 1.0) {
+        snprintf(err, n, "load_check must be 0 or 1 (got %g)", p[V_LCHECK]);
         return -1;
     }
     return 0;
@@ -55,17 +61,34 @@ static double v43_command(const osom_io *io, double a[4])
     return u;
 }
 
-static void v43_eval(osom_io *io)
+/* Path k (P->A, B->T, P->B, A->T) runs from port from[k] to port to[k]. */
+static const int v43_from[4] = {0, 3, 0, 2}, v43_to[4] = {2, 1, 3, 1};
+
+/* The paths' flows q[k] at the areas a[k] of v43_command; with the load
+ * checks, the supply paths' areas become leak + (a - leak) s(dp), and s and
+ * its slope are returned in s[k], ds[k] (1 and 0 on the other paths).      */
+static void v43_flows(const osom_io *io, double a[4], double q[4], double s[4], double ds[4])
 {
     const double *p = io->p;
     const osom_fluid *f = io->fluid;
-    double a[4];
+    for (int k = 0; k < 4; k++) {
+        double dp = io->pn[v43_from[k]] - io->pn[v43_to[k]];
+        s[k] = 1.0; ds[k] = 0.0;
+        if (p[V_LCHECK] != 0.0 && (k == 0 || k == 2)) {
+            s[k] = osom_check_valve_fraction(0.0, p[V_CHKOPEN], dp, &ds[k]);
+            a[k] = p[V_LEAK] + (a[k] - p[V_LEAK]) * s[k];
+        }
+        q[k] = osom_orifice_q(p[V_CD], a[k], dp, f->rho, f->dp_lam);
+    }
+}
+
+static void v43_eval(osom_io *io)
+{
+    double a[4], q[4], s[4], ds[4];
     double u = v43_command(io, a);
     double pP = io->pn[0], pT = io->pn[1], pA = io->pn[2], pB = io->pn[3];
-    double qpa = osom_orifice_q(p[V_CD], a[0], pP - pA, f->rho, f->dp_lam);
-    double qbt = osom_orifice_q(p[V_CD], a[1], pB - pT, f->rho, f->dp_lam);
-    double qpb = osom_orifice_q(p[V_CD], a[2], pP - pB, f->rho, f->dp_lam);
-    double qat = osom_orifice_q(p[V_CD], a[3], pA - pT, f->rho, f->dp_lam);
+    v43_flows(io, a, q, s, ds);
+    double qpa = q[0], qbt = q[1], qpb = q[2], qat = q[3];
     io->q[0] = qpa + qpb;
     io->q[1] = -(qbt + qat);
     io->q[2] = qat - qpa;
@@ -78,25 +101,28 @@ static void v43_eval(osom_io *io)
     }
 }
 
-/* Q_k = a_k(u) q1(dp_k), q1 the flow per unit area: dQ_k/ddp_k = a_k q1',
- * dQ_k/du = a_k' q1 with a_k' = sign(u) on the opened pair while
- * leak <= |u| < area_max, else 0; u = u_input + in, so d/din = d/du.
- * Path k runs from port from[k] to port to[k]; the states are quadratures. */
+/* Q_k = A_k q1(dp_k), q1 the flow per unit area, A_k = a_k(u) without a load
+ * check and leak + (a_k(u) - leak) s(dp_k) with one: dQ_k/ddp_k = A_k q1' +
+ * (a_k - leak) s' q1, dQ_k/du = a_k' s q1 with a_k' = sign(u) on the opened
+ * pair while leak <= |u| < area_max, else 0; u = u_input + in, so d/din =
+ * d/du.  The states are quadratures.                                        */
 static void v43_jac(osom_io *io, osom_jac_local *jl)
 {
-    static const int from[4] = {0, 3, 0, 2}, to[4] = {2, 1, 3, 1};   /* P->A, B->T, P->B, A->T */
     const double *p = io->p;
     const osom_fluid *f = io->fluid;
-    double a[4];
+    double a[4], A[4], q[4], s[4], ds[4];
     double u = v43_command(io, a);
+    for (int k = 0; k < 4; k++) A[k] = a[k];
+    v43_flows(io, A, q, s, ds);
     double open = fabs(u) < p[V_AMAX] ? fabs(u) : p[V_AMAX];
     double dopen = fabs(u) < p[V_AMAX] && !(open < p[V_LEAK]) ? (u > 0 ? 1.0 : -1.0) : 0.0;
     for (int k = 0; k < 4; k++) {
-        int i = from[k], o = to[k];
+        int i = v43_from[k], o = v43_to[k];
         double dp = io->pn[i] - io->pn[o];
-        double g = osom_orifice_dq(p[V_CD], a[k], dp, f->rho, f->dp_lam);
+        double q1 = osom_orifice_q(p[V_CD], 1.0, dp, f->rho, f->dp_lam);
+        double g = osom_orifice_dq(p[V_CD], A[k], dp, f->rho, f->dp_lam) + (a[k] - p[V_LEAK]) * ds[k] * q1;
         double da = (k < 2 ? u > 0 : u < 0) ? dopen : 0.0;
-        double gu = a[k] > 0.0 ? da * osom_orifice_q(p[V_CD], 1.0, dp, f->rho, f->dp_lam) : 0.0;
+        double gu = a[k] > 0.0 ? da * s[k] * q1 : 0.0;
         /* Q_k leaves node i (q_i += Q_k) and enters node o (q_o -= Q_k) */
         osom_jac_path(jl, i, o, g);
         for (int c = 0; c < io->nin; c++) {
@@ -109,7 +135,7 @@ static void v43_jac(osom_io *io, osom_jac_local *jl)
 const osom_comp_type osom_type_valve43 = {
     .name = "valve43", .doc = "4/3 directional valve with four orifice paths",
     .nports = 4, .ports = v43_ports,
-    .np = 3, .params = v43_params,
+    .np = V_NP, .params = v43_params,
     .nx = 3, .states = v43_states,
     .nsig = 5, .signals = v43_signals,
     .nu = 1, .inputs = v43_inputs,
