@@ -451,7 +451,7 @@ def crane_operation(hs: float = 0.0, tp: float = 8.0, payload_mass: float = 20e3
                     kp_boom: float = 3e-3, kp_jib: float = 2e-3, kp_slew: float = 2e-3,
                     v_cyl: float = 0.1, v_slew: float = 0.1, q_hp: float = 0.04, q_lp: float = 0.04,
                     acc_hp: float = 0.4, acc_lp: float = 0.35, p_relief_hp: float = 250e5, p_relief_lp: float = 60e5,
-                    dp: bool = True, seed: int = 0, t_end: float = 60.0) -> Case:
+                    dp: bool = True, load_check: bool = True, seed: int = 0, t_end: float = 60.0) -> Case:
     """The crane operation of Table 6.4 / 6.6 driven by its hydraulics on the moving vessel.
 
     Lift `payload_mass` (20 t) from the starboard side: the boom rises to 45 deg from
@@ -468,7 +468,12 @@ def crane_operation(hs: float = 0.0, tp: float = 8.0, payload_mass: float = 20e3
     jib through the triangles of eqs. 5.20-5.24 (BOOM_CYLINDER, JIB_CYLINDER), the motor
     the slew through the 40:1 gearbox.  Waves, vessel, DP, crane, wire, payload and
     hydraulics are one system in one solver.  hs = 0: calm water (as the thesis); the
-    waves are a case parameter (Hs 2.5 m, Tp 8 s)."""
+    waves are a case parameter (Hs 2.5 m, Tp 8 s).  load_check: each 4/3 valve has the
+    load-drop check valves of a load-sensing section (`valve43.load_check`), so oil never
+    runs back from a cylinder into the supply; without them (the thesis's valve) the wave
+    loads push the boom's piston-side pressure above the supply and the boom sinks by
+    about 10 deg over the run (measured; in calm water the final joint angles agree to
+    0.001 deg, and the runs to 0.08 deg and 1.7 bar during the moves)."""
     from .waves import Sea
     sea = None
     if hs > 0:
@@ -518,9 +523,12 @@ def crane_operation(hs: float = 0.0, tp: float = 8.0, payload_mass: float = 20e3
                   params={"kp": kp_slew, "tau_ref": 1.0, "v_max": v_slew, "u_max": 5e-3, "mode": 1, "x_init": q1,
                           "schedule_t": [t_slew, t_slew + ramp((slew_to - 90.0) * DEG, v_slew)],
                           "schedule_x": [q1, slew_to * DEG]}),
-        Component("valve43", "boom_valve", ("hp_supply", "tank", "boom_a", "boom_b"), links=("boom_ctrl",)),
-        Component("valve43", "jib_valve", ("hp_supply", "tank", "jib_a", "jib_b"), links=("jib_ctrl",)),
-        Component("valve43", "slew_valve", ("lp_supply", "tank", "slew_a", "slew_b"), links=("slew_ctrl",)),
+        Component("valve43", "boom_valve", ("hp_supply", "tank", "boom_a", "boom_b"), links=("boom_ctrl",),
+                  params={"load_check": float(bool(load_check))}),
+        Component("valve43", "jib_valve", ("hp_supply", "tank", "jib_a", "jib_b"), links=("jib_ctrl",),
+                  params={"load_check": float(bool(load_check))}),
+        Component("valve43", "slew_valve", ("lp_supply", "tank", "slew_a", "slew_b"), links=("slew_ctrl",),
+                  params={"load_check": float(bool(load_check))}),
     ]
     links = ["boom_cyl", "jib_cyl", "slew_motor"] + (["dp"] if dp else [])
     vessel = Component("crane_vessel", "vessel", links=tuple(links),
@@ -541,4 +549,4 @@ def crane_operation(hs: float = 0.0, tp: float = 8.0, payload_mass: float = 20e3
                           slew_to=slew_to, jib_to=jib_to, t_boom=t_boom, t_slew=t_slew, t_jib=t_jib,
                           kp_boom=kp_boom, kp_jib=kp_jib, kp_slew=kp_slew, v_cyl=v_cyl, v_slew=v_slew,
                           q_hp=q_hp, q_lp=q_lp, acc_hp=acc_hp, acc_lp=acc_lp, p_relief_hp=p_relief_hp,
-                          p_relief_lp=p_relief_lp, dp=dp, seed=seed, t_end=t_end))
+                          p_relief_lp=p_relief_lp, dp=dp, load_check=load_check, seed=seed, t_end=t_end))

@@ -55,27 +55,38 @@ def circuit(case, pump):
     return nodes, members
 
 
-def energy_terms(case, res, pump):
-    """Change over the run (J) of every energy term of the circuit, signed so that they sum to
-    zero: + the pump's work; - every other energy state (unit J) of its components and nodes
-    (losses, work delivered, oil compression); - the closed-form stored energies
-    (accumulators' e_stored, pipes' e_kin)."""
+def energy_series(case, res, pump):
+    """Change since the start (J), at every output, of every energy term of the circuit,
+    signed so that they sum to zero: + the pump's work; - every other energy state (unit J)
+    of its components and nodes (losses, work delivered, oil compression); - the
+    closed-form stored energies (accumulators' e_stored, pipes' e_kin)."""
     nodes, members = circuit(case, pump)
     owners = members | nodes
     terms = {}
     for name in res.state_names:
         owner, local = name.split(".", 1)
         if owner in owners and res.units[name] == "J":
-            terms[name] = res[name][-1] - res[name][0]
+            terms[name] = np.asarray(res[name]) - res[name][0]
     for owner in members:
         for local in ("e_stored", "e_kin"):
             if f"{owner}.{local}" in res:
-                terms[f"{owner}.{local}"] = res[f"{owner}.{local}"][-1] - res[f"{owner}.{local}"][0]
+                terms[f"{owner}.{local}"] = np.asarray(res[f"{owner}.{local}"]) - res[f"{owner}.{local}"][0]
     return {k: (v if k == f"{pump}.work" else -v) for k, v in terms.items()}
+
+
+def energy_terms(case, res, pump):
+    """The terms of energy_series over the whole run (J)."""
+    return {k: v[-1] for k, v in energy_series(case, res, pump).items()}
 
 
 def relative_residual(terms, pump):
     return sum(terms.values()) / terms[f"{pump}.work"]
+
+
+def largest_relative_residual(case, res, pump):
+    """max over the outputs of |sum of the terms so far|, over the pump's work in the run"""
+    series = energy_series(case, res, pump)
+    return np.abs(sum(series.values())).max() / series[f"{pump}.work"][-1]
 
 
 def run(case, rtol=1e-6, dt_out=0.1):
@@ -182,17 +193,21 @@ def test_the_accumulator_and_node_energies_follow_their_closed_forms(calm):
 def test_the_residual_is_solver_error_and_falls_with_rtol():
     """'To solver tolerance': from rtol 1e-6 to 1e-9 the residual falls by more than 30x and
     stays below 1e-9 of the pump's work.  Calm water over the whole 60 s operation, and Hs
-    2.5 m over 20 s (boom lift and the start of the slew in waves).  Measured, high- and
-    low-pressure circuit: calm 9.9e-9 -> 5.7e-12 and 1.3e-8 -> 1.7e-11; waves 5.4e-8 ->
-    9.1e-11 and 1.1e-7 -> 1.9e-10.  (The calm run at rtol 1e-9 used to take thousands of
-    Newton failures from 3 s on: the sparse Jacobian's increment floor removed them, and it
-    now takes 0.7 s.)"""
+    2.5 m over 20 s (boom lift and the start of the slew in waves).  The residual is the
+    largest over the outputs of the run, not its value at the end, which is a signed sum
+    and can pass near zero by chance: with the load checks the calm low-pressure circuit
+    ends at 3.6e-10 at rtol 1e-6, against 4.9e-9 at its largest.  Measured (largest),
+    high- and low-pressure circuit: calm 1.35e-8 -> 3.9e-11 and 4.9e-9 -> 8.2e-11; waves
+    1.46e-8 -> 1.1e-11 and 1.7e-8 -> 7.2e-11 (without the load checks: calm 1.9e-8 ->
+    2.1e-11 and 1.35e-8 -> 2.3e-11, waves 8.0e-8 -> 9.5e-11 and 1.3e-7 -> 1.9e-10).  (The
+    calm run at rtol 1e-9 used to take thousands of Newton failures from 3 s on: the sparse
+    Jacobian's increment floor removed them, and it now takes 0.7 s.)"""
     for case in (cases.crane_operation(t_end=60.0), cases.crane_operation(hs=2.5, t_end=20.0)):
         loose, tight = run(case, 1e-6), run(case, 1e-9)
         for c in CIRCUITS:
             pump = f"{c}_pump"
-            r6 = abs(relative_residual(energy_terms(case, loose, pump), pump))
-            r9 = abs(relative_residual(energy_terms(case, tight, pump), pump))
+            r6 = largest_relative_residual(case, loose, pump)
+            r9 = largest_relative_residual(case, tight, pump)
             assert r6 < 2e-7 and r9 < 1e-9 and r9 < r6 / 30, (case.args["hs"], c, r6, r9)
 
 

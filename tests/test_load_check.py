@@ -69,3 +69,36 @@ def test_load_check_is_0_or_1():
         Simulator(cases.single_cylinder().with_params({"valve.load_check": 0.5}))
     with pytest.raises(ValueError, match="check_p_open"):
         Simulator(cases.single_cylinder().with_params({"valve.check_p_open": 0.0}))
+
+
+def boom_run(load_check):
+    res = Simulator(cases.crane_operation(hs=2.5, load_check=load_check)).run(dt_out=0.05)
+    t = np.asarray(res.t)
+    return t, res
+
+
+def test_the_boom_holds_in_waves_with_load_checks_and_sinks_without():
+    """Crane operation in waves (Hs 2.5 m, Tp 8 s), 60 s.  The boom reaches 45 deg by
+    t = 12 s; the jib folds from t = 40 s, moving the 20 t load out.  Without load checks
+    the wave loads push the piston-side pressure above the supply, oil runs back from
+    boom_a into the supply through the open P->A path (up to 13 l/s measured), and the
+    boom sinks to about 35 deg (measured).  With them the back-flow is leakage (below
+    1e-4 of that) and the boom stays within 1 deg of 45 deg (measured 0.62 deg: what is
+    left is the P controller's error under the wave loads, kp = 3e-3)."""
+    t, res = boom_run(True)
+    late = t >= 30.0
+    q2 = np.degrees(np.asarray(res["vessel.q2"]))
+    assert np.abs(q2[late] - 45.0).max() < 1.0
+    back = np.asarray(res["boom_valve.q_pa"])
+    assert back.min() > -1e-5
+    # whenever boom_a is above the supply, P->A passes at most the leakage area's flow
+    dp = np.asarray(res["hp_supply.p"]) - np.asarray(res["boom_a.p"])
+    rev = dp < 0
+    assert rev.any()
+    bound = np.array([orifice(LEAK, d) for d in dp[rev]])
+    assert np.all(back[rev] >= bound * (1 + 1e-9))
+
+    t0, res0 = boom_run(False)
+    q20 = np.degrees(np.asarray(res0["vessel.q2"]))
+    assert q20[t0 >= 30.0].min() < 40.0
+    assert np.asarray(res0["boom_valve.q_pa"]).min() < -1e-3
