@@ -162,7 +162,85 @@ static void side_loads(const osom_io *io, const double *eta, const double R[9], 
  * with x_i and y_j weights for the moments.  The X and Y are geometric in i
  * and j.  Finite depth is two such terms (cosh = two exponentials).  Valid
  * while the clamps of osom_sea_pressure do not act (0 <= z_n <= depth at
- * every panel), which the caller checks at the grid's corners.            */
+ * every panel), which the caller checks at the grid's corners.
+ * The geometric sums of up to WL_CHUNK terms (component and depth branch) run
+ * side by side, in arrays of real and imaginary parts: one term's sum is a
+ * chain of dependent multiplications, and the terms are independent.      */
+#define WL_CHUNK 32
+typedef struct {
+    int n;                                        /* terms held               */
+    double ar[WL_CHUNK], ai[WL_CHUNK], f[WL_CHUNK];   /* A_c, a_c / (1 + e2kh) */
+    double xr[WL_CHUNK], xi[WL_CHUNK], qxr[WL_CHUNK], qxi[WL_CHUNK];   /* X_c0, ratio */
+    double yr[WL_CHUNK], yi[WL_CHUNK], qyr[WL_CHUNK], qyi[WL_CHUNK];
+} wl_terms;
+
+/* sum_i e_i and sum_i (x0 + i d) e_i of e_i = e_0 q^i, i < n, for every term */
+static void wl_geometric(int nt, int n, double x0, double d, double *restrict er, double *restrict ei,
+                         const double *restrict qr, const double *restrict qi, double *restrict sr,
+                         double *restrict si, double *restrict mr, double *restrict mi)
+{
+    for (int t = 0; t < nt; t++) sr[t] = si[t] = mr[t] = mi[t] = 0.0;
+    for (int i = 0; i < n; i++) {
+        double x = x0 + i * d;
+        for (int t = 0; t < nt; t++) {
+            sr[t] += er[t]; si[t] += ei[t];
+            mr[t] += x * er[t]; mi[t] += x * ei[t];
+            double r = er[t] * qr[t] - ei[t] * qi[t];
+            ei[t] = er[t] * qi[t] + ei[t] * qr[t];
+            er[t] = r;
+        }
+    }
+}
+
+/* From h = e^{z/2} (held in er, ei) the ratio q = h^2 and the first term
+ * e_0 = e^{-z (n-1)/2} = (1/h)^(n-1), by repeated squaring: one complex
+ * exponential per axis and term instead of two.                            */
+static void wl_start(int nt, int n, double *restrict er, double *restrict ei, double *restrict qr,
+                     double *restrict qi)
+{
+    double br[WL_CHUNK], bi[WL_CHUNK];
+    for (int t = 0; t < nt; t++) {
+        double hr = er[t], hi = ei[t], h2 = hr * hr + hi * hi;
+        qr[t] = hr * hr - hi * hi; qi[t] = 2.0 * hr * hi;
+        br[t] = hr / h2; bi[t] = -hi / h2;          /* 1/h */
+        er[t] = 1.0; ei[t] = 0.0;
+    }
+    for (int k = n - 1; k; k >>= 1) {
+        if (k & 1)
+            for (int t = 0; t < nt; t++) {
+                double r = er[t] * br[t] - ei[t] * bi[t];
+                ei[t] = er[t] * bi[t] + ei[t] * br[t];
+                er[t] = r;
+            }
+        if (k > 1)
+            for (int t = 0; t < nt; t++) {
+                double r = br[t] * br[t] - bi[t] * bi[t];
+                bi[t] = 2.0 * br[t] * bi[t];
+                br[t] = r;
+            }
+    }
+}
+
+/* add the held terms' f Re[A sx sy], f Re[A sx syy], f Re[A sxx sy] to s[3] */
+static void wl_flush(wl_terms *w, int ni, int nj, double x0, double dx, double y0, double dy, double s[3])
+{
+    double sxr[WL_CHUNK], sxi[WL_CHUNK], mxr[WL_CHUNK], mxi[WL_CHUNK];
+    double syr[WL_CHUNK], syi[WL_CHUNK], myr[WL_CHUNK], myi[WL_CHUNK];
+    int nt = w->n;
+    wl_start(nt, ni, w->xr, w->xi, w->qxr, w->qxi);
+    wl_start(nt, nj, w->yr, w->yi, w->qyr, w->qyi);
+    wl_geometric(nt, ni, x0, dx, w->xr, w->xi, w->qxr, w->qxi, sxr, sxi, mxr, mxi);
+    wl_geometric(nt, nj, y0, dy, w->yr, w->yi, w->qyr, w->qyi, syr, syi, myr, myi);
+    for (int t = 0; t < nt; t++) {
+        double complex a = CMPLX(w->ar[t], w->ai[t]);
+        double complex asx = a * CMPLX(sxr[t], sxi[t]);
+        s[0] += w->f[t] * creal(asx * CMPLX(syr[t], syi[t]));
+        s[1] += w->f[t] * creal(asx * CMPLX(myr[t], myi[t]));
+        s[2] += w->f[t] * creal(a * CMPLX(mxr[t], mxi[t]) * CMPLX(syr[t], syi[t]));
+    }
+    w->n = 0;
+}
+
 static void wave_loads_factorised(const osom_io *io, const double *eta, const double R[9], double *Z,
                                   double *K, double *M)
 {
@@ -171,29 +249,31 @@ static void wave_loads_factorised(const osom_io *io, const double *eta, const do
     int ni = (int)p[V_NI], nj = (int)p[V_NJ];
     double L = p[V_L], B = p[V_B], T = draft(p);
     double dx = L / ni, dy = B / nj, x0 = -0.5 * L + 0.5 * dx, y0 = -0.5 * B + 0.5 * dy;
-    double sz = 0.0, sk = 0.0, sm = 0.0;
+    double s[3] = {0.0, 0.0, 0.0};                /* sum for Z, K, M */
+    wl_terms w;
+    w.n = 0;
     for (int c = 0; c < sea->n; c++) {
         double kx = sea->kx[c], ky = sea->ky[c], k = sea->k[c];
         double al = kx * R[0] + ky * R[3], be = kx * R[1] + ky * R[4], ga = kx * R[2] + ky * R[5];
         double th0 = sea->omega[c] * io->t + sea->phase[c] - kx * eta[0] - ky * eta[1] - ga * T;
         double zc = eta[2] + R[8] * T;
-        double complex acc = 0.0, acck = 0.0, accm = 0.0;
+        double f = sea->amp[c] / (1.0 + sea->e2kh[c]);
         for (int branch = 0; branch < (sea->e2kh[c] > 0.0 ? 2 : 1); branch++) {
             /* deep-water branch e^{-k z}, and at finite depth e2kh e^{+k z} */
-            double sgn = branch ? 1.0 : -1.0, w = branch ? sea->e2kh[c] : 1.0;
-            double complex a0 = w * cexp(sgn * k * zc + I * th0);
-            double complex qx = cexp((sgn * k * R[6] - I * al) * dx), qy = cexp((sgn * k * R[7] - I * be) * dy);
-            double complex xi = cexp((sgn * k * R[6] - I * al) * x0), yj = cexp((sgn * k * R[7] - I * be) * y0);
-            double complex sx = 0.0, sxx = 0.0, sy = 0.0, syy = 0.0;
-            for (int i = 0; i < ni; i++) { sx += xi; sxx += (x0 + i * dx) * xi; xi *= qx; }
-            for (int j = 0; j < nj; j++) { sy += yj; syy += (y0 + j * dy) * yj; yj *= qy; }
-            acc += a0 * sx * sy; acck += a0 * sx * syy; accm += a0 * sxx * sy;
+            double sgn = branch ? 1.0 : -1.0, wt = branch ? sea->e2kh[c] : 1.0;
+            double complex a0 = wt * cexp(sgn * k * zc + I * th0);
+            /* e^{z/2} of each axis, z = (sgn k R[6] - i al) dx: wl_start takes it from there */
+            double complex hx = cexp(0.5 * (sgn * k * R[6] - I * al) * dx), hy = cexp(0.5 * (sgn * k * R[7] - I * be) * dy);
+            int t = w.n++;
+            w.ar[t] = creal(a0); w.ai[t] = cimag(a0); w.f[t] = f;
+            w.xr[t] = creal(hx); w.xi[t] = cimag(hx);
+            w.yr[t] = creal(hy); w.yi[t] = cimag(hy);
+            if (w.n == WL_CHUNK) wl_flush(&w, ni, nj, x0, dx, y0, dy, s);
         }
-        double f = sea->amp[c] / (1.0 + sea->e2kh[c]);
-        sz += f * creal(acc); sk += f * creal(acck); sm += f * creal(accm);
     }
+    if (w.n) wl_flush(&w, ni, nj, x0, dx, y0, dy, s);
     double scale = p[V_RHO] * sea->g * dx * dy;
-    *Z = -scale * sz; *K = -scale * sk; *M = scale * sm;
+    *Z = -scale * s[0]; *K = -scale * s[1]; *M = scale * s[2];
 }
 
 /* The factorised sums evaluate every panel with the depth law as it stands;
