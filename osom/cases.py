@@ -469,7 +469,7 @@ def crane_operation(hs: float = 0.0, tp: float = 8.0, payload_mass: float = 20e3
     the slew through the 40:1 gearbox.  Waves, vessel, DP, crane, wire, payload and
     hydraulics are one system in one solver.  hs = 0: calm water (as the thesis); the
     waves are a case parameter (Hs 2.5 m, Tp 8 s).  load_check: each 4/3 valve has the
-    load-drop check valves of a load-sensing section (`valve43.load_check`), so oil never
+    load-drop check valves of a load-sensing section (`valve43.load_check`), so only leakage
     runs back from a cylinder into the supply; without them (the thesis's valve) the wave
     loads push the boom's piston-side pressure above the supply and the boom sinks by
     about 10 deg over the run (measured; in calm water the final joint angles agree to

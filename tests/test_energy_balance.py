@@ -196,7 +196,10 @@ def test_the_residual_is_solver_error_and_falls_with_rtol():
     2.5 m over 20 s (boom lift and the start of the slew in waves).  The residual is the
     largest over the outputs of the run, not its value at the end, which is a signed sum
     and can pass near zero by chance: with the load checks the calm low-pressure circuit
-    ends at 3.6e-10 at rtol 1e-6, against 4.9e-9 at its largest.  Measured (largest),
+    ends at 3.6e-10 at rtol 1e-6, against 4.9e-9 at its largest, so the end values fall
+    only 16x to rtol 1e-9 (2.3e-11) and the end-value form of this test fails there, while
+    the largest values fall 60x.  The bounds on each value are stricter than before (the
+    largest is never below the end value).  Measured (largest),
     high- and low-pressure circuit: calm 1.35e-8 -> 3.9e-11 and 4.9e-9 -> 8.2e-11; waves
     1.46e-8 -> 1.1e-11 and 1.7e-8 -> 7.2e-11 (without the load checks: calm 1.9e-8 ->
     2.1e-11 and 1.35e-8 -> 2.3e-11, waves 8.0e-8 -> 9.5e-11 and 1.3e-7 -> 1.9e-10).  (The

@@ -298,19 +298,26 @@ def test_valve43_every_path_entry_against_the_orifice_law(u):
         assert got == pytest.approx(diag, rel=1e-9), (u, n, got, diag)
 
 
-@pytest.mark.parametrize("label,dp,live", [
-    ("load check open (P 40 bar above A)", 40e5, True),
-    ("load check opening (P 0.2 bar above A)", 0.2e5, True),
-    ("load check closed (A 5 bar above P)", -5e5, True),
+@pytest.mark.parametrize("label,err,u_in,dp", [
+    ("P->A, load check open (P 40 bar above A)", 0.2, 0.0, 40e5),
+    ("P->A, load check opening (P 0.2 bar above A)", 0.2, 0.0, 0.2e5),
+    ("P->A, load check closed (A 5 bar above P)", 0.2, 0.0, -5e5),
+    ("P->B, load check opening (P 0.3 bar above B)", -0.2, 0.0, 0.3e5),
+    ("P->A saturated at area_max, check opening", 0.2, 4e-3, 0.2e5),
 ])
-def test_valve43_partials_with_the_load_checks(label, dp, live):
-    """With load_check = 1 the P->A area is leak + (a(u) - leak) s(p_P - p_A), s the check's
-    smoothstep: dQ/ddp gains (a - leak) s' q1 in the ramp and dQ/du is scaled by s (zero
-    with the check shut, where only the leakage passes)."""
+def test_valve43_partials_with_the_load_checks(label, err, u_in, dp):
+    """With load_check = 1 the supply path's area is leak + (a(u) - leak) s(p_P - p_work),
+    s the check's smoothstep: dQ/ddp gains (a - leak) s' q1 in the ramp and dQ/du is scaled
+    by s (zero with the check shut, where only the leakage passes, and at saturation)."""
     has_hook("valve43")
     sim = Simulator(cases.single_cylinder().with_params({"valve.load_check": 1}))
-    y = state(sim, controller__r_f=0.7, controller__y_f=0.5, cylinder__x=0.5,
-              supply__p=80e5, cyl_a__p=80e5 - dp, cyl_b__p=10e5)
-    assert_matches(sim, y, [("cyl_a.p", "cyl_a.p"), ("supply.p", "cyl_a.p"), ("cyl_a.p", "supply.p")], label)
-    _, (cmd,), _ = compare(sim, y, [("cyl_a.p", "controller.r_f")])
-    assert (abs(cmd) > 1e-9) if dp > 0 else cmd == 0.0, (label, cmd)
+    sim.set_input("valve.u", u_in)
+    work = "cyl_a" if err > 0 else "cyl_b"
+    other = "cyl_b" if err > 0 else "cyl_a"
+    y = state(sim, controller__r_f=0.5 + err, controller__y_f=0.5, cylinder__x=0.5,
+              supply__p=80e5, **{f"{work}__p": 80e5 - dp, f"{other}__p": 10e5})
+    assert_matches(sim, y, [(f"{work}.p", f"{work}.p"), ("supply.p", f"{work}.p"), (f"{work}.p", "supply.p")],
+                   label)
+    _, (cmd,), _ = compare(sim, y, [(f"{work}.p", "controller.r_f")])
+    live = dp > 0 and u_in == 0.0
+    assert (abs(cmd) > 1e-9) if live else cmd == 0.0, (label, cmd)

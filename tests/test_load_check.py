@@ -40,13 +40,15 @@ def valve_alone(u, p, load_check):
 
 
 @pytest.mark.parametrize("u", [2e-3, -2e-3])
-@pytest.mark.parametrize("dp_supply", [10e5, 0.25e5, 0.0, -5e5])
+@pytest.mark.parametrize("dp_supply", [10e5, 0.4e5, 0.25e5, 0.1e5, -5e5])
 def test_load_check_flows_against_the_orifice_law(u, dp_supply):
     """The supply path of the opened pair passes the orifice law at the area
     leak + (a - leak) s(p_P - p_work), s = 3 x^2 - 2 x^3, x = dp / check_p_open clipped to
     [0, 1]: the full spool area from check_p_open on, the leakage area alone when the work
-    port is above P (oil cannot run back into the supply).  The return paths and the
-    closed supply path are the valve's without checks.  Exact to rounding (rel 1e-12)."""
+    port is above P (oil cannot run back into the supply).  The ramp points x = 0.2 and 0.8
+    tell the smoothstep from a straight ramp (0.104 against 0.2, 0.896 against 0.8).  The
+    return paths and the closed supply path are the valve's without checks.  Exact to
+    rounding (rel 1e-12)."""
     work = "A" if u > 0 else "B"
     p = {"P": 150e5, "A": 60e5, "B": 40e5}
     p[work] = p["P"] - dp_supply
@@ -78,13 +80,14 @@ def boom_run(load_check):
 
 
 def test_the_boom_holds_in_waves_with_load_checks_and_sinks_without():
-    """Crane operation in waves (Hs 2.5 m, Tp 8 s), 60 s.  The boom reaches 45 deg by
-    t = 12 s; the jib folds from t = 40 s, moving the 20 t load out.  Without load checks
-    the wave loads push the piston-side pressure above the supply, oil runs back from
-    boom_a into the supply through the open P->A path (up to 13 l/s measured), and the
-    boom sinks to about 35 deg (measured).  With them the back-flow is leakage (below
-    1e-4 of that) and the boom stays within 1 deg of 45 deg (measured 0.62 deg: what is
-    left is the P controller's error under the wave loads, kp = 3e-3)."""
+    """Crane operation in waves (Hs 2.5 m, Tp 8 s), 60 s.  The boom rises from t = 2 s and
+    passes 44.5 deg at about 22 s; the jib folds from t = 40 s, moving the 20 t load out.
+    Without load checks the wave loads push the piston-side pressure above the supply, oil
+    runs back from boom_a into the supply through the open P->A path (up to 13 l/s
+    measured), and the boom sinks to 35 deg (measured; it ends at 37 deg).  With them the
+    back-flow is leakage (at most 1.2e-6 m^3/s measured, asserted below 1e-5) and from
+    t = 30 s the boom stays within 1 deg of 45 deg (measured 0.62 deg: what is left is the
+    P controller's error under the wave loads, kp = 3e-3)."""
     t, res = boom_run(True)
     late = t >= 30.0
     q2 = np.degrees(np.asarray(res["vessel.q2"]))

@@ -4,6 +4,16 @@
  * "u"): u > 0 opens P->A and B->T, u < 0 opens P->B and A->T, each with area
  * min(|u|, area_max) (the spool stroke limit); closed paths pass the leakage
  * area.  The valve dynamics are taken as instantaneous (as in the thesis).
+ * load_check = 1 adds the load-drop check valves of a load-sensing section:
+ * the P->A and P->B paths' area becomes leak + (a - leak) s(p_P - p_work), s
+ * the check valve's smoothstep share (osom_check_valve_fraction) from 0 at
+ * p_P <= p_work to 1 at check_p_open above it, so only leakage runs back from
+ * a work port into P.  Without them (the thesis's valve) a load pressure
+ * above the supply drives oil back into P, and a boom held by it sinks.
+ * Simplifications: a real section has one check ahead of both metering
+ * edges, opening on the drop across it alone against a light spring; here
+ * each supply path's check opens on that path's whole drop, from zero, and a
+ * shut check passes the spool's leakage area.
  * Ports: P, T, A, B.  States: volume in at P, volume out at T, and loss =
  * int sum dp Q dt over the four paths (J, throttling and leakage).          */
 #include <math.h>
@@ -16,7 +26,7 @@ static const osom_param_spec v43_params[] = {
     {"cd", "-", 0.9, 0, 1, 1, 1, "discharge coefficient (Appendix E)"},
     {"area_max", "m^2", 5e-3, 0, 10, 1, 1, "largest opening, set by the spool stroke"},
     {"area_leak", "m^2", 1e-8, 0, 10, 0, 1, "leakage area of a closed path"},
-    {"load_check", "-", 0, 0, 1, 0, 1, "1: load-drop check valves in P->A and P->B (no flow back into P)"},
+    {"load_check", "-", 0, 0, 1, 0, 1, "1: load-drop check valves in P->A and P->B (only leakage back into P)"},
     {"check_p_open", "Pa", 0.5e5, 0, 1e8, 1, 1, "pressure drop at which a load check is fully open"},
 };
 static const char *const v43_ports[] = {"P", "T", "A", "B"};
