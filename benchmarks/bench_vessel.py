@@ -199,8 +199,13 @@ def bench_rtf(repeats, quick, log):
             d["replay"] = {"samples": rp["samples"], "wave_load_us_per_rhs": (rp["on"] - rp["off"]) * 1e6,
                            "rhs_us_from_python": rp["on"] * 1e6, "rhs_us_off_from_python": rp["off"] * 1e6,
                            "signals_us_from_python": rp["signals"] * 1e6, "output_samples": n_out}
-            d["wave_load_share"] = (rp["on"] - rp["off"]) * st["rhs_evals"] / wall
-            d["rhs_share"] = rp["on"] * st["rhs_evals"] / wall            # includes the Python call: upper bound
+            # CVODE's dense quotients perturb one state per evaluation; for any state but the
+            # six of the pose the vessel reuses the loads of the unperturbed evaluation
+            ndyn = len(sim.jacobian_pattern()["states"])
+            d["wave_load_evals"] = st["rhs_evals"] - st["jac_evals"] * (ndyn - 6)
+            d["wave_load_share"] = (rp["on"] - rp["off"]) * d["wave_load_evals"] / wall
+            d["rhs_share"] = (rp["on"] * d["wave_load_evals"]                # includes the Python call: upper bound
+                              + rp["off"] * (st["rhs_evals"] - d["wave_load_evals"])) / wall
             d["recording_share"] = rp["signals"] * n_out / wall            # idem
         d["heave_std_m"] = float(np.std(res["vessel.D"]))
         d["roll_std_deg"] = float(np.degrees(np.std(res["vessel.phi"])))
@@ -236,7 +241,14 @@ def eval_cost(nw, ni, nj, target, repeat):
     us = {}
     for key, sim in sims.items():
         rhs = sim._core.rhs
-        us[key] = per_call(lambda: rhs(T_EVAL, y), target, repeat) * 1e6
+        # the vessel keeps the loads of its last (t, eta): alternate t by 1e-9 s so that
+        # every call computes them
+        ts, k = (T_EVAL, T_EVAL + 1e-9), [0]
+
+        def call():
+            k[0] ^= 1
+            rhs(ts[k[0]], y)
+        us[key] = per_call(call, target, repeat) * 1e6
     # the two methods must give the same loads at this pose
     sf, sp = sims["fact"].signals(T_EVAL, y), sims["point"].signals(T_EVAL, y)
     rel = max(abs(sf[k] - sp[k]) / max(abs(sp[k]), 1.0) for k in ("vessel.fz_wave", "vessel.mx_wave",
@@ -384,8 +396,10 @@ def markdown(R) -> str:
          "*wet* = share of the 0.1 s output samples at which every panel centre is below the mean "
          "surface (only then do the factorised sums apply; otherwise the point-by-point path runs). "
          "*wave us/rhs* = sim.rhs replayed over recorded samples of the run, wave loads on minus off; "
-         "*wave % of wall* = that x rhs evals / wall; *rhs % of wall* = the whole sim.rhs (loads on, "
-         "Python call included, so an upper bound) x rhs evals / wall; *rec. % of wall* = sim.signals x the "
+         "*wave % of wall* = that x the evaluations that compute the loads / wall (all rhs evals but the "
+         "Jacobian's columns for states other than the pose, which reuse the vessel's kept loads); "
+         "*rhs % of wall* = the whole sim.rhs (loads on for those evaluations, off for the others, "
+         "Python call included, so an upper bound) / wall; *rec. % of wall* = sim.signals x the "
          "1801 recorded samples / wall (each recorded sample evaluates the model once more). The rest is CVODE.", "",
          "| case | Hs m | Tp s | heading rad | wall s | RTF | steps | rhs evals | Jacobians | us/rhs (wall/rhs) | wet | wave us/rhs | wave % of wall | rhs % of wall | rec. % of wall | max offset m |",
          "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
