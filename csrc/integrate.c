@@ -23,12 +23,7 @@
 
 #include "sim.h"
 #include "sim_internal.h"
-
-#if SUNDIALS_VERSION_MAJOR >= 7
-#define OSOM_COMM_NULL SUN_COMM_NULL
-#else
-#define OSOM_COMM_NULL NULL
-#endif
+#include "sunfast.h"
 
 /* smallest system that the automatic choice gives to the sparse solver */
 #ifndef OSOM_SPARSE_MIN
@@ -445,6 +440,8 @@ static int cvode_start(osom_data *d, char *err)
     b->y = N_VNew_Serial(n, b->ctx);
     b->atol = N_VNew_Serial(n, b->ctx);
     if (!b->y || !b->atol) goto oom;
+    osom_fast_vector_ops(b->y);                  /* CVODE's own vectors are clones of y */
+    osom_fast_vector_ops(b->atol);
     double tolf = d->opts.rtol * d->opts.atol_scale;
     double *at = N_VGetArrayPointer(b->atol);
     for (int i = 0; i < n; i++) at[i] = tolf * m->state_scale[m->dyn_idx[i]];
@@ -452,6 +449,8 @@ static int cvode_start(osom_data *d, char *err)
         b->yq = N_VNew_Serial(nq, b->ctx);
         b->atolq = N_VNew_Serial(nq, b->ctx);
         if (!b->yq || !b->atolq) goto oom;
+        osom_fast_vector_ops(b->yq);
+        osom_fast_vector_ops(b->atolq);
         double *aq = N_VGetArrayPointer(b->atolq);
         for (int i = 0; i < nq; i++) aq[i] = tolf * m->state_scale[m->quad_idx[i]];
     }
@@ -489,6 +488,7 @@ static int cvode_start(osom_data *d, char *err)
         if (!b->inc) goto oom;
         b->A = SUNSparseMatrix(n, n, m->jac_nnz, CSC_MAT, b->ctx);
         if (!b->A) goto oom;
+        osom_fast_sparse_ops(b->A);              /* and CVODE's saved Jacobian a clone of A */
         b->LS = SUNLinSol_KLU(b->y, b->A, b->ctx);
         if (!b->LS) goto oom;
         if (CVodeSetLinearSolver(b->mem, b->LS, b->A) != CV_SUCCESS) goto fail;
@@ -502,8 +502,10 @@ static int cvode_start(osom_data *d, char *err)
         b->sparse = 0;
         b->A = SUNDenseMatrix(n, n, b->ctx);
         if (!b->A) goto oom;
+        osom_fast_dense_ops(b->A);
         b->LS = SUNLinSol_Dense(b->y, b->A, b->ctx);
         if (!b->LS) goto oom;
+        osom_fast_dense_solver(b->LS);
         if (CVodeSetLinearSolver(b->mem, b->LS, b->A) != CV_SUCCESS) goto fail;
         if (analytic && CVodeSetJacFn(b->mem, cv_jac_analytic_dense) != CV_SUCCESS) goto fail;
     }

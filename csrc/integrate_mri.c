@@ -37,13 +37,11 @@
 
 #include "sim.h"
 #include "sim_internal.h"
+#include "sunfast.h"
 
 #if SUNDIALS_VERSION_MAJOR >= 7
-#define OSOM_COMM_NULL SUN_COMM_NULL
 /* 7.1 deprecates the ARKStep- and MRIStep-prefixed calls for ARKode*; they stay until 8 */
 #pragma GCC diagnostic ignored "-Wdeprecated-declarations"
-#else
-#define OSOM_COMM_NULL NULL
 #endif
 
 typedef struct {
@@ -206,6 +204,9 @@ static int mri_create(osom_data *d, char *err)
     b->atol = N_VNew_Serial(n, b->ctx);
     b->yi = N_VNew_Serial(n, b->ctx);
     if (!b->yi || !b->f || !b->fy || !b->fbase || !b->cols || !b->yn || !b->y || !b->atol) goto oom;
+    osom_fast_vector_ops(b->y);                  /* ARKODE's own vectors are clones of y */
+    osom_fast_vector_ops(b->atol);
+    osom_fast_vector_ops(b->yi);
     int nfast = 0;
     for (int i = 0; i < n; i++) nfast += !m->state_slow[i] && !m->state_quad[i];
     for (int i = 0; nfast && i < n; i++)    /* no fast rows: the Jacobian is zero */
@@ -228,8 +229,10 @@ static int mri_create(osom_data *d, char *err)
     ARKStepSetMaxHnilWarns(b->fast, -1);
     b->A = SUNDenseMatrix(n, n, b->ctx);
     if (!b->A) goto oom;
+    osom_fast_dense_ops(b->A);
     b->LS = SUNLinSol_Dense(b->y, b->A, b->ctx);
     if (!b->LS) goto oom;
+    osom_fast_dense_solver(b->LS);
     if (ARKStepSetLinearSolver(b->fast, b->LS, b->A) != ARK_SUCCESS) goto fail;
     if (ARKStepSetJacFn(b->fast, jac_fast) != ARK_SUCCESS) goto fail;
     /* measured on the crane operation: ESDIRK3(2)5L[2]SA needs a third of the
