@@ -17,12 +17,7 @@
 #include "check.h"
 #include "sunfast.h"
 
-static unsigned long long rng = 88172645463325252ULL;
-static double uniform(void)
-{
-    rng ^= rng << 13; rng ^= rng >> 7; rng ^= rng << 17;
-    return (double)(rng >> 11) / 9007199254740992.0;
-}
+static double uniform(void) { return urand(0.0, 1.0); }
 
 /* a value of random sign and magnitude 1e-8 .. 1e8, now and then 0 */
 static double value(void)
@@ -198,18 +193,18 @@ int main(void)
     if (SUNContext_Create(OSOM_COMM_NULL, &ctx)) { fprintf(stderr, "no SUNDIALS context\n"); return 1; }
     const sunindextype sizes[] = {1, 2, 7, 85, 1000};
     for (int k = 0; k < 5; k++) {
-        current = "vectors";
+        SECTION("vectors");
         test_vectors(ctx, sizes[k]);
         if (sizes[k] <= 85) {
-            current = "dense";
+            SECTION("dense");
             test_dense(ctx, sizes[k]);
 #ifdef OSOM_HAVE_KLU
-            current = "sparse";
+            SECTION("sparse");
             test_sparse(ctx, sizes[k]);
 #endif
         }
     }
     SUNContext_Free(&ctx);
-    printf("%d passed, %d failed\n", n_pass, n_fail);
-    return n_fail != 0;
+    (void)close_check_;                 /* check.h's numeric comparison: every check here is on bits */
+    return check_summary();
 }
