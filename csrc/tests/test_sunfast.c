@@ -104,6 +104,10 @@ static void test_dense(SUNContext ctx, sunindextype n)
     SUNMatrix la = SUNDenseMatrix(n, n, ctx), fa = SUNDenseMatrix(n, n, ctx);
     SUNMatrix lb = SUNDenseMatrix(n, n, ctx), fb = SUNDenseMatrix(n, n, ctx);
     osom_fast_dense_ops(fa); osom_fast_dense_ops(fb);
+    SUNMatrix fc = SUNMatClone(fa);
+    CHECK(fc->ops->copy == fa->ops->copy && fc->ops->clone == fa->ops->clone && fa->ops->copy != la->ops->copy,
+          "a dense clone keeps the compiled kernels (CVODE's saved Jacobian is one)");
+    SUNMatDestroy(fc);
     N_Vector y = N_VNew_Serial(n, ctx), lx = N_VNew_Serial(n, ctx), fx = N_VNew_Serial(n, ctx);
     SUNLinearSolver ls = SUNLinSol_Dense(y, la, ctx), fs = SUNLinSol_Dense(y, fa, ctx);
     osom_fast_dense_solver(fs);
@@ -172,6 +176,10 @@ static void test_sparse(SUNContext ctx, sunindextype n)
         SUNMatrix lb = SUNSparseMatrix(n, n, rep < 4 ? n * n : 1, CSC_MAT, ctx);
         SUNMatrix fb = SUNSparseMatrix(n, n, rep < 4 ? n * n : 1, CSC_MAT, ctx);   /* rep >= 4: too small */
         osom_fast_sparse_ops(fa); osom_fast_sparse_ops(fb);
+        SUNMatrix fc = SUNMatClone(fa);
+        CHECK(fc->ops->copy == fa->ops->copy && fc->ops->scaleaddi == fa->ops->scaleaddi &&
+              fa->ops->copy != la->ops->copy, "a sparse clone keeps the compiled kernels");
+        SUNMatDestroy(fc);
         random_sparse(la, n, full);
         SUNMatCopy(la, fa);                     /* the library's copy: fa = la */
         CHECK(same_sparse(la, fa), "sparse copy into room (rep %d)", rep);
