@@ -67,9 +67,10 @@ set(OSOM_WARN -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializer
 set(OSOM_SAN_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
 
 add_library(osom_core STATIC ${OSOM_CORE_SOURCES})
-# a seed gives the same sea everywhere: no fused multiply-add in the wave code
+# a seed gives the same sea everywhere: no fused multiply-add in the wave code;
+# nor in sunfast.c, whose kernels must round as SUNDIALS' own do
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(csrc/waves.c csrc/rng.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+  set_source_files_properties(csrc/waves.c csrc/rng.c csrc/sunfast.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 endif()
 target_include_directories(osom_core PUBLIC ${SUNDIALS_INCLUDE_DIR} ${OSOM_SUNDIALS_MPI_INCLUDES} ${OSOM_KLU_INCLUDES} ${CMAKE_CURRENT_SOURCE_DIR}/csrc)
 target_compile_definitions(osom_core PRIVATE ${OSOM_KLU_DEFS})
@@ -98,6 +99,8 @@ if(OSOM_C_TESTS)
     target_compile_options(${t} PRIVATE ${OSOM_WARN})
     target_link_libraries(${t} osom_core Threads::Threads)
   endforeach()
+  # test_sunfast checks the sparse kernels only where they are built
+  target_compile_definitions(test_sunfast PRIVATE ${OSOM_KLU_DEFS})
 endif()
 
 if(SKBUILD OR OSOM_PYTHON)

@@ -14,11 +14,14 @@
  *
  * Each kernel computes exactly what SUNDIALS' serial one computes, in the
  * same order of operations, so results are bitwise the same (tested against
- * the library's own kernels in test_core): the linear sum keeps SUNDIALS'
- * case split (z = x + y, x - y, c x + y, c (x + y), ...), the norms sum in
- * index order.  Only vectors that own serial data and sparse matrices whose
- * shapes agree take the fast path; anything else goes to the library's
- * kernel, kept in the table's place.                                        */
+ * the library's own kernels in csrc/tests/test_sunfast.c): the linear sum
+ * keeps SUNDIALS' case split (z = x + y, x - y, c x + y, c (x + y), ...),
+ * the norms sum in index order.  The file is compiled without fused
+ * multiply-add (CMakeLists.txt), which would round a x + y once where the
+ * library rounds twice.  Only serial vectors, and dense and sparse matrices
+ * whose shapes agree, take the fast kernels; anything else goes to the
+ * library's own functions.  NaNs may differ in sign bit (z = -x is computed
+ * as -1 * x), which no trajectory can see.                                 */
 #include <math.h>
 #include <string.h>
 #include <nvector/nvector_serial.h>
@@ -286,19 +289,19 @@ static void dense_getrs(sunrealtype **a, sunindextype n, const sunindextype *p, 
 static int fast_dense_ls_setup(SUNLinearSolver S, SUNMatrix A)
 {
     SUNLinearSolverContent_Dense c = (SUNLinearSolverContent_Dense)S->content;
-    if (SUNMatGetID(A) != SUNMATRIX_DENSE) return c->last_flag = SUNLS_ILL_INPUT;
+    if (SUNMatGetID(A) != SUNMATRIX_DENSE) return SUNLinSolSetup_Dense(S, A);   /* its error */
     c->last_flag = dense_getrf(SUNDenseMatrix_Cols(A), SM_ROWS_D(A), SM_COLUMNS_D(A), c->pivots);
-    return c->last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+    return c->last_flag > 0 ? SUNLS_LUFACT_FAIL : 0;
 }
 
 static int fast_dense_ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol)
 {
-    (void)tol;
     SUNLinearSolverContent_Dense c = (SUNLinearSolverContent_Dense)S->content;
+    if (!A || !x || !b || SUNMatGetID(A) != SUNMATRIX_DENSE) return SUNLinSolSolve_Dense(S, A, x, b, tol);
     N_VScale(1.0, b, x);
     dense_getrs(SUNDenseMatrix_Cols(A), SM_ROWS_D(A), c->pivots, N_VGetArrayPointer(x));
-    c->last_flag = SUNLS_SUCCESS;
-    return SUNLS_SUCCESS;
+    c->last_flag = 0;
+    return 0;
 }
 
 void osom_fast_dense_solver(SUNLinearSolver S)

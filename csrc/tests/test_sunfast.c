@@ -117,18 +117,21 @@ static void test_dense(SUNContext ctx, sunindextype n)
         for (sunindextype k = 0; k < n * n; k++) d[k] = value();
         if (rep % 3 == 1)                      /* tiny diagonal: every step pivots */
             for (sunindextype j = 0; j < n; j++) SM_ELEMENT_D(la, j, j) = 1e-12 * value();
-        if (rep % 4 == 3 && n > 1)             /* two equal columns: singular */
-            memcpy(SUNDenseMatrix_Column(la, n - 1), SUNDenseMatrix_Column(la, 0), (size_t)n * sizeof(double));
         SUNMatCopy(la, fa);                    /* the library's copy: fa = la */
         SUNMatCopy(la, lb); SUNMatCopy(fa, fb);    /* SUNMatCopy runs its first argument's kernel */
         CHECK(same_matrix_dense(lb, fb), "dense copy (rep %d)", rep);
         double c = -0.37 * (rep + 1);
         SUNMatScaleAddI(c, la); SUNMatScaleAddI(c, fa);
         CHECK(same_matrix_dense(la, fa), "dense c A + I (rep %d)", rep);
+        if (rep % 4 == 3) {                     /* a zero column: singular, the LU stops there */
+            memset(SUNDenseMatrix_Column(la, n / 2), 0, (size_t)n * sizeof(double));
+            memset(SUNDenseMatrix_Column(fa, n / 2), 0, (size_t)n * sizeof(double));
+        }
         int lf = SUNLinSolSetup(ls, la), ff = SUNLinSolSetup(fs, fa);
         CHECK(lf == ff && same_matrix_dense(la, fa), "dense LU: flags %d / %d, factors %s (rep %d)", lf, ff,
               same_matrix_dense(la, fa) ? "same" : "differ", rep);
         CHECK(SUNLinSolLastFlag(ls) == SUNLinSolLastFlag(fs), "dense LU last flag (rep %d)", rep);
+        CHECK((rep % 4 == 3) == (lf != 0), "the zero column, and only it, makes the LU fail (rep %d: flag %d)", rep, lf);
         if (lf == 0) {
             fill(y);
             SUNLinSolSolve(ls, la, lx, y, 0.0);
