@@ -297,7 +297,8 @@ static void dry_panel_correction(const osom_io *io, const double *eta, const dou
             double dp = 0.0;
             for (int c = 0; c < sea->n; c++) {
                 double k = sea->k[c];
-                double f = (exp(-k * z) + sea->e2kh[c] * exp(k * z)) / (1.0 + sea->e2kh[c]);
+                double e2 = sea->e2kh[c];           /* 0 in deep water: the second branch is nil */
+                double f = e2 > 0.0 ? (exp(-k * z) + e2 * exp(k * z)) / (1.0 + e2) : exp(-k * z);
                 double th = sea->omega[c] * io->t + sea->phase[c] - sea->kx[c] * x - sea->ky[c] * y;
                 dp += sea->amp[c] * (1.0 - f) * cos(th);
             }
