@@ -488,7 +488,7 @@ static int cvode_start(osom_data *d, char *err)
         if (!b->inc) goto oom;
         b->A = SUNSparseMatrix(n, n, m->jac_nnz, CSC_MAT, b->ctx);
         if (!b->A) goto oom;
-        osom_fast_sparse_ops(b->A);              /* and CVODE's saved Jacobian a clone of A */
+        osom_fast_matrix_ops(b->A);              /* and CVODE's saved Jacobian a clone of A */
         b->LS = SUNLinSol_KLU(b->y, b->A, b->ctx);
         if (!b->LS) goto oom;
         if (CVodeSetLinearSolver(b->mem, b->LS, b->A) != CV_SUCCESS) goto fail;
@@ -502,7 +502,7 @@ static int cvode_start(osom_data *d, char *err)
         b->sparse = 0;
         b->A = SUNDenseMatrix(n, n, b->ctx);
         if (!b->A) goto oom;
-        osom_fast_dense_ops(b->A);
+        osom_fast_matrix_ops(b->A);
         b->LS = SUNLinSol_Dense(b->y, b->A, b->ctx);
         if (!b->LS) goto oom;
         osom_fast_dense_solver(b->LS);

@@ -229,7 +229,7 @@ static int mri_create(osom_data *d, char *err)
     ARKStepSetMaxHnilWarns(b->fast, -1);
     b->A = SUNDenseMatrix(n, n, b->ctx);
     if (!b->A) goto oom;
-    osom_fast_dense_ops(b->A);
+    osom_fast_matrix_ops(b->A);
     b->LS = SUNLinSol_Dense(b->y, b->A, b->ctx);
     if (!b->LS) goto oom;
     osom_fast_dense_solver(b->LS);

@@ -209,31 +209,6 @@ static int fast_dense_scale_add_i(sunrealtype c, SUNMatrix A)
     return 0;
 }
 
-/* a matrix of type id gets the three kernels and a clone that has them too
- * (the library's clones start from a fresh table: CVODE's saved Jacobian is
- * one); any other matrix is left alone                                      */
-static void set_matrix_ops(SUNMatrix A, SUNMatrix_ID id, int (*copy)(SUNMatrix, SUNMatrix), int (*zero)(SUNMatrix),
-                           int (*scale_add_i)(sunrealtype, SUNMatrix), SUNMatrix (*clone)(SUNMatrix))
-{
-    if (!A || !A->ops || SUNMatGetID(A) != id) return;
-    A->ops->copy = copy;
-    A->ops->zero = zero;
-    A->ops->scaleaddi = scale_add_i;
-    A->ops->clone = clone;
-}
-
-static SUNMatrix fast_dense_clone(SUNMatrix A)
-{
-    SUNMatrix B = SUNMatClone_Dense(A);
-    osom_fast_dense_ops(B);
-    return B;
-}
-
-void osom_fast_dense_ops(SUNMatrix A)
-{
-    set_matrix_ops(A, SUNMATRIX_DENSE, fast_dense_copy, fast_dense_zero, fast_dense_scale_add_i, fast_dense_clone);
-}
-
 /* The dense linear solver: LU with partial pivoting, column by column (the
  * pivot is the first largest |a| at or below the diagonal; whole rows are
  * swapped; the column below the pivot is scaled by the pivot's reciprocal;
@@ -360,15 +335,37 @@ static int fast_sparse_scale_add_i(sunrealtype c, SUNMatrix A)
     return 0;
 }
 
-static SUNMatrix fast_sparse_clone(SUNMatrix A)
+#endif
+
+/* The library's clone, given the kernels too: the library's clones start from
+ * a fresh table, and CVODE's saved Jacobian is one.  Installed only on dense
+ * and sparse matrices.                                                      */
+static SUNMatrix fast_clone(SUNMatrix A)
 {
-    SUNMatrix B = SUNMatClone_Sparse(A);
-    osom_fast_sparse_ops(B);
+#ifdef OSOM_HAVE_KLU
+    SUNMatrix B = SUNMatGetID(A) == SUNMATRIX_SPARSE ? SUNMatClone_Sparse(A) : SUNMatClone_Dense(A);
+#else
+    SUNMatrix B = SUNMatClone_Dense(A);
+#endif
+    osom_fast_matrix_ops(B);
     return B;
 }
 
-void osom_fast_sparse_ops(SUNMatrix A)
+void osom_fast_matrix_ops(SUNMatrix A)
 {
-    set_matrix_ops(A, SUNMATRIX_SPARSE, fast_sparse_copy, fast_sparse_zero, fast_sparse_scale_add_i, fast_sparse_clone);
-}
+    if (!A || !A->ops) return;
+    if (SUNMatGetID(A) == SUNMATRIX_DENSE) {
+        A->ops->copy = fast_dense_copy;
+        A->ops->zero = fast_dense_zero;
+        A->ops->scaleaddi = fast_dense_scale_add_i;
+#ifdef OSOM_HAVE_KLU
+    } else if (SUNMatGetID(A) == SUNMATRIX_SPARSE) {
+        A->ops->copy = fast_sparse_copy;
+        A->ops->zero = fast_sparse_zero;
+        A->ops->scaleaddi = fast_sparse_scale_add_i;
 #endif
+    } else {
+        return;
+    }
+    A->ops->clone = fast_clone;
+}

@@ -1,5 +1,5 @@
-/* sunfast.h - compiled kernels for SUNDIALS' serial vector and sparse matrix
- * operations (sunfast.c).  Internal to the C core.                          */
+/* sunfast.h - compiled kernels for SUNDIALS' serial vector, dense and sparse
+ * matrix and dense linear solver operations (sunfast.c).  Internal to the C core.                          */
 #ifndef OSOM_SUNFAST_H
 #define OSOM_SUNFAST_H
 #include <sundials/sundials_nvector.h>
@@ -17,15 +17,11 @@
  * copy the table).  Other vector types are left as they are.               */
 void osom_fast_vector_ops(N_Vector v);
 
-/* The same for a dense matrix's copy, zero and A = c A + I. */
-void osom_fast_dense_ops(SUNMatrix A);
+/* The same for a dense or (with KLU) sparse matrix's copy, zero, A = c A + I
+ * and clone (its clones get the kernels too).  Other matrices are left.    */
+void osom_fast_matrix_ops(SUNMatrix A);
 
-/* The same for the setup (LU) and solve of a SUNLinSol_Dense solver: call it
- * only with one made by SUNLinSol_Dense.                                   */
+/* The same for the setup (LU) and solve of a SUNLinSol_Dense solver; other
+ * solvers are left as they are.                                             */
 void osom_fast_dense_solver(SUNLinearSolver S);
-
-#ifdef OSOM_HAVE_KLU
-/* The same for a sparse matrix's copy, zero and A = c A + I. */
-void osom_fast_sparse_ops(SUNMatrix A);
-#endif
 #endif

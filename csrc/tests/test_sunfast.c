@@ -103,7 +103,7 @@ static void test_dense(SUNContext ctx, sunindextype n)
 {
     SUNMatrix la = SUNDenseMatrix(n, n, ctx), fa = SUNDenseMatrix(n, n, ctx);
     SUNMatrix lb = SUNDenseMatrix(n, n, ctx), fb = SUNDenseMatrix(n, n, ctx);
-    osom_fast_dense_ops(fa); osom_fast_dense_ops(fb);
+    osom_fast_matrix_ops(fa); osom_fast_matrix_ops(fb);
     SUNMatrix fc = SUNMatClone(fa);
     CHECK(fc->ops->copy == fa->ops->copy && fc->ops->clone == fa->ops->clone && fa->ops->copy != la->ops->copy,
           "a dense clone keeps the compiled kernels (CVODE's saved Jacobian is one)");
@@ -178,7 +178,7 @@ static void test_sparse(SUNContext ctx, sunindextype n)
         SUNMatrix la = SUNSparseMatrix(n, n, n * n, CSC_MAT, ctx), fa = SUNSparseMatrix(n, n, n * n, CSC_MAT, ctx);
         SUNMatrix lb = SUNSparseMatrix(n, n, rep < 4 ? n * n : 1, CSC_MAT, ctx);
         SUNMatrix fb = SUNSparseMatrix(n, n, rep < 4 ? n * n : 1, CSC_MAT, ctx);   /* rep >= 4: too small */
-        osom_fast_sparse_ops(fa); osom_fast_sparse_ops(fb);
+        osom_fast_matrix_ops(fa); osom_fast_matrix_ops(fb);
         SUNMatrix fc = SUNMatClone(fa);
         CHECK(fc->ops->copy == fa->ops->copy && fc->ops->scaleaddi == fa->ops->scaleaddi &&
               fa->ops->copy != la->ops->copy, "a sparse clone keeps the compiled kernels");
