@@ -74,30 +74,31 @@ static double v43_command(const osom_io *io, double a[4])
 /* Path k (P->A, B->T, P->B, A->T) runs from port from[k] to port to[k]. */
 static const int v43_from[4] = {0, 3, 0, 2}, v43_to[4] = {2, 1, 3, 1};
 
-/* The paths' flows q[k] at the areas a[k] of v43_command; with the load
- * checks, the supply paths' areas become leak + (a - leak) s(dp), and s and
- * its slope are returned in s[k], ds[k] (1 and 0 on the other paths).      */
-static void v43_flows(const osom_io *io, double a[4], double q[4], double s[4], double ds[4])
+/* Path k's flow area A[k] from the spool's a[k] of v43_command: with the load
+ * checks, leak + (a - leak) s(dp) on the supply paths, with s and its slope
+ * in s[k], ds[k] (1 and 0 on the other paths); and its pressure drop dp[k]. */
+static void v43_path_areas(const osom_io *io, const double a[4], double A[4], double dp[4], double s[4],
+                           double ds[4])
 {
     const double *p = io->p;
-    const osom_fluid *f = io->fluid;
     for (int k = 0; k < 4; k++) {
-        double dp = io->pn[v43_from[k]] - io->pn[v43_to[k]];
-        s[k] = 1.0; ds[k] = 0.0;
+        dp[k] = io->pn[v43_from[k]] - io->pn[v43_to[k]];
+        A[k] = a[k]; s[k] = 1.0; ds[k] = 0.0;
         if (p[V_LCHECK] != 0.0 && (k == 0 || k == 2)) {
-            s[k] = osom_check_valve_fraction(0.0, p[V_CHKOPEN], dp, &ds[k]);
-            a[k] = p[V_LEAK] + (a[k] - p[V_LEAK]) * s[k];
+            s[k] = osom_check_valve_fraction(0.0, p[V_CHKOPEN], dp[k], &ds[k]);
+            A[k] = p[V_LEAK] + (a[k] - p[V_LEAK]) * s[k];
         }
-        q[k] = osom_orifice_q(p[V_CD], a[k], dp, f->rho, f->dp_lam);
     }
 }
 
 static void v43_eval(osom_io *io)
 {
-    double a[4], q[4], s[4], ds[4];
+    const double *p = io->p;
+    const osom_fluid *f = io->fluid;
+    double a[4], A[4], dp[4], s[4], ds[4], q[4];
     double u = v43_command(io, a);
-    double pP = io->pn[0], pT = io->pn[1], pA = io->pn[2], pB = io->pn[3];
-    v43_flows(io, a, q, s, ds);
+    v43_path_areas(io, a, A, dp, s, ds);
+    for (int k = 0; k < 4; k++) q[k] = osom_orifice_q(p[V_CD], A[k], dp[k], f->rho, f->dp_lam);
     double qpa = q[0], qbt = q[1], qpb = q[2], qat = q[3];
     io->q[0] = qpa + qpb;
     io->q[1] = -(qbt + qat);
@@ -105,7 +106,7 @@ static void v43_eval(osom_io *io)
     io->q[3] = qbt - qpb;
     io->dx[0] = qpa + qpb;
     io->dx[1] = qbt + qat;
-    io->dx[2] = qpa * (pP - pA) + qbt * (pB - pT) + qpb * (pP - pB) + qat * (pA - pT);
+    io->dx[2] = qpa * dp[0] + qbt * dp[1] + qpb * dp[2] + qat * dp[3];
     if (io->sig) {
         io->sig[0] = u; io->sig[1] = qpa; io->sig[2] = qbt; io->sig[3] = qpb; io->sig[4] = qat;
     }
@@ -120,17 +121,15 @@ static void v43_jac(osom_io *io, osom_jac_local *jl)
 {
     const double *p = io->p;
     const osom_fluid *f = io->fluid;
-    double a[4], A[4], q[4], s[4], ds[4];
+    double a[4], A[4], dp[4], s[4], ds[4];
     double u = v43_command(io, a);
-    for (int k = 0; k < 4; k++) A[k] = a[k];
-    v43_flows(io, A, q, s, ds);
+    v43_path_areas(io, a, A, dp, s, ds);
     double open = fabs(u) < p[V_AMAX] ? fabs(u) : p[V_AMAX];
     double dopen = fabs(u) < p[V_AMAX] && !(open < p[V_LEAK]) ? (u > 0 ? 1.0 : -1.0) : 0.0;
     for (int k = 0; k < 4; k++) {
         int i = v43_from[k], o = v43_to[k];
-        double dp = io->pn[i] - io->pn[o];
-        double q1 = osom_orifice_q(p[V_CD], 1.0, dp, f->rho, f->dp_lam);
-        double g = osom_orifice_dq(p[V_CD], A[k], dp, f->rho, f->dp_lam) + (a[k] - p[V_LEAK]) * ds[k] * q1;
+        double q1 = osom_orifice_q(p[V_CD], 1.0, dp[k], f->rho, f->dp_lam);
+        double g = osom_orifice_dq(p[V_CD], A[k], dp[k], f->rho, f->dp_lam) + (a[k] - p[V_LEAK]) * ds[k] * q1;
         double da = (k < 2 ? u > 0 : u < 0) ? dopen : 0.0;
         double gu = a[k] > 0.0 ? da * s[k] * q1 : 0.0;
         /* Q_k leaves node i (q_i += Q_k) and enters node o (q_o -= Q_k) */
