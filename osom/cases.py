@@ -523,12 +523,9 @@ def crane_operation(hs: float = 0.0, tp: float = 8.0, payload_mass: float = 20e3
                   params={"kp": kp_slew, "tau_ref": 1.0, "v_max": v_slew, "u_max": 5e-3, "mode": 1, "x_init": q1,
                           "schedule_t": [t_slew, t_slew + ramp((slew_to - 90.0) * DEG, v_slew)],
                           "schedule_x": [q1, slew_to * DEG]}),
-        Component("valve43", "boom_valve", ("hp_supply", "tank", "boom_a", "boom_b"), links=("boom_ctrl",),
-                  params={"load_check": float(bool(load_check))}),
-        Component("valve43", "jib_valve", ("hp_supply", "tank", "jib_a", "jib_b"), links=("jib_ctrl",),
-                  params={"load_check": float(bool(load_check))}),
-        Component("valve43", "slew_valve", ("lp_supply", "tank", "slew_a", "slew_b"), links=("slew_ctrl",),
-                  params={"load_check": float(bool(load_check))}),
+        *(Component("valve43", f"{a}_valve", (supply, "tank", f"{a}_a", f"{a}_b"), links=(f"{a}_ctrl",),
+                    params={"load_check": float(bool(load_check))})
+          for a, supply in (("boom", "hp_supply"), ("jib", "hp_supply"), ("slew", "lp_supply"))),
     ]
     links = ["boom_cyl", "jib_cyl", "slew_motor"] + (["dp"] if dp else [])
     vessel = Component("crane_vessel", "vessel", links=tuple(links),
