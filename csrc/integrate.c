@@ -216,6 +216,21 @@ void osom_data_stats(const osom_data *d, long stats[5])
     osom_mri_stats(d, stats);
 }
 
+int osom_data_lu_stats(const osom_data *d, long lu[4])
+{
+#ifdef OSOM_HAVE_KLU
+    const cvode_block *b = d->solver;
+    osom_splu_info info;
+    if (b && b->sparse && b->LS && osom_splu_solver_info(b->LS, &info) == 0) {
+        lu[0] = info.nnz_a; lu[1] = info.nnz_lu; lu[2] = info.factors; lu[3] = info.dense;
+        return 0;
+    }
+#endif
+    (void)d;
+    lu[0] = lu[1] = lu[2] = lu[3] = 0;
+    return -1;
+}
+
 /* ---- CVODE -------------------------------------------------------------- */
 
 /* full state from the solver's dynamic part; quadrature entries are taken
@@ -477,6 +492,12 @@ static int cvode_start(osom_data *d, char *err)
     /* a fixed first step: CVODES would otherwise size it from the first output
      * time, and the results would depend on dt_out */
     if (CVodeSetInitStep(b->mem, 1e-9) != CV_SUCCESS) goto fail;
+    /* up to 20 error test failures in one step (CVODES: 7).  A bumper's
+     * damping engages with a jump in force at contact (osom_end_stop), and
+     * the step across it can need more: the crane operation with Coulomb
+     * friction in the actuators failed at a compensator disc's landing on
+     * its seat (h = 1.3e-7 s after 7 failures) and passes with 20.          */
+    if (CVodeSetMaxErrTestFails(b->mem, 20) != CV_SUCCESS) goto fail;
     int analytic = d->opts.jacobian == OSOM_JAC_ANALYTIC;
     if (analytic && osom_jac_prepare(d)) goto oom;
     b->sparse = d->opts.jacobian == OSOM_JAC_SPARSE ||
@@ -489,13 +510,14 @@ static int cvode_start(osom_data *d, char *err)
         b->A = SUNSparseMatrix(n, n, m->jac_nnz, CSC_MAT, b->ctx);
         if (!b->A) goto oom;
         osom_fast_matrix_ops(b->A);              /* and CVODE's saved Jacobian a clone of A */
-        b->LS = SUNLinSol_KLU(b->y, b->A, b->ctx);
+        /* up to OSOM_SPLU_MAX states, splu.c's fixed-pattern LU; above, KLU */
+        b->LS = n <= OSOM_SPLU_MAX ? osom_splu_solver(b->ctx) : SUNLinSol_KLU(b->y, b->A, b->ctx);
         if (!b->LS) goto oom;
         if (CVodeSetLinearSolver(b->mem, b->LS, b->A) != CV_SUCCESS) goto fail;
         if (CVodeSetJacFn(b->mem, analytic ? cv_jac_analytic_sparse : cv_jac_sparse) != CV_SUCCESS) goto fail;
-        /* AMD fill-reducing ordering: about 8 % less per step than KLU's default
-         * COLAMD on the crane operation (37.7 against 41.5 us in waves) */
-        if (SUNLinSol_KLUSetOrdering(b->LS, 0) != 0) goto fail;
+        /* KLU with AMD fill-reducing ordering: about 8 % less per step than its
+         * default COLAMD on the crane operation (37.7 against 41.5 us in waves) */
+        if (n > OSOM_SPLU_MAX && SUNLinSol_KLUSetOrdering(b->LS, 0) != 0) goto fail;
     } else
 #endif
     {

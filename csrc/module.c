@@ -813,10 +813,17 @@ static PyObject *Sim_stats(SimObject *self, PyObject *noargs)
 {
     (void)noargs;
     if (!ready(self)) return NULL;
-    long s[5];
+    long s[5], lu[4];
     osom_data_stats(self->d, s);
-    return Py_BuildValue("{s:l,s:l,s:l,s:l,s:l}", "steps", s[0], "rhs_evals", s[1], "jac_evals", s[2],
-                         "err_test_fails", s[3], "nonlin_fails", s[4]);
+    PyObject *st = Py_BuildValue("{s:l,s:l,s:l,s:l,s:l}", "steps", s[0], "rhs_evals", s[1], "jac_evals", s[2],
+                                 "err_test_fails", s[3], "nonlin_fails", s[4]);
+    if (st && osom_data_lu_stats(self->d, lu) == 0) {
+        PyObject *l = Py_BuildValue("{s:l,s:l,s:l,s:l}", "nnz", lu[0], "nnz_lu", lu[1], "factorizations", lu[2],
+                                    "dense_fallbacks", lu[3]);
+        if (!l || PyDict_SetItemString(st, "newton_lu", l) < 0) Py_CLEAR(st);
+        Py_XDECREF(l);
+    }
+    return st;
 }
 
 static PyMethodDef Sim_methods[] = {

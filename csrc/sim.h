@@ -162,5 +162,9 @@ long osom_run_rows(const osom_data *d, double t_end, double dt_out);
 /* Solver statistics since the data was created: steps, rhs calls, Jacobian
  * evaluations, error test failures, nonlinear failures. */
 void osom_data_stats(const osom_data *d, long stats[5]);
+/* the current CVODES solver's sparse LU (splu.c): entries of the Newton
+ * matrix and of its factors, factorisations, of which dense after a pivot
+ * failed its test.  0, or -1 when that solver is not in use.               */
+int osom_data_lu_stats(const osom_data *d, long lu[4]);
 
 #endif

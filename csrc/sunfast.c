@@ -29,7 +29,9 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include "sunfast.h"
 #ifdef OSOM_HAVE_KLU
+#include <stdlib.h>
 #include <sunmatrix/sunmatrix_sparse.h>
+#include "splu.h"
 #endif
 
 #define LEN(v) NV_LENGTH_S(v)
@@ -369,3 +371,101 @@ void osom_fast_matrix_ops(SUNMatrix A)
     }
     A->ops->clone = fast_clone;
 }
+
+#ifdef OSOM_HAVE_KLU
+/* The sparse Newton matrix's linear solver for systems of up to
+ * OSOM_SPLU_MAX states: splu.c's fixed-pattern LU.  The pattern is analysed
+ * at the first setup and again whenever the matrix's pattern changes.     */
+typedef struct {
+    osom_splu   *f;
+    int         *cp, *ri;        /* the matrix's pattern as int, capacity cap */
+    sunindextype cap;
+    sunindextype last_flag;
+} splu_content;
+
+static SUNLinearSolver_Type splu_type(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_DIRECT; }
+static SUNLinearSolver_ID splu_id(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_CUSTOM; }
+static int splu_initialize(SUNLinearSolver S) { ((splu_content *)S->content)->last_flag = 0; return 0; }
+static sunindextype splu_last_flag(SUNLinearSolver S) { return ((splu_content *)S->content)->last_flag; }
+
+static int splu_setup(SUNLinearSolver S, SUNMatrix A)
+{
+    splu_content *c = S->content;
+    if (!A || SUNMatGetID(A) != SUNMATRIX_SPARSE || SM_SPARSETYPE_S(A) != CSC_MAT ||
+        SM_ROWS_S(A) != SM_COLUMNS_S(A) || SM_COLUMNS_S(A) > OSOM_SPLU_MAX) {
+        c->last_flag = -1;
+        return -1;                               /* not recoverable: no such matrix is made */
+    }
+    int n = (int)SM_COLUMNS_S(A);
+    const sunindextype *p = SM_INDEXPTRS_S(A), *r = SM_INDEXVALS_S(A);
+    sunindextype nz = p[n];
+    if (nz + 1 > c->cap) {
+        int *ri = realloc(c->ri, (size_t)(nz + 1) * sizeof(int));
+        if (!ri) { c->last_flag = -1; return -1; }
+        c->ri = ri;
+        c->cap = nz + 1;
+    }
+    if (!c->cp) c->cp = malloc((OSOM_SPLU_MAX + 1) * sizeof(int));
+    if (!c->cp) { c->last_flag = -1; return -1; }
+    for (int j = 0; j <= n; j++) c->cp[j] = (int)p[j];
+    for (sunindextype k = 0; k < nz; k++) c->ri[k] = (int)r[k];
+    if (!osom_splu_same_pattern(c->f, n, c->cp, c->ri)) {
+        osom_splu_free(c->f);
+        c->f = osom_splu_new(n, c->cp, c->ri);
+        if (!c->f) { c->last_flag = -1; return -1; }
+    }
+    c->last_flag = osom_splu_factor(c->f, SM_DATA_S(A));
+    return c->last_flag ? SUNLS_LUFACT_FAIL : 0;     /* singular: CVODE cuts the step */
+}
+
+static int splu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol)
+{
+    (void)A; (void)tol;
+    splu_content *c = S->content;
+    if (!c->f || c->last_flag || !x || !b) { c->last_flag = -1; return -1; }
+    N_VScale(1.0, b, x);
+    osom_splu_solve(c->f, N_VGetArrayPointer(x));
+    return 0;
+}
+
+static int splu_free(SUNLinearSolver S)
+{
+    if (!S) return 0;
+    splu_content *c = S->content;
+    if (c) {
+        osom_splu_free(c->f);
+        free(c->cp);
+        free(c->ri);
+        free(c);
+        S->content = NULL;
+    }
+    SUNLinSolFreeEmpty(S);
+    return 0;
+}
+
+SUNLinearSolver osom_splu_solver(SUNContext ctx)
+{
+    SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+    if (!S) return NULL;
+    splu_content *c = calloc(1, sizeof *c);
+    if (!c) { SUNLinSolFreeEmpty(S); return NULL; }
+    S->content = c;
+    S->ops->gettype = splu_type;
+    S->ops->getid = splu_id;
+    S->ops->initialize = splu_initialize;
+    S->ops->setup = splu_setup;
+    S->ops->solve = splu_solve;
+    S->ops->lastflag = splu_last_flag;
+    S->ops->free = splu_free;
+    return S;
+}
+
+int osom_splu_solver_info(SUNLinearSolver S, osom_splu_info *info)
+{
+    if (!S || !S->ops || S->ops->setup != splu_setup) return -1;
+    splu_content *c = S->content;
+    if (!c->f) return -1;
+    osom_splu_get_info(c->f, info);
+    return 0;
+}
+#endif

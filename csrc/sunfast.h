@@ -24,4 +24,15 @@ void osom_fast_matrix_ops(SUNMatrix A);
 /* The same for the setup (LU) and solve of a SUNLinSol_Dense solver; other
  * solvers are left as they are.                                             */
 void osom_fast_dense_solver(SUNLinearSolver S);
+
+#ifdef OSOM_HAVE_KLU
+#include "splu.h"
+/* A matrix-based direct solver for square CSC matrices of up to OSOM_SPLU_MAX
+ * rows by splu.c's fixed-pattern LU (the pattern is analysed at the first
+ * setup and whenever it changes); NULL when out of memory.  A singular
+ * matrix fails its setup with SUNLS_LUFACT_FAIL, which CVODE recovers from. */
+SUNLinearSolver osom_splu_solver(SUNContext ctx);
+/* what its factorisation found and did; -1 when S is not one or not set up */
+int osom_splu_solver_info(SUNLinearSolver S, osom_splu_info *info);
+#endif
 #endif

@@ -1,6 +1,7 @@
 """CVODE's Newton matrix: the structural Jacobian pattern the model derives from its network
 (sim.c, with the crane's and the DP's declared dependencies), its column colouring, and the
-sparse (KLU, coloured difference quotients) solver against the dense one.
+sparse (coloured difference quotients; splu.c's fixed-pattern LU up to 512 states, KLU above)
+solver against the dense one.
 
 The pattern is checked against an independent derivation: one-sided finite differences of
 the right-hand side, column by column, at states spread over the runs (any entry that
@@ -100,6 +101,34 @@ def test_sparse_and_dense_newton_matrices_give_the_same_solution():
         assert np.abs(d["vessel.phi"] - s["vessel.phi"]).max() < tol_q
     # the coloured quotients cost one right-hand side per colour, not per state
     assert s.stats["rhs_evals"] < d.stats["rhs_evals"]
+    # the sparse matrix was factored by splu.c over the model's structural pattern (its
+    # entries counted independently here), its factors holding at least those entries
+    lu = s.stats["newton_lu"]
+    sim = Simulator(base)
+    _, S, _, _ = structural(sim)
+    assert lu["nnz"] == int((S | np.eye(len(S), dtype=bool)).sum())
+    assert lu["nnz"] <= lu["nnz_lu"] < S.size
+    # static pivots: a dense refactorisation only where a diagonal pivot failed the test
+    assert 0 < lu["factorizations"] and lu["dense_fallbacks"] <= 0.01 * lu["factorizations"] + 2
+    assert "newton_lu" not in d.stats
+
+
+@needs_klu
+def test_above_512_states_the_sparse_matrix_goes_to_klu():
+    """A pipe chain of 601 states (a pump, 300 pipe segments, an orifice) is past splu.c's
+    bitmaps: its sparse Newton matrix goes to KLU, and the run completes."""
+    from osom.model import Case, Component, Fluid, Node, SolverSettings
+    n = 300
+    nodes = [Node("tank", tank=True, p0=1e5)] + [Node(f"n{i}", volume=1e-4, p0=1e5) for i in range(n + 1)]
+    comps = [Component("pump", "pump", ("tank", "n0"))]
+    comps += [Component("pipe", f"pipe{i}", (f"n{i}", f"n{i + 1}"), params={"length": 1.0, "diameter": 0.05})
+              for i in range(n)]
+    comps += [Component("orifice", "orifice", (f"n{n}", "tank"), params={"area": 1e-4})]
+    case = Case("pipe_chain", nodes, comps, Fluid(), SolverSettings(), t_end=0.2, dt_out=0.2)
+    sim = Simulator(case)
+    assert len(sim.jacobian_pattern()["states"]) > 512
+    r = sim.run()
+    assert "newton_lu" not in r.stats and r.stats["steps"] > 0
 
 
 def test_a_bad_jacobian_choice_is_refused():
