@@ -77,8 +77,8 @@ static inline void sincos_fast(double x, double *s_out, double *c_out)
                         PIO2_1 = 0x1.921fb544p+0,           /* 33 bits */
                         PIO2_2 = 0x1.0b4611a6p-34,          /* 33 bits */
                         PIO2_3 = 0x1.3198a2ep-69,           /* 33 bits */
-                        PIO2_4 = 0x1.b839a252049c1p-104,    /* pi/2 - the rest, rounded */
-                        /* fdlibm k_sin.c, k_cos.c */
+                        PIO2_4 = 0x1.b839a252049c1p-104,    /* the rest of pi/2, rounded */
+                        /* fdlibm k_sin.c, k_cos.c (here by Horner) */
                         S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
                         S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
                         S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10,
@@ -96,32 +96,28 @@ static inline void sincos_fast(double x, double *s_out, double *c_out)
     double l = (a - h) - w2;
     double h2 = h - w3;
     double l2 = (h - h2) - w3;
-    double lo = -((w4 - l) - l2);         /* -0 when all are 0: keeps sin(-0) = -0 */
-    double y0 = h2 + lo;
-    double y1 = (h2 - y0) + lo;           /* r = y0 + y1, |y1| <= ulp(y0)/2 */
+    double nlo = (w4 - l) - l2;           /* minus the tail; +0 when all are 0 */
+    double y0 = h2 - nlo;                 /* so that y0 = -0 for x = -0 */
+    double y1 = (h2 - y0) - nlo;          /* r = y0 + y1, |y1| <= ulp(y0)/2 */
 
-    double z = y0 * y0, w = z * z;
+    double z = y0 * y0;
     /* sin(y0 + y1) ~ y0 + y0^3 (S1 + z R) + y1 (1 - z/2) */
-    double rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    double rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
     double v = z * y0;
     double sp = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * S1);
     /* cos(y0 + y1) ~ 1 - z/2 + z^2 C(z) - y0 y1, with 1 - z/2's rounding error
      * put back exactly */
-    double rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    double rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
     double hz = 0.5 * z;
     double wc = 1.0 - hz;
     double cp = wc + (((1.0 - wc) - hz) + (z * rc - y0 * y1));
 
     /* quadrant q = k mod 4: sin = (S, C, -S, -C)[q], cos = (C, -S, -C, S)[q] */
     uint64_t q = bits(t);
-    uint64_t odd = 0 - (q & 1);           /* all ones in odd quadrants */
     uint64_t sb = bits(sp), cb = bits(cp);
-    uint64_t sinb = (sb & ~odd) | (cb & odd);
-    uint64_t cosb = (cb & ~odd) | (sb & odd);
-    sinb ^= (q & 2) << 62;
-    cosb ^= ((q + 1) & 2) << 62;
-    *s_out = from_bits(sinb);
-    *c_out = from_bits(cosb);
+    uint64_t swap = (sb ^ cb) & (0 - (q & 1));   /* sp ^ cp in odd quadrants */
+    *s_out = from_bits((sb ^ swap) ^ ((q & 2) << 62));
+    *c_out = from_bits((cb ^ swap) ^ (((q + 1) & 2) << 62));
 }
 
 void osom_cexp_batch(int n, const double *restrict re, const double *restrict im,
