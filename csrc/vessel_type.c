@@ -32,6 +32,7 @@
 #include "waves.h"
 #include "vessel_type.h"
 #include "geometry.h"
+#include "fastmath.h"
 
 
 static const osom_param_spec vessel_params[] = { OSOM_VESSEL_PARAM_ENTRIES };
@@ -172,6 +173,9 @@ typedef struct {
     double ar[WL_CHUNK], ai[WL_CHUNK], f[WL_CHUNK];   /* A_c, a_c / (1 + e2kh) */
     double xr[WL_CHUNK], xi[WL_CHUNK], qxr[WL_CHUNK], qxi[WL_CHUNK];   /* X_c0, ratio */
     double yr[WL_CHUNK], yi[WL_CHUNK], qyr[WL_CHUNK], qyi[WL_CHUNK];
+    double w[WL_CHUNK];                           /* the depth branch's weight */
+    /* the exponents of A_c / w, e^{z/2} of x and of y (fastmath.c takes them) */
+    double er[3][WL_CHUNK], ei[3][WL_CHUNK];
 } wl_terms;
 
 /* sum_i e_i and sum_i (x0 + i d) e_i of e_i = e_0 q^i, i < n, for every term */
@@ -227,6 +231,10 @@ static void wl_flush(wl_terms *w, int ni, int nj, double x0, double dx, double y
     double sxr[WL_CHUNK], sxi[WL_CHUNK], mxr[WL_CHUNK], mxi[WL_CHUNK];
     double syr[WL_CHUNK], syi[WL_CHUNK], myr[WL_CHUNK], myi[WL_CHUNK];
     int nt = w->n;
+    osom_cexp_batch(nt, w->er[0], w->ei[0], w->ar, w->ai);
+    osom_cexp_batch(nt, w->er[1], w->ei[1], w->xr, w->xi);
+    osom_cexp_batch(nt, w->er[2], w->ei[2], w->yr, w->yi);
+    for (int t = 0; t < nt; t++) { w->ar[t] *= w->w[t]; w->ai[t] *= w->w[t]; }
     wl_start(nt, ni, w->xr, w->xi, w->qxr, w->qxi);
     wl_start(nt, nj, w->yr, w->yi, w->qyr, w->qyi);
     wl_geometric(nt, ni, x0, dx, w->xr, w->xi, w->qxr, w->qxi, sxr, sxi, mxr, mxi);
@@ -260,14 +268,15 @@ static void wave_loads_factorised(const osom_io *io, const double *eta, const do
         double f = sea->amp[c] / (1.0 + sea->e2kh[c]);
         for (int branch = 0; branch < (sea->e2kh[c] > 0.0 ? 2 : 1); branch++) {
             /* deep-water branch e^{-k z}, and at finite depth e2kh e^{+k z} */
-            double sgn = branch ? 1.0 : -1.0, wt = branch ? sea->e2kh[c] : 1.0;
-            double complex a0 = wt * cexp(sgn * k * zc + I * th0);
-            /* e^{z/2} of each axis, z = (sgn k R[6] - i al) dx: wl_start takes it from there */
-            double complex hx = cexp(0.5 * (sgn * k * R[6] - I * al) * dx), hy = cexp(0.5 * (sgn * k * R[7] - I * be) * dy);
+            double sgn = branch ? 1.0 : -1.0;
             int t = w.n++;
-            w.ar[t] = creal(a0); w.ai[t] = cimag(a0); w.f[t] = f;
-            w.xr[t] = creal(hx); w.xi[t] = cimag(hx);
-            w.yr[t] = creal(hy); w.yi[t] = cimag(hy);
+            w.w[t] = branch ? sea->e2kh[c] : 1.0;
+            w.f[t] = f;
+            /* A_c = w e^{sgn k zc + i th0}; e^{z/2} of each axis, z = (sgn k R[6] - i al) dx
+             * (wl_start takes it from there) */
+            w.er[0][t] = sgn * k * zc;               w.ei[0][t] = th0;
+            w.er[1][t] = 0.5 * (sgn * k * R[6] * dx); w.ei[1][t] = -0.5 * (al * dx);
+            w.er[2][t] = 0.5 * (sgn * k * R[7] * dy); w.ei[2][t] = -0.5 * (be * dy);
             if (w.n == WL_CHUNK) wl_flush(&w, ni, nj, x0, dx, y0, dy, s);
         }
     }
@@ -295,12 +304,28 @@ static void dry_panel_correction(const osom_io *io, const double *eta, const dou
             double x = eta[0] + R[0] * bx + R[1] * by + R[2] * T;
             double y = eta[1] + R[3] * bx + R[4] * by + R[5] * T;
             double dp = 0.0;
-            for (int c = 0; c < sea->n; c++) {
-                double k = sea->k[c];
-                double e2 = sea->e2kh[c];           /* 0 in deep water: the second branch is nil */
-                double f = e2 > 0.0 ? (exp(-k * z) + e2 * exp(k * z)) / (1.0 + e2) : exp(-k * z);
-                double th = sea->omega[c] * io->t + sea->phase[c] - sea->kx[c] * x - sea->ky[c] * y;
-                dp += sea->amp[c] * (1.0 - f) * cos(th);
+            /* a (1 - f(z)) cos th = a (cos th - e^{-kz} cos th), and at finite depth
+             * f = (e^{-kz} + e2 e^{kz}) / (1 + e2): the products by fastmath.c, in chunks */
+            for (int c0 = 0; c0 < sea->n; c0 += WL_CHUNK) {
+                int nc = sea->n - c0 < WL_CHUNK ? sea->n - c0 : WL_CHUNK, deep = 1;
+                double zero[WL_CHUNK], dn[WL_CHUNK], up[WL_CHUNK], th[WL_CHUNK];
+                double c_0[WL_CHUNK], c_dn[WL_CHUNK], c_up[WL_CHUNK];
+                for (int a = 0; a < nc; a++) {
+                    int c = c0 + a;
+                    zero[a] = 0.0;
+                    dn[a] = -sea->k[c] * z;
+                    up[a] = sea->k[c] * z;
+                    th[a] = sea->omega[c] * io->t + sea->phase[c] - sea->kx[c] * x - sea->ky[c] * y;
+                    deep &= sea->e2kh[c] == 0.0;
+                }
+                osom_expcos_batch(nc, zero, th, c_0);
+                osom_expcos_batch(nc, dn, th, c_dn);
+                if (!deep) osom_expcos_batch(nc, up, th, c_up);
+                for (int a = 0; a < nc; a++) {
+                    double e2 = sea->e2kh[c0 + a];   /* 0 in deep water: the second branch is nil */
+                    double fc = e2 > 0.0 ? (c_dn[a] + e2 * c_up[a]) / (1.0 + e2) : c_dn[a];
+                    dp += sea->amp[c0 + a] * (c_0[a] - fc);
+                }
             }
             double df = rg * dp * dA;            /* pressure force to add on this panel */
             tau[2] -= df;
