@@ -33,7 +33,11 @@ struct osom_splu {
     int    *dpos;              /* position of column k's diagonal             */
     int    *amap;              /* A's entry e -> its position in v            */
     int    *ustart, *upos;     /* row k's entries right of the diagonal       */
-    int    *tgt;               /* every update's target, in elimination order */
+    /* runs of consecutive rows: column k's below the diagonal are runs
+     * lrun[k] .. lrun[k+1]-1, those above it urun[k] .. urun[k+1]-1; run r
+     * starts at row run_row[r], at position run_pos[r], and has run_len[r]   */
+    int    *lrun, *urun, *run_row, *run_pos, *run_len;
+    int    *tgt;               /* each update run's first target, in order    */
     long    flops;
     double *v, *dinv, *rinv, *w;
     /* the dense fallback, in the original numbering */
@@ -49,6 +53,7 @@ void osom_splu_free(osom_splu *f)
     free(f->colptr); free(f->rowind); free(f->perm); free(f->arow);
     free(f->fcolptr); free(f->frow); free(f->dpos); free(f->amap);
     free(f->ustart); free(f->upos); free(f->tgt);
+    free(f->lrun); free(f->urun); free(f->run_row); free(f->run_pos); free(f->run_len);
     free(f->v); free(f->dinv); free(f->rinv); free(f->w);
     free(f->da); free(f->dpiv);
     free(f);
@@ -175,18 +180,45 @@ osom_splu *osom_splu_new(int n, const int *colptr, const int *rowind)
     f->frow = malloc((size_t)q * sizeof(int));
     f->v = malloc((size_t)q * sizeof(double));
     f->upos = malloc((size_t)(nu + 1) * sizeof(int));
-    f->tgt = malloc((size_t)(flops + 1) * sizeof(int));
-    if (!f->frow || !f->v || !f->upos || !f->tgt) goto fail;
+    f->lrun = malloc((size_t)(n + 1) * sizeof(int));
+    f->urun = malloc((size_t)(n + 1) * sizeof(int));
+    f->run_row = malloc((size_t)(q + 1) * sizeof(int));
+    f->run_pos = malloc((size_t)(q + 1) * sizeof(int));
+    f->run_len = malloc((size_t)(q + 1) * sizeof(int));
+    if (!f->frow || !f->v || !f->upos || !f->lrun || !f->urun || !f->run_row || !f->run_pos || !f->run_len) goto fail;
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++)
             if (pos[(size_t)i * n + j] >= 0) f->frow[pos[(size_t)i * n + j]] = i;
+    /* the runs: below the diagonal of every column, then above it */
+    int nr = 0;
+    for (int part = 0; part < 2; part++)
+        for (int k = 0; k < n; k++) {
+            (part ? f->urun : f->lrun)[k] = nr;
+            int lo = part ? f->fcolptr[k] : f->dpos[k] + 1, hi = part ? f->dpos[k] : f->fcolptr[k + 1];
+            for (int l = lo; l < hi; l++) {
+                if (l > lo && f->frow[l] == f->frow[l - 1] + 1) { f->run_len[nr - 1]++; continue; }
+                f->run_row[nr] = f->frow[l]; f->run_pos[nr] = l; f->run_len[nr] = 1;
+                nr++;
+            }
+            if (k == n - 1) (part ? f->urun : f->lrun)[n] = nr;
+        }
+    long ntg = 0;
+    for (int k = 0; k < n; k++) {
+        int cnt = 0;
+        for (int j = k + 1; j < n; j++) cnt += pos[(size_t)k * n + j] >= 0;
+        ntg += (long)cnt * (f->lrun[k + 1] - f->lrun[k]);
+    }
+    f->tgt = malloc((size_t)(ntg + 1) * sizeof(int));
+    if (!f->tgt) goto fail;
     for (int j = 0; j < n; j++)
         for (int e = colptr[j]; e < colptr[j + 1]; e++) {
             f->arow[e] = iperm[rowind[e]];
             f->amap[e] = pos[(size_t)f->arow[e] * n + iperm[j]];
         }
-    /* row k's entries right of the diagonal, and for each the targets of
-     * the multiply-subtracts with column k's entries below the diagonal     */
+    /* row k's entries right of the diagonal, and for each the first target
+     * of the multiply-subtracts with each run of column k below the diagonal
+     * (a run's rows are all in column j's pattern, which holds its rows in
+     * order, so its targets there are consecutive too)                     */
     long t = 0;
     nu = 0;
     for (int k = 0; k < n; k++) {
@@ -194,7 +226,7 @@ osom_splu *osom_splu_new(int n, const int *colptr, const int *rowind)
         for (int j = k + 1; j < n; j++) {
             if (pos[(size_t)k * n + j] < 0) continue;
             f->upos[nu++] = pos[(size_t)k * n + j];
-            for (int l = f->dpos[k] + 1; l < f->fcolptr[k + 1]; l++) f->tgt[t++] = pos[(size_t)f->frow[l] * n + j];
+            for (int r = f->lrun[k]; r < f->lrun[k + 1]; r++) f->tgt[t++] = pos[(size_t)f->run_row[r] * n + j];
         }
     }
     f->ustart[n] = nu;
@@ -271,11 +303,15 @@ int osom_splu_factor(osom_splu *f, const double *values)
         double r = 1.0 / piv;
         f->dinv[k] = r;
         for (int m = 0; m < nl; m++) lk[m] *= r;
-        for (int u = f->ustart[k]; u < f->ustart[k + 1]; u++) {
+        int r0 = f->lrun[k], r1 = f->lrun[k + 1];
+        for (int u = f->ustart[k]; u < f->ustart[k + 1]; u++, tgt += r1 - r0) {
             double ukj = v[f->upos[u]];
-            if (ukj != 0.0)
-                for (int m = 0; m < nl; m++) v[tgt[m]] -= lk[m] * ukj;
-            tgt += nl;
+            if (ukj == 0.0) continue;
+            for (int r = r0; r < r1; r++) {
+                double *tv = v + tgt[r - r0];
+                const double *lv = v + f->run_pos[r];
+                for (int m = 0, len = f->run_len[r]; m < len; m++) tv[m] -= lv[m] * ukj;
+            }
         }
     }
     return 0;
@@ -305,18 +341,26 @@ void osom_splu_solve(const osom_splu *f, double *b)
     }
     double *w = f->w;
     const double *v = f->v;
-    const int *frow = f->frow;
     for (int k = 0; k < n; k++) w[k] = b[f->perm[k]];
+    const int *rr = f->run_row, *rp = f->run_pos, *rl = f->run_len;
     for (int k = 0; k < n; k++) {                 /* L: unit diagonal, entries below */
         double x = w[k];
         if (x != 0.0)
-            for (int l = f->dpos[k] + 1; l < f->fcolptr[k + 1]; l++) w[frow[l]] -= v[l] * x;
+            for (int r = f->lrun[k]; r < f->lrun[k + 1]; r++) {
+                double *wr = w + rr[r];
+                const double *vr = v + rp[r];
+                for (int m = 0; m < rl[r]; m++) wr[m] -= vr[m] * x;
+            }
     }
     for (int k = n - 1; k >= 0; k--) {            /* U: entries above the diagonal */
         double x = w[k] * f->dinv[k];
         w[k] = x;
         if (x != 0.0)
-            for (int l = f->fcolptr[k]; l < f->dpos[k]; l++) w[frow[l]] -= v[l] * x;
+            for (int r = f->urun[k]; r < f->urun[k + 1]; r++) {
+                double *wr = w + rr[r];
+                const double *vr = v + rp[r];
+                for (int m = 0; m < rl[r]; m++) wr[m] -= vr[m] * x;
+            }
     }
     for (int k = 0; k < n; k++) b[f->perm[k]] = w[k];
 }
