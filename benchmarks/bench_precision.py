@@ -106,7 +106,12 @@ def main():
     print(f"{'rtol':>7s} {'jacobian':8s} {'cpu s':>7s} {'RTF':>7s} {'steps':>7s} {'max dq (rad)':>13s} {'max dp (bar)':>13s}")
     for rtol in (1e-4, 1e-5, 1e-6, 1e-7, 1e-8):
         for jac in ("sparse", "dense", "analytic"):
-            w, r = run(case, rtol, jac, repeat)
+            try:
+                w, r = run(case, rtol, jac, repeat)
+            except osom.SolverError as e:       # a failed run is a row too, not the end of the table
+                out["rows"].append(dict(rtol=rtol, jacobian=jac, failed_at=e.t, error=str(e)))
+                print(f"{rtol:7.0e} {jac:8s} failed at t = {e.t:.3f} s: {e}")
+                continue
             dq = max(float(np.abs(r[f"vessel.q{j}"] - ref[f"vessel.q{j}"]).max()) for j in (1, 2, 3))
             dp = max(float(np.abs(r[f"{n}.p"] - ref[f"{n}.p"]).max()) for n in NODES) / 1e5
             row = dict(rtol=rtol, jacobian=jac, cpu=w, rtf=t_end / w, steps=r.stats["steps"],

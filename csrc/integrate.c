@@ -39,7 +39,7 @@ typedef struct {
     SUNLinearSolver LS;
     int             method;      /* method the memory was made for          */
     int             rhs_fail;    /* a non-finite derivative was seen        */
-    int             sparse;      /* KLU with coloured difference quotients  */
+    int             sparse;      /* sparse matrix, coloured quotients; splu or KLU */
     long            jac_rhs;     /* right-hand sides spent on the Jacobian  */
     double         *inc;         /* per-column increments and saved y (2n)  */
 } cvode_block;

@@ -41,6 +41,7 @@ struct osom_splu {
     long    flops;
     double *v, *dinv, *rinv, *w;
     /* the dense fallback, in the original numbering */
+    int     ok;                /* the last factorisation succeeded            */
     int     dense;             /* the last factorisation was dense            */
     double *da;
     int    *dpiv;
@@ -134,6 +135,7 @@ osom_splu *osom_splu_new(int n, const int *colptr, const int *rowind)
     if (!f->colptr || !f->rowind || !f->perm || !f->arow || !f->amap || !f->fcolptr || !f->dpos || !f->ustart ||
         !f->dinv || !f->rinv || !f->w || !f->da || !f->dpiv)
         goto fail;
+    for (int k = 0; k < n; k++) f->dpiv[k] = k;
     memcpy(f->colptr, colptr, (size_t)(n + 1) * sizeof(int));
     memcpy(f->rowind, rowind, (size_t)nz * sizeof(int));
 
@@ -274,7 +276,9 @@ static int factor_dense(osom_splu *f, const double *values)
         for (int e = f->colptr[j]; e < f->colptr[j + 1]; e++) f->da[(size_t)j * n + f->rowind[e]] = values[e];
     f->ndense++;
     f->dense = 1;
-    return dense_lu(n, f->da, f->dpiv);
+    int rc = dense_lu(n, f->da, f->dpiv);
+    f->ok = rc == 0;
+    return rc;
 }
 
 int osom_splu_factor(osom_splu *f, const double *values)
@@ -283,6 +287,7 @@ int osom_splu_factor(osom_splu *f, const double *values)
     double *v = f->v, *rinv = f->rinv;
     f->factors++;
     f->dense = 0;
+    f->ok = 0;
     memset(v, 0, (size_t)f->nnz * sizeof(double));
     for (int i = 0; i < n; i++) rinv[i] = 0.0;
     for (int e = 0; e < f->nnz_a; e++) {
@@ -314,12 +319,14 @@ int osom_splu_factor(osom_splu *f, const double *values)
             }
         }
     }
+    f->ok = 1;
     return 0;
 }
 
-void osom_splu_solve(const osom_splu *f, double *b)
+int osom_splu_solve(const osom_splu *f, double *b)
 {
     int n = f->n;
+    if (!f->ok) return -1;
     if (f->dense) {
         const double *a = f->da;
         for (int k = 0; k < n; k++)
@@ -337,7 +344,7 @@ void osom_splu_solve(const osom_splu *f, double *b)
             b[k] /= ck[k];
             for (int i = 0; i < k; i++) b[i] -= ck[i] * b[k];
         }
-        return;
+        return 0;
     }
     double *w = f->w;
     const double *v = f->v;
@@ -363,6 +370,7 @@ void osom_splu_solve(const osom_splu *f, double *b)
             }
     }
     for (int k = 0; k < n; k++) b[f->perm[k]] = w[k];
+    return 0;
 }
 
 void osom_splu_get_info(const osom_splu *f, osom_splu_info *info)

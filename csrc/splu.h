@@ -23,8 +23,9 @@ int osom_splu_same_pattern(const osom_splu *f, int n, const int *colptr, const i
  * elimination step k (the dense factorisation found no nonzero pivot).   */
 int osom_splu_factor(osom_splu *f, const double *values);
 
-/* b = A^{-1} b with the last successful factorisation */
-void osom_splu_solve(const osom_splu *f, double *b);
+/* b = A^{-1} b with the last factorisation; -1 (b untouched) when there is
+ * none or it failed.  Not for two threads at once on one f (a scratch array). */
+int osom_splu_solve(const osom_splu *f, double *b);
 
 /* what the analysis found and the factorisations did */
 typedef struct {

@@ -424,7 +424,7 @@ static int splu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, su
     splu_content *c = S->content;
     if (!c->f || c->last_flag || !x || !b) { c->last_flag = -1; return -1; }
     N_VScale(1.0, b, x);
-    osom_splu_solve(c->f, N_VGetArrayPointer(x));
+    if (osom_splu_solve(c->f, N_VGetArrayPointer(x))) { c->last_flag = -1; return -1; }
     return 0;
 }
 

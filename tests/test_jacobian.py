@@ -124,7 +124,7 @@ def test_above_512_states_the_sparse_matrix_goes_to_klu():
     comps += [Component("pipe", f"pipe{i}", (f"n{i}", f"n{i + 1}"), params={"length": 1.0, "diameter": 0.05})
               for i in range(n)]
     comps += [Component("orifice", "orifice", (f"n{n}", "tank"), params={"area": 1e-4})]
-    case = Case("pipe_chain", nodes, comps, Fluid(), SolverSettings(), t_end=0.2, dt_out=0.2)
+    case = Case("pipe_chain", nodes, comps, Fluid(), SolverSettings(jacobian="sparse"), t_end=0.2, dt_out=0.2)
     sim = Simulator(case)
     assert len(sim.jacobian_pattern()["states"]) > 512
     r = sim.run()

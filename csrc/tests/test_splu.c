@@ -132,7 +132,7 @@ static void test_random(void)
                 int rc = osom_splu_factor(f, a.val);
                 CHECK(rc == 0, "n %d rho %.2f dom %.2f: factored (%d)", n, rho, dom, rc);
                 memcpy(x, b, n * sizeof(double));
-                osom_splu_solve(f, x);
+                CHECK(osom_splu_solve(f, x) == 0, "solved");
                 CHECK(ref_solve(n, d, b, r), "reference solvable");
                 /* both are backward stable; on these well-conditioned matrices
                  * the solutions agree to a few hundred ulp of the largest */
@@ -178,9 +178,10 @@ static void test_pivots(void)
      * 1e-10 does not change the choice (diagonal 1 against 0.5 below)     */
     double d3[4] = {1e-10, 0.5, 1e-10, 1.0};
     csc c = from_dense(2, m2, d3);
+    long before = info.dense;
     CHECK(osom_splu_factor(f, c.val) == 0, "factored");
     osom_splu_get_info(f, &info);
-    CHECK(info.dense == 1, "a row scaled by 1e-10 keeps its diagonal pivot");
+    CHECK(info.dense == before, "a row scaled by 1e-10 keeps its diagonal pivot");
     double y[2] = {1.0, 1.0};
     osom_splu_solve(f, y);
     ref_solve(2, d3, (double[]){1.0, 1.0}, r);
@@ -201,6 +202,7 @@ static void test_pivots(void)
     csc p = from_dense(n, mask, d);
     f = osom_splu_new(n, p.cp, p.ri);
     CHECK(f && osom_splu_factor(f, p.val) == 0, "a permutation matrix factors");
+    if (!f) return;
     for (int i = 0; i < n; i++) x[i] = bb[i] = urand(-1, 1);
     osom_splu_solve(f, x);
     ref_solve(n, d, bb, rr);
@@ -252,8 +254,11 @@ static void test_singular(void)
     double d[9] = {2, 1, 0, 0, 0, 0, 1, 1, 3};
     csc a = from_dense(3, m, d);
     osom_splu *f = osom_splu_new(3, a.cp, a.ri);
+    double y0[3] = {1, 2, 3};
+    CHECK(osom_splu_solve(f, y0) == -1 && y0[0] == 1 && y0[2] == 3, "no solve before a factorisation");
     int rc = osom_splu_factor(f, a.val);
     CHECK(rc > 0, "a zero column is singular (%d)", rc);
+    CHECK(osom_splu_solve(f, y0) == -1 && y0[1] == 2, "nor with a failed one");
     a.val[0] = NAN;
     rc = osom_splu_factor(f, a.val);
     double x[3] = {1, 1, 1};
