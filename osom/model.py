@@ -74,7 +74,8 @@ class SolverSettings:
     slow step h_slow, everything else in an adaptive implicit inner stepper at rtol).
 
     ``jacobian`` chooses CVODE's Newton matrix: 'dense' (LU, CVODE's own difference
-    quotients, one right-hand side per state), 'sparse' (KLU over the model's structural
+    quotients, one right-hand side per state), 'sparse' (a sparse LU, splu.c's up to 512
+    states and KLU above, over the model's structural
     pattern, one right-hand side per colour of columns that share no row), or 'auto'
     (the default: sparse for 40 or more dynamic states when the pattern is at most half
     full and the build has KLU, else dense), or 'analytic' (the Jacobian assembled by the
