@@ -143,12 +143,17 @@ void osom_crane_poses(const osom_crane_par *par, const double q[3], osom_crane_p
     }
 }
 
+void osom_crane_tip_T(const osom_crane_par *par, const osom_crane_pose T[3], double r_tip[3])
+{
+    for (int k = 0; k < 3; k++)
+        r_tip[k] = T[2].p_joint[k] + T[2].R[3 * k] * par->length[2];
+}
+
 void osom_crane_tip(const osom_crane_par *par, const double q[3], double r_tip[3])
 {
     osom_crane_pose T[3];
     osom_crane_poses(par, q, T);
-    for (int k = 0; k < 3; k++)
-        r_tip[k] = T[2].p_joint[k] + T[2].R[3 * k] * par->length[2];
+    osom_crane_tip_T(par, T, r_tip);
 }
 
 /* 3x9 Jacobian of the point r on link, from poses T */
@@ -180,14 +185,18 @@ void osom_crane_point_jacobian(const osom_crane_par *par, const double q[3], int
     point_jacobian(T, clamp_link(link), r, J);
 }
 
+void osom_crane_tip_jacobian_T(const osom_crane_par *par, const osom_crane_pose T[3], double J[27])
+{
+    double r[3];
+    osom_crane_tip_T(par, T, r);
+    point_jacobian(T, 2, r, J);
+}
+
 void osom_crane_tip_jacobian(const osom_crane_par *par, const double q[3], double J[27])
 {
     osom_crane_pose T[3];
-    double r[3];
     osom_crane_poses(par, q, T);
-    for (int k = 0; k < 3; k++)
-        r[k] = T[2].p_joint[k] + T[2].R[3 * k] * par->length[2];
-    point_jacobian(T, 2, r, J);
+    osom_crane_tip_jacobian_T(par, T, J);
 }
 
 static void link_jacobian(const osom_crane_pose T[3], int link, double J[54])
@@ -208,20 +217,33 @@ void osom_crane_link_jacobian(const osom_crane_par *par, const double q[3], int 
     link_jacobian(T, clamp_link(link), J);
 }
 
+void osom_crane_point_force_T(const osom_crane_pose T[3], int link, const double r[3], const double F[3],
+                              double Q[9])
+{
+    double J[27];
+    point_jacobian(T, clamp_link(link), r, J);
+    for (int j = 0; j < 9; j++)
+        Q[j] = J[j] * F[0] + J[9 + j] * F[1] + J[18 + j] * F[2];
+}
+
 void osom_crane_point_force(const osom_crane_par *par, const double q[3], int link,
                             const double r[3], const double F[3], double Q[9])
 {
-    double J[27];
-    osom_crane_point_jacobian(par, q, link, r, J);
-    for (int j = 0; j < 9; j++)
-        Q[j] = J[j] * F[0] + J[9 + j] * F[1] + J[18 + j] * F[2];
+    osom_crane_pose T[3];
+    osom_crane_poses(par, q, T);
+    osom_crane_point_force_T(T, link, r, F, Q);
 }
 
 void osom_crane_mass_matrix(const osom_crane_par *par, const double q[3], double B[81])
 {
     osom_crane_pose T[3];
-    double J[54], MJ[54], Ib[9];
     osom_crane_poses(par, q, T);
+    osom_crane_mass_matrix_T(par, T, B);
+}
+
+void osom_crane_mass_matrix_T(const osom_crane_par *par, const osom_crane_pose T[3], double B[81])
+{
+    double J[54], MJ[54], Ib[9];
     memset(B, 0, 81 * sizeof B[0]);
     for (int l = 0; l < 3; l++) {
         link_jacobian(T, l, J);
@@ -251,11 +273,17 @@ void osom_crane_bias(const osom_crane_par *par, const double q[3], const double 
                      const double qd[3], const double g_b[3], double h[9])
 {
     osom_crane_pose T[3];
+    osom_crane_poses(par, q, T);
+    osom_crane_bias_T(par, T, nu, qd, g_b, h);
+}
+
+void osom_crane_bias_T(const osom_crane_par *par, const osom_crane_pose T[3], const double nu[6],
+                       const double qd[3], const double g_b[3], double h[9])
+{
     const double *vb = nu, *wb = nu + 3;
     double wr[3][3], arw[3][3], vp[3][3], ap[3][3];
     double t1[3], t2[3], d[3];
 
-    osom_crane_poses(par, q, T);
     memset(h, 0, 9 * sizeof h[0]);
 
     /* relative (to {b}) velocities and rates of the joints and links, qdd = 0 */

@@ -89,6 +89,17 @@ void osom_crane_poses(const osom_crane_par *par, const double q[3], osom_crane_p
 /* Jib tip position r_tip (3) from o_b in {b}. */
 void osom_crane_tip(const osom_crane_par *par, const double q[3], double r_tip[3]);
 
+/* The tip, the tip's Jacobian, a point force's generalised force, the mass
+ * matrix and the bias below, from the poses T = osom_crane_poses(par, q): the
+ * same results, for a caller that needs several of them at one q.         */
+void osom_crane_tip_T(const osom_crane_par *par, const osom_crane_pose T[3], double r_tip[3]);
+void osom_crane_tip_jacobian_T(const osom_crane_par *par, const osom_crane_pose T[3], double J[27]);
+void osom_crane_point_force_T(const osom_crane_pose T[3], int link, const double r[3], const double F[3],
+                              double Q[9]);
+void osom_crane_mass_matrix_T(const osom_crane_par *par, const osom_crane_pose T[3], double B[81]);
+void osom_crane_bias_T(const osom_crane_par *par, const osom_crane_pose T[3], const double nu[6],
+                       const double qd[3], const double g_b[3], double h[9]);
+
 /* Jacobian J (3x9) of a point rigidly attached to link (0..2), given by its
  * position r (3) from o_b in {b} at this q: its inertial velocity, in {b}
  * components, is J v = v_b + w_b x r + sum_{j<=link} (e_j x (r - p_j)) qd_j. */

@@ -340,11 +340,11 @@ static int cv_check(const double *p, char *err, size_t n)
 /* ---- kinematics shared by init, eval and the checks ---------------------- */
 
 /* tip position and inertial velocity in {n} */
-static void tip_state(const osom_crane_par *c, const double *eta, const double R[9], const double q[3],
+static void tip_state(const osom_crane_par *c, const double *eta, const double R[9], const osom_crane_pose T[3],
                       const double v9[9], double rtip_b[3], double tip_n[3], double vtip_n[3], double J[27])
 {
-    osom_crane_tip(c, q, rtip_b);
-    osom_crane_tip_jacobian(c, q, J);
+    osom_crane_tip_T(c, T, rtip_b);
+    osom_crane_tip_jacobian_T(c, T, J);
     double vb[3] = {0, 0, 0};
     for (int i = 0; i < 3; i++)
         for (int k = 0; k < 9; k++) vb[i] += J[9 * i + k] * v9[k];
@@ -380,8 +380,10 @@ static double hang(const double *p, const osom_crane_par *c, double *x, int plac
     wire_from_params(p, &w, &pl, &wi);
     osom_wire_env env = {p[CV_GRAV], p[V_RHO], NULL, NULL};
     double R[9], rt[3], tip[3], vt[3], J[27], v9[9] = {0}, xn[3 * CV_MAXSEG];
+    osom_crane_pose P[3];
     osom_rot_zyx(x + S_ETA + 3, R);
-    tip_state(c, x, R, x + S_Q, v9, rt, tip, vt, J);
+    osom_crane_poses(c, x + S_Q, P);
+    tip_state(c, x, R, P, v9, rt, tip, vt, J);
     double T = osom_wire_hang(&w, &pl, &env, x[S_L], tip, xn);
     if (place_payload)
         for (int k = 0; k < 3; k++) x[S_PX + k] = xn[3 * (n - 1) + k];
@@ -431,11 +433,9 @@ static int cv_nwork(const double *p) { return osom_vessel_type_nwork(p) + 2; }
  * minus the z_b moment of the links' weights and of the vertical part of the
  * hook load.  Zero on an even keel; the horizontal (swinging) part of the hook
  * load and all inertial loads are left alone.                             */
-static double deck_yaw_balance(const osom_crane_par *c, const double q[3], const double R[9], double g,
+static double deck_yaw_balance(const osom_crane_par *c, const osom_crane_pose T[3], const double R[9], double g,
                                const double rtip[3], const double f_tip_n[3])
 {
-    osom_crane_pose T[3];
-    osom_crane_poses(c, q, T);
     double m = 0.0;
     for (int i = 0; i < 3; i++)
         m += c->mass[i] * g * (T[i].r_cog[0] * R[7] - T[i].r_cog[1] * R[6]);
@@ -482,8 +482,10 @@ static int cv_settle(const double *p, double *x, const unsigned char *set, char 
     double fb = ballast_compute(p), T = 0.0;
     for (int it = 0; it < iters; it++) {
         double R[9], rt[3], tip[3], vt[3], J[27], v9[9] = {0}, Q[9] = {0}, h[9];
+        osom_crane_pose P[3];
         osom_rot_zyx(x + S_ETA + 3, R);
-        tip_state(&c, x, R, x + S_Q, v9, rt, tip, vt, J);
+        osom_crane_poses(&c, x + S_Q, P);
+        tip_state(&c, x, R, P, v9, rt, tip, vt, J);
         if (payload) {
             T = hang(p, &c, x, place);
             if (T > 0.0) {
@@ -562,7 +564,9 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
     for (int i = 0; i < 6; i++) v9[i] = nu[i];
     for (int i = 0; i < 3; i++) v9[6 + i] = qd[i];
     double vt[3], Jt[27];
-    tip_state(&c, eta, R, q, v9, dg->tip_b, dg->tip_n, vt, Jt);
+    osom_crane_pose T[3];                            /* the links' poses, for all of the below */
+    osom_crane_poses(&c, q, T);
+    tip_state(&c, eta, R, T, v9, dg->tip_b, dg->tip_n, vt, Jt);
 
     /* winch, wire and payload */
     for (int i = 0; i < 9; i++) dg->Qw[i] = 0.0;
@@ -608,14 +612,14 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
         double fb[3];
         const double *fn = dg->wo.f_tip;
         for (int i = 0; i < 3; i++) fb[i] = R[i] * fn[0] + R[3 + i] * fn[1] + R[6 + i] * fn[2];
-        osom_crane_point_force(&c, q, 2, dg->tip_b, fb, dg->Qw);
+        osom_crane_point_force_T(T, 2, dg->tip_b, fb, dg->Qw);
     }
 
     /* joints: reference filter, PID, feed-forward, end stops, friction */
     double zero6[6] = {0}, zero3[3] = {0}, hs[9];
     const int pid = p[CV_ACT] == 0.0;
     int ff = pid && p[CV_GFF] != 0.0;
-    if (ff) osom_crane_bias(&c, q, zero6, zero3, gb, hs);
+    if (ff) osom_crane_bias_T(&c, T, zero6, zero3, gb, hs);
     double tq[3];
     for (int j = 0; j < 3; j++) {
         double r = joint_ref(p, j, io->t);
@@ -642,8 +646,8 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
     }
 
     /* the coupled mass matrix and bias */
-    osom_crane_mass_matrix(&c, q, B);
-    osom_crane_bias(&c, q, nu, qd, gb, h);
+    osom_crane_mass_matrix_T(&c, T, B);
+    osom_crane_bias_T(&c, T, nu, qd, gb, h);
     osom_vessel_mass(&v, Mv);
     double a[9], L[81];
     if (!fixed) {
@@ -655,7 +659,7 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
             for (int k = 0; k < 6; k++) A[9 * i + k] += Mv[6 * i + k];
         double fb = ballast_force(io);                   /* -fb along z_n, in {b} */
         for (int i = 0; i < 3; i++) f[i] -= fb * R[6 + i];
-        if (p[V_HYDRO] != 0.0) f[5] += deck_yaw_balance(&c, q, R, g, dg->tip_b, dg->wo.f_tip);
+        if (p[V_HYDRO] != 0.0) f[5] += deck_yaw_balance(&c, T, R, g, dg->tip_b, dg->wo.f_tip);
         for (int i = 0; i < 6; i++) b[i] = f[i] + dg->Qw[i] - h[i];
         for (int j = 0; j < 3; j++) b[6 + j] = tq[j] + dg->Qw[6 + j] - h[6 + j];
         if (osom_solve_spd(A, 9, b, a, L) != 0)
@@ -744,7 +748,7 @@ static void cv_energy(const osom_io *io, const double *B, const double *Mv, doub
     /* payload and interior nodes: kinetic energy, gravity, momentum; wire strain */
     double l0 = (x[S_L] > 1e-6 ? x[S_L] : 1e-6) / n, mnode = p[CV_WMU] * l0;
     double rt[3], tip[3], vt[3], J[27];
-    tip_state(&c, eta, R, q, v9, rt, tip, vt, J);
+    tip_state(&c, eta, R, T, v9, rt, tip, vt, J);   /* T: the poses above */
     const double *prev = tip;
     for (int s = 1; s <= n; s++) {
         const double *xs = s == n ? x + S_PX : x + S_NODE + 6 * (s - 1);
@@ -865,8 +869,10 @@ static void cv_line(const osom_io *io, double *xyz)
     osom_crane_par c;
     crane_from_params(p, &c);
     double R[9], rt[3], vt[3], J[27], v9[9] = {0};
+    osom_crane_pose P[3];
     osom_rot_zyx(x + 3, R);
-    tip_state(&c, x, R, x + S_Q, v9, rt, xyz, vt, J);
+    osom_crane_poses(&c, x + S_Q, P);
+    tip_state(&c, x, R, P, v9, rt, xyz, vt, J);
     for (int j = 1; j < n; j++)
         for (int k = 0; k < 3; k++) xyz[3 * j + k] = x[S_NODE + 6 * (j - 1) + k];
     for (int k = 0; k < 3; k++) xyz[3 * n + k] = x[S_PX + k];
