@@ -70,7 +70,7 @@ add_library(osom_core STATIC ${OSOM_CORE_SOURCES})
 # a seed gives the same sea everywhere: no fused multiply-add in the wave code;
 # nor in sunfast.c, whose kernels must round as SUNDIALS' own do; nor in
 # fastmath.c, whose exponential and sine must give the same bits everywhere;
-# nor in vessel_type.c, whose SSE2 wave sums must round as its scalar loop
+# nor in vessel_type.c, the wave loads' sums
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(csrc/waves.c csrc/rng.c csrc/sunfast.c csrc/fastmath.c csrc/vessel_type.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 endif()

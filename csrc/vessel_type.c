@@ -24,9 +24,6 @@
  * outputs fx..mz (at o_b, in {b}) add to it (the DP's thrusters, later the crane).
  * Outputs: eta and nu, for the DP.  No ports.                                                                  */
 #include <complex.h>
-#ifdef __SSE2__
-#include <emmintrin.h>
-#endif
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -181,61 +178,59 @@ typedef struct {
     double er[3][WL_CHUNK], ei[3][WL_CHUNK];
 } wl_terms;
 
-/* sum_i e_i and sum_i (x0 + i d) e_i of e_i = e_0 q^i, i < n, for every term.
- * With SSE2, four terms at a time in registers (two chains side by side, so
- * one's multiplications run while the other's wait): the same operations in
- * the same order as the loop below, so the same bits, without its loads and
- * stores of every partial sum for every i.                                  */
-#ifdef __SSE2__
-static int wl_geometric_sse2(int nt, int n, double x0, double d, const double *restrict er,
-                             const double *restrict ei, const double *restrict qr, const double *restrict qi,
-                             double *restrict sr, double *restrict si, double *restrict mr, double *restrict mi)
+/* sum_i e_i and sum_i (x0 + i d) e_i of e_i = e_0 q^i, i < n, for every term,
+ * as e_0 G_n and e_0 (x0 G_n + d H_n) with G_m = sum_{i<m} q^i and
+ * H_m = sum_{i<m} i q^i, built along the binary digits of n from the top
+ * (P = q^m):
+ *   doubling   H_2m = H_m + P (H_m + m G_m),  G_2m = G_m (1 + P),  P <- P^2
+ *   plus one   G_m+1 = G_m + P,  H_m+1 = H_m + m P,  P <- P q
+ * 3 complex multiplications a binary digit instead of one per term of the
+ * series: for n = 20, 13 against 20, and no chain of 20 dependent ones.
+ * Every quantity stays of the size of the sums (|q| is near 1), so the
+ * rounding grows with log n, not n.                                         */
+static void wl_geometric(int nt, int n, double x0, double d, const double *restrict er,
+                         const double *restrict ei, const double *restrict qr, const double *restrict qi,
+                         double *restrict sr, double *restrict si, double *restrict mr, double *restrict mi)
 {
-    int t = 0;
-    for (; t + 4 <= nt; t += 4) {
-        __m128d Er0 = _mm_loadu_pd(er + t), Ei0 = _mm_loadu_pd(ei + t), Er1 = _mm_loadu_pd(er + t + 2),
-                Ei1 = _mm_loadu_pd(ei + t + 2);
-        __m128d Qr0 = _mm_loadu_pd(qr + t), Qi0 = _mm_loadu_pd(qi + t), Qr1 = _mm_loadu_pd(qr + t + 2),
-                Qi1 = _mm_loadu_pd(qi + t + 2);
-        __m128d Sr0 = _mm_setzero_pd(), Si0 = Sr0, Mr0 = Sr0, Mi0 = Sr0, Sr1 = Sr0, Si1 = Sr0, Mr1 = Sr0, Mi1 = Sr0;
-        for (int i = 0; i < n; i++) {
-            __m128d X = _mm_set1_pd(x0 + i * d);
-            Sr0 = _mm_add_pd(Sr0, Er0); Si0 = _mm_add_pd(Si0, Ei0);
-            Sr1 = _mm_add_pd(Sr1, Er1); Si1 = _mm_add_pd(Si1, Ei1);
-            Mr0 = _mm_add_pd(Mr0, _mm_mul_pd(X, Er0)); Mi0 = _mm_add_pd(Mi0, _mm_mul_pd(X, Ei0));
-            Mr1 = _mm_add_pd(Mr1, _mm_mul_pd(X, Er1)); Mi1 = _mm_add_pd(Mi1, _mm_mul_pd(X, Ei1));
-            __m128d R0 = _mm_sub_pd(_mm_mul_pd(Er0, Qr0), _mm_mul_pd(Ei0, Qi0));
-            __m128d R1 = _mm_sub_pd(_mm_mul_pd(Er1, Qr1), _mm_mul_pd(Ei1, Qi1));
-            Ei0 = _mm_add_pd(_mm_mul_pd(Er0, Qi0), _mm_mul_pd(Ei0, Qr0));
-            Ei1 = _mm_add_pd(_mm_mul_pd(Er1, Qi1), _mm_mul_pd(Ei1, Qr1));
-            Er0 = R0; Er1 = R1;
-        }
-        _mm_storeu_pd(sr + t, Sr0); _mm_storeu_pd(si + t, Si0); _mm_storeu_pd(mr + t, Mr0); _mm_storeu_pd(mi + t, Mi0);
-        _mm_storeu_pd(sr + t + 2, Sr1); _mm_storeu_pd(si + t + 2, Si1);
-        _mm_storeu_pd(mr + t + 2, Mr1); _mm_storeu_pd(mi + t + 2, Mi1);
+    double gr[WL_CHUNK], gi[WL_CHUNK], hr[WL_CHUNK], hi[WL_CHUNK], pr[WL_CHUNK], pi[WL_CHUNK];
+    for (int t = 0; t < nt; t++) {                /* m = 1: G = 1, H = 0, P = q */
+        gr[t] = 1.0; gi[t] = 0.0; hr[t] = hi[t] = 0.0;
+        pr[t] = qr[t]; pi[t] = qi[t];
     }
-    return t;                                     /* terms done */
-}
-#endif
-
-static void wl_geometric(int nt, int n, double x0, double d, double *restrict er, double *restrict ei,
-                         const double *restrict qr, const double *restrict qi, double *restrict sr,
-                         double *restrict si, double *restrict mr, double *restrict mi)
-{
-    int t0 = 0;
-#ifdef __SSE2__
-    t0 = wl_geometric_sse2(nt, n, x0, d, er, ei, qr, qi, sr, si, mr, mi);
-#endif
-    for (int t = t0; t < nt; t++) sr[t] = si[t] = mr[t] = mi[t] = 0.0;
-    for (int i = 0; i < n; i++) {
-        double x = x0 + i * d;
-        for (int t = t0; t < nt; t++) {
-            sr[t] += er[t]; si[t] += ei[t];
-            mr[t] += x * er[t]; mi[t] += x * ei[t];
-            double r = er[t] * qr[t] - ei[t] * qi[t];
-            ei[t] = er[t] * qi[t] + ei[t] * qr[t];
-            er[t] = r;
+    int top = 0;
+    while ((n >> (top + 1)) > 0) top++;
+    double m = 1.0;
+    for (int b = top - 1; b >= 0; b--) {
+        for (int t = 0; t < nt; t++) {            /* doubling */
+            double ar = hr[t] + m * gr[t], ai = hi[t] + m * gi[t];
+            hr[t] += pr[t] * ar - pi[t] * ai;
+            hi[t] += pr[t] * ai + pi[t] * ar;
+            double g1r = 1.0 + pr[t], g1i = pi[t];
+            double nr = gr[t] * g1r - gi[t] * g1i;
+            gi[t] = gr[t] * g1i + gi[t] * g1r;
+            gr[t] = nr;
+            double p2r = pr[t] * pr[t] - pi[t] * pi[t];
+            pi[t] = 2.0 * pr[t] * pi[t];
+            pr[t] = p2r;
         }
+        m *= 2.0;
+        if ((n >> b) & 1) {
+            for (int t = 0; t < nt; t++) {        /* plus one */
+                gr[t] += pr[t]; gi[t] += pi[t];
+                hr[t] += m * pr[t]; hi[t] += m * pi[t];
+                double nr = pr[t] * qr[t] - pi[t] * qi[t];
+                pi[t] = pr[t] * qi[t] + pi[t] * qr[t];
+                pr[t] = nr;
+            }
+            m += 1.0;
+        }
+    }
+    for (int t = 0; t < nt; t++) {
+        double ur = x0 * gr[t] + d * hr[t], ui = x0 * gi[t] + d * hi[t];
+        sr[t] = er[t] * gr[t] - ei[t] * gi[t];
+        si[t] = er[t] * gi[t] + ei[t] * gr[t];
+        mr[t] = er[t] * ur - ei[t] * ui;
+        mi[t] = er[t] * ui + ei[t] * ur;
     }
 }
 
