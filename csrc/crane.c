@@ -248,25 +248,23 @@ void osom_crane_mass_matrix_T(const osom_crane_par *par, const osom_crane_pose T
     for (int l = 0; l < 3; l++) {
         link_jacobian(T, l, J);
         rotate_inertia(T[l].R, par->I[l], Ib);
-        for (int c = 0; c < 9; c++) {                  /* MJ = diag(m I, Ib) J */
+        int nc = 7 + l;                                 /* J's columns past joint l are zero */
+        for (int c = 0; c < nc; c++) {                 /* MJ = diag(m I, Ib) J */
             for (int i = 0; i < 3; i++) {
                 MJ[9 * i + c] = par->mass[l] * J[9 * i + c];
                 MJ[9 * (3 + i) + c] = Ib[3 * i] * J[27 + c] + Ib[3 * i + 1] * J[36 + c] + Ib[3 * i + 2] * J[45 + c];
             }
         }
-        for (int a = 0; a < 9; a++)
-            for (int b = 0; b < 9; b++) {
+        for (int a = 0; a < nc; a++)                   /* the upper triangle of J^T MJ */
+            for (int b = a; b < nc; b++) {
                 double s = 0.0;
                 for (int k = 0; k < 6; k++)
                     s += J[9 * k + a] * MJ[9 * k + b];
                 B[9 * a + b] += s;
             }
     }
-    for (int a = 0; a < 9; a++)                          /* exact symmetry */
-        for (int b = a + 1; b < 9; b++) {
-            const double s = 0.5 * (B[9 * a + b] + B[9 * b + a]);
-            B[9 * a + b] = B[9 * b + a] = s;
-        }
+    for (int a = 0; a < 9; a++)                          /* exact symmetry: the lower mirrors it */
+        for (int b = a + 1; b < 9; b++) B[9 * b + a] = B[9 * a + b];
 }
 
 void osom_crane_bias(const osom_crane_par *par, const double q[3], const double nu[6],
