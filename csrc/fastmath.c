@@ -19,6 +19,7 @@
 #include <stdint.h>
 #include <string.h>
 #include "fastmath.h"
+#include "simd.h"
 
 static inline uint64_t bits(double x)
 {
@@ -120,6 +121,7 @@ static inline void sincos_fast(double x, double *s_out, double *c_out)
     *c_out = from_bits((cb ^ swap) ^ (((q + 1) & 2) << 62));
 }
 
+OSOM_AVX2_CLONES
 void osom_cexp_batch(int n, const double *restrict re, const double *restrict im,
                      double *restrict out_re, double *restrict out_im)
 {
@@ -140,6 +142,7 @@ void osom_cexp_batch(int n, const double *restrict re, const double *restrict im
     }
 }
 
+OSOM_AVX2_CLONES
 void osom_expcos_batch(int n, const double *restrict re, const double *restrict im, double *restrict out)
 {
     uint64_t off = 0;

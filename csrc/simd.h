@@ -1,0 +1,15 @@
+/* simd.h - OSOM_AVX2_CLONES: compile a hot loop's function twice, for AVX2 and
+ * for the baseline x86-64, and let the loader pick by the CPU (GCC's
+ * target_clones, glibc's ifunc).  AVX2 without FMA does the same IEEE
+ * operations as SSE2 on twice the lanes, so both clones give the same bits
+ * (fastmath.c, which uses it, is compiled without contraction, CMakeLists.txt).
+ * Elsewhere (other compilers, targets, or sanitized builds) one version.    */
+#ifndef OSOM_SIMD_H
+#define OSOM_SIMD_H
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    !defined(__SANITIZE_ADDRESS__)
+#define OSOM_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define OSOM_AVX2_CLONES
+#endif
+#endif
