@@ -157,6 +157,22 @@ def test_factorised_panel_sums_equal_point_by_point(depth):
     assert np.allclose(out[0], out[1], rtol=1e-12, atol=0)
 
 
+@pytest.mark.parametrize("nx,ny", [(1, 1), (2, 3), (3, 8), (7, 5), (20, 8), (31, 2), (64, 13)])
+def test_factorised_sums_for_any_panel_count(nx, ny):
+    """The factorised sums build each geometric series along the binary digits of the panel
+    count (doublings and single steps): every count, odd, even, a power of two or one panel,
+    must give the point-by-point sum, 1e-12 relative."""
+    sea = Sea(hs=4, tp=9, gamma=3, nw=30, spreading="cos2s", nd=5, seed=5, discretisation="equal_energy")
+    out = []
+    for mode in (0, 1):
+        sim = Simulator(vessel_case({"panel_sum": mode, "panels_x": nx, "panels_y": ny}, sea=sea))
+        y = sim.state
+        y[:6] = [-4.0, 1.5, 0.2, -0.02, 0.01, 2.1]
+        s = sim.signals(13.1, y)
+        out.append([s["vessel.fz_wave"], s["vessel.mx_wave"], s["vessel.my_wave"]])
+    assert np.allclose(out[0], out[1], rtol=1e-12, atol=0)
+
+
 def test_dp_holds_station_in_case_1_2():
     """Thesis case 1.2 (Table 4.3: heading 0, Hs 6 m, Tp 8 s, gamma 3, periods 3-21 s) with the
     0.2 m/s current of Table 3.1: the DP keeps the horizontal excursion within 1 m and the
