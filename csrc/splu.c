@@ -240,6 +240,14 @@ fail:
     return NULL;
 }
 
+/* y -= a x over one run: x and y never overlap (a factor's column against
+ * another's, or the factors against the solve's work vector), which lets
+ * the compiler vectorise without checking                                 */
+static inline void run_update(int len, double a, const double *restrict x, double *restrict y)
+{
+    for (int m = 0; m < len; m++) y[m] -= x[m] * a;
+}
+
 /* LU with partial pivoting of the n x n column-major a; 0, or k + 1 when
  * column k has no nonzero pivot */
 static int dense_lu(int n, double *a, int *piv)
@@ -312,11 +320,7 @@ int osom_splu_factor(osom_splu *f, const double *values)
         for (int u = f->ustart[k]; u < f->ustart[k + 1]; u++, tgt += r1 - r0) {
             double ukj = v[f->upos[u]];
             if (ukj == 0.0) continue;
-            for (int r = r0; r < r1; r++) {
-                double *tv = v + tgt[r - r0];
-                const double *lv = v + f->run_pos[r];
-                for (int m = 0, len = f->run_len[r]; m < len; m++) tv[m] -= lv[m] * ukj;
-            }
+            for (int r = r0; r < r1; r++) run_update(f->run_len[r], ukj, v + f->run_pos[r], v + tgt[r - r0]);
         }
     }
     f->ok = 1;
@@ -353,21 +357,13 @@ int osom_splu_solve(const osom_splu *f, double *b)
     for (int k = 0; k < n; k++) {                 /* L: unit diagonal, entries below */
         double x = w[k];
         if (x != 0.0)
-            for (int r = f->lrun[k]; r < f->lrun[k + 1]; r++) {
-                double *wr = w + rr[r];
-                const double *vr = v + rp[r];
-                for (int m = 0; m < rl[r]; m++) wr[m] -= vr[m] * x;
-            }
+            for (int r = f->lrun[k]; r < f->lrun[k + 1]; r++) run_update(rl[r], x, v + rp[r], w + rr[r]);
     }
     for (int k = n - 1; k >= 0; k--) {            /* U: entries above the diagonal */
         double x = w[k] * f->dinv[k];
         w[k] = x;
         if (x != 0.0)
-            for (int r = f->urun[k]; r < f->urun[k + 1]; r++) {
-                double *wr = w + rr[r];
-                const double *vr = v + rp[r];
-                for (int m = 0; m < rl[r]; m++) wr[m] -= vr[m] * x;
-            }
+            for (int r = f->urun[k]; r < f->urun[k + 1]; r++) run_update(rl[r], x, v + rp[r], w + rr[r]);
     }
     for (int k = 0; k < n; k++) b[f->perm[k]] = w[k];
     return 0;
