@@ -33,6 +33,7 @@
 #include "vessel_type.h"
 #include "geometry.h"
 #include "fastmath.h"
+#include "simd.h"
 
 
 static const osom_param_spec vessel_params[] = { OSOM_VESSEL_PARAM_ENTRIES };
@@ -188,6 +189,7 @@ typedef struct {
  * series: for n = 20, 13 against 20, and no chain of 20 dependent ones.
  * Every quantity stays of the size of the sums (|q| is near 1), so the
  * rounding grows with log n, not n.                                         */
+OSOM_AVX2_CLONES
 static void wl_geometric(int nt, int n, double x0, double d, const double *restrict er,
                          const double *restrict ei, const double *restrict qr, const double *restrict qi,
                          double *restrict sr, double *restrict si, double *restrict mr, double *restrict mi)
@@ -237,6 +239,7 @@ static void wl_geometric(int nt, int n, double x0, double d, const double *restr
 /* From h = e^{z/2} (held in er, ei) the ratio q = h^2 and the first term
  * e_0 = e^{-z (n-1)/2} = (1/h)^(n-1), by repeated squaring: one complex
  * exponential per axis and term instead of two.                            */
+OSOM_AVX2_CLONES
 static void wl_start(int nt, int n, double *restrict er, double *restrict ei, double *restrict qr,
                      double *restrict qi)
 {
