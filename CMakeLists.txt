@@ -70,9 +70,10 @@ add_library(osom_core STATIC ${OSOM_CORE_SOURCES})
 # a seed gives the same sea everywhere: no fused multiply-add in the wave code;
 # nor in sunfast.c, whose kernels must round as SUNDIALS' own do; nor in
 # fastmath.c, whose exponential and sine must give the same bits everywhere;
-# nor in vessel_type.c, the wave loads' sums
+# nor in vessel_type.c, the wave loads' sums; nor in splu.c.  (Their AVX2
+# clones, csrc/simd.h, must round as their baseline versions.)
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(csrc/waves.c csrc/rng.c csrc/sunfast.c csrc/fastmath.c csrc/vessel_type.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+  set_source_files_properties(csrc/waves.c csrc/rng.c csrc/sunfast.c csrc/fastmath.c csrc/vessel_type.c csrc/splu.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 endif()
 target_include_directories(osom_core PUBLIC ${SUNDIALS_INCLUDE_DIR} ${OSOM_SUNDIALS_MPI_INCLUDES} ${OSOM_KLU_INCLUDES} ${CMAKE_CURRENT_SOURCE_DIR}/csrc)
 target_compile_definitions(osom_core PRIVATE ${OSOM_KLU_DEFS})

@@ -2,7 +2,7 @@
  * for the baseline x86-64, and let the loader pick by the CPU (GCC's
  * target_clones, glibc's ifunc).  AVX2 without FMA does the same IEEE
  * operations as SSE2 on twice the lanes, so both clones give the same bits
- * (fastmath.c, which uses it, is compiled without contraction, CMakeLists.txt).
+ * (the files that use it are compiled without contraction, CMakeLists.txt).
  * Elsewhere (other compilers, targets, or sanitized builds) one version.    */
 #ifndef OSOM_SIMD_H
 #define OSOM_SIMD_H

@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "splu.h"
+#include "simd.h"
 
 #define SPLU_TAU 1e-3
 
@@ -289,6 +290,7 @@ static int factor_dense(osom_splu *f, const double *values)
     return rc;
 }
 
+OSOM_AVX2_CLONES
 int osom_splu_factor(osom_splu *f, const double *values)
 {
     int n = f->n;
@@ -327,6 +329,7 @@ int osom_splu_factor(osom_splu *f, const double *values)
     return 0;
 }
 
+OSOM_AVX2_CLONES
 int osom_splu_solve(const osom_splu *f, double *b)
 {
     int n = f->n;

@@ -28,6 +28,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include "sunfast.h"
+#include "simd.h"
 #ifdef OSOM_HAVE_KLU
 #include <stdlib.h>
 #include <sunmatrix/sunmatrix_sparse.h>
@@ -38,6 +39,7 @@
 #define DAT(v) NV_DATA_S(v)
 
 /* y += a x, the axpy cases of the linear sum */
+OSOM_AVX2_CLONES
 static void axpy(sunindextype n, sunrealtype a, const sunrealtype *x, sunrealtype *y)
 {
     if (a == 1.0)
@@ -49,6 +51,7 @@ static void axpy(sunindextype n, sunrealtype a, const sunrealtype *x, sunrealtyp
 }
 
 /* z = a x + b y, with the serial vector's special cases and their roundings */
+OSOM_AVX2_CLONES
 static void fast_linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
 {
     sunindextype n = LEN(x);
@@ -320,6 +323,7 @@ static int fast_sparse_zero(SUNMatrix A)
 /* A = c A + I in place when A is square and every column (row, for CSR)
  * holds its diagonal entry; otherwise the library's SUNMatScaleAddI_Sparse,
  * which makes room for the missing ones.                                   */
+OSOM_AVX2_CLONES
 static int fast_sparse_scale_add_i(sunrealtype c, SUNMatrix A)
 {
     sunindextype n = SM_NP_S(A);

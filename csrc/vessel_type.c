@@ -267,6 +267,7 @@ static void wl_start(int nt, int n, double *restrict er, double *restrict ei, do
 }
 
 /* add the held terms' f Re[A sx sy], f Re[A sx syy], f Re[A sxx sy] to s[3] */
+OSOM_AVX2_CLONES
 static void wl_flush(wl_terms *w, int ni, int nj, double x0, double dx, double y0, double dy, double s[3])
 {
     double sxr[WL_CHUNK], sxi[WL_CHUNK], mxr[WL_CHUNK], mxi[WL_CHUNK];
