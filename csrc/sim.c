@@ -79,7 +79,7 @@ void osom_model_free(osom_model *m)
     free_names(m->body_name, m->nbody);
     free(m->state_unit); free(m->signal_unit); free(m->state_scale);
     free(m->state_quad); free(m->dyn_idx); free(m->quad_idx); free(m->state_slow);
-    free(m->y0); free(m->order); free(m->breaks);
+    free(m->y0); free(m->order); free(m->breaks); free(m->in_src);
     free(m->jac_colptr); free(m->jac_rowind); free(m->jac_color_start); free(m->jac_color_cols);
     free(m->jac_rowptr); free(m->jac_rowcol); free(m->jac_rowk); free(m->dyn_pos);
     free(m->node_port_start); free(m->node_ports);
@@ -566,6 +566,16 @@ int osom_model_finalize(osom_model *m, char *err)
         m->nwork += C->type->nwork ? C->type->nwork(C->p) : 0;
     }
     m->nstate = ns; m->nsignal = nsig; m->nout = nout; m->nin = nin; m->ninput = nu;
+    free(m->in_src);
+    m->in_src = malloc(((size_t)nin + 1) * sizeof(int));
+    if (!m->in_src) return fail(err, "out of memory%s%s", "", "");
+    for (int c = 0; c < m->ncomp; c++) {
+        const osom_comp *C = &m->comp[c];
+        int width = link_w(C->type);
+        for (int j = 0; j < C->nlinks; j++)
+            for (int w = 0; w < width; w++)
+                m->in_src[C->inoff + j * width + w] = m->comp[C->links[j]].outoff + C->link_out[j] + w;
+    }
     if (ns == 0)
         return fail(err, "the network has no state to integrate: every node is a tank and no "
                     "component has a state%s%s", "", "");
@@ -762,10 +772,9 @@ static void setup_io(osom_data *d, int c, double t, const double *y, double *dy,
         d->port_p[j] = d->pn[C->ports[j]];
         d->port_q[j] = d->port_v[j] = d->port_dv[j] = d->port_c[j] = 0.0;
     }
-    int width = link_w(C->type);
-    for (int j = 0; j < C->nlinks; j++)
-        for (int w = 0; w < width; w++)
-            d->in[C->inoff + j * width + w] = d->out[m->comp[C->links[j]].outoff + C->link_out[j] + w];
+    const int *src = m->in_src + C->inoff;
+    double *in = d->in + C->inoff;
+    for (int j = 0, nin = C->nlinks * link_w(C->type); j < nin; j++) in[j] = d->out[src[j]];
     bind_io(io, d, c, t);
     io->x = y + C->xoff;
     io->dx = dy ? dy + C->xoff : d->dx_scratch;

@@ -51,6 +51,7 @@ struct osom_model {
     int       *state_slow;         /* 1: slow time scale (multirate: slow part) */
     double    *y0;                 /* initial state                          */
     int       *order;              /* components in output (level) order     */
+    int       *in_src;             /* each linked input: its output's index  */
     double    *breaks;             /* sorted times where inputs jump         */
     int        nbreak;
     osom_sea  *sea;                /* the sea (owned), NULL for calm water   */

@@ -6,7 +6,8 @@
  * Elsewhere (other compilers, targets, or sanitized builds) one version.    */
 #ifndef OSOM_SIMD_H
 #define OSOM_SIMD_H
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+#include <stdlib.h>            /* __GLIBC__, whose loader resolves the clones */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__) && \
     !defined(__SANITIZE_ADDRESS__)
 #define OSOM_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
 #else

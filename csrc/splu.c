@@ -33,6 +33,7 @@ struct osom_splu {
     int    *fcolptr, *frow;    /* the filled pattern by columns, rows rising  */
     int    *dpos;              /* position of column k's diagonal             */
     int    *amap;              /* A's entry e -> its position in v            */
+    int    *fill, nfill;       /* the positions no entry of A maps to         */
     int    *ustart, *upos;     /* row k's entries right of the diagonal       */
     /* runs of consecutive rows: column k's below the diagonal are runs
      * lrun[k] .. lrun[k+1]-1, those above it urun[k] .. urun[k+1]-1; run r
@@ -53,7 +54,7 @@ void osom_splu_free(osom_splu *f)
 {
     if (!f) return;
     free(f->colptr); free(f->rowind); free(f->perm); free(f->arow);
-    free(f->fcolptr); free(f->frow); free(f->dpos); free(f->amap);
+    free(f->fcolptr); free(f->frow); free(f->dpos); free(f->amap); free(f->fill);
     free(f->ustart); free(f->upos); free(f->tgt);
     free(f->lrun); free(f->urun); free(f->run_row); free(f->run_pos); free(f->run_len);
     free(f->v); free(f->dinv); free(f->rinv); free(f->w);
@@ -218,6 +219,14 @@ osom_splu *osom_splu_new(int n, const int *colptr, const int *rowind)
             f->arow[e] = iperm[rowind[e]];
             f->amap[e] = pos[(size_t)f->arow[e] * n + iperm[j]];
         }
+    /* the fill: what the factorisation zeroes before it scatters A */
+    f->fill = malloc((size_t)(q + 1) * sizeof(int));
+    if (!f->fill) goto fail;
+    for (int l = 0; l < q; l++) f->v[l] = 0.0;
+    for (int e = 0; e < nz; e++) f->v[f->amap[e]] = 1.0;
+    f->nfill = 0;
+    for (int l = 0; l < q; l++)
+        if (f->v[l] == 0.0) f->fill[f->nfill++] = l;
     /* row k's entries right of the diagonal, and for each the first target
      * of the multiply-subtracts with each run of column k below the diagonal
      * (a run's rows are all in column j's pattern, which holds its rows in
@@ -298,7 +307,7 @@ int osom_splu_factor(osom_splu *f, const double *values)
     f->factors++;
     f->dense = 0;
     f->ok = 0;
-    memset(v, 0, (size_t)f->nnz * sizeof(double));
+    for (int l = 0; l < f->nfill; l++) v[f->fill[l]] = 0.0;     /* A's entries overwrite the rest */
     for (int i = 0; i < n; i++) rinv[i] = 0.0;
     for (int e = 0; e < f->nnz_a; e++) {
         double a = values[e];

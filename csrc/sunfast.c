@@ -112,6 +112,7 @@ static void fast_div(N_Vector x, N_Vector y, N_Vector z)
 }
 
 /* z = c x; the library's copy (c = 1) and negation (c = -1) give the same bits */
+OSOM_AVX2_CLONES
 static void fast_scale(sunrealtype c, N_Vector x, N_Vector z)
 {
     sunindextype n = LEN(x);
