@@ -9,6 +9,7 @@ endif()
 
 option(OSOM_SANITIZE "build with -fsanitize=address,undefined" OFF)
 option(OSOM_C_TESTS "build the C unit tests" OFF)
+option(OSOM_SIMD_CLONES "AVX2 clones of the hot loops beside the baseline x86-64 code (csrc/simd.h)" ON)
 
 # SUNDIALS: link the few libraries osom needs directly (Debian's CMake config
 # also declares MPI, PETSc and hypre targets that we do not want).
@@ -77,6 +78,9 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 target_include_directories(osom_core PUBLIC ${SUNDIALS_INCLUDE_DIR} ${OSOM_SUNDIALS_MPI_INCLUDES} ${OSOM_KLU_INCLUDES} ${CMAKE_CURRENT_SOURCE_DIR}/csrc)
 target_compile_definitions(osom_core PRIVATE ${OSOM_KLU_DEFS})
+if(NOT OSOM_SIMD_CLONES)
+  target_compile_definitions(osom_core PRIVATE OSOM_NO_SIMD_CLONES)
+endif()
 target_compile_options(osom_core PRIVATE ${OSOM_WARN})
 set_target_properties(osom_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 find_package(Threads REQUIRED)

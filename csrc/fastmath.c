@@ -1,5 +1,6 @@
 /* fastmath.c - e^re (cos im + i sin im) over arrays, in loops that GCC
- * vectorises with SSE2 (no calls, no branches; integer work on the bits).
+ * vectorises (SSE2, and AVX2 in a clone, simd.h; no calls, no branches;
+ * integer work on the bits).
  *
  * sin, cos: k = nearest integer to im 2/pi; r = im - k pi/2 as a
  * double-double, with pi/2 in four parts (three of 33 bits, k times each

@@ -166,8 +166,8 @@ static void side_loads(const osom_io *io, const double *eta, const double R[9], 
  * while the clamps of osom_sea_pressure do not act (0 <= z_n <= depth at
  * every panel), which the caller checks at the grid's corners.
  * The geometric sums of up to WL_CHUNK terms (component and depth branch) run
- * side by side, in arrays of real and imaginary parts: one term's sum is a
- * chain of dependent multiplications, and the terms are independent.      */
+ * side by side, in arrays of real and imaginary parts, which the compiler
+ * vectorises: the terms are independent.                                   */
 #define WL_CHUNK 32
 typedef struct {
     int n;                                        /* terms held               */
@@ -187,8 +187,9 @@ typedef struct {
  *   plus one   G_m+1 = G_m + P,  H_m+1 = H_m + m P,  P <- P q
  * 3 complex multiplications a binary digit instead of one per term of the
  * series: for n = 20, 13 against 20, and no chain of 20 dependent ones.
- * Every quantity stays of the size of the sums (|q| is near 1), so the
- * rounding grows with log n, not n.                                         */
+ * |q| is near 1, so G, H and P stay bounded and the rounding grows with
+ * log n (the moment x0 G + d H cancels as the direct sum did).  n >= 1 (the
+ * panel counts are checked).                                                */
 OSOM_AVX2_CLONES
 static void wl_geometric(int nt, int n, double x0, double d, const double *restrict er,
                          const double *restrict ei, const double *restrict qr, const double *restrict qi,

@@ -157,12 +157,15 @@ def test_factorised_panel_sums_equal_point_by_point(depth):
     assert np.allclose(out[0], out[1], rtol=1e-12, atol=0)
 
 
+@pytest.mark.parametrize("depth", [None, 40.0])
 @pytest.mark.parametrize("nx,ny", [(1, 1), (2, 3), (3, 8), (7, 5), (20, 8), (31, 2), (64, 13)])
-def test_factorised_sums_for_any_panel_count(nx, ny):
+def test_factorised_sums_for_any_panel_count(nx, ny, depth):
     """The factorised sums build each geometric series along the binary digits of the panel
     count (doublings and single steps): every count, odd, even, a power of two or one panel,
-    must give the point-by-point sum, 1e-12 relative."""
-    sea = Sea(hs=4, tp=9, gamma=3, nw=30, spreading="cos2s", nd=5, seed=5, discretisation="equal_energy")
+    in deep water and at finite depth (two branches, one growing with depth), must give the
+    point-by-point sum, 1e-12 relative."""
+    sea = Sea(hs=4, tp=9, gamma=3, nw=30, spreading="cos2s", nd=5, seed=5, discretisation="equal_energy",
+              depth=depth)
     out = []
     for mode in (0, 1):
         sim = Simulator(vessel_case({"panel_sum": mode, "panels_x": nx, "panels_y": ny}, sea=sea))
