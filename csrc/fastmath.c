@@ -122,16 +122,17 @@ static inline void sincos_fast(double x, double *s_out, double *c_out)
     *c_out = from_bits((cb ^ swap) ^ (((q + 1) & 2) << 62));
 }
 
-OSOM_AVX2_CLONES
-void osom_cexp_batch(int n, const double *restrict re, const double *restrict im,
-                     double *restrict out_re, double *restrict out_im)
+/* both batches: with_im 0 for the real part only (out_im unused); inlined
+ * into each with a constant with_im, so the loops carry no test           */
+static inline void batch(int n, const double *restrict re, const double *restrict im, double *restrict out_re,
+                         double *restrict out_im, int with_im)
 {
     uint64_t off = 0;   /* its sign bit: some input is off the fast path */
     for (int i = 0; i < n; i++) {
         double e = exp_fast(re[i]), s, c;
         sincos_fast(im[i], &s, &c);
         out_re[i] = e * c;
-        out_im[i] = e * s;
+        if (with_im) out_im[i] = e * s;
         off |= off_path(re[i], im[i]);
     }
     if (!(off >> 63)) return;
@@ -139,21 +140,19 @@ void osom_cexp_batch(int n, const double *restrict re, const double *restrict im
         if (!(off_path(re[i], im[i]) >> 63)) continue;
         double complex z = cexp(CMPLX(re[i], im[i]));
         out_re[i] = creal(z);
-        out_im[i] = cimag(z);
+        if (with_im) out_im[i] = cimag(z);
     }
+}
+
+OSOM_AVX2_CLONES
+void osom_cexp_batch(int n, const double *restrict re, const double *restrict im,
+                     double *restrict out_re, double *restrict out_im)
+{
+    batch(n, re, im, out_re, out_im, 1);
 }
 
 OSOM_AVX2_CLONES
 void osom_expcos_batch(int n, const double *restrict re, const double *restrict im, double *restrict out)
 {
-    uint64_t off = 0;
-    for (int i = 0; i < n; i++) {
-        double e = exp_fast(re[i]), s, c;
-        sincos_fast(im[i], &s, &c);
-        out[i] = e * c;
-        off |= off_path(re[i], im[i]);
-    }
-    if (!(off >> 63)) return;
-    for (int i = 0; i < n; i++)
-        if (off_path(re[i], im[i]) >> 63) out[i] = creal(cexp(CMPLX(re[i], im[i])));
+    batch(n, re, im, out, NULL, 0);
 }
