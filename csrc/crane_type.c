@@ -491,11 +491,11 @@ static int cv_settle(const double *p, double *x, const unsigned char *set, char 
             if (T > 0.0) {
                 double fn[3] = {0, 0, T}, fbd[3];
                 for (int i = 0; i < 3; i++) fbd[i] = R[i] * fn[0] + R[3 + i] * fn[1] + R[6 + i] * fn[2];
-                osom_crane_point_force(&c, x + S_Q, 2, rt, fbd, Q);
+                osom_crane_point_force_T(P, 2, rt, fbd, Q);
             }
         }
         double zero[6] = {0}, qd0[3] = {0}, gb[3] = {R[6] * p[CV_GRAV], R[7] * p[CV_GRAV], R[8] * p[CV_GRAV]};
-        osom_crane_bias(&c, x + S_Q, zero, qd0, gb, h);
+        osom_crane_bias_T(&c, P, zero, qd0, gb, h);
         double rg = v.rho * v.g;
         double fzb = Q[2] - h[2] - fb * R[8];              /* heave restoring acts along z_b */
         double s4 = (Q[3] - h[3]) / (rg * v.V * v.GM_T), s5 = (Q[4] - h[4]) / (rg * v.V * v.GM_L);

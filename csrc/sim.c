@@ -566,7 +566,6 @@ int osom_model_finalize(osom_model *m, char *err)
         m->nwork += C->type->nwork ? C->type->nwork(C->p) : 0;
     }
     m->nstate = ns; m->nsignal = nsig; m->nout = nout; m->nin = nin; m->ninput = nu;
-    free(m->in_src);
     m->in_src = malloc(((size_t)nin + 1) * sizeof(int));
     if (!m->in_src) return fail(err, "out of memory%s%s", "", "");
     for (int c = 0; c < m->ncomp; c++) {

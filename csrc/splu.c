@@ -40,7 +40,6 @@ struct osom_splu {
      * starts at row run_row[r], at position run_pos[r], and has run_len[r]   */
     int    *lrun, *urun, *run_row, *run_pos, *run_len;
     int    *tgt;               /* each update run's first target, in order    */
-    long    flops;
     double *v, *dinv, *rinv, *w;
     /* the dense fallback, in the original numbering */
     int     ok;                /* the last factorisation succeeded            */
@@ -150,26 +149,19 @@ osom_splu *osom_splu_new(int n, const int *colptr, const int *rowind)
     min_degree(n, s, f->perm);
     for (int k = 0; k < n; k++) iperm[f->perm[k]] = k;
 
-    /* the filled pattern F (row-major, new numbering) and the updates' count */
+    /* the filled pattern F (row-major, new numbering); nu: the entries right of the diagonal */
     for (int j = 0; j < n; j++) {
         F[(size_t)iperm[j] * n + iperm[j]] = 1;
         for (int e = colptr[j]; e < colptr[j + 1]; e++) F[(size_t)iperm[rowind[e]] * n + iperm[j]] = 1;
     }
-    long flops = 0;
     int nu = 0;
-    for (int k = 0; k < n; k++) {
-        int nl = 0, nc = 0;
-        for (int i = k + 1; i < n; i++) nl += F[(size_t)i * n + k];
+    for (int k = 0; k < n; k++)
         for (int j = k + 1; j < n; j++)
             if (F[(size_t)k * n + j]) {
-                nc++;
+                nu++;
                 for (int i = k + 1; i < n; i++)
                     if (F[(size_t)i * n + k]) F[(size_t)i * n + j] = 1;
             }
-        flops += (long)nl * nc;
-        nu += nc;
-    }
-    f->flops = flops;
 
     /* positions: by columns, rows rising */
     int q = 0;
@@ -386,7 +378,6 @@ void osom_splu_get_info(const osom_splu *f, osom_splu_info *info)
     info->n = f->n;
     info->nnz_a = f->nnz_a;
     info->nnz_lu = f->nnz;
-    info->flops = f->flops;
     info->factors = f->factors;
     info->dense = f->ndense;
 }

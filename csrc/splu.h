@@ -31,7 +31,6 @@ int osom_splu_solve(const osom_splu *f, double *b);
 typedef struct {
     int  n, nnz_a;      /* order and entries of A                             */
     int  nnz_lu;        /* entries of L + U, the diagonal once                 */
-    long flops;         /* multiply-subtracts of one sparse factorisation      */
     long factors;       /* factorisations                                      */
     long dense;         /* of which dense, after a pivot failed the test       */
 } osom_splu_info;
