@@ -37,7 +37,9 @@ What the FMU exposes (``modelDescription.xml``, made from the C name table):
   ``Simulator.run(vtf=..., fps=...)`` writes it (closed, every frame committed, at
   terminate);
 * inputs: the model's external inputs (``valve.u``, ``vessel.fx``, the DP set-point
-  ``dp.n_ref``, ...), held over a step;
+  ``dp.n_ref``, ...), held over a step, with their units, the allowed range as min/max
+  where the name table gives one (``Simulator.input_ranges``: an e-stop's hold in [0, 1])
+  and the model's starting value as start;
 * outputs: every state and every recorded signal (a run's Results columns), or ``outputs``;
   a signal named as a parameter or an input (a node's ``volume``, a valve's ``u``)
   is ``NAME.signal``.
@@ -214,8 +216,10 @@ def _variables(case: Case, outputs=None, built=None):
         name, x, unit, lo, hi, doc, tunable = v
         add(name, vr, "parameter", "tunable" if tunable else "fixed", doc, unit, x, lo, hi, initial="exact")
     base = len(values)
-    for i, name in enumerate(inputs):
-        add(name, base + i, "input", "continuous", "external input, held over a step", "", 0.0)
+    for i, (name, unit, rng) in enumerate(zip(inputs, sim.input_units, sim.input_ranges)):
+        lo, hi = rng or (None, None)
+        add(name, base + i, "input", "continuous", "external input, held over a step", unit, sim.get_input(name),
+            lo, hi)
     base += len(inputs)
     for i, name in enumerate(list(states) + list(signals)):
         if want is not None and name not in want:
@@ -225,7 +229,8 @@ def _variables(case: Case, outputs=None, built=None):
         add(name + ".signal" if name in seen else name, base + i, "output", "continuous",
             f"recorded {kind} {name}", units[name])
         outs.append((len(var), base + i))
-    used = sorted({v[2] for v in values if v is not None and v[2]} | {u for u in units.values() if u} | {"s"})
+    used = sorted({v[2] for v in values if v is not None and v[2]} | {u for u in units.values() if u}
+                  | {u for u in sim.input_units if u} | {"s"})
     return var, outs, used, base + len(states) + len(signals)
 
 

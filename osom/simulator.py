@@ -118,6 +118,18 @@ class Simulator:
         return self._core.input_names
 
     @property
+    def input_units(self) -> tuple:
+        """Each input's SI unit, in :attr:`input_names`' order (a controller's reference
+        offset in the unit of the output it controls)."""
+        return self._core.input_units
+
+    @property
+    def input_ranges(self) -> tuple:
+        """Each input's allowed range ``(lo, hi)`` in :attr:`input_names`' order, or None
+        where any finite value is allowed; :meth:`set_input` refuses values outside it."""
+        return self._core.input_ranges
+
+    @property
     def slow_states(self) -> tuple:
         """Names of the slow states: the vessel's and the DP's, the slow part of solver 'mri'."""
         return self._core.slow_states

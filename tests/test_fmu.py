@@ -146,6 +146,13 @@ def test_model_description_validates_and_declares_the_name_table(cylinder, tmp_p
     assert len(outs) == len(sim.state_names) + len(sim.signal_names)
     assert by["cylinder.x"].unit == "m" and by["supply.volume.signal"].causality == "output"
     assert {v.name for v in md.modelVariables if v.causality == "input"} == set(sim.input_names)
+    # the inputs carry the name table's units and allowed ranges (valve.hold in [0, 1], the
+    # controller's reference offset in the unit of the output it controls, the piston's m),
+    # and start at the value the model starts with
+    assert (by["valve.hold"].unit, float(by["valve.hold"].min), float(by["valve.hold"].max)) == ("-", 0.0, 1.0)
+    assert by["cylinder.f_ext"].unit == "N" and by["cylinder.f_ext"].min is None
+    assert by["controller.ref_offset"].unit == "m"
+    assert all(float(by[n].start) == sim.get_input(n) for n in sim.input_names)
     assert {u.name for u in md.unitDefinitions} >= {"kg", "m", "Pa", "m^3/s"}
     # the GUID is the description's: another load, another GUID
     other = fmu.export(case.with_params(load=20e3), tmp_path / "other.fmu", fmi_version=md.fmiVersion)

@@ -110,6 +110,9 @@ def test_estop_in_the_ideal_crane_holds_the_joints_and_stops_the_winch():
 
 def test_hold_input_is_range_checked(crane):
     sim = osom.Simulator(crane)
+    # the range set_input enforces is the one the Simulator states (and the FMU declares)
+    by = dict(zip(sim.input_names, zip(sim.input_units, sim.input_ranges)))
+    assert by["boom_valve.hold"] == ("-", (0.0, 1.0)) and by["slew_ctrl.ref_offset"] == ("rad", None)
     with pytest.raises(ValueError, match=r"input boom_valve.hold = 2 is out of range: allowed \[0, 1\]"):
         sim.set_input("boom_valve.hold", 2.0)
     with sim.live(paused=True) as live:

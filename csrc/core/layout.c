@@ -129,11 +129,12 @@ int osom_model_finalize(osom_model *m, char *err)
     m->signal_unit = calloc((size_t)nsig + 1, sizeof(char *));
     m->input_name = calloc((size_t)nu + 1, sizeof(char *));
     m->input_spec = calloc((size_t)nu + 1, sizeof(*m->input_spec));
-    m->unit_own = calloc((size_t)ns + (size_t)nsig + 1, sizeof(char *));
+    m->input_unit = calloc((size_t)nu + 1, sizeof(*m->input_unit));
+    m->unit_own = calloc((size_t)ns + (size_t)nsig + (size_t)nu + 1, sizeof(char *));
     m->order = calloc((size_t)m->ncomp + 1, sizeof(int));
     if (!m->state_name || !m->state_unit || !m->state_scale || !m->y0 || !m->signal_name ||
         !m->state_quad || !m->dyn_idx || !m->quad_idx || !m->state_slow ||
-        !m->signal_unit || !m->input_name || !m->input_spec || !m->unit_own || !m->order)
+        !m->signal_unit || !m->input_name || !m->input_spec || !m->input_unit || !m->unit_own || !m->order)
         return osom_model_fail(err, "out of memory%s%s", "", "");
     int nameok = 1;
     for (int i = 0; i < m->nnode; i++) {
@@ -196,7 +197,8 @@ int osom_model_finalize(osom_model *m, char *err)
         for (int k = 0; k < T->nu; k++) {
             m->input_name[C->uoff + k] = join(C->name, T->inputs[k].name);
             m->input_spec[C->uoff + k] = &T->inputs[k];
-            nameok &= m->input_name[C->uoff + k] != NULL;
+            m->input_unit[C->uoff + k] = link_unit(m, C, T->inputs[k].unit);
+            nameok &= m->input_name[C->uoff + k] != NULL && m->input_unit[C->uoff + k] != NULL;
         }
     }
     m->body_name = calloc((size_t)m->nbody + 1, sizeof(char *));

@@ -62,6 +62,7 @@ void osom_model_free(osom_model *m)
     free_names(m->signal_name, m->nsignal);
     free_names(m->input_name, m->ninput);
     free(m->input_spec);
+    free(m->input_unit);
     free_names(m->body_name, m->nbody);
     free_names(m->unit_own, m->nunit_own);
     free(m->state_unit); free(m->signal_unit); free(m->state_scale);
@@ -389,6 +390,7 @@ const char *osom_model_state_unit(const osom_model *m, int i) { return m->state_
 const char *osom_model_signal_name(const osom_model *m, int i) { return m->signal_name[i]; }
 const char *osom_model_signal_unit(const osom_model *m, int i) { return m->signal_unit[i]; }
 const char *osom_model_input_name(const osom_model *m, int i) { return m->input_name[i]; }
+const char *osom_model_input_unit(const osom_model *m, int i) { return m->input_unit[i]; }
 void osom_model_initial_state(const osom_model *m, double *y0) { memcpy(y0, m->y0, (size_t)m->nstate * sizeof(double)); }
 void osom_model_state_scale(const osom_model *m, double *s) { memcpy(s, m->state_scale, (size_t)m->nstate * sizeof(double)); }
 int osom_model_state_slow(const osom_model *m, int i) { return m->state_slow[i]; }
@@ -409,7 +411,7 @@ int osom_model_input_check(const osom_model *m, int i, double v, char *err)
     }
     if (osom_model_input_range(m, i, &lo, &hi) && !(v >= lo && v <= hi)) {
         snprintf(err, OSOM_ERRLEN, "input %s = %g is out of range: allowed [%g, %g] %s", m->input_name[i], v, lo, hi,
-                 m->input_spec[i]->unit);
+                 m->input_unit[i]);
         return -1;
     }
     return 0;

@@ -70,6 +70,7 @@ const char *osom_model_state_unit(const osom_model *m, int i);
 const char *osom_model_signal_name(const osom_model *m, int i);
 const char *osom_model_signal_unit(const osom_model *m, int i);
 const char *osom_model_input_name(const osom_model *m, int i);
+const char *osom_model_input_unit(const osom_model *m, int i);   /* OSOM_UNIT_LINK resolved */
 /* input i's allowed range from its type's table: 1 with lo < hi, or 0 (any finite value) */
 int osom_model_input_range(const osom_model *m, int i, double *lo, double *hi);
 /* 0 if v is a value input i may take (finite, in its range), else -1 with err set */

@@ -48,6 +48,7 @@ struct osom_model {
     int        nstate, nsignal, nout, nin, ninput;
     char     **state_name, **signal_name, **input_name;
     const osom_var_spec **input_spec;   /* each input's entry in its type's table */
+    const char **input_unit;           /* each input's unit, OSOM_UNIT_LINK resolved */
     const char **state_unit, **signal_unit;
     char     **unit_own;           /* the units made from OSOM_UNIT_LINK ... */
     int        nunit_own;          /* ... (layout.c), owned                  */

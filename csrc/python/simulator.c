@@ -86,8 +86,26 @@ static PyObject *Sim_names(SimObject *self, void *which)
     case 1: return names_tuple(self->m, self->m->nstate, osom_model_state_unit);
     case 2: return names_tuple(self->m, self->m->nsignal, osom_model_signal_name);
     case 3: return names_tuple(self->m, self->m->nsignal, osom_model_signal_unit);
+    case 5: return names_tuple(self->m, self->m->ninput, osom_model_input_unit);
     default: return names_tuple(self->m, self->m->ninput, osom_model_input_name);
     }
+}
+
+/* each input's allowed range (lo, hi), or None for any finite value (comp.h) */
+static PyObject *Sim_input_ranges(SimObject *self, void *c)
+{
+    (void)c;
+    if (!built(self)) return NULL;
+    PyObject *t = PyTuple_New(self->m->ninput);
+    if (!t) return NULL;
+    for (int i = 0; i < self->m->ninput; i++) {
+        double lo, hi;
+        PyObject *r = osom_model_input_range(self->m, i, &lo, &hi) ? Py_BuildValue("(dd)", lo, hi)
+                                                                   : (Py_INCREF(Py_None), Py_None);
+        if (!r) { Py_DECREF(t); return NULL; }
+        PyTuple_SET_ITEM(t, i, r);
+    }
+    return t;
 }
 
 static PyObject *Sim_get_state(SimObject *self, void *c)
@@ -467,6 +485,8 @@ static PyGetSetDef Sim_getset[] = {
     {"signal_names", (getter)Sim_names, NULL, "signal names", (void *)2},
     {"signal_units", (getter)Sim_names, NULL, "signal units", (void *)3},
     {"input_names", (getter)Sim_names, NULL, "input names", (void *)4},
+    {"input_units", (getter)Sim_names, NULL, "input units", (void *)5},
+    {"input_ranges", (getter)Sim_input_ranges, NULL, "each input's allowed range (lo, hi), or None: any finite value", NULL},
     {"slow_states", (getter)Sim_slow_states, NULL, "names of the slow states (multirate: the slow part)", NULL},
     {NULL, NULL, NULL, NULL, NULL},
 };
