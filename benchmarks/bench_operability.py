@@ -11,13 +11,15 @@ The first command runs everything on a quiet machine (the full brute force is 42
 1890 runs: hours on 2 cores, see RESULTS.md); ``--cache DIR`` lets an interrupted one resume.
 
 * ``table``: osom.cases.crane_operation (60 s, its default moves) with
-  ``crane_operation_criteria`` over 6 Tp x 7 headings, 3 seeds, tol 0.1 m, Hs from
+  ``crane_operation_criteria`` over 6 Tp x 7 headings, 3 seeds, tol ``--tol`` (default
+  0.1 m; the brute force's grid step is 0.25 m, so 0.25 is the comparison at equal
+  resolution), Hs from
   ``--hs-min`` (default 0.5 m, the brute-force grid's first level: the search's range is
   the brute force's, a cell below it reports "below hs_min" with limit 0 as the brute force
   does) up to 4 m, screening on; records runs, simulated seconds, wall and CPU time.
 * ``brute``: the same cells at every Hs from 0.5 to 4 m in 0.25 m steps, all in the time
   domain (15 levels x 3 seeds a cell), and the check that the search's limit lies within
-  one tolerance of the brute-force bracket [largest passing grid level, next level).
+  one tolerance (the table's) of the brute-force bracket [largest passing grid level, next level).
 * ``fdtd``: in Hs 1 m, Tp 8 s, three headings, the screening's standard deviations (vessel
   heave, roll, pitch, crane tip, payload swing, chamber pressures) against 3 seeds of 400 s
   runs held at the critical pose (the first 100 s dropped), with 200 wave components.
@@ -75,21 +77,22 @@ _CACHE = None        # --cache: a folder of finished runs (an interrupted benchm
 _WORKERS = None      # --workers: processes of osom's pool (default one per CPU)
 
 
-def _study(tp, headings_deg, **kw):
+def _study(tp, headings_deg, tol=0.1, **kw):
     case = _case()
-    return op.Study(case, op.crane_operation_criteria(case), tp, np.radians(headings_deg), seeds=3, tol=0.1,
+    return op.Study(case, op.crane_operation_criteria(case), tp, np.radians(headings_deg), seeds=3, tol=tol,
                     hs_max=4.0, cache=_CACHE, max_workers=_WORKERS, **kw)
 
 
 def part_table(args):
     load0 = _load()
-    st = _study(args.tp, args.headings, progress=not args.quiet, hs_min=args.hs_min, predict=not args.no_predict)
+    st = _study(args.tp, args.headings, tol=args.tol, progress=not args.quiet, hs_min=args.hs_min,
+                predict=not args.no_predict)
     t, cpu = time.perf_counter(), _cpu()
     ds = st.run()
     wall, cpu = time.perf_counter() - t, _cpu() - cpu
     out_json = Path(args.out)
     op.to_netcdf(ds, out_json.with_name(out_json.stem + "_table.nc"))   # beside --out
-    out = {"tp": args.tp, "headings_deg": args.headings, "seeds": 3, "tol": 0.1, "hs_max": 4.0,
+    out = {"tp": args.tp, "headings_deg": args.headings, "seeds": 3, "tol": args.tol, "hs_max": 4.0,
            "hs_min": args.hs_min, "predict": not args.no_predict, "git": _git(),
            "runs": st.runs, "simulated_s": st.sim_seconds, "wall_s": wall, "cpu_s": cpu, "screening_wall_s": st.wall["screening"],
            "load_before": load0, "load_after": _load(),
@@ -143,7 +146,8 @@ def compare(table, brute):
     # or [4, inf) when every level passes
     lo = lim
     hi_b = np.where(lim >= GRID[-1], np.inf, np.where(lim == 0.0, GRID[0], lim + step))
-    ok = (scr >= lo - 0.1 - 1e-9) & (scr <= hi_b + 0.1 + 1e-9)
+    tol = table.get("tol", 0.1)                      # the table's own tolerance (0.1 m before --tol)
+    ok = (scr >= lo - tol - 1e-9) & (scr <= hi_b + tol + 1e-9)
     lev = np.array(table["n_levels"])[np.ix_(ti, hi)]
     t_run = 60.0
     cells, cells_table = len(ti) * len(hi), len(table["tp"]) * len(table["headings_deg"])
@@ -155,7 +159,7 @@ def compare(table, brute):
     scale = runs_bf / max(brute["runs"], 1)          # > 1 when some brute-force runs came from a cache
     wall_bf, cpu_bf = brute["wall_s"] * scale, brute.get("cpu_s", math.nan) * scale
     wall_scr, cpu_scr = table["wall_s"] * frac, table.get("cpu_s", math.nan) * frac
-    out = {"cells": int(ok.size), "cells_within_one_tol": int(ok.sum()), "within": ok.tolist(),
+    out = {"tol": tol, "cells": int(ok.size), "cells_within_one_tol": int(ok.sum()), "within": ok.tolist(),
            "search_hs_limit": scr.tolist(), "brute_hs_limit": lim.tolist(),
            "search_runs_these_cells": runs_scr, "search_levels_per_cell": float(lev.mean()),
            "search_runs_per_cell": runs_scr / cells, "search_simulated_s": sim_scr,
@@ -236,6 +240,10 @@ def main(argv=None):
     p.add_argument("--workers", type=int, default=None, help="processes of osom's pool (default one per CPU)")
     p.add_argument("--no-predict", action="store_true",
                    help="the table's search without the series predictor (the margins' fit alone: the baseline)")
+    p.add_argument("--tol", type=float, default=0.1,
+                   help="the table's bracket width (m; default 0.1, the issue's; the brute force resolves its grid "
+                        "step, 0.25 m, so --tol 0.25 compares the two at equal resolution); compare checks each "
+                        "cell within this tolerance of the brute-force bracket")
     p.add_argument("--hs-min", type=float, default=GRID[0],
                    help="the table's smallest wave level (m; default the brute-force grid's first, 0.5: the "
                         "search's range is the brute force's; 0 to search below it too)")

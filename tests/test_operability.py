@@ -230,10 +230,13 @@ def test_search_ends_above_range_and_in_calm_water():
 
 # -- the study on osom runs ---------------------------------------------------------------
 
-def _short_study(**kw):
+def _short_study(params=None, **kw):
     """The crane operation cut to the start of its boom lift (6 s), following and head seas,
-    2 seeds (calm water passes every criterion; the swing governs near 1 m)."""
+    2 seeds (calm water passes every criterion; the swing governs near 1 m); ``params``
+    overrides the case's parameters."""
     case = osom.cases.crane_operation(hs=1.0, tp=8.0, t_end=6.0)
+    if params:
+        case = case.with_params(params)
     crit = [PayloadSwing(limit=0.05, window=(2.0, 6.0)), DPPosition(limit=0.05, window=(2.0, 6.0)),
             Cavitation(p_min=0.1e5, window=(2.0, 6.0)), EndStops(window=(4.0, 6.0)), WireSlack(window=(2.0, 6.0)),
             DPHeading(limit=1e-3, window=(2.0, 6.0))]
@@ -308,6 +311,32 @@ def test_a_failed_run_fails_its_cell_not_the_study():
     failed = [s for s in status if s.startswith("failed")]
     assert failed and all("sea too rough for this test" in s for s in failed)
     assert np.isnan(ds.hs_limit.values.ravel()[[s.startswith("failed") for s in status]]).all()
+
+
+def test_a_run_past_the_model_range_fails_its_level_not_its_cell():
+    """A run stopped at vessel.angle_limit is a sea state that is not operable, not a failed
+    study: the level fails with the governing criterion "model range" and the run's message
+    kept, in the search and in the brute force alike.  The short crane operation heels
+    0.0799 rad in calm water (the payload on the boom) and its largest |roll| grows by about
+    0.004 rad per metre of Hs (measured: 0.0818 rad at Hs 0.5 m, 0.0838 at 1 m), so an angle
+    limit of 0.0812 rad stops runs from about Hs 0.3 m: the levels from 0.5 m fail by it (the
+    swing fails at 0.5 m too: a run past the model's range is named first, its outcome is the
+    more severe) and the limit is 0.25 m, the search's and the brute force's."""
+    from osom.operability import MODEL_RANGE
+    st = _short_study({"vessel.angle_limit": 0.0812}, executor=ThreadPoolExecutor(2))
+    ds = st.run()
+    status, gov = ds.status.values.ravel(), ds.governing.values.ravel()
+    assert not [s for s in status if s.startswith("failed")], status
+    assert list(gov) == [MODEL_RANGE] * 2
+    assert all("outside the model's range" in m and "vessel.angle_limit" in m for m in ds.model_range.values.ravel())
+    lim, fail = ds.hs_limit.values.ravel(), ds.hs_fail.values.ravel()
+    assert np.all((lim > 0.1) & (lim < 0.5) & (fail - lim <= 0.25 + 1e-9))     # found to tol (0.25 m)
+    # a stopped run counts the seconds it simulated (less than the 6 s of a whole one)
+    assert 0 < st.sim_seconds < 6.0 * st.runs
+    bf = st.brute_force([0.25, 0.5, 0.75, 1.0])
+    assert np.isfinite(bf.hs_limit.values).all()                             # no cell failed
+    assert (bf.passed.values[..., 1:] == 0).all()                            # from 0.5 m: out of range
+    np.testing.assert_array_less(np.abs(bf.hs_limit.values.ravel() - lim), 0.25 + 1e-9)
 
 
 def _fails_at_high_sea(res):

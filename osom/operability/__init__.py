@@ -23,12 +23,12 @@ from .criteria import (Cavitation, Channel, CraneTipMotion, Criterion, Custom, D
                        bind_all, crane_operation_criteria, relief_criteria)
 from .linear import Linearisation, hang_payload, rice_mpm
 from .plots import plot_heatmap, plot_polar
-from .search import CellSearch
+from .search import MODEL_RANGE, CellSearch
 from .stats import estimate
 from .study import HEADING_CONVENTION, Study, limiting_hs, run_key, to_netcdf
 
 __all__ = ["Cavitation", "Channel", "CraneTipMotion", "Criterion", "Custom", "DPHeading", "DPPosition", "EndStops",
            "MaxTension", "PayloadSwing", "PayloadVelocity", "ReliefMargin", "ThrusterUtilisation", "WireSlack",
            "bind_all", "crane_operation_criteria", "relief_criteria", "Linearisation", "hang_payload", "rice_mpm", "plot_heatmap",
-           "plot_polar", "CellSearch", "estimate", "HEADING_CONVENTION", "Study", "limiting_hs", "run_key",
+           "plot_polar", "CellSearch", "MODEL_RANGE", "estimate", "HEADING_CONVENTION", "Study", "limiting_hs", "run_key",
            "to_netcdf"]

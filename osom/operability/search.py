@@ -30,7 +30,11 @@ plain bisection.  No level is proposed at or above a level that failed.  It ends
 tol (status "ok"), when hs_max passes ("above hs_max": the limit is at least hs_max), when
 calm water already fails ("fails in calm water", limit 0), when hs_min fails ("below
 hs_min", limit 0), after ``max_levels`` levels ("not converged"), or when a run fails
-("failed: <reason>").
+("failed: <reason>", a solver failure).  A run that stops because the model leaves its range
+(the vessel's roll or pitch past ``vessel.angle_limit``) is no failure of the study: that sea
+state is certainly not operable, so its level fails, with :data:`MODEL_RANGE` as a
+criterion that failed there (the governing one when it is the lowest fail) and the run's
+message kept (:attr:`CellSearch.model_range`).
 
 Bisection assumes that a level above a failing one fails too.  A pass above a fail (the
 two levels of a pair, or any later level) is reported, not hidden: the status becomes
@@ -45,7 +49,11 @@ import numpy as np
 
 from .stats import estimate
 
-__all__ = ["CellSearch"]
+__all__ = ["CellSearch", "MODEL_RANGE"]
+
+#: the name of the outcome of a level at which a run left the model's range (a criterion-like
+#: fail: the roll or pitch passed vessel.angle_limit)
+MODEL_RANGE = "model range"
 
 _ROUND = 1e-3            # m: levels are rounded to this (stable cache keys, no near-duplicates)
 HS_FLOOR = 0.01          # m: no level below it (osom's cases take a sea below 1 cm for calm water)
@@ -114,15 +122,21 @@ class CellSearch:
         self.non_monotone: list[tuple] = []
         self._expect: dict[float, bool] = {}
         self._surprises = 0
+        self.model_range: dict[float, str] = {}   # {h: the message of a run stopped at the model's range}
         self._add(0.0, {c.name: [calm[c.name]] for c in self.criteria})
         if not self.levels[0.0]["passed"]:
             self.hi = 0.0
             self.status = "fails in calm water"
 
     # -- bookkeeping -------------------------------------------------------------------
-    def _add(self, h: float, extremes: dict) -> None:
+    def _add(self, h: float, extremes: dict, out_of_range: str | None = None) -> None:
         est, failing = {}, []
+        if out_of_range is not None:
+            failing.append(MODEL_RANGE)
+            self.model_range[h] = out_of_range
         for c in self.criteria:
+            if not extremes.get(c.name):     # every seed stopped at the model's range
+                continue
             v, se = estimate(extremes[c.name], self.estimator, c.sense)
             est[c.name] = (v, se)
             if not c.holds(v):
@@ -312,7 +326,8 @@ class CellSearch:
     def margins(self, name: str) -> list[tuple[float, float]]:
         """(h, margin of the estimator to the limit) over the evaluated levels, by h."""
         c = next(c for c in self.criteria if c.name == name)
-        return sorted((h, c.headroom(lv["estimate"][name][0])) for h, lv in self.levels.items())
+        return sorted((h, c.headroom(lv["estimate"][name][0])) for h, lv in self.levels.items()
+                      if name in lv["estimate"])
 
     def crossing(self, name: str) -> tuple[float, bool]:
         """(Hs at which criterion ``name`` reaches its limit, bracketed?) from the
@@ -423,11 +438,19 @@ class CellSearch:
                 self._expect[h] = h < p
         return out
 
-    def record(self, results: dict, series: dict | None = None) -> None:
+    def record(self, results: dict, series: dict | None = None, out_of_range: dict | None = None) -> None:
         """Feed one round's outcomes: {h: {criterion: [extreme per seed]}}, and optionally
         the runs' records {h: {criterion: [records per seed]}} (:meth:`Criterion.series`)
-        for the series predictor."""
+        for the series predictor, and {h: message} for the levels at which a run stopped at
+        the model's range (those fail; their other seeds' extremes are kept, their records
+        are not used: a seed is missing)."""
+        out_of_range = out_of_range or {}
         for h in sorted(results):
+            if h in out_of_range:
+                self._add(h, results[h], out_of_range[h])
+                if self._expect.pop(h, False):       # a pass was expected
+                    self._surprises += 1
+                continue
             self._measure(h, results[h])
             self._add(h, results[h])
             got = {k: [np.asarray(x, dtype=float) for x in v] for k, v in ((series or {}).get(h) or {}).items()
@@ -479,8 +502,11 @@ class CellSearch:
     @property
     def governing(self) -> str:
         """The criterion that fails at the smallest failing level (of those failing there,
-        the one whose own crossing is lowest); "" when none failed (limit >= hs_max)."""
+        the one whose own crossing is lowest; :data:`MODEL_RANGE` when a run left the
+        model's range there); "" when none failed (limit >= hs_max)."""
         if self.hi is None or self.status is None or self.status.startswith("failed"):
             return ""
         failing = self.levels[self.hi]["failing"]
+        if MODEL_RANGE in failing:
+            return MODEL_RANGE
         return min(failing, key=lambda n: self.crossing(n)[0])

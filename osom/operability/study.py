@@ -18,6 +18,7 @@ import hashlib
 import json
 import math
 import os
+import re
 import tempfile
 import time
 from dataclasses import fields, replace
@@ -28,7 +29,7 @@ import numpy as np
 from .._files import atomic_write, netcdf_engine
 
 from .criteria import bind_all
-from .search import CellSearch
+from .search import MODEL_RANGE, CellSearch
 from .stats import check_estimator, estimator_name
 
 __all__ = ["Study", "limiting_hs", "CASE_SEA_KEYS"]
@@ -38,6 +39,17 @@ HEADING_CONVENTION = ("direction the waves travel towards, relative to the vesse
                       "starboard (osom.waves.Sea.heading for a vessel heading north): 0 following seas, "
                       "pi/2 beam seas from port, pi head seas")
 CASE_SEA_KEYS = ("hs", "tp", "seed")
+
+# a run stopped because a state left the model's range (the vessel's roll or pitch past
+# vessel.angle_limit): the message osom_limit_explain (csrc/core/integrate_common.c) writes
+_RANGE_STOP = re.compile(r"at t = (\S+) s is outside the model's range")
+
+
+def range_stop(error) -> float | None:
+    """The time (s) at which a run stopped at the model's range, from its error message;
+    None for any other error (a solver failure) or none."""
+    m = _RANGE_STOP.search(error) if isinstance(error, str) else None
+    return float(m.group(1)) if m else None
 
 
 class _Extremes:
@@ -201,7 +213,8 @@ class Study:
     cache       a folder: each finished run's extremes (and with ``predict`` its criteria's
                 series, :data:`CACHE_FORMAT`) are stored there under :func:`run_key`, and a
                 study run again (after an interruption) takes them from there instead of
-                running them again; failed runs are not stored.
+                running them again; failed runs are not stored (a run stopped at the model's
+                range is an outcome, not a failure: it is stored).
     predict     (default True) the runs return their criteria's records over the windows
                 and the search predicts each seed's extreme at any Hs from them: the
                 calm-water records plus the wave part scaled with Hs (the parabola through
@@ -316,9 +329,10 @@ class Study:
         def store(k, row):
             if bar is not None:
                 bar.update()
-            if row.get("error") is None:
+            stop = range_stop(row.get("error"))
+            if row.get("error") is None or stop is not None:     # finished, or stopped at the model's range
                 self.runs += 1
-                self.sim_seconds += float(cases[k].t_end)
+                self.sim_seconds += float(cases[k].t_end) if stop is None else stop
                 if self.cache:
                     self.cache.put(keys[k], row)
 
@@ -438,13 +452,16 @@ class Study:
                 rows = self._evaluate(jobs, bar)
                 k = 0
                 for cell, hs in plan.items():
-                    got, series, reason = {}, {}, None
+                    got, series, reason, out = {}, {}, None, {}
                     for h in hs:
                         ext = {c.name: [] for c in self.criteria}
                         ser = {c.name: [] for c in self.criteria}
                         for _ in self.seeds:
                             row = rows[k]
                             k += 1
+                            if range_stop(row.get("error")) is not None:
+                                out.setdefault(h, row["error"])     # the level fails: not operable
+                                continue
                             if row.get("error") is not None:
                                 reason = reason or f"Hs {h:g} m: {row['error']}"
                                 continue
@@ -455,7 +472,7 @@ class Study:
                     if reason:
                         self.searches[cell].fail(reason)
                     else:
-                        self.searches[cell].record(got, series if self.predict else None)
+                        self.searches[cell].record(got, series if self.predict else None, out)
         finally:
             if bar is not None:
                 bar.close()
@@ -484,6 +501,7 @@ class Study:
         passed = np.full((nt, nh, nl), -1, dtype=np.int8)
         nlev = np.zeros((nt, nh), dtype=np.int32)
         perr = np.full((nt, nh), np.nan)
+        mrange = np.full((nt, nh), "", dtype=object)
         for i, tp in enumerate(self.tp):
             for j, hd in enumerate(self.heading):
                 s = self.searches[(tp, hd)]
@@ -491,6 +509,9 @@ class Study:
                 hf[i, j] = np.nan if s.hi is None or s.status.startswith("failed") else s.hi
                 gov[i, j] = s.governing
                 status[i, j] = s.final_status
+                if s.model_range:
+                    h0 = min(s.model_range)
+                    mrange[i, j] = f"Hs {h0:g} m: {s.model_range[h0]}"
                 nlev[i, j] = len(s.order) - 1
                 errs = [e["error_hs"] for e in s.errors if e.get("governing")]
                 perr[i, j] = max(errs) if errs else np.nan
@@ -517,6 +538,12 @@ class Study:
              "governing": (dims2, gov.astype(str), {"units": "", "description": "the criterion failing at hs_fail "
                                                                                "('' when none failed)"}),
              "status": (dims2, status.astype(str), {"units": ""}),
+             "model_range": (dims2, mrange.astype(str), {"units": "", "description": "the lowest level at which a "
+                                                                                  "run left the model's range (roll or "
+                                                                                  "pitch past vessel.angle_limit; the "
+                                                                                  "level fails, governing "
+                                                                                  f"'{MODEL_RANGE}'), with its message; "
+                                                                                  "'' when none did"}),
              "n_levels": (dims2, nlev, {"units": "", "description": "wave levels evaluated (each with every seed)"}),
              "prediction_error": (dims2, perr, {"units": "m", "description": "the series predictor's largest error "
                                                                             "against a level it predicted, as Hs (of "
@@ -572,6 +599,9 @@ class Study:
     def brute_force(self, hs_grid):
         """Every cell at every Hs of ``hs_grid`` with every seed, all in the time domain.
 
+        A level at which a run stopped at the model's range (:func:`range_stop`) fails, as
+        in the search; any other failed run leaves its cell's limit NaN.
+
         Returns a Dataset: ``passed`` (tp, heading, hs), ``estimate`` (tp, heading, hs,
         criterion), ``hs_limit`` (the largest grid level up to which every level passed; 0
         when the first fails) and ``non_monotone`` (a pass above a fail)."""
@@ -593,10 +623,13 @@ class Study:
                 ok = True
                 for g in range(ng):
                     vals = {c.name: [] for c in self.criteria}
-                    err = False
+                    err = out_of_range = False
                     for _ in self.seeds:
                         row = rows[k]
                         k += 1
+                        if range_stop(row.get("error")) is not None:
+                            out_of_range = True       # the level fails, as in the search
+                            continue
                         if row.get("error") is not None:
                             err = True
                             continue
@@ -605,8 +638,10 @@ class Study:
                     if err:
                         ok = False
                         continue
-                    p = True
+                    p = not out_of_range
                     for ci, c in enumerate(self.criteria):
+                        if not vals[c.name]:
+                            continue
                         v, _ = estimate(vals[c.name], self.estimator, c.sense)
                         estm[i, j, g, ci] = v
                         p = p and c.holds(v)
