@@ -247,3 +247,24 @@ def test_cache_rows_keep_the_series_exactly_and_old_rows_still_read(tmp_path):
     assert not s.predicts and s.series == {}
     for f in tmp_path.iterdir():
         f.unlink()
+
+
+def test_the_benchmark_checks_each_cell_within_the_tables_own_tolerance():
+    """benchmarks/bench_operability.py's compare(): a search limit 0.2 m below the brute
+    force's bracket [1.0, 1.25) m is within one tolerance of a table run at tol 0.25 m and
+    outside one of a table at tol 0.1 m (compare() had 0.1 m written in)."""
+    import importlib.util
+    from pathlib import Path
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_operability.py"
+    spec = importlib.util.spec_from_file_location("bench_operability", path)
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    brute = {"tp": [8.0], "headings_deg": [0.0], "grid": bench.GRID, "runs": 45, "wall_s": 450.0, "cpu_s": 450.0,
+             "hs_limit": [[1.0]]}
+
+    def table(tol):
+        return {"tp": [8.0], "headings_deg": [0.0], "seeds": 3, "tol": tol, "hs_limit": [[0.8]], "n_levels": [[3]],
+                "simulated_s": 3 * 3 * 60.0 + 180.0, "wall_s": 45.0, "cpu_s": 45.0}
+
+    assert bench.compare(table(0.25), brute)["cells_within_one_tol"] == 1
+    assert bench.compare(table(0.1), brute)["cells_within_one_tol"] == 0
