@@ -320,8 +320,9 @@ def test_a_run_past_the_model_range_fails_its_level_not_its_cell():
     0.0799 rad in calm water (the payload on the boom) and its largest |roll| grows by about
     0.004 rad per metre of Hs (measured: 0.0818 rad at Hs 0.5 m, 0.0838 at 1 m), so an angle
     limit of 0.0812 rad stops runs from about Hs 0.3 m: the levels from 0.5 m fail by it (the
-    swing fails at 0.5 m too: a run past the model's range is named first, its outcome is the
-    more severe) and the limit is 0.25 m, the search's and the brute force's."""
+    swing would fail at 0.5 m too; a level with a seed past the model's range is not
+    estimated over, its outcome is the model's range) and the limit is 0.25 m, the search's
+    and the brute force's."""
     from osom.operability import MODEL_RANGE
     st = _short_study({"vessel.angle_limit": 0.0812}, executor=ThreadPoolExecutor(2))
     ds = st.run()

@@ -132,10 +132,13 @@ class CellSearch:
     def _add(self, h: float, extremes: dict, out_of_range: str | None = None) -> None:
         est, failing = {}, []
         if out_of_range is not None:
+            # the level fails; its finished seeds' extremes are kept but not estimated over:
+            # an estimate without the seed that left the range is not comparable with the
+            # other levels' (the margins' fit and the predictor leave this level out)
             failing.append(MODEL_RANGE)
             self.model_range[h] = out_of_range
         for c in self.criteria:
-            if not extremes.get(c.name):     # every seed stopped at the model's range
+            if out_of_range is not None:
                 continue
             v, se = estimate(extremes[c.name], self.estimator, c.sense)
             est[c.name] = (v, se)
