@@ -19,7 +19,9 @@ CoG, frequencies, headings, the radiation fit's orders and errors, this command)
 
 The hull at 36 frequencies 0.1 .. 2.5 rad/s; both also at omega = inf for A_inf, headings every
 30 deg over the full circle, deep water, rho 1025 kg/m^3, g 9.81 m/s^2, a lid against irregular
-frequencies.  Takes about 5 minutes on one core (OMP_NUM_THREADS=1).
+frequencies (the hull's 0.3 m below the waterline: HULL_LID_DEPTH; the box's at solve()'s default);
+both xOz-symmetric meshes, solved as such (osom.hydro.bem.solve).  Takes about 5 minutes on one core
+(OMP_NUM_THREADS=1).  ``--only supply_vessel`` (or ``box_barge``) makes one of them.
 
 ``--hydrostatics-only``: keep the tables of the files already in ``--out`` (A, B, X do not
 depend on the mass or the CoG: the modes are about the reference point) and recompute their
@@ -54,6 +56,11 @@ FIT = {"estimate_a_inf": True, "tail": True, "tol": 0.02, "tol_time": 0.02, "max
        "max_order_coupling": 8, "negligible": 0.02, "tail_weight": (0.3, 1.0, 3.0, 10.0), "settle": 0.5}
 HULL_FIT = BOX_FIT = FIT
 MAX_PANEL = 3.0          # m: 3.3 panels per wavelength at 2.5 rad/s (9.9 m), 7 at 1.75 rad/s
+# the hull's lid 0.3 m below the waterline (a fifth of its 1.39 m draft), not solve()'s default half
+# draft: on these 3 m panels the half-draft lid, 0.7 m above the bottom, left A33(w) and B33(w) 35 % of
+# the peak away from Kramers-Kronig consistent (A33 falling towards the table's top), 0.3 m down 1.9 %
+# (lids 0.2, 0.3, 0.4 m tried: 7.6, 1.9, 2.4 %; benchmarks/RESULTS.md, issue 17)
+HULL_LID_DEPTH = 0.3
 
 
 def main(argv=None):
@@ -63,28 +70,43 @@ def main(argv=None):
                     "(default osom.hydro.bem's, $XDG_CACHE_HOME/osom/hydro)")
     ap.add_argument("--hydrostatics-only", action="store_true",
                     help="keep the tables in --out, recompute the hydrostatics and the radiation fit")
+    ap.add_argument("--max-panel", type=float, default=MAX_PANEL,
+                    help=f"the hull's largest panel edge, m (default {MAX_PANEL:g})")
+    ap.add_argument("--omega-top", type=float, default=float(OMEGA[-1]),
+                    help=f"the hull's highest frequency, rad/s, on OMEGA's spacing from 0.1 (default {OMEGA[-1]:g})")
+    ap.add_argument("--only", choices=("supply_vessel", "box_barge"), default=None,
+                    help="make only this database (default both)")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     cmd = "python -P scripts/make_hydro_db.py " + " ".join(argv if argv is not None else sys.argv[1:])
 
-    def build(path, nodes, faces, omega, mass, cog, name, gm_l=None):
+    def build(path, nodes, faces, omega, mass, cog, name, gm_l=None, lid_depth=None):
         if not args.hydrostatics_only:
             return bem.solve(nodes, faces, omega, HEADING, mass=mass, cog=cog, rho=RHO, g=G, cache_dir=args.cache,
-                             fit=False, name=name, gm_l=gm_l)
+                             fit=False, name=name, gm_l=gm_l, lid_depth=lid_depth)
         old = VesselHydro.from_netcdf(path)
-        C, info = bem.hydrostatic_stiffness(nodes, faces, mass=mass, cog=cog, rho=RHO, g=G, gm_l=gm_l)
         attrs = {k: v for k, v in old.attrs.items() if k not in ("radiation_fit", "netcdf")}
-        return replace(old, hydrostatic_stiffness=C, rad_A=None, rad_B=None, rad_C=None,
-                       attrs={**attrs, "mass": float(mass), "cog": [float(c) for c in cog], **info,
-                              "tables_from": attrs.get("tables_from") or attrs.get("command", "?")})
+        old = replace(old, rad_A=None, rad_B=None, rad_C=None,
+                      attrs={**attrs, "tables_from": attrs.get("tables_from") or attrs.get("command", "?")})
+        return bem.with_hydrostatics(old, nodes, faces, mass=mass, cog=cog, gm_l=gm_l)
+    if args.only != "box_barge":
+        hull(args, out, cmd, build)
+    if args.only != "supply_vessel":
+        box(args, out, cmd, build)
+
+
+def hull(args, out, cmd, build):
     case = osom.cases.osom_vessel()
     mp = bem.vessel_mass_properties(case)
     t0 = time.time()
-    nodes, faces = bem.hull_mesh(case, max_panel=MAX_PANEL)
+    nodes, faces = bem.hull_mesh(case, max_panel=args.max_panel)
+    step = OMEGA[1] - OMEGA[0]
+    omega = np.linspace(OMEGA[0], args.omega_top, int(round((args.omega_top - OMEGA[0]) / step)) + 1)
     cog = bem.cog_for_gm(nodes, faces, mass=mp["mass"], gm_t=mp["gm_t"], rho=RHO)
-    db = build(out / "supply_vessel.nc", nodes, faces, OMEGA, mp["mass"], cog,
-               "osom supply-vessel hull, Table 3.1 (osom.hydro.bem.hull_mesh)", gm_l=mp["gm_l"])
+    db = build(out / "supply_vessel.nc", nodes, faces, omega, mp["mass"], cog,
+               "osom supply-vessel hull, Table 3.1 (osom.hydro.bem.hull_mesh)", gm_l=mp["gm_l"],
+               lid_depth=HULL_LID_DEPTH)
     db = db.with_radiation_fit(**HULL_FIT)
     db.attrs.update({"command": cmd, "osom_version": osom.__version__, "case": "osom_vessel",
                      "vessel": {k: case.params()[f"vessel.{k}"] for k in
@@ -92,6 +114,9 @@ def main(argv=None):
                      "kg_from": "gm_t (osom.hydro.bem.cog_for_gm)", "solve_seconds": round(time.time() - t0, 1)})
     print(f"supply_vessel: {len(faces)} panels, {db.nr} radiation states, {time.time() - t0:.0f} s")
     db.to_netcdf(out / "supply_vessel.nc")
+
+
+def box(args, out, cmd, build):
     t0 = time.time()
     Lb, Bb, Tb, res = BOX
     nodes, faces = bem.box_mesh(Lb, Bb, Tb, *res)

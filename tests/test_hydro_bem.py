@@ -209,8 +209,34 @@ def test_the_cache_returns_the_same_database_without_solving(box_db, monkeypatch
     assert k1 != bem.cache_key(nodes * 1.001, faces, {"omega": OMEGA})
 
 
+def test_a_symmetric_mesh_is_solved_as_one_to_the_same_tables(monkeypatch):
+    """A mesh that is its own mirror image in xOz (the box, 2 panels across) is solved as
+    Capytaine's ReflectionSymmetricMesh (attrs["symmetry"]); without a lid the same mesh solved
+    whole (the symmetry search disabled) gives the same A, B, X to 1e-6 of each table's largest
+    entry (the same linear system, reordered).  With a lid the lid is the whole waterplane's cut
+    at y = 0 (so its panels differ from the whole mesh's lid), ``lid_depth`` m down
+    (attrs["lid_z"]).  A mesh with a row of panels on y = 0 is not split."""
+    pytest.importorskip("capytaine")
+    nodes, faces = bem.box_mesh(L, B, T, 4, 2, 1)
+    assert len(bem._half_faces(nodes, faces)) == len(faces) // 2
+    assert bem._half_faces(*bem.box_mesh(L, B, T, 4, 3, 1)) is None
+    args = dict(omega=[0.8, 1.2], heading=[0.0, math.pi / 3], mass=RHO * L * B * T, cog=[0.0, 0.0, -1.0],
+                cache_dir=False, fit=False)
+    lidded = bem.solve(nodes, faces, lid_depth=0.4, **args)
+    assert lidded.attrs["symmetry"].startswith("xOz") and lidded.attrs["lid_z"] == -0.4
+    assert lidded.attrs["lid_panels"] > 0 and lidded.attrs["lid_panels"] % 2 == 0
+    sym = bem.solve(nodes, faces, lid=False, **args)
+    monkeypatch.setattr(bem, "_half_faces", lambda *a: None)
+    whole = bem.solve(nodes, faces, lid=False, **args)
+    assert sym.attrs["symmetry"].startswith("xOz") and whole.attrs["symmetry"] == "none"
+    for k in ("added_mass", "radiation_damping", "added_mass_inf", "excitation"):
+        a, b = getattr(sym, k), getattr(whole, k)
+        assert np.abs(a - b).max() <= 1e-6 * np.abs(b).max(), k
+
+
 @pytest.mark.parametrize("kw, words", [({"omega": [0.5]}, "omega"), ({"heading": [0.0, 2 * math.pi]}, "heading"),
-                                       ({"mass": 0.0}, "mass"), ({"depth": -1.0}, "depth")])
+                                       ({"mass": 0.0}, "mass"), ({"depth": -1.0}, "depth"),
+                                       ({"lid_depth": T}, "lid_depth"), ({"lid_depth": 0.0}, "lid_depth")])
 def test_solve_refuses_bad_settings(kw, words):
     nodes, faces = bem.box_mesh(L, B, T, 2, 1, 1)
     args = dict(omega=OMEGA, heading=HEADING, mass=1.0, cog=[0, 0, 0], cache_dir=False, fit=False)

@@ -29,12 +29,12 @@ import numpy as np
 from .database import VesselHydro, from_capytaine
 
 __all__ = ["hull_mesh", "subdivide", "box_mesh", "read_mesh", "waterplane", "hull_hydrostatics", "cog_for_gm",
-           "vessel_mass_properties", "hydrostatic_stiffness", "solve", "cache_key"]
+           "vessel_mass_properties", "hydrostatic_stiffness", "with_hydrostatics", "solve", "cache_key"]
 
 _FLIP = np.array([1.0, -1.0, -1.0])      # osom body frame <-> Capytaine's (a rotation by pi about x)
 #: part of every cache key: bump it whenever the solution procedure changes (lid, conversion)
-_PROCEDURE = ("osom.hydro.bem 4: lid at lowest_lid_position(max omega), >= -draft/2; A_inf without the lid; "
-              "hydrostatics outside the cache")
+_PROCEDURE = ("osom.hydro.bem 5: lid at lowest_lid_position(max omega), >= -draft/2, or at lid_depth; A_inf "
+              "without the lid; hydrostatics outside the cache; xOz symmetry when the mesh has it")
 
 
 def _capytaine():
@@ -193,14 +193,27 @@ def hull_hydrostatics(nodes, faces) -> dict:
     av, cen = _face_vectors(nodes, faces)
     nz, x, z = av[:, 2], cen[:, 0], cen[:, 2]
     vol = float((z * nz).sum())
-    ixx = iyy = 0.0
+    _, _, iyy, ixx, _ = _waterplane_moments(nodes, faces)
+    return {"volume": vol, "x_b": float((x * z * nz).sum() / vol), "z_b": float((0.5 * z * z * nz).sum() / vol),
+            "awp": float(nz.sum()), "i_xx": float(ixx), "i_yy": float(iyy)}
+
+
+def _waterplane_moments(nodes, faces):
+    """(int x dA, int y dA, int x^2 dA, int y^2 dA, int x y dA) over the waterplane of a wetted
+    surface (osom's frame, z down, outward normals), each face's projection on z = 0 exactly by
+    Green's theorem: with c_k = x_k y_k+1 - x_k+1 y_k, int x dA = (1/6) sum c_k (x_k + x_k+1),
+    int x^2 dA = (1/12) sum c_k (x_k^2 + x_k x_k+1 + x_k+1^2), int x y dA = (1/24) sum c_k
+    (x_k y_k+1 + 2 x_k y_k + 2 x_k+1 y_k+1 + x_k+1 y_k), likewise in y."""
+    sx = sy = sxx = syy = sxy = 0.0
     for f in faces:
         p, q = nodes[f], nodes[np.roll(f, -1)]
         c = p[:, 0] * q[:, 1] - q[:, 0] * p[:, 1]
-        ixx += (c * (p[:, 1] ** 2 + p[:, 1] * q[:, 1] + q[:, 1] ** 2)).sum() / 12.0
-        iyy += (c * (p[:, 0] ** 2 + p[:, 0] * q[:, 0] + q[:, 0] ** 2)).sum() / 12.0
-    return {"volume": vol, "x_b": float((x * z * nz).sum() / vol), "z_b": float((0.5 * z * z * nz).sum() / vol),
-            "awp": float(nz.sum()), "i_xx": float(ixx), "i_yy": float(iyy)}
+        sx += (c * (p[:, 0] + q[:, 0])).sum() / 6.0
+        sy += (c * (p[:, 1] + q[:, 1])).sum() / 6.0
+        sxx += (c * (p[:, 0] ** 2 + p[:, 0] * q[:, 0] + q[:, 0] ** 2)).sum() / 12.0
+        syy += (c * (p[:, 1] ** 2 + p[:, 1] * q[:, 1] + q[:, 1] ** 2)).sum() / 12.0
+        sxy += (c * (p[:, 0] * q[:, 1] + 2 * p[:, 0] * p[:, 1] + 2 * q[:, 0] * q[:, 1] + q[:, 0] * p[:, 1])).sum() / 24.0
+    return sx, sy, sxx, syy, sxy
 
 
 def cog_for_gm(nodes, faces, *, mass: float, gm_t: float, rho: float = 1025.0, x_g: float = 0.0,
@@ -313,15 +326,9 @@ def hydrostatic_stiffness(nodes, faces, *, mass: float, cog, ref_point=(0.0, 0.0
     nz, x, y, z = -av[:, 2], cen[:, 0], cen[:, 1], cen[:, 2]     # nz: the projected area (> 0)
     vol = float((-z * nz).sum())
     xb, yb, zb = ((x * -z * nz).sum() / vol, (y * -z * nz).sum() / vol, -(0.5 * z * z * nz).sum() / vol)
-    sx = sy = sxx = syy = sxy = 0.0
-    for f in faces:                       # exact moments of each face's projection (Green's theorem)
-        p, q = nodes[f], nodes[np.roll(f, -1)]
-        c = -(p[:, 0] * q[:, 1] - q[:, 0] * p[:, 1])     # the sign of nz above
-        sx += (c * (p[:, 0] + q[:, 0])).sum() / 6.0
-        sy += (c * (p[:, 1] + q[:, 1])).sum() / 6.0
-        sxx += (c * (p[:, 0] ** 2 + p[:, 0] * q[:, 0] + q[:, 0] ** 2)).sum() / 12.0
-        syy += (c * (p[:, 1] ** 2 + p[:, 1] * q[:, 1] + q[:, 1] ** 2)).sum() / 12.0
-        sxy += (c * (p[:, 0] * q[:, 1] + 2 * p[:, 0] * p[:, 1] + 2 * q[:, 0] * q[:, 1] + q[:, 0] * p[:, 1])).sum() / 24.0
+    # the waterplane's moments in osom's axes (y starboard), turned into these (y port: the odd ones in y flip)
+    sx, sy, sxx, syy, sxy = _waterplane_moments(nodes * _FLIP, faces)
+    sy, sxy = -sy, -sxy
     rg, mg = rho * g, float(mass) * g
     C = np.zeros((6, 6))
     C[2, 2] = rg * float(nz.sum())
@@ -348,7 +355,7 @@ def hydrostatic_stiffness(nodes, faces, *, mass: float, cog, ref_point=(0.0, 0.0
 def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0, 0.0),
           rho: float = 1025.0, g: float = 9.81, depth: float = math.inf, lid: bool = True,
           cache_dir=None, name: str = "hull", fit: bool = True, n_threads: int | None = None,
-          gm_l: float | None = None) -> VesselHydro:
+          gm_l: float | None = None, lid_depth: float | None = None) -> VesselHydro:
     """Solve the wetted surface (``nodes``, ``faces``: osom's body frame, outward normals) with
     Capytaine and return the database (osom's convention), A_inf included.
 
@@ -360,8 +367,12 @@ def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0
     ``mass`` at ``cog``; the mesh's own displacement is in ``attrs``; a vessel's CoG height
     from its GM_t: :func:`cog_for_gm`; ``gm_l``: see :func:`hydrostatic_stiffness`).  ``lid``: a lid inside
     the waterplane (Capytaine's ``generate_lid``) against irregular frequencies, at
-    Capytaine's ``lowest_lid_position(max(omega))``, no deeper than half the draft; A_inf is
-    solved without it (no irregular frequency at omega = inf).  ``depth`` m (inf: deep water).
+    Capytaine's ``lowest_lid_position(max(omega))``, no deeper than half the draft, or
+    ``lid_depth`` m below the waterline (0 < lid_depth < the draft; on the shipped hull, 1.39 m
+    draft on 3 m panels, the half-draft lid left A33(w) and B33(w) 35 % of the peak away from
+    causal, 0.3 m down 1.9 %: benchmarks/RESULTS.md); A_inf is solved without it (no irregular
+    frequency at omega = inf).  A mesh that is its own mirror image in the xOz plane is solved
+    as one (Capytaine's ``ReflectionSymmetricMesh``: about a quarter of the work).  ``depth`` m (inf: deep water).
     ``fit``: also fit the radiation memory (:meth:`VesselHydro.with_radiation_fit`).
     ``cache_dir`` (default ``$XDG_CACHE_HOME/osom/hydro``; False: no cache): the result is
     stored there as ``<cache_key>.nc`` (written atomically) and read back on the next call
@@ -385,53 +396,104 @@ def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0
     if not (depth > 0):
         raise ValueError(f"solve: depth = {depth}; allowed: > 0 m (inf: deep water)")
     nodes = np.asarray(nodes, dtype=float)
+    draft = float(np.max(nodes[:, 2]))
+    if lid_depth is not None and not (math.isfinite(lid_depth) and 0 < lid_depth < draft):
+        raise ValueError(f"solve: lid_depth = {lid_depth}; allowed: 0 < lid_depth < the draft ({draft:g} m)")
     settings = {"omega": omega.tolist(), "heading": heading.tolist(), "ref_point": ref_point.tolist(), "rho": float(rho), "g": float(g),
                 "depth": "inf" if math.isinf(depth) else float(depth), "lid": bool(lid), "fit": bool(fit),
-                "procedure": _PROCEDURE}
+                "procedure": _PROCEDURE, **({} if lid_depth is None else {"lid_depth": float(lid_depth)})}
     key = cache_key(nodes, faces, settings)
     cache = None if cache_dir is False else Path(cache_dir) if cache_dir is not None else _default_cache()
     C, cinfo = hydrostatic_stiffness(nodes, faces, mass=mass, cog=cog, ref_point=ref_point, rho=rho, g=g, gm_l=gm_l)
 
-    def with_hydrostatics(db):
-        from dataclasses import replace
-        return replace(db, hydrostatic_stiffness=C, attrs={**db.attrs, "mass": float(mass), "cog": cog.tolist(),
-                                                           **cinfo})
+    def hydrostatics(db):
+        return _with_stiffness(db, C, cinfo, mass, cog)
     if cache is not None:
         hit = cache / f"{key}.nc"
         if hit.is_file():
             try:
-                return with_hydrostatics(VesselHydro.from_netcdf(hit))
+                return hydrostatics(VesselHydro.from_netcdf(hit))
             except Exception:          # a file from another osom version: solve again
                 pass
     ds, info = _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, depth, lid, name,
-                              n_threads)
+                              n_threads, lid_depth=lid_depth, stiffness=C)
     db = from_capytaine(ds, attrs={"mesh": name, "panels": len(faces), "cache_key": key, **info})
     if fit:
         db = db.with_radiation_fit()
     if cache is not None:
         cache.mkdir(parents=True, exist_ok=True)
         db.to_netcdf(cache / f"{key}.nc")
-    return with_hydrostatics(db)
+    return hydrostatics(db)
 
 
-def _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, depth, lid, name, n_threads):
+def _with_stiffness(db, C, info, mass, cog):
+    from dataclasses import replace
+    return replace(db, hydrostatic_stiffness=C, attrs={**db.attrs, "mass": float(mass),
+                                                       "cog": [float(c) for c in cog], **info})
+
+
+def with_hydrostatics(db: VesselHydro, nodes, faces, *, mass: float, cog, gm_l: float | None = None) -> VesselHydro:
+    """``db`` with the hydrostatic stiffness of the wetted surface (``nodes``, ``faces``) and
+    ``mass`` kg at ``cog`` (:func:`hydrostatic_stiffness` about ``db.ref_point`` with its rho
+    and g; ``gm_l`` likewise), recorded in ``attrs`` as :func:`solve` records it: A, B, X do
+    not depend on the mass or the CoG (the modes are about the reference point)."""
+    C, info = hydrostatic_stiffness(nodes, faces, mass=mass, cog=cog, ref_point=db.ref_point, rho=db.rho, g=db.g,
+                                    gm_l=gm_l)
+    return _with_stiffness(db, C, info, mass, cog)
+
+
+def _half_faces(nodes, faces):
+    """The faces on the starboard side (centroid y > 0) when the mesh is its own mirror image in
+    the xOz plane (every face's mirror, by its centroid and area to 1e-6 of the mesh's size, is
+    a face, none on y = 0), else None.  Capytaine then solves the symmetric and antisymmetric
+    halves separately (``ReflectionSymmetricMesh``): two systems of half the size, about a
+    quarter of the work, the same solution to the solver's accuracy."""
+    av, cen = _face_vectors(np.asarray(nodes, float), faces)
+    size = float(np.ptp(np.asarray(nodes, float), axis=0).max()) or 1.0
+    key = np.round(np.column_stack([cen, np.linalg.norm(av, axis=1) / size]) / (1e-6 * size)).astype(np.int64)
+    mirror = key * np.array([1, -1, 1, 1])
+    if np.any(key[:, 1] == 0) or set(map(tuple, key)) != set(map(tuple, mirror)):
+        return None
+    return [f for f, c in zip(faces, cen) if c[1] > 0]
+
+
+def _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, depth, lid, name, n_threads,
+                   lid_depth=None, stiffness=None):
+    """Capytaine's dataset and the solve's provenance; ``stiffness``: the hydrostatic stiffness
+    (osom's frame) the dataset carries (solve's, :func:`hydrostatic_stiffness`), else
+    Capytaine's ``compute_hydrostatic_stiffness``."""
+    from .database import _T
     import xarray as xr
     cpt = _capytaine()
-    mesh = cpt.Mesh(nodes * _FLIP, faces, name=name)
+    full = cpt.Mesh(nodes * _FLIP, faces, name=name)
+    half = _half_faces(nodes, faces)
     lid_mesh, z_lid = None, None
     if lid:
         draft = float(np.max(nodes[:, 2]))
         with np.errstate(invalid="ignore"):     # NaN when no panel limits the lid's depth
-            lowest = float(mesh.lowest_lid_position(float(omega[-1]), g=g))
+            lowest = float(full.lowest_lid_position(float(omega[-1]), g=g))
         # Capytaine's lowest lid still valid at the highest frequency, no deeper than half the
         # draft: on a 100 x 20 x 5 m box a lid 0.1 m down left B33 < 0 at 2 rad/s (the
         # irregular frequencies near 1.5-2.2 rad/s), one at -1.0 m (lowest: -1.44 m) did not
         z_lid = -0.5 * draft if not math.isfinite(lowest) else max(-0.5 * draft, min(lowest, -0.02 * draft))
+        if lid_depth is not None:
+            z_lid = -float(lid_depth)
+    mesh = full if half is None else cpt.ReflectionSymmetricMesh(cpt.Mesh(nodes * _FLIP, half, name=name),
+                                                                  plane="xOz", name=name)
+    if lid:
+        # on a symmetric mesh, Capytaine's lid for it: its half's lid, mirrored (the shipped hull's
+        # tables depend on the lid's panels at 3 m: the whole waterplane's lid cut at y = 0
+        # instead left heave's Kramers-Kronig residual 16.5 %, this one 2.0 %; RESULTS.md)
         lid_mesh = mesh.generate_lid(z=z_lid)
+        if half is not None and lid_mesh.nb_faces == 0:       # a half too coarse for a lid of its own
+            mesh, half = full, None
+            lid_mesh = full.generate_lid(z=z_lid)
     body = cpt.FloatingBody(mesh=mesh, lid_mesh=lid_mesh, name=name,
                             dofs=cpt.rigid_body_dofs(rotation_center=ref_point * _FLIP),
                             center_of_mass=cog * _FLIP, mass=float(mass))
-    C = body.compute_hydrostatic_stiffness(rho=rho, g=g)
+    C = body.compute_hydrostatic_stiffness(rho=rho, g=g) if stiffness is None else \
+        xr.DataArray(np.asarray(stiffness, float) * np.outer(_T, _T), dims=("influenced_dof", "radiating_dof"),
+                     coords={"influenced_dof": list(body.dofs), "radiating_dof": list(body.dofs)})
     problems = xr.Dataset(coords={"omega": np.concatenate([omega, [np.inf]]),
                                   "wave_direction": np.sort(-heading),
                                   "radiating_dof": list(body.dofs), "water_depth": [depth],
@@ -458,6 +520,7 @@ def _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, d
     ds["hydrostatic_stiffness"] = C
     info = {"capytaine_version": cpt.__version__, "lid_z": z_lid,
             "lid_panels": 0 if lid_mesh is None else int(lid_mesh.nb_faces),
+            "symmetry": "none" if half is None else "xOz (Capytaine ReflectionSymmetricMesh)",
             "disp_mass_mesh": float(body.disp_mass(rho=rho)),
             "green_function": ds.attrs.get("green_function", "?"), "method": ds.attrs.get("method", "?")}
     return ds, info
