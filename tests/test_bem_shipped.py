@@ -87,8 +87,9 @@ def test_raos_of_the_shipped_hull_against_the_frequency_domain(raos):
 
 @pytest.mark.xfail(strict=True, reason=(
     "the radiation fit's error (test_hydro_shipped's xfail): against the tables' A(w), B(w) "
-    "the heave RAO misses by 2.3-6.9 %, pitch by up to 4.8 %, roll by up to 1.0 % (measured; "
-    "6-9 %, 5.6 %, 1 % with the fit before the power-law tail)"))
+    "pitch misses by up to 2.6 % (at 0.6 rad/s), heave by 0.4-1.8 %, roll by up to 1.2 % "
+    "(measured; with the tables solved with the lid at half the draft heave 2.3-6.9 %, pitch "
+    "4.8 %, roll 1.0 %)"))
 def test_raos_of_the_shipped_hull_against_the_tables(raos):
     """The same against the frequency domain with the database's own A(w), B(w): 2 %."""
     for (w, b), td in raos.items():
@@ -157,8 +158,8 @@ def test_free_decay_of_the_shipped_hull_is_the_linear_models(state, i, x0):
 
 def test_visualisation_case_1_1_beside_the_panel_model():
     """Case 1.1 (Hs 6 m, Tp 8 s, heading 0.2 rad, DP) over 120 s, statistics after 20 s, both
-    models (measured: roll std panels 4.29 deg, bem 1.41 deg; heading swing panels 10.9 deg,
-    bem 2.3 deg; 0.7 and 0.5 s of wall time).  The roll difference is the roll added inertia:
+    models (measured: roll std panels 4.29 deg, bem 1.38 deg; heading swing panels 10.9 deg,
+    bem 2.25 deg; 0.7 and 0.5 s of wall time).  The roll difference is the roll added inertia:
     the BEM's A44 is 2.6-2.8 times the rigid body's roll inertia at 0.4-0.7 rad/s (a wide
     flat hull carries the water beside it; a flat plate's (pi/8) rho (B/2)^4 per metre gives
     the same order), the panel model's a44 = 0.3 of it, so the roll period is 17.0 s on the
@@ -184,7 +185,7 @@ def test_visualisation_case_1_1_beside_the_panel_model():
 
 def test_crane_operation_in_waves_runs_on_the_shipped_hull():
     """The hydraulic crane operation in waves (Hs 2.5 m) for 5 s with hydro="bem" on the
-    shipped database (116 radiation states linked to the crane vessel): finite, moving, the
+    shipped database (112 radiation states linked to the crane vessel): finite, moving, the
     memory active."""
     r = Simulator(cases.crane_operation(hydro="bem", hydro_db=DB, t_end=5.0)).run()
     assert np.all(np.isfinite(r["vessel.D"])) and np.ptp(r["vessel.D"]) > 1e-3

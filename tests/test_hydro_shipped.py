@@ -9,7 +9,7 @@ import pytest
 import osom
 from osom.hydro import VesselHydro
 from osom.hydro import bem
-from osom.hydro.retardation import kernel_frequency, retardation_numerical
+from osom.hydro.retardation import kernel_frequency, kramers_kronig_residual, retardation_numerical
 
 DATA = Path(osom.__file__).parent / "data" / "hydro"
 NAMES = ["supply_vessel", "box_barge"]
@@ -174,6 +174,20 @@ def test_the_shipped_fits_run_in_the_c_model(shipped):
     assert res.t[-1] == pytest.approx(2.0) and np.all(np.isfinite(res["vessel.D"])) and np.all(np.isfinite(res["vessel.phi"]))
 
 
+def test_the_hulls_heave_tables_are_kramers_kronig_consistent():
+    """A33(w) and B33(w) of the shipped hull are one causal kernel's to 2 % of its peak (the
+    residual kramers_kronig_residual measures, with the fit's tail exponent; 1.96 %): the condition
+    for the 2 % radiation fit in heave.  The tables solved with the lid at half the draft (0.7 m
+    above this 1.39 m-draft hull's bottom, on 3 m panels) missed by 35 %, A33 falling towards
+    the table's top; with it 0.3 m below the waterline 1.96 % (the lid's panels matter at 3 m:
+    the whole waterplane's lid cut at y = 0 left 16.5 %; benchmarks/RESULTS.md, issue 17).
+    Surge-heave, heave-pitch, surge and others are not yet (the xfail below)."""
+    db = VesselHydro.from_netcdf(DATA / "supply_vessel.nc")
+    p = db.attrs["radiation_fit"]["pairs"]["33"]["tail_exponent"]
+    r = kramers_kronig_residual(db.omega, db.added_mass[:, 2, 2], db.radiation_damping[:, 2, 2], p)
+    assert r < 0.02, r
+
+
 def _fit_errors(db):
     """(frequency-domain, time-domain) error per fitted pair, recomputed from rad_A/B/C:
     max |K_fit(jw) - K(jw)| / max |K| over the database's frequencies, and max |K_fit(t) -
@@ -208,17 +222,19 @@ def _fit_errors(db):
 @pytest.mark.xfail(strict=True, reason=(
     "not reached (measured; the fit of scripts/make_hydro_db.py: B(w) continued by a power-law "
     "tail in both the fit and the transform, A_inf identified with the memory, orders <= 12 "
-    "diagonal / 8 coupling; 116 and 86 states), frequency / time error of the pair's peak: the "
-    "hull's heave 15.5 / 7.3 %, heave-surge 23 / 30 %, heave-pitch 5.0 / 1.3 %, pitch 4.4 / 1.3 %, "
-    "surge 3.9 / 5.1 %, yaw 3.6 / 2.6 %, sway-yaw 1.1 / 4.1 %, roll-yaw 2.4 / 2.1 % (4 of 12 pairs "
-    "within 2 % in both; before the tail 0 of 12 in time, 9-92 %); the box's sway-roll 2.9 / 9.2 %, "
-    "surge-pitch 3.3 / 1.5 %, sway 2.6 / 1.3 % (5 of 8 within). The heave pairs are limited by the "
-    "table, not the order or the weighting (orders to 24 and tail weights 0.1-10 scanned: heave at "
-    "best 10.9 / 5.1 %): the hull's A33(w) is not the Kramers-Kronig transform of its B33(w) "
-    "continued by a power law (p 1-2), A - KK[B] varying by 35 % of the pair's peak (w |dA|) over "
-    "the table where it should be the constant A_inf (heave-surge 58 %, heave-pitch 15 %, pitch "
-    "7-10 %; roll 2-4 %), so no causal K matches the table's A and B and the tail within 2 %; the "
-    "other pairs trade order (states, under OSOM_RAD_MAX and the speed target) for error"))
+    "diagonal / 8 coupling; 112 and 86 states), frequency / time error of the pair's peak: the "
+    "hull's surge-heave 15.7 / 22.2 %, surge 4.7 / 1.0 %, heave-pitch 4.4 / 2.5 %, yaw 3.6 / 2.5 %, "
+    "pitch 2.7 / 0.6 %, sway 1.6 / 2.5 %, surge-pitch 2.06 / 0.44 % (5 of 12 pairs within 2 % in both, "
+    "heave 1.1 / 0.25 % among them; 4 of 12 with the tables solved with the lid at half the draft, "
+    "heave 15.5 / 7.3 %); the box's sway-roll 2.9 / 9.2 %, surge-pitch 3.3 / 1.5 %, sway 2.6 / "
+    "1.3 % (5 of 8 within). The missing hull pairs are limited by the tables: A - KK[B] "
+    "(kramers_kronig_residual) varies by 67 % of the pair's peak in surge-heave, 12 % in "
+    "heave-pitch, 7 % in surge, 9 % in sway and yaw, 6 % in pitch where it should be the constant "
+    "A_inf (heave 2.0 %), so no causal K matches the table's A and B and the tail within 2 %; "
+    "at 3 m panels the tables move by more than that with the lid's panels (heave's residual "
+    "2.0 % with this lid, 16.5 % with the whole waterplane's lid cut at y = 0; lids 0.2 / 0.3 / "
+    "0.4 m down: 7.6 / 1.9 / 2.4 %; benchmarks/RESULTS.md); orders 16 / 10 bring surge-pitch "
+    "and yaw within (7 of 12) at 126 states, near OSOM_RAD_MAX and against the speed target"))
 @pytest.mark.parametrize("name", NAMES)
 def test_the_radiation_fit_matches_the_database_within_two_percent(name):
     """The issue's first show item: per fitted pair, the fitted K(jw) within 2 % (of its peak)

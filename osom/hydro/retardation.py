@@ -465,3 +465,31 @@ def fit_radiation(omega, added_mass, radiation_damping, added_mass_inf, *, tol: 
     out.passivity = {"min_eig_rel": float(ev.min() / top), "min_re_diag_rel": float((diag / dmax).min()),
                      "grid": [0.0, float(10 * w[-1]), 2000]}
     return out
+
+
+def kramers_kronig_residual(omega, A, B, p) -> float:
+    """max_w w |R(w) - median R| / max_w |K(jw)| for R(w) = A(w) - (2/pi) P int_0^inf B(u) / (u^2 -
+    w^2) du, which a causal K makes the constant A_inf (Ogilvie 1964: A(w) = A_inf - (1/w) int_0^inf
+    K(t) sin(w t) dt with K(t) = (2/pi) int_0^inf B cos(w t) dw); B as retardation_numerical takes
+    it (PCHIP on the table, linear to B(0) = 0, the power-law tail B_N (w_N / u)^p to 20 w_N, then
+    u^-2; the integral cut at 200 w_N), the
+    principal value by subtracting B(w) (P int_0^U du / (u^2 - w^2) = ln|(U - w) / (U + w)| / 2w).
+    w |R - A_inf| is the part of |K| = |B + jw (A - A_inf)| no causal K can match.  ``A``, ``B``:
+    one pair's tables (nw,); ``p``: the tail's exponent (:func:`tail_exponent`)."""
+    from scipy.interpolate import PchipInterpolator
+    omega, A, B = (np.asarray(x, float) for x in (omega, A, B))
+    wN = omega[-1]
+    u = np.concatenate([np.linspace(0, omega[0], 50, endpoint=False), np.linspace(omega[0], wN, 20000, endpoint=False),
+                        wN * np.geomspace(1, 200, 20000)])
+    Bu = B[0] * u / omega[0]
+    mid = (u >= omega[0]) & (u <= wN)
+    Bu[mid] = PchipInterpolator(omega, B)(u[mid])
+    Bu[u > wN] = tail_damping(wN, B[-1], p, u[u > wN])
+    R = []
+    for x in omega:
+        Bx = np.interp(x, u, Bu)
+        f = np.divide(Bu - Bx, u**2 - x**2, out=np.zeros_like(u), where=~np.isclose(u, x))
+        R.append(np.trapezoid(f, u) + Bx * math.log(abs((u[-1] - x) / (u[-1] + x))) / (2 * x))
+    R = A - (2 / math.pi) * np.array(R)
+    peak = np.abs(B + 1j * omega * (A - np.median(R))).max()
+    return float(np.max(omega * np.abs(R - np.median(R))) / peak)
