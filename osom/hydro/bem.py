@@ -372,7 +372,8 @@ def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0
     draft on 3 m panels, the half-draft lid left A33(w) and B33(w) 35 % of the peak away from
     causal, 0.3 m down 1.9 %: benchmarks/RESULTS.md); A_inf is solved without it (no irregular
     frequency at omega = inf).  A mesh that is its own mirror image in the xOz plane is solved
-    as one (Capytaine's ``ReflectionSymmetricMesh``: about a quarter of the work).  ``depth`` m (inf: deep water).
+    as one (Capytaine's ``ReflectionSymmetricMesh``: 0.35-0.45 of the CPU time on the shipped
+    hull).  ``depth`` m (inf: deep water).
     ``fit``: also fit the radiation memory (:meth:`VesselHydro.with_radiation_fit`).
     ``cache_dir`` (default ``$XDG_CACHE_HOME/osom/hydro``; False: no cache): the result is
     stored there as ``<cache_key>.nc`` (written atomically) and read back on the next call
@@ -446,8 +447,9 @@ def _half_faces(nodes, faces):
     """The faces on the starboard side (centroid y > 0) when the mesh is its own mirror image in
     the xOz plane (every face's mirror, by its centroid and area to 1e-6 of the mesh's size, is
     a face, none on y = 0), else None.  Capytaine then solves the symmetric and antisymmetric
-    halves separately (``ReflectionSymmetricMesh``): two systems of half the size, about a
-    quarter of the work, the same solution to the solver's accuracy."""
+    halves separately (``ReflectionSymmetricMesh``): two systems of half the size, the same
+    solution to the solver's accuracy (0.35-0.45 of the CPU time per frequency on the shipped
+    hull, 3 m panels: benchmarks/RESULTS.md 4d)."""
     av, cen = _face_vectors(np.asarray(nodes, float), faces)
     size = float(np.ptp(np.asarray(nodes, float), axis=0).max()) or 1.0
     key = np.round(np.column_stack([cen, np.linalg.norm(av, axis=1) / size]) / (1e-6 * size)).astype(np.int64)
