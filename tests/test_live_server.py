@@ -479,3 +479,24 @@ def test_leaving_the_server_on_an_exception_keeps_that_exception():
     with pytest.raises(RuntimeError, match="the run failed too"):
         with LiveServer(Failing(sim, scene.signals), scene, port=0):
             pass
+
+
+def test_a_published_frame_is_sent_at_once_not_at_the_next_poll():
+    """The server's pump waits on the run's frames and is woken by each one published, so a
+    frame goes to the browsers when it is published, not at the pump's next poll (issue 20's
+    latency).  ``poll`` 60 s: a pump that polled (as before) would hold a frame of a paused
+    run's single step for up to a minute; here each of three steps reaches the client well
+    within the 10 s allowed for a loaded machine."""
+    sim = osom.Simulator(osom.cases.crane_operation(hs=2.5))
+    scene = Scene(sim)
+    live = sim.live(speed=1.0, fps=25, signals=scene.signals, paused=True)
+    with LiveServer(live, scene, port=0, poll=60.0) as srv:
+        srv.start()
+        with ws_client.connect(_ws_url(srv)) as ws:
+            _until(ws, lambda m: m["type"] == "hello")
+            for k in range(1, 4):
+                t0 = time.monotonic()
+                live.step()
+                f = _until(ws, lambda m: m["type"] == "frame", timeout=10.0)
+                assert f["seq"] == k and f["t"] == pytest.approx(k / 25, abs=1e-9)
+                assert time.monotonic() - t0 < 10.0

@@ -7,8 +7,10 @@
 The server binds to 127.0.0.1 unless told another ``host``: anyone who can reach the
 host and port can watch the simulation and move its levers (there is no login).
 
-One pump task takes the Live run's frames (``Live.frames(timeout=0)``, every ``poll``
-seconds: 10 ms by default), encodes each once (:meth:`Scene.frame`) and hands it to every connected browser.
+One pump thread waits on the Live run's frames (``Live.frames``, which wakes at each frame
+published), encodes each once (:meth:`Scene.frame`) and hands it to the event loop, which
+passes it to every connected browser at once (no polling interval between a frame and its
+sending).
 Each browser has its own small queue (``client_queue`` frames): a slow browser drops its
 oldest frames and never holds up the others or the solver, which runs in its own thread.
 A browser that connects (or reconnects) gets the scene, then the latest frame at once.
@@ -135,13 +137,19 @@ class LiveServer:
 
         @contextlib.asynccontextmanager
         async def lifespan(app):
-            task = asyncio.get_running_loop().create_task(self._pump())
+            loop = asyncio.get_running_loop()
+            halt = threading.Event()
+            feeder = threading.Thread(target=self._feed, args=(loop, halt), name="osom-live-pump", daemon=True)
+            feeder.start()
+            task = loop.create_task(self._watch_end())
             try:
                 yield
             finally:
                 task.cancel()
                 with contextlib.suppress(asyncio.CancelledError):
                     await task
+                halt.set()
+                feeder.join(5.0)
 
         from starlette.middleware import Middleware
         from starlette.middleware.trustedhost import TrustedHostMiddleware
@@ -155,21 +163,41 @@ class LiveServer:
                                  Mount("/static", StaticFiles(directory=STATIC), name="static")],
                          middleware=middleware, lifespan=lifespan)
 
-    async def _pump(self):
-        ended = None
-        while True:
+    #: how long the pump thread waits in one ``frames`` call before it looks at ``halt``
+    _FEED_WAIT = 0.25
+
+    def _feed(self, loop, halt: threading.Event) -> None:
+        """The pump (a thread of its own): waits in ``live.frames`` (woken by each frame the
+        run publishes), encodes each frame once and hands it to the event loop
+        (:meth:`_publish`).  A ``frames`` that returns without waiting (a run that has ended,
+        or a stand-in that does not wait) is called again ``poll`` s later."""
+        while not halt.is_set():
+            t_call = time.monotonic()
             try:
-                for f in self.live.frames(timeout=0.0):
+                for f in self.live.frames(timeout=self._FEED_WAIT):
                     self.seq += 1
-                    self.last = dumps(self.scene.frame(f, self.seq, self.live))
-                    for c in tuple(self.clients):
-                        c.push(self.last)
+                    msg = dumps(self.scene.frame(f, self.seq, self.live))
+                    loop.call_soon_threadsafe(self._publish, msg)
+                    if halt.is_set():
+                        return
             except Exception as e:      # the run was stopped under the server: serve what there is
                 self.pump_error = f"{type(e).__name__}: {e}"
                 return
+            if time.monotonic() - t_call < 0.5 * self._FEED_WAIT:
+                halt.wait(self.poll)
+
+    def _publish(self, msg: str) -> None:
+        """In the event loop: the latest frame, to every connected browser."""
+        self.last = msg
+        for c in tuple(self.clients):
+            c.push(msg)
+
+    async def _watch_end(self):
+        """With ``exit_at_end``: once the run has ended (t_end, a failure, a replay's end),
+        stop serving when the browsers have their last frames (at most a second later)."""
+        ended = None
+        while True:
             if self.exit_at_end and self._server is not None and not getattr(self.live, "running", True):
-                # the run ended (t_end, a failure, a replay's end): stop serving once the
-                # browsers have their last frames (at most a second later)
                 ended = ended or time.monotonic()
                 if all(not c.frames for c in self.clients) or time.monotonic() - ended > 1.0:
                     self._server.should_exit = True
