@@ -271,3 +271,65 @@ def test_a_key_press_slews_the_crane(browser):
     dp, dx = np.subtract(p1, p0), np.array([x1 - x0, y1 - y0])
     assert n1 > 100 and np.hypot(*dp) > 8, dp
     assert np.hypot(*(dx - dp)) < 0.5 * np.hypot(*dp) + 3, (dx, dp)
+
+
+# counts, in the page, its WebGL draws and the frames it applies to the scene (wrapping the
+# page's own renderer.render and applyFrame, so the counting is the same on any version)
+_COUNT = """
+if (!window.drawn) {
+  window.drawn = {renders: 0, applied: 0, seq: null};
+  const r0 = renderer.render.bind(renderer), a0 = window.applyFrame;
+  renderer.render = (s, c) => { window.drawn.renders++; r0(s, c); };
+  window.applyFrame = f => { window.drawn.applied++; window.drawn.seq = f.seq; a0(f); };
+}
+return [drawn.renders, drawn.applied];
+"""
+# resolves after n animation frames with the page's state then
+_AFTER_FRAMES = """
+const n = arguments[0], done = arguments[arguments.length - 1];
+let k = 0;
+(function f() { if (++k > n) done([drawn.renders, drawn.applied, drawn.seq, osom.frames, osom.last.seq]); else requestAnimationFrame(f); })();
+"""
+
+
+def test_the_page_draws_the_latest_frame_only_and_nothing_while_nothing_changes(browser, srv):
+    """The page draws in its animation frames: each draws the latest frame received since the
+    one before, if any, and nothing when nothing changed (issue 20's latency: software WebGL
+    holds the page up while it draws, the frames' delivery with it).  Run paused: over 10
+    animation frames, no draw.  Then the page, held busy (it sends 3 single steps, then
+    makes synchronous requests to /state until the server has sent their frames), receives
+    the 3 frames at once and applies only the last (the page before drew at every animation frame and applied every
+    frame it received)."""
+    _open(browser, srv)
+    srv.live.pause()
+    try:
+        browser.set_script_timeout(60)
+        browser.execute_script(_COUNT)
+        # the page has the server's last frame, drawn
+        deadline = time.monotonic() + 30.0
+        while browser.execute_script("return osom.last.seq") != srv.seq and time.monotonic() < deadline:
+            time.sleep(0.05)
+        r0, a0, *_ = browser.execute_async_script(_AFTER_FRAMES, 3)
+        r1, a1, *_ = browser.execute_async_script(_AFTER_FRAMES, 10)
+        assert (r1 - r0, a1 - a0) == (0, 0), "drawn while nothing changed"
+        target = srv.seq + 3
+        browser.execute_script("""
+            window.held = false;
+            setTimeout(() => {          // busy until the server has sent frame arguments[0]
+              for (let k = 0; k < 3; k++) send({cmd: "step"});
+              for (let i = 0, extra = 0; i < 100000 && extra < 2; i++) {
+                const x = new XMLHttpRequest(); x.open("GET", "/state", false); x.send();
+                if (JSON.parse(x.responseText).seq >= arguments[0]) extra++;
+              }
+              window.held = true;
+            }, 0);""", target)
+        deadline = time.monotonic() + 30.0
+        while not browser.execute_script("return held && osom.frames > 0 && osom.last.seq === %d" % target):
+            assert time.monotonic() < deadline, "the page did not get the 3 frames"
+            time.sleep(0.05)
+        r2, a2, seq, *_ = browser.execute_async_script(_AFTER_FRAMES, 3)
+        assert seq == target, "the latest frame is drawn"
+        assert a2 - a1 == 1, f"applied {a2 - a1} of the 3 frames received at once"
+        assert r2 - r1 == 1, f"{r2 - r1} draws for the one new frame"
+    finally:
+        srv.live.resume()

@@ -3,8 +3,10 @@
 // Frames: NED (x north, y east, z down); the scene's root turns it to three.js's z-up view.
 "use strict";
 
+// frames: received; applied: drawn (only the latest of those received since the last
+// animation frame); renders: WebGL draws (one per animation frame with something new)
 const osom = window.osom = {connected: false, hello: null, hellos: 0, frames: 0, firstAt: null, lastAt: null,
-                            last: null, errors: [], acks: [], estop: false, sent: 0};
+                            last: null, applied: 0, renders: 0, errors: [], acks: [], estop: false, sent: 0};
 
 // -- the lever mapping (shown on the page) ------------------------------------------------
 // value: +1 or -1 of the lever's full scale while the key is held; 0 when released
@@ -26,6 +28,11 @@ const PAD_BUTTONS = {0: ["estop", "button 0 (A / cross): e-stop on / off"], 9: [
 const DEADZONE = 0.12;
 
 let ws = null, scene, camera, renderer, controls, root, bodies = {}, wire = null, carpet = null;
+// the drawing: a frame that arrives is only kept (pending); the next animation frame applies
+// the latest one and renders, so a page that draws slower than frames arrive skips to the
+// newest pose instead of working through a backlog, and nothing is drawn when nothing changed
+// (software WebGL on a busy machine holds the page up while it draws, frames' delivery too)
+let pending = null, redraw = true;
 let levers = {}, leverValue = {}, keyHeld = {}, padValue = {}, paused = false;
 
 function send(obj) {
@@ -51,12 +58,19 @@ function initView() {
   root.rotation.x = Math.PI;
   scene.add(root);
   controls = new THREE.OrbitControls(camera, renderer.domElement);
+  controls.addEventListener("change", () => { redraw = true; });
   window.addEventListener("resize", () => {
     camera.aspect = view.clientWidth / view.clientHeight;
     camera.updateProjectionMatrix();
     renderer.setSize(view.clientWidth, view.clientHeight);
+    redraw = true;
   });
-  (function loop() { requestAnimationFrame(loop); pollGamepad(); renderer.render(scene, camera); })();
+  (function loop() {
+    requestAnimationFrame(loop);
+    pollGamepad();
+    if (pending !== null && bodies.order) { applyFrame(pending); pending = null; osom.applied++; redraw = true; }
+    if (redraw) { redraw = false; renderer.render(scene, camera); osom.renders++; }
+  })();
 }
 
 function meshOf(nodes, faces, colour, opts) {
@@ -91,6 +105,8 @@ function buildScene(h) {
     root.add(wire);
   }
   osom.view = null;                  // the camera is placed at the first frame
+  pending = null;
+  redraw = true;
 }
 
 function placeCamera(f) {
@@ -263,7 +279,7 @@ function connect() {
       osom.lastAt = now;
       osom.frames++;
       osom.last = m;
-      applyFrame(m);
+      pending = m;                   // drawn at the next animation frame (the latest only)
     } else if (m.type === "error") {
       osom.errors.push(m.error);
       document.getElementById("errors").textContent = m.error;
