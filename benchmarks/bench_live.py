@@ -2,7 +2,7 @@
 """Benchmark of the paced run (issue 20): the crane operation in waves, live at 1x.
 
     python3 -P benchmarks/bench_live.py [--t-end T] [--fps F] [--quick] [--record PREFIX]
-    python3 -P benchmarks/bench_live.py --browser [--n N] [--fps F]
+    python3 -P benchmarks/bench_live.py --browser [--n N] [--fps F] [--gpu-compositing]
 
 ``Simulator(crane_operation(hs=2.5)).live(speed=1, fps=25)`` for T = 60 s of wall time,
 consumed by this (main) thread through ``frames()``.  Every 2 s the consumer steps the slew
@@ -24,24 +24,35 @@ Nothing here is a timed assertion.
 (``LiveServer``, the same page) serves the same paced session to headless Chromium (Debian's
 ``chromium`` and ``chromedriver``, driven by Selenium; software WebGL).  N times (default 30)
 the page itself sends the slew lever (``{"cmd": "lever", "name": "slew", "value": +-v}``, v
-0.8 of its full scale, 0.08 rad/s, by the page's own ``send``) and notes
-``performance.now()``; a listener on the page's WebSocket, after the page's own handler has
-drawn the frame, notes the arrival of the first frame whose ``slew_ctrl.ref`` shows the
-lever: its change from the frame before departs from the change before the command by more
-than half of v/fps (the lever adds v/fps, 3.2 mrad, a frame to the case's own schedule, which
-changes its slope only at its few breakpoints).  Then the lever is let go, the page waits
-until three frames in a row show the schedule's own slope again, and the next command goes at a random phase of the frame interval.
-The latency is page to simulator to page: the WebSocket both ways, the server's pump
-(``poll``, 10 ms), the wait for the next frame's start and its computation, the JSON, and the
-page's drawing of the frame.  Beside it, as the baseline of the same run at the same load,
-the in-process latency (the main mode's, over 15 s: one command every 0.5 s) measured just
-before.  Also the frames a second the page drew and the frames the server dropped for it (a
-page that cannot keep up).  Writes benchmarks/results_live_browser.json.
+0.8 of its full scale, 0.08 rad/s, by the page's own ``send``) and notes the time; a listener
+on the page's WebSocket finds the first frame whose ``slew_ctrl.ref`` shows the lever: its
+change from the frame before departs from the change before the command by more than half
+of v/fps (the lever adds v/fps, 3.2 mrad, a frame to the case's own schedule from the first
+frame computed after it: ``slew_ctrl.ref`` is the controller's unfiltered reference, the
+schedule plus the offset, so no ramp delays it; the detected frame's step is reported, 1.0
+of v/fps when nothing else changed its slope), and the latency ends at the next animation
+frame, in which the page has drawn that frame.  Then the lever is let go, the page waits
+until three frames in a row show the schedule's own slope again, and the next command goes
+at a random phase of the frame interval.  The waits are in the page (at its animation
+frames), not polls through the driver.  The latency is page to simulator to page: the
+WebSocket both ways, the server's pump, the wait for the frame's computation, the JSON, and
+the page's drawing.  Beside it, as the baseline of the same run at the same load, the
+in-process latency (the main mode's, over 15 s: one command every 0.5 s) measured just
+before.  The stages of each command (ms from the page's send, epoch clocks of the same
+machine: the page's ``performance.timeOrigin + now()``, the server's ``time.time()``, a few
+ms apart): the lever received by the server, ``Live.set_lever`` done, the frame taken by the
+server's pump (right after the run publishes it), its WebSocket send done, its message
+event in the page, the page's handler done, drawn.  Also the frames a second the page
+received, those it drew and the frames the server dropped for it (a page that cannot keep
+up).  ``--gpu-compositing``: Chromium composites on the GPU with SwiftShader standing in
+for it (no ``--disable-gpu``), as a browser with a GPU does; by default, as the tests, in
+software.  Writes benchmarks/results_live_browser.json.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 import time
@@ -90,9 +101,11 @@ def main(argv=None) -> int:
     ap.add_argument("--record", default=None, help="stream the recording to PREFIX.csv, .vtf, .frames (removed after)")
     ap.add_argument("--browser", action="store_true", help="the latency through headless Chromium (see above)")
     ap.add_argument("--n", type=int, default=30, help="--browser: commands sent from the page (default 30)")
+    ap.add_argument("--gpu-compositing", action="store_true",
+                    help="--browser: Chromium compositing on the GPU (SwiftShader), not in software")
     a = ap.parse_args(argv)
     if a.browser:
-        return _browser(a.n, a.fps)
+        return _browser(a.n, a.fps, a.gpu_compositing)
     if a.quick:
         a.t_end = 10.0
     load0 = os.getloadavg()
@@ -126,10 +139,14 @@ def main(argv=None) -> int:
     return 0
 
 
-# the page's side of --browser: a listener on its WebSocket (after the page's own handler,
-# which draws the frame) that times the first frame showing the lever
+# the page's side of --browser: a listener on its WebSocket (after the page's own handler)
+# that finds the first frame showing the lever and times the animation frame after it, in
+# which the page has drawn it (the page's own animation-frame callback was asked for first,
+# so it runs first: it applies the latest frame and renders); all times are epoch ms
+# (performance.timeOrigin + now(): the server's time.time() on the same machine)
 _PAGE_HOOK = """
-window.bench = {lat: [], pending: null, base: 0, still: 0, prev: null, d: null, step: 0};
+const T = () => performance.timeOrigin + performance.now();
+window.bench = {lat: [], cmds: [], pending: null, base: 0, still: 0, prev: null, d: null, step: 0};
 ws.addEventListener("message", ev => {
   const m = JSON.parse(ev.data);
   if (m.type !== "frame") return;
@@ -138,29 +155,109 @@ ws.addEventListener("message", ev => {
   // still: the reference's change from frame to frame is the schedule's own (no lever)
   b.still = (d !== null && b.d !== null && Math.abs(d - b.d) < 1e-5) ? b.still + 1 : 0;
   if (b.pending !== null && d !== null && Math.abs(d - b.base) > 0.5 * b.step) {
-    b.lat.push(performance.now() - b.pending); b.pending = null;
+    const c = b.pending, got = T();
+    b.pending = null;
+    Object.assign(c, {seq: m.seq, event: performance.timeOrigin + ev.timeStamp, handled: got, d: d, base: b.base});
+    requestAnimationFrame(() => { c.drawn = T(); b.lat.push(c.drawn - c.sent); b.cmds.push(c); });
   }
   b.prev = v; b.d = d;
 });
 """
 _PAGE_SEND = """
 const b = window.bench;
-b.base = b.d; b.step = Math.abs(arguments[0]) / osom.hello.fps; b.pending = performance.now();
+b.base = b.d; b.step = Math.abs(arguments[0]) / osom.hello.fps;
+b.pending = {sent: performance.timeOrigin + performance.now(), value: arguments[0]};
 send({cmd: "lever", name: "slew", value: arguments[0]});
+"""
+# waits in the page (checked at each animation frame: no polling through the driver, which
+# would run scripts on the page's main thread every few ms)
+_PAGE_WAIT = """
+const js = arguments[0], done = arguments[arguments.length - 1];
+(function f() { if (eval(js)) done(true); else requestAnimationFrame(f); })();
 """
 
 
 def _until(browser, js: str, timeout: float = 30.0):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if browser.execute_script("return " + js):
-            return
-        time.sleep(0.005)
-    raise TimeoutError(f"not in {timeout:g} s in the page: {js}")
+    browser.set_script_timeout(timeout)
+    browser.execute_async_script(_PAGE_WAIT, js)
 
 
-def _browser(n: int, fps: float) -> int:
-    import math
+class _Stages:
+    """Server-side time stamps (time.time(), s) of the lever commands and the frames, for the
+    breakdown of --browser's latency: a lever message received, ``Live.set_lever`` done, a
+    frame taken by the server's pump (``Scene.frame``, right after the run publishes it), and
+    its WebSocket send done.  Bench-only wrappers; nothing in the product changes."""
+
+    def __init__(self):
+        self.recv, self.set, self.taken, self.sent = [], [], {}, {}
+
+    def install(self, srv, live, scene):
+        import starlette.websockets as sw
+        st = self
+        msg0, lever0, frame0, send0 = srv._message, live.set_lever, scene.frame, sw.WebSocket.send_text
+
+        def message(client, data):
+            if '"lever"' in str(data):
+                st.recv.append(time.time())
+            return msg0(client, data)
+
+        def set_lever(name, value):
+            r = lever0(name, value)
+            st.set.append((time.time(), value))
+            return r
+
+        def frame(f, seq, lv=None):
+            st.taken[seq] = (time.time(), f.t)
+            return frame0(f, seq, lv)
+
+        async def send_text(ws, data):
+            await send0(ws, data)
+            if data.startswith('{"type":"frame"'):
+                k = data.index('"seq":') + 6
+                st.sent[int(data[k:data.index(",", k)])] = time.time()
+
+        srv._message, live.set_lever, scene.frame = message, set_lever, frame
+        sw.WebSocket.send_text = send_text
+        self._undo = lambda: setattr(sw.WebSocket, "send_text", send0)
+
+    def breakdown(self, cmds) -> dict:
+        """ms from the page's send, per stage: min / median / max over the commands."""
+        rows = {k: [] for k in ("received", "set_lever", "frame_taken", "sent", "page_event", "page_handled", "drawn")}
+        levers = [w for w, v in self.set if v != 0.0]
+        recvs = iter(self.recv)
+        for c in cmds:
+            t0 = c["sent"] / 1000.0
+            rec = next((r for r in recvs if r >= t0 - 0.002), None)
+            lev = next((w for w in levers if w >= t0 - 0.002), None)
+            if c.get("seq") not in self.taken or rec is None or lev is None:
+                continue
+            for k, v in (("received", rec), ("set_lever", lev), ("frame_taken", self.taken[c["seq"]][0]),
+                         ("sent", self.sent.get(c["seq"], math.nan)), ("page_event", c["event"] / 1000.0),
+                         ("page_handled", c["handled"] / 1000.0), ("drawn", c["drawn"] / 1000.0)):
+                rows[k].append(1000.0 * (v - t0))
+        return {k: [float(np.nanmin(v)), float(np.nanmedian(v)), float(np.nanmax(v))] if v else None
+                for k, v in rows.items()}
+
+
+def _gpu_chromium():
+    """Headless Chromium compositing on the GPU, SwiftShader standing in for it (no
+    --disable-gpu): the page's WebGL frames are handed to the compositor as textures, as in
+    an operator's browser with a GPU, rather than read back for a software compositor."""
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    from osom.live_server.chromium import paths
+    chromium, driver = paths()
+    o = webdriver.ChromeOptions()
+    for a in ("--headless=new", "--no-sandbox", "--use-gl=angle", "--use-angle=swiftshader", "--ignore-gpu-blocklist",
+              "--enable-unsafe-swiftshader", "--window-size=1000,560", "--disable-dev-shm-usage",
+              "--disable-background-timer-throttling", "--disable-renderer-backgrounding"):
+        o.add_argument(a)
+    o.binary_location = chromium
+    return webdriver.Chrome(service=Service(driver), options=o)
+
+
+def _browser(n: int, fps: float, gpu: bool = False) -> int:
     import random
 
     from osom.live_server import LiveServer, Scene, lever_scales
@@ -179,10 +276,11 @@ def _browser(n: int, fps: float) -> int:
     sim = osom.Simulator(case)
     scene = Scene(sim)
     live = sim.live(speed=1.0, fps=fps, signals=scene.signals + ("slew_ctrl.ref",), t_end=math.inf)
-    lat, rng = [], random.Random(1)
+    lat, rng, stages = [], random.Random(1), _Stages()
     with LiveServer(live, scene, port=0, fps=fps, levers=lever_scales(case)) as srv:
+        stages.install(srv, live, scene)
         srv.start()
-        b = open_chromium()
+        b = _gpu_chromium() if gpu else open_chromium()
         try:
             b.get(srv.url)
             _until(b, "window.osom && osom.frames > 10", 60.0)
@@ -192,22 +290,32 @@ def _browser(n: int, fps: float) -> int:
             for k in range(n):
                 time.sleep(rng.uniform(0.0, 1.0 / fps))       # a random phase of the frame interval
                 b.execute_script(_PAGE_SEND, lever if k % 2 == 0 else -lever)
-                _until(b, "bench.pending === null")
+                _until(b, "bench.pending === null && bench.cmds.length === %d" % (k + 1))
                 b.execute_script("send({cmd: 'lever', name: 'slew', value: 0})")
                 _until(b, "bench.still >= 3")
             lat = [x / 1000.0 for x in b.execute_script("return bench.lat")]
+            cmds = b.execute_script("return bench.cmds")
             page_fps = b.execute_script("return (osom.frames - 1) / ((osom.lastAt - osom.firstAt) / 1000)")
+            drawn = b.execute_script("return osom.applied === undefined ? null : [osom.applied, osom.renders, osom.frames]")
             client_dropped = sum(c.dropped for c in srv.clients)
             errors = b.execute_script("return osom.errors")
         finally:
             b.quit()
+            stages._undo()
         st = srv.live.stats()
     load1 = os.getloadavg()
+    # the detector: the first frame whose change departs from the one before by more than
+    # half of v/fps; the lever adds v/fps at every frame from the first computed after it
+    first = [abs(c["d"] - c["base"]) / (abs(c["value"]) / fps) for c in cmds]
     out = {"case": "crane_operation(hs=2.5)", "speed": 1.0, "fps": fps,
-           "browser_latency_s": _figures(lat), "in_process_latency_s": _figures(base),
+           "compositing": "gpu (SwiftShader)" if gpu else "software (--disable-gpu)",
+           "browser_latency_s": _figures(lat), "browser_latency_p90_s": float(np.percentile(lat, 90)) if lat else None,
+           "in_process_latency_s": _figures(base),
            "ratio_median": float(np.median(lat) / np.median(base)) if lat and base else None,
+           "stages_ms_from_page_send_min_median_max": stages.breakdown(cmds),
+           "detected_frame_step_over_v_per_fps_min_max": [float(min(first)), float(max(first))] if first else None,
            "frames": st["frames"], "late": st["late"], "dropped": st["dropped"], "page_errors": errors,
-           "page_frames_per_s": page_fps, "dropped_for_the_page": client_dropped,
+           "page_frames_per_s": page_fps, "page_applied_renders_received": drawn, "dropped_for_the_page": client_dropped,
            "loadavg_before": load0, "loadavg_between": load_mid, "loadavg_after": load1, "cpus": os.cpu_count()}
     print(json.dumps(out, indent=1))
     with open(os.path.join(HERE, "results_live_browser.json"), "w") as fh:
