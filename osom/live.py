@@ -339,7 +339,8 @@ class Live:
         signal, about 2.7 kB a frame for the crane operation: 240 MB an hour at 25 fps), the
         lag of each frame in ``results.stats["live_lags"]`` (NaN for a single-stepped
         frame), the paced run's ``stats()`` in ``results.stats["live"]``.  The Simulator is
-        left at the last completed solver step, as after a Ctrl-C of ``run``.  Again: the
+        left where the Results end: the last frame's time, states and inputs (a frame under
+        way at the stop is dropped).  Again: the
         same Results.  A solver failure during the run raises :class:`osom.SolverError`
         with them.  A run that ended by itself (at ``t_end``, or a failure) keeps the
         Simulator claimed until this is called (or the handle is dropped)."""

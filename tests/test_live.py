@@ -227,3 +227,22 @@ def test_an_input_shows_in_the_next_frame_computed_at_once(case):
     assert abs(first - (nxt.signals["slew_ctrl.ref"] - after.signals["slew_ctrl.ref"])) > 0.04
     assert after.lag <= dt + 1e-9 and last.lag <= dt + 1e-9
     assert np.all(np.asarray(res.stats["live_lags"]) <= dt + 1e-9)
+
+
+def test_a_stop_within_a_frame_leaves_the_simulator_at_the_last_frame(case):
+    """Live.stop during a frame's computation (a single step of a paused run, a frame of
+    1000 s of simulated time: seconds of solver work) leaves the Simulator where the
+    Results end, the last frame's time, states and inputs (the frame under way is dropped),
+    not at the solver step the stop halted (before: sim.t several seconds past the Results'
+    last row).  The 0.3 s wait only puts the stop inside the frame; a machine too loaded to
+    have started the frame by then sees no frame under way, and the same equalities hold."""
+    sim = osom.Simulator(case)
+    live = sim.live(speed=1.0, fps=0.001, paused=True)
+    live.set_rate("slew_ctrl.ref_offset", 0.001)      # moves an input at the frame's start
+    live.step()
+    time.sleep(0.3)
+    res = live.stop()
+    assert res.data.shape[0] == 1 and live.stats()["frames"] == 0     # stopped within the first frame
+    assert sim.t == res.t[-1] == 0.0
+    np.testing.assert_array_equal(sim.state, res.data[-1, 1:1 + len(sim.state_names)])
+    assert sim.get_input("slew_ctrl.ref_offset") == 0.0

@@ -29,6 +29,7 @@ struct osom_live {
     int stop, paused, steps, done, failed, rebase;
     int poke;                     /* an input arrived: compute the next frame now */
     double *u_new; unsigned char *u_set; double *rate;
+    double *u_prev;               /* the thread's own: the inputs before the frame under way */
     double *ring; int head, count; /* queue: oldest at head                      */
     double *latest;
     /* the emergency stop: inputs held at 1 (valves centred) and at 0 (the
@@ -238,6 +239,7 @@ static void *live_thread(void *arg)
             L->failed = 1;
             break;
         }
+        memcpy(L->u_prev, d->u, (size_t)m->ninput * sizeof(double));
         for (int i = 0; i < m->ninput; i++) {
             double v = L->u_set[i] ? L->u_new[i] : d->u[i];
             if (L->rate[i] != 0.0) v += L->rate[i] * (t1 - d->t);
@@ -265,6 +267,13 @@ static void *live_thread(void *arg)
             if (!L->halt || rec) {
                 L->failed = 1;
                 snprintf(L->err, sizeof L->err, "%s", grew ? "out of memory for the live run's records" : err);
+            } else if (rc) {
+                /* stopped within the frame: the Simulator back to the last frame (the
+                 * records' last row) and its inputs, so that the two agree; the frame under
+                 * way is dropped, as a frame never published                             */
+                const double *last = L->rows + (size_t)(L->nrows - 1) * w;
+                osom_data_set_state(d, last[0], last + 1);
+                for (int i = 0; i < m->ninput; i++) osom_data_set_input(d, i, L->u_prev[i]);
             }
             break;
         }
@@ -333,12 +342,13 @@ osom_live *osom_live_start(osom_data *d, const osom_live_opts *o, char *err)
     L->u_new = calloc((size_t)m->ninput + 1, sizeof(double));
     L->u_set = calloc((size_t)m->ninput + 1, 1);
     L->rate = calloc((size_t)m->ninput + 1, sizeof(double));
+    L->u_prev = calloc((size_t)m->ninput + 1, sizeof(double));
     L->ring = calloc((size_t)o->queue * L->fsize, sizeof(double));
     L->latest = calloc((size_t)L->fsize, sizeof(double));
     int nsea = d->m->sea ? d->m->sea->n : 0;
     double *sb = calloc(6 * (size_t)nsea + 1, sizeof(double));
     if (sb) { L->a0 = sb; L->d0 = sb + nsea; L->a1 = sb + 2 * nsea; L->d1 = sb + 3 * nsea; L->ab = sb + 4 * nsea; L->db = sb + 5 * nsea; }
-    if (!L->sig || !L->u_new || !L->u_set || !L->rate || !L->ring || !L->latest || !sb || grow_rows(L)) goto oom;
+    if (!L->sig || !L->u_new || !L->u_set || !L->rate || !L->u_prev || !L->ring || !L->latest || !sb || grow_rows(L)) goto oom;
     memcpy(L->sig, o->sig, (size_t)o->nsig * sizeof(int));
     L->o.sig = L->sig;
     /* the first row: where the run starts */
@@ -573,7 +583,7 @@ void osom_live_free(osom_live *L)
         pthread_cond_destroy(&L->cv);
         pthread_cond_destroy(&L->fcv);
     }
-    free(L->sig); free(L->u_new); free(L->u_set); free(L->rate); free(L->ring); free(L->latest);
+    free(L->sig); free(L->u_new); free(L->u_set); free(L->rate); free(L->u_prev); free(L->ring); free(L->latest);
     free(L->rows); free(L->lags);
     record_close(L, NULL);
     free(L->hold); free(L->zero); free(L->fol); free(L->a0); free(L->line);
