@@ -296,7 +296,8 @@ def test_the_page_draws_the_latest_frame_only_and_nothing_while_nothing_changes(
     """The page draws in its animation frames: each draws the latest frame received since the
     one before, if any, and nothing when nothing changed (issue 20's latency: software WebGL
     holds the page up while it draws, the frames' delivery with it).  Run paused: over 10
-    animation frames, no draw.  Then the page, held busy (it sends 3 single steps, then
+    animation frames, no draw but for a frame applied (at most the one under way at the
+    pause).  Then the page, held busy (it sends 3 single steps, then
     makes synchronous requests to /state until the server has sent their frames), receives
     the 3 frames at once and applies only the last (the page before drew at every animation frame and applied every
     frame it received)."""
@@ -309,9 +310,11 @@ def test_the_page_draws_the_latest_frame_only_and_nothing_while_nothing_changes(
         deadline = time.monotonic() + 30.0
         while browser.execute_script("return osom.last.seq") != srv.seq and time.monotonic() < deadline:
             time.sleep(0.05)
-        r0, a0, *_ = browser.execute_async_script(_AFTER_FRAMES, 3)
-        r1, a1, *_ = browser.execute_async_script(_AFTER_FRAMES, 10)
-        assert (r1 - r0, a1 - a0) == (0, 0), "drawn while nothing changed"
+        r0, a0, _, f0, _ = browser.execute_async_script(_AFTER_FRAMES, 3)
+        r1, a1, _, f1, _ = browser.execute_async_script(_AFTER_FRAMES, 10)
+        # a draw only with a frame applied, and none of those but for frames received (the
+        # frame under way at the pause may still come)
+        assert r1 - r0 == a1 - a0 <= f1 - f0, ("drawn while nothing changed", r1 - r0, a1 - a0, f1 - f0)
         target = srv.seq + 3
         browser.execute_script("""
             window.held = false;
@@ -327,9 +330,9 @@ def test_the_page_draws_the_latest_frame_only_and_nothing_while_nothing_changes(
         while not browser.execute_script("return held && osom.frames > 0 && osom.last.seq === %d" % target):
             assert time.monotonic() < deadline, "the page did not get the 3 frames"
             time.sleep(0.05)
-        r2, a2, seq, *_ = browser.execute_async_script(_AFTER_FRAMES, 3)
+        r2, a2, seq, f2, _ = browser.execute_async_script(_AFTER_FRAMES, 3)
         assert seq == target, "the latest frame is drawn"
-        assert a2 - a1 == 1, f"applied {a2 - a1} of the 3 frames received at once"
+        assert f2 - f1 >= 3 and a2 - a1 == 1, f"applied {a2 - a1} of the {f2 - f1} frames received at once"
         assert r2 - r1 == 1, f"{r2 - r1} draws for the one new frame"
     finally:
         srv.live.resume()
