@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-__all__ = ["FIELDS", "check", "load", "radiation_states", "summary", "to_core", "wave_number"]
+__all__ = ["FIELDS", "check", "load", "radiation_states", "scale_realisation", "summary", "to_core", "wave_number"]
 
 #: field -> (shape with names, dtype kind); shapes use nw, nb, nr
 FIELDS = {
@@ -177,9 +177,10 @@ def to_core(db) -> tuple:
     A_inf, C, rad_A, rad_B, rad_C), checked (:func:`check`) and referred to o_b:
     with H = [[I, -S(r)], [0, I]] (r the ref_point), A, C -> H^T A H, X -> H^T X exp(-i k.r)
     (the phase moves from the reference point to o_b), drift -> H^T D, rad_B -> rad_B H,
-    rad_C -> H^T rad_C.  A_inf is symmetrised.  The radiation states are scaled so that each
-    column of rad_C has largest entry 1 (each state a force or moment, in N or N m: the C
-    side's absolute tolerance then suits them)."""
+    rad_C -> H^T rad_C.  A_inf is symmetrised.  The radiation states are scaled
+    (:func:`scale_realisation`) so that in each block of rad_A the rate per unit velocity
+    (rad_B) and the acceleration per unit state (rad_C / A_inf) are of one size; the transfer function rad_C (sI - rad_A)^-1 rad_B is the
+    same, and the C side gives each state the absolute tolerance of the force it makes."""
     d = check(db)
     r = d["ref_point"]
     H = _transfer(r)
@@ -191,16 +192,62 @@ def to_core(db) -> tuple:
     kr = k[None, :] * (np.cos(d["heading"])[:, None] * r[0] + np.sin(d["heading"])[:, None] * r[1])
     X = np.einsum("ij,bwj->bwi", Ht, d["excitation"]) * np.exp(-1j * kr)[:, :, None]
     drift = None if d["drift"] is None else np.einsum("ij,bwj->bwi", Ht, d["drift"])
-    rA, rB, rC = d["rad_A"], d["rad_B"] @ H, Ht @ d["rad_C"]
-    if rA.shape[0]:
-        s = np.max(np.abs(rC), axis=0)
-        s[s == 0] = 1.0
-        rA = (s[:, None] * rA) / s[None, :]
-        rB = s[:, None] * rB
-        rC = rC / s[None, :]
+    rA, rB, rC = scale_realisation(d["rad_A"], d["rad_B"] @ H, Ht @ d["rad_C"], np.diag(A))
     f = lambda a: np.ascontiguousarray(a, dtype=float)
     return (f(d["omega"]), f(d["heading"]), f(X.real), f(X.imag), None if drift is None else f(drift),
             f(A), f(C), f(rA), f(rB), f(rC))
+
+
+def _blocks(A) -> np.ndarray:
+    """The block of every state: the connected parts of A's nonzero pattern (a fit's 1 x 1
+    and 2 x 2 blocks), numbered from 0 by their first state."""
+    n = A.shape[0]
+    adj = (A != 0) | (A.T != 0)
+    blk = np.full(n, -1)
+    nb = 0
+    for r in range(n):
+        if blk[r] >= 0:
+            continue
+        blk[r], todo = nb, [r]
+        while todo:
+            q = todo.pop()
+            for j in np.flatnonzero(adj[q] & (blk < 0)):
+                blk[j] = nb
+                todo.append(j)
+        nb += 1
+    return blk
+
+
+def scale_realisation(A, B, C, inertia) -> tuple:
+    """The state space x' = A x + B nu, mu = C x with its states scaled, z = x / s, one s
+    per block of A (its connected part, so A is unchanged), chosen so that the block's rate
+    per unit velocity and the acceleration per unit state it makes are of one size:
+    max|B| / s = max|C| s / m_i, m_i = ``inertia[i]`` (A_inf's diagonal) of the mode i of the
+    block's largest C entry (where m_i is not > 0: max|B| / s = 1).  C (sI - A)^-1 B is
+    unchanged (a similarity), the physics too.
+
+    Why: in the Newton matrix I - gamma J a memory state's row holds 1 - gamma A_rr and
+    -gamma B_rj, its column -gamma M^-1 C in the accelerations.  With the states in N (the
+    old realisation, C's columns of largest entry 1) B was 1e10 on the shipped hull: the
+    velocity entries dwarfed the diagonal, the sparse LU's pivot test failed and a quarter of
+    the factorisations fell back to a dense LU of every unknown.  With B of order 1 the gain
+    moves into the accelerations' rows and their pivots fail instead (3 of 945 in 10 s);
+    balanced, both stay of the size gamma sqrt(|B| |C| / m).  Each state's absolute tolerance
+    follows its scale (radiation_type.c: that of the force the state makes), so CVODE's error
+    test is the same in exact arithmetic."""
+    A, B, C = (np.asarray(a, float) for a in (A, B, C))
+    if not A.shape[0]:
+        return A, B, C
+    blk = _blocks(A)
+    s = np.ones(A.shape[0])
+    for b in range(blk.max() + 1):
+        m = blk == b
+        bm, cm = np.abs(B[m]).max(), np.abs(C[:, m]).max()
+        if bm == 0 or cm == 0:
+            continue
+        mi = inertia[int(np.argmax(np.abs(C[:, m]).max(axis=1)))]
+        s[m] = math.sqrt(bm * mi / cm) if mi > 0 else bm
+    return A, B / s[:, None], C * s[None, :]
 
 
 def radiation_states(db) -> int:

@@ -150,6 +150,10 @@ typedef struct {
     /* checks against the model's hydrodynamic database (NULL: it has none);
      * 0, or -1 and a message; NULL = none                                   */
     int  (*check_hydro)(const double *p, const struct osom_hydro_s *hydro, char *err, size_t n);
+    /* the typical magnitude of own state k (its absolute tolerance over
+     * rtol, the floor of its difference-quotient increment) where it depends
+     * on the database (hydro may be NULL: none); NULL = the state table's  */
+    double (*state_scale)(const double *p, const struct osom_hydro_s *hydro, int k);
     /* Jacobian structure for the sparse Newton matrix (core/pattern.c).  state_deps:
      * the own states the derivative of own state r reads (own[q] = 1, own
      * is zeroed by the caller) and whether it also reads the ports or links

@@ -183,7 +183,7 @@ int osom_model_finalize(osom_model *m, char *err)
         for (int k = 0; k < C->nx; k++) {
             m->state_name[C->xoff + k] = join(C->name, T->states[k].name);
             m->state_unit[C->xoff + k] = link_unit(m, C, T->states[k].unit);
-            m->state_scale[C->xoff + k] = T->states[k].scale;
+            m->state_scale[C->xoff + k] = T->state_scale ? T->state_scale(C->p, m->hydro, k) : T->states[k].scale;
             m->state_quad[C->xoff + k] = T->states[k].quad ? 1 : 0;
             m->state_slow[C->xoff + k] = T->states[k].slow && !T->states[k].quad;
             nameok &= m->state_name[C->xoff + k] != NULL && m->state_unit[C->xoff + k] != NULL;

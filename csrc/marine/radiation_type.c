@@ -10,8 +10,11 @@
  * vessel's states end with its wire's variable number of nodes, and the
  * state tables are prefixes (comp.h nstates).
  * States: x0..x{nr-1} (nr = the parameter states, set from the database by
- * osom/vessel_hydro.py; Python scales the realisation so that each state is
- * a force or moment, in N or N m, hence the unit and scale).                 */
+ * osom/vessel_hydro.py, which scales each block of the realisation so that
+ * its rad_B entries and the accelerations its rad_C makes are of one size:
+ * the states have no one unit, "-").  Each state's tolerance is that of the
+ * force it makes (rad_state_scale), whatever the scaling.                    */
+#include <math.h>
 #include <stdio.h>
 #include "hydro_db.h"
 #include "base/comp.h"
@@ -20,28 +23,28 @@ static const osom_param_spec rad_params[] = {
     {"states", "-", 0, 0, OSOM_RAD_MAX, 0, 1, "radiation-memory states nr (from the database: rad_A is nr x nr)"},
 };
 static const osom_var_spec rad_states[] = {
-    {"x0", "N", 1e3}, {"x1", "N", 1e3}, {"x2", "N", 1e3}, {"x3", "N", 1e3}, {"x4", "N", 1e3}, {"x5", "N", 1e3},
-    {"x6", "N", 1e3}, {"x7", "N", 1e3}, {"x8", "N", 1e3}, {"x9", "N", 1e3}, {"x10", "N", 1e3}, {"x11", "N", 1e3},
-    {"x12", "N", 1e3}, {"x13", "N", 1e3}, {"x14", "N", 1e3}, {"x15", "N", 1e3}, {"x16", "N", 1e3}, {"x17", "N", 1e3},
-    {"x18", "N", 1e3}, {"x19", "N", 1e3}, {"x20", "N", 1e3}, {"x21", "N", 1e3}, {"x22", "N", 1e3}, {"x23", "N", 1e3},
-    {"x24", "N", 1e3}, {"x25", "N", 1e3}, {"x26", "N", 1e3}, {"x27", "N", 1e3}, {"x28", "N", 1e3}, {"x29", "N", 1e3},
-    {"x30", "N", 1e3}, {"x31", "N", 1e3}, {"x32", "N", 1e3}, {"x33", "N", 1e3}, {"x34", "N", 1e3}, {"x35", "N", 1e3},
-    {"x36", "N", 1e3}, {"x37", "N", 1e3}, {"x38", "N", 1e3}, {"x39", "N", 1e3}, {"x40", "N", 1e3}, {"x41", "N", 1e3},
-    {"x42", "N", 1e3}, {"x43", "N", 1e3}, {"x44", "N", 1e3}, {"x45", "N", 1e3}, {"x46", "N", 1e3}, {"x47", "N", 1e3},
-    {"x48", "N", 1e3}, {"x49", "N", 1e3}, {"x50", "N", 1e3}, {"x51", "N", 1e3}, {"x52", "N", 1e3}, {"x53", "N", 1e3},
-    {"x54", "N", 1e3}, {"x55", "N", 1e3}, {"x56", "N", 1e3}, {"x57", "N", 1e3}, {"x58", "N", 1e3}, {"x59", "N", 1e3},
-    {"x60", "N", 1e3}, {"x61", "N", 1e3}, {"x62", "N", 1e3}, {"x63", "N", 1e3}, {"x64", "N", 1e3}, {"x65", "N", 1e3},
-    {"x66", "N", 1e3}, {"x67", "N", 1e3}, {"x68", "N", 1e3}, {"x69", "N", 1e3}, {"x70", "N", 1e3}, {"x71", "N", 1e3},
-    {"x72", "N", 1e3}, {"x73", "N", 1e3}, {"x74", "N", 1e3}, {"x75", "N", 1e3}, {"x76", "N", 1e3}, {"x77", "N", 1e3},
-    {"x78", "N", 1e3}, {"x79", "N", 1e3}, {"x80", "N", 1e3}, {"x81", "N", 1e3}, {"x82", "N", 1e3}, {"x83", "N", 1e3},
-    {"x84", "N", 1e3}, {"x85", "N", 1e3}, {"x86", "N", 1e3}, {"x87", "N", 1e3}, {"x88", "N", 1e3}, {"x89", "N", 1e3},
-    {"x90", "N", 1e3}, {"x91", "N", 1e3}, {"x92", "N", 1e3}, {"x93", "N", 1e3}, {"x94", "N", 1e3}, {"x95", "N", 1e3},
-    {"x96", "N", 1e3}, {"x97", "N", 1e3}, {"x98", "N", 1e3}, {"x99", "N", 1e3}, {"x100", "N", 1e3}, {"x101", "N", 1e3},
-    {"x102", "N", 1e3}, {"x103", "N", 1e3}, {"x104", "N", 1e3}, {"x105", "N", 1e3}, {"x106", "N", 1e3}, {"x107", "N", 1e3},
-    {"x108", "N", 1e3}, {"x109", "N", 1e3}, {"x110", "N", 1e3}, {"x111", "N", 1e3}, {"x112", "N", 1e3}, {"x113", "N", 1e3},
-    {"x114", "N", 1e3}, {"x115", "N", 1e3}, {"x116", "N", 1e3}, {"x117", "N", 1e3}, {"x118", "N", 1e3}, {"x119", "N", 1e3},
-    {"x120", "N", 1e3}, {"x121", "N", 1e3}, {"x122", "N", 1e3}, {"x123", "N", 1e3}, {"x124", "N", 1e3}, {"x125", "N", 1e3},
-    {"x126", "N", 1e3}, {"x127", "N", 1e3},
+    {"x0", "-", 1e3}, {"x1", "-", 1e3}, {"x2", "-", 1e3}, {"x3", "-", 1e3}, {"x4", "-", 1e3}, {"x5", "-", 1e3},
+    {"x6", "-", 1e3}, {"x7", "-", 1e3}, {"x8", "-", 1e3}, {"x9", "-", 1e3}, {"x10", "-", 1e3}, {"x11", "-", 1e3},
+    {"x12", "-", 1e3}, {"x13", "-", 1e3}, {"x14", "-", 1e3}, {"x15", "-", 1e3}, {"x16", "-", 1e3}, {"x17", "-", 1e3},
+    {"x18", "-", 1e3}, {"x19", "-", 1e3}, {"x20", "-", 1e3}, {"x21", "-", 1e3}, {"x22", "-", 1e3}, {"x23", "-", 1e3},
+    {"x24", "-", 1e3}, {"x25", "-", 1e3}, {"x26", "-", 1e3}, {"x27", "-", 1e3}, {"x28", "-", 1e3}, {"x29", "-", 1e3},
+    {"x30", "-", 1e3}, {"x31", "-", 1e3}, {"x32", "-", 1e3}, {"x33", "-", 1e3}, {"x34", "-", 1e3}, {"x35", "-", 1e3},
+    {"x36", "-", 1e3}, {"x37", "-", 1e3}, {"x38", "-", 1e3}, {"x39", "-", 1e3}, {"x40", "-", 1e3}, {"x41", "-", 1e3},
+    {"x42", "-", 1e3}, {"x43", "-", 1e3}, {"x44", "-", 1e3}, {"x45", "-", 1e3}, {"x46", "-", 1e3}, {"x47", "-", 1e3},
+    {"x48", "-", 1e3}, {"x49", "-", 1e3}, {"x50", "-", 1e3}, {"x51", "-", 1e3}, {"x52", "-", 1e3}, {"x53", "-", 1e3},
+    {"x54", "-", 1e3}, {"x55", "-", 1e3}, {"x56", "-", 1e3}, {"x57", "-", 1e3}, {"x58", "-", 1e3}, {"x59", "-", 1e3},
+    {"x60", "-", 1e3}, {"x61", "-", 1e3}, {"x62", "-", 1e3}, {"x63", "-", 1e3}, {"x64", "-", 1e3}, {"x65", "-", 1e3},
+    {"x66", "-", 1e3}, {"x67", "-", 1e3}, {"x68", "-", 1e3}, {"x69", "-", 1e3}, {"x70", "-", 1e3}, {"x71", "-", 1e3},
+    {"x72", "-", 1e3}, {"x73", "-", 1e3}, {"x74", "-", 1e3}, {"x75", "-", 1e3}, {"x76", "-", 1e3}, {"x77", "-", 1e3},
+    {"x78", "-", 1e3}, {"x79", "-", 1e3}, {"x80", "-", 1e3}, {"x81", "-", 1e3}, {"x82", "-", 1e3}, {"x83", "-", 1e3},
+    {"x84", "-", 1e3}, {"x85", "-", 1e3}, {"x86", "-", 1e3}, {"x87", "-", 1e3}, {"x88", "-", 1e3}, {"x89", "-", 1e3},
+    {"x90", "-", 1e3}, {"x91", "-", 1e3}, {"x92", "-", 1e3}, {"x93", "-", 1e3}, {"x94", "-", 1e3}, {"x95", "-", 1e3},
+    {"x96", "-", 1e3}, {"x97", "-", 1e3}, {"x98", "-", 1e3}, {"x99", "-", 1e3}, {"x100", "-", 1e3}, {"x101", "-", 1e3},
+    {"x102", "-", 1e3}, {"x103", "-", 1e3}, {"x104", "-", 1e3}, {"x105", "-", 1e3}, {"x106", "-", 1e3}, {"x107", "-", 1e3},
+    {"x108", "-", 1e3}, {"x109", "-", 1e3}, {"x110", "-", 1e3}, {"x111", "-", 1e3}, {"x112", "-", 1e3}, {"x113", "-", 1e3},
+    {"x114", "-", 1e3}, {"x115", "-", 1e3}, {"x116", "-", 1e3}, {"x117", "-", 1e3}, {"x118", "-", 1e3}, {"x119", "-", 1e3},
+    {"x120", "-", 1e3}, {"x121", "-", 1e3}, {"x122", "-", 1e3}, {"x123", "-", 1e3}, {"x124", "-", 1e3}, {"x125", "-", 1e3},
+    {"x126", "-", 1e3}, {"x127", "-", 1e3},
 };
 _Static_assert(sizeof rad_states / sizeof rad_states[0] == OSOM_RAD_MAX, "state table");
 static const osom_var_spec rad_outs[] = {
@@ -78,6 +81,24 @@ static int rad_check_hydro(const double *p, const struct osom_hydro_s *h, char *
         return -1;
     }
     return 0;
+}
+
+/* the force scale the vessel's inputs have (1e3 N, 1e3 N m) */
+#define RAD_FORCE_SCALE 1e3
+
+/* state k's typical magnitude: a force of RAD_FORCE_SCALE through the largest
+ * entry of its rad_C column, so that its tolerance is that of the force it
+ * makes and does not depend on how the realisation is scaled (a diagonal
+ * scaling of the states scales the tolerance with them: CVODE's error test
+ * and Newton iteration are the same in exact arithmetic)                    */
+static double rad_state_scale(const double *p, const struct osom_hydro_s *h, int k)
+{
+    double c = 0.0;
+    if (h && h->nr == (int)p[0] && k < h->nr)
+        for (int i = 0; i < 6; i++)
+            for (int q = h->c_ptr[i]; q < h->c_ptr[i + 1]; q++)
+                if (h->c_col[q] == k && fabs(h->c_val[q]) > c) c = fabs(h->c_val[q]);
+    return c > 0.0 ? RAD_FORCE_SCALE / c : RAD_FORCE_SCALE;
 }
 
 static void rad_outputs(osom_io *io)
@@ -147,5 +168,5 @@ const osom_comp_type osom_type_radiation = {
     .nu = 0, .inputs = NULL,
     .min_links = 1, .max_links = 1, .link_out = "u", .link_width = 6,
     .check = rad_check, .outputs = rad_outputs, .eval = rad_eval, .nstates = rad_nstates,
-    .check_hydro = rad_check_hydro, .jac = rad_jac, .state_deps = rad_state_deps, .out_deps = rad_out_deps,
+    .check_hydro = rad_check_hydro, .state_scale = rad_state_scale, .jac = rad_jac, .state_deps = rad_state_deps, .out_deps = rad_out_deps,
 };

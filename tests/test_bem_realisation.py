@@ -1,0 +1,117 @@
+"""The radiation memory's realisation as the C model gets it (osom/vessel_hydro.py
+scale_realisation, issue 17's speed goal): the states scaled per block so that the Newton
+matrix's memory entries are of one size, the transfer function unchanged, the motions the
+same as with the old realisation (the states in N), and no dense fallback of the sparse LU."""
+import numpy as np
+import pytest
+
+import osom.hydro
+import osom.vessel_hydro as vh
+from osom import Simulator, cases
+
+DB = osom.hydro.shipped("supply_vessel")
+T_END = 5.0
+
+
+def _force_scaled(A, B, C, inertia):
+    """main's realisation before this change: each state a force (rad_C's columns of largest
+    entry 1), rad_B carrying the gain (up to 1.5e10 on the shipped hull)."""
+    s = np.max(np.abs(C), axis=0)
+    s[s == 0] = 1.0
+    return (s[:, None] * A) / s[None, :], s[:, None] * B, C / s[None, :]
+
+
+def _K(A, B, C, w):
+    return C @ np.linalg.solve(1j * w * np.eye(A.shape[0]) - A, B)
+
+
+def _run():
+    sim = Simulator(cases.crane_operation(hydro="bem", hydro_db=DB, t_end=T_END))
+    return sim.run(), sim.stats(), sim
+
+
+@pytest.fixture(scope="module")
+def new_run():
+    """The bem crane operation in waves for 5 s as the C model gets it."""
+    return _run()
+
+
+@pytest.fixture(scope="module")
+def old_run():
+    """The same with the old realisation (scale_realisation replaced by main's formula; the
+    memory states' scale is then 1e3 N, the old state table's, exactly: the run is main's,
+    step for step)."""
+    mp = pytest.MonkeyPatch()
+    mp.setattr(vh, "scale_realisation", _force_scaled)
+    try:
+        return _run()
+    finally:
+        mp.undo()
+
+
+def test_the_scaled_realisation_has_the_same_transfer_function():
+    """K(jw) = rad_C (jw I - rad_A)^-1 rad_B of what to_core hands C equals the database's own
+    realisation's, referred to o_b (H^T K H), at every table frequency to rounding (1e-12 of
+    the largest |K|; measured 3e-15), while rad_B's entries fall from 1.5e10 to O(10)."""
+    t = vh.to_core(DB)
+    rA, rB, rC = t[7], t[8], t[9]
+    H = vh._transfer(np.asarray(DB.ref_point, float))
+    for w in DB.omega:
+        K0 = H.T @ _K(DB.rad_A, DB.rad_B, DB.rad_C, w) @ H
+        K1 = _K(rA, rB, rC, w)
+        assert np.abs(K1 - K0).max() <= 1e-12 * np.abs(K0).max(), w
+    _, oB, _ = _force_scaled(DB.rad_A, DB.rad_B @ H, H.T @ DB.rad_C, None)
+    assert np.abs(oB).max() > 1e9 and np.abs(rB).max() < 1e3
+    np.testing.assert_array_equal(rA, DB.rad_A)         # one scale per block: A as it was
+
+
+def test_each_block_balances_its_rate_and_its_acceleration():
+    """Per block of rad_A (a fit's 1 x 1 or 2 x 2): max|rad_B| = max|rad_C| / A_inf,ii (i the
+    mode of its largest rad_C entry), to rounding; a block without an inertia (A_inf,ii = 0)
+    gets max|rad_B| = 1."""
+    A = np.array([[-1.0, 2.0, 0.0], [-2.0, -1.0, 0.0], [0.0, 0.0, -3.0]])
+    B = np.zeros((3, 6)); B[0, 2], B[2, 0] = 4e9, 2e3
+    C = np.zeros((6, 3)); C[2, 0], C[2, 1], C[0, 2] = 1.0, 0.5, 1.0
+    inertia = np.array([0.0, 1e7, 1e7, 1e9, 1e9, 1e9])
+    a, b, c = vh.scale_realisation(A, B, C, inertia)
+    np.testing.assert_array_equal(a, A)
+    assert abs(np.abs(b[:2]).max() - np.abs(c[:, :2]).max() / 1e7) <= 1e-12 * np.abs(b[:2]).max()
+    assert np.abs(b[2]).max() == 1.0
+    for w in (0.1, 1.0, 10.0):
+        np.testing.assert_allclose(_K(a, b, c, w), _K(A, B, C, w), rtol=1e-14, atol=1e-14 * np.abs(_K(A, B, C, w)).max())
+
+
+def test_the_vessel_moves_as_with_the_old_realisation(old_run, new_run):
+    """The same physics: the scaled realisation's vessel and payload motions agree with the
+    old realisation's within the solver's tolerance, rtol max|y| + atol (rtol 1e-6, atol the
+    state's absolute tolerance), and its heave radiation force within rtol max|mu|; the
+    largest difference measured is 0.23 of that bound, on the roll rate p (the runs take different
+    steps, 4478 against 4543, each within its tolerance).  Each
+    memory state's tolerance scales with the state (radiation_type.c: that of the force it
+    makes), so CVODE's error test is the same test."""
+    (ro, so, simo), (rn, sn, simn) = old_run, new_run
+    solver = cases.crane_operation(hydro="bem", hydro_db=DB).solver
+    names = simn.state_names
+    scale = simo._core.state_scale()
+    for v in ("vessel.N", "vessel.E", "vessel.D", "vessel.phi", "vessel.theta", "vessel.psi", "vessel.u",
+              "vessel.v", "vessel.w", "vessel.p", "vessel.q", "vessel.r", "vessel.payload_D"):
+        atol = solver.rtol * solver.atol_scale * scale[names.index(v)]
+        assert np.abs(rn[v] - ro[v]).max() <= solver.rtol * np.abs(ro[v]).max() + atol, v
+    mu = "vessel_rad.mu_z"                                   # a signal: the relative part alone
+    assert np.abs(rn[mu] - ro[mu]).max() <= solver.rtol * np.abs(ro[mu]).max()
+    rad = [i for i, s in enumerate(names) if s.startswith("vessel_rad.")]
+    scale_o, scale_n = simo._core.state_scale()[rad], simn._core.state_scale()[rad]
+    np.testing.assert_array_equal(scale_o, 1e3)
+    t = vh.to_core(DB)
+    np.testing.assert_allclose(scale_n, 1e3 / np.abs(t[9]).max(axis=0), rtol=1e-15)
+    assert so["newton_lu"]["dense_fallbacks"] > 50             # the old realisation: the cause still there
+
+
+def test_the_bem_crane_operation_needs_no_dense_factorisation(new_run):
+    """The cause of the bem crane operation's extra time (1.32x the panel model's): with the
+    states in N the memory rows' velocity entries (gamma rad_B, 1e10) dwarfed their diagonal,
+    the sparse LU's pivot test failed and 145 of its 559 factorisations in these 5 s were
+    dense LUs of all 201 dynamic unknowns.  Scaled: none (the full 60 s run: 1 of 3159, at
+    the crane's joint rows, where the panel model has 5 of 6109)."""
+    sn = new_run[1]
+    assert sn["newton_lu"]["factorizations"] > 100 and sn["newton_lu"]["dense_fallbacks"] == 0, sn
