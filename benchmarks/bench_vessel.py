@@ -29,7 +29,9 @@ Measures, in one run and on one core:
    6 memory states): the cost depends on its sizes (components x headings,
    states), not its values.
 
-``--bem`` runs section 4 alone.
+``--bem`` runs section 4 alone; ``--bem-old`` adds the bem model with its realisation before
+the balancing (``vessel_hydro.scale_realisation`` replaced by the old force scaling: the
+memory states in N, rad_B up to 1e10, a quarter of the sparse LU's factorisations dense).
 
 Prints tables and writes benchmarks/results_vessel.json.  The figures are
 ratios measured in the same run on the same machine; nothing here is a timed
@@ -482,17 +484,41 @@ def bem_database(which="shipped"):
     return bem_synthetic.database(drift=True)
 
 
-def bench_bem(repeats, log, which="shipped"):
+def _force_scaled(A, B, C, inertia):
+    """The realisation before issue 17's balancing: each memory state a force (rad_C's
+    columns of largest entry 1), rad_B carrying the gain; the states' scale is then 1e3 N."""
+    s = np.max(np.abs(C), axis=0)
+    s[s == 0] = 1.0
+    return (s[:, None] * A) / s[None, :], s[:, None] * B, C / s[None, :]
+
+
+def _simulator(case, hydro):
+    """osom.Simulator(case); for hydro "bem-old" with the force-scaled realisation."""
+    if hydro != "bem-old":
+        return osom.Simulator(case)
+    import osom.vessel_hydro as vh
+    keep, vh.scale_realisation = vh.scale_realisation, _force_scaled
+    try:
+        return osom.Simulator(case)
+    finally:
+        vh.scale_realisation = keep
+
+
+def bench_bem(repeats, log, which="shipped", old=False):
     db = bem_database(which)
     makers = {"osom_vessel": osom.cases.osom_vessel, "crane_operation": osom.cases.crane_operation}
-    cases = [(name, hydro, make(hydro=hydro, hydro_db=db if hydro == "bem" else None))
-             for name, make in makers.items() for hydro in ("panels", "bem")]
+    hydros = ("panels", "bem") + (("bem-old",) if old else ())
+    cases = [(name, hydro, make(hydro="panels", hydro_db=None) if hydro == "panels" else make(hydro="bem", hydro_db=db))
+             for name, make in makers.items() for hydro in hydros]
     walls = {(n, h): [] for n, h, _ in cases}
+    cpus = {(n, h): [] for n, h, _ in cases}
     last = {}
     for _ in range(repeats):                 # interleaved, as section 1
         for name, hydro, case in cases:
-            sim = osom.Simulator(case)
+            sim = _simulator(case, hydro)
+            c0 = time.process_time()
             res = sim.run()
+            cpus[(name, hydro)].append(time.process_time() - c0)
             walls[(name, hydro)].append(res.wall_time)
             last[(name, hydro)] = sim
     out = []
@@ -501,33 +527,41 @@ def bench_bem(repeats, log, which="shipped"):
         st = sim.stats()
         wall = min(walls[(name, hydro)])
         y0 = sim.initial_state()
-        core = osom.Simulator(case)._core
+        core = _simulator(case, hydro)._core
         # two times in turn: the vessel keeps the wave loads of the last (t, eta), and a
         # repeated call would time that cache, not the loads
         us = 0.5 * per_call(lambda: (core.rhs(1.0, y0), core.rhs(1.001, y0)), 0.2, 3) * 1e6
         nr = sum(1 for s in sim.state_names if s.startswith("vessel_rad."))
         nc, nb = len(case.sea), len(db["heading"] if isinstance(db, dict) else db.heading)
-        db_bytes = 8 * ((nb + 1) + nr * nr + 12 * nr + 3 * nc * nb * 6) + 200 if hydro == "bem" else 0
+        db_bytes = 8 * ((nb + 1) + nr * nr + 12 * nr + 3 * nc * nb * 6) + 200 if hydro != "panels" else 0
+        lu = st.get("newton_lu") or {}
         d = {"case": name, "hydro": hydro, "t_end": case.t_end, "wall_s": wall, "walls_s": walls[(name, hydro)],
+             "cpu_s": min(cpus[(name, hydro)]), "factorizations": lu.get("factorizations", 0),
+             "dense_fallbacks": lu.get("dense_fallbacks", 0),
              "rtf": case.t_end / wall, "steps": st["steps"], "rhs_evals": st["rhs_evals"],
              "jac_evals": st["jac_evals"], "nstate": len(sim.state_names), "rhs_us_from_python": us,
              "radiation_states": nr, "radiation_state_bytes": 8 * nr, "database_bytes": db_bytes}
         out.append(d)
-        log(f"  {name:16s} {hydro:6s} wall {wall:.3f} s  RTF {d['rtf']:.0f}  steps {d['steps']}  "
-            f"rhs {d['rhs_evals']}  rhs {us:.1f} us/call  states {d['nstate']} (memory {nr})")
+        log(f"  {name:16s} {hydro:6s} wall {wall:.3f} s  cpu {d['cpu_s']:.3f} s  RTF {d['rtf']:.0f}  steps {d['steps']}  "
+            f"rhs {d['rhs_evals']}  LU {d['factorizations']} ({d['dense_fallbacks']} dense)  rhs {us:.1f} us/call  "
+            f"states {d['nstate']} (memory {nr})")
     for name in makers:
-        p, b = (next(d for d in out if d["case"] == name and d["hydro"] == h) for h in ("panels", "bem"))
-        log(f"  {name}: bem / panels wall time {b['wall_s'] / p['wall_s']:.2f}, "
-            f"rhs per call {b['rhs_us_from_python'] / p['rhs_us_from_python']:.2f}")
+        p = next(d for d in out if d["case"] == name and d["hydro"] == "panels")
+        for h in hydros[1:]:
+            b = next(d for d in out if d["case"] == name and d["hydro"] == h)
+            log(f"  {name}: {h} / panels wall time {b['wall_s'] / p['wall_s']:.2f}, CPU time "
+                f"{b['cpu_s'] / p['cpu_s']:.2f}, rhs per call {b['rhs_us_from_python'] / p['rhs_us_from_python']:.2f}")
     return out
 
 
 def markdown_bem(rows) -> str:
-    lines = ["| case | hydro | wall s | RTF | steps | rhs evals | Jacobians | states | us/rhs (from Python) | "
-             "memory states | database bytes |", "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    lines = ["| case | hydro | wall s | CPU s | RTF | steps | rhs evals | Jacobians | LU (dense) | states | "
+             "us/rhs (from Python) | memory states | database bytes |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for d in rows:
-        lines.append(f"| {d['case']} | {d['hydro']} | {d['wall_s']:.3f} | {d['rtf']:.0f} | {d['steps']} | "
-                     f"{d['rhs_evals']} | {d['jac_evals']} | {d['nstate']} | {d['rhs_us_from_python']:.1f} | "
+        lines.append(f"| {d['case']} | {d['hydro']} | {d['wall_s']:.3f} | {d['cpu_s']:.3f} | {d['rtf']:.0f} | "
+                     f"{d['steps']} | {d['rhs_evals']} | {d['jac_evals']} | {d['factorizations']} "
+                     f"({d['dense_fallbacks']}) | {d['nstate']} | {d['rhs_us_from_python']:.1f} | "
                      f"{d['radiation_states']} | {d['database_bytes']} |")
     return "\n".join(lines)
 
@@ -540,13 +574,15 @@ def main(argv=None):
     ap.add_argument("--bem", action="store_true", help="only section 4: the bem model beside the panel model")
     ap.add_argument("--bem-db", choices=("shipped", "synthetic"), default="shipped",
                     help="section 4's database: the shipped hull's (default) or tests/bem_synthetic.py's")
+    ap.add_argument("--bem-old", action="store_true",
+                    help="section 4 also with the realisation before its balancing (the memory states in N)")
     args = ap.parse_args(argv)
     if args.bem:
         pin_one_core()
         t0 = time.perf_counter()
         log = lambda s: print(s, flush=True)  # noqa: E731
         log("4. the bem model beside the panel model")
-        rows = bench_bem(1 if args.quick else 3, log, args.bem_db)
+        rows = bench_bem(1 if args.quick else 3, log, args.bem_db, args.bem_old)
         log(f"total {time.perf_counter() - t0:.0f} s")
         if args.markdown:
             print()
