@@ -1,7 +1,8 @@
 """The radiation memory's realisation as the C model gets it (osom/vessel_hydro.py
 scale_realisation, issue 17's speed goal): the states scaled per block so that the Newton
 matrix's memory entries are of one size, the transfer function unchanged, the motions the
-same as with the old realisation (the states in N), and no dense fallback of the sparse LU."""
+same as with the old realisation (the states in N), no dense fallback of the sparse LU; and
+the Table 3.1 case with a memory on the sparse Newton matrix (vessel_type.c out_deps)."""
 import numpy as np
 import pytest
 
@@ -115,3 +116,28 @@ def test_the_bem_crane_operation_needs_no_dense_factorisation(new_run):
     the crane's joint rows, where the panel model has 5 of 6109)."""
     sn = new_run[1]
     assert sn["newton_lu"]["factorizations"] > 100 and sn["newton_lu"]["dense_fallbacks"] == 0, sn
+
+
+def test_the_table_3_1_case_with_a_memory_gets_the_sparse_newton_matrix():
+    """The plain vessel's outputs are its states (vessel_type.c out_deps): in the Table 3.1
+    case on DP with hydro="bem" the memory's rows read their block and the 6 velocities, not
+    every memory state (the pattern had 12415 entries of 145^2, over half, so 'auto' chose the
+    dense LU: 0.41 of the panel model's CPU time; now 2685 entries, sparse, 0.21) and the run
+    takes the sparse LU without a dense fallback.  The pattern must hold every dependence:
+    perturbing any state changes no derivative outside its column's pattern (bitwise)."""
+    sim = Simulator(cases.osom_vessel(hydro="bem", hydro_db=DB, t_end=20.0))
+    sim.run()
+    lu = sim.stats().get("newton_lu")
+    assert lu and lu["nnz"] < 3000 and lu["dense_fallbacks"] == 0, lu
+    p = sim._core.jacobian_pattern()
+    idx = np.asarray(p["states"])
+    n, cp, ri = idx.size, np.asarray(p["colptr"]), np.asarray(p["rowind"])
+    y = np.asarray(sim.state, float).copy()
+    f0 = np.asarray(sim._core.rhs(sim.t, y))[idx]
+    for j in range(n):
+        yj = y.copy()
+        yj[idx[j]] += 1e-3 * max(abs(yj[idx[j]]), 1.0)
+        f = np.asarray(sim._core.rhs(sim.t, yj))[idx]
+        outside = np.ones(n, bool)
+        outside[ri[cp[j]:cp[j + 1]]] = False
+        assert np.array_equal(f[outside], f0[outside]), sim.state_names[idx[j]]

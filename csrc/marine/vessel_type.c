@@ -780,6 +780,18 @@ static void vessel_outputs(osom_io *io)
     for (int i = 0; i < 12; i++) io->out[i] = io->x[i];
 }
 
+/* Jacobian structure: every output is its state (the accelerations read
+ * everything, the default).  Without it the pattern had every link reading
+ * every input of the vessel: with a radiation memory (hydro = "bem") its
+ * rows all read all 116 memory states, 12415 entries of 145^2, so 'auto'
+ * chose the dense LU for the Table 3.1 case.                               */
+static int vessel_out_deps(const double *p, const struct osom_hydro_s *hydro, int k, unsigned char *own)
+{
+    (void)p; (void)hydro;
+    own[k] = 1;
+    return 0;
+}
+
 static const char *const vessel_bodies[] = {"hull"};
 static const int vessel_limits[OSOM_VESSEL_NLIMIT][2] = OSOM_VESSEL_LIMITS;
 
@@ -815,5 +827,6 @@ const osom_comp_type osom_type_vessel = {
     .check = osom_vessel_type_check, .outputs = vessel_outputs, .eval = vessel_eval, .nwork = osom_vessel_type_nwork,
     .check_sea = vessel_check_sea, .check_hydro = vessel_check_hydro,
     .nbody_max = 1, .bodies = vessel_bodies, .poses = vessel_poses, .body_mesh = vessel_body_mesh,
+    .out_deps = vessel_out_deps,
     .nlimit = OSOM_VESSEL_NLIMIT, .limits = vessel_limits,
 };
