@@ -467,6 +467,10 @@ def fit_radiation(omega, added_mass, radiation_damping, added_mass_inf, *, tol: 
     return out
 
 
+# numpy >= 2 has trapezoid; the runtime pin (numpy >= 1.26) still allows numpy 1, which calls it trapz
+_trapezoid = getattr(np, "trapezoid", None) or np.trapz
+
+
 def kramers_kronig_residual(omega, A, B, p) -> float:
     """max_w w |R(w) - median R| / max_w |K(jw)| for R(w) = A(w) - (2/pi) P int_0^inf B(u) / (u^2 -
     w^2) du, which a causal K makes the constant A_inf (Ogilvie 1964: A(w) = A_inf - (1/w) int_0^inf
@@ -489,7 +493,7 @@ def kramers_kronig_residual(omega, A, B, p) -> float:
     for x in omega:
         Bx = np.interp(x, u, Bu)
         f = np.divide(Bu - Bx, u**2 - x**2, out=np.zeros_like(u), where=~np.isclose(u, x))
-        R.append(np.trapezoid(f, u) + Bx * math.log(abs((u[-1] - x) / (u[-1] + x))) / (2 * x))
+        R.append(_trapezoid(f, u) + Bx * math.log(abs((u[-1] - x) / (u[-1] + x))) / (2 * x))
     R = A - (2 / math.pi) * np.array(R)
     peak = np.abs(B + 1j * omega * (A - np.median(R))).max()
     return float(np.max(omega * np.abs(R - np.median(R))) / peak)
