@@ -42,6 +42,9 @@ import numpy as np
 import osom
 from osom import operability as op
 
+sys.path.append(os.path.dirname(os.path.abspath(__file__)))     # _common, also under python -P
+from _common import load_average as _load  # noqa: E402
+
 HERE = Path(__file__).resolve().parent
 TP = [6.0, 7.0, 8.0, 10.0, 12.0, 14.0]
 HEADINGS_DEG = [0.0, 30.0, 60.0, 90.0, 120.0, 150.0, 180.0]
@@ -57,8 +60,6 @@ def _git():
         return ""
 
 
-def _load():
-    return [round(x, 2) for x in os.getloadavg()]
 
 
 def _cpu():

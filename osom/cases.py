@@ -730,15 +730,14 @@ def cylinder_arm(geometry, q: float) -> float:
 
 def _circuit(prefix, nodes, comps, q_pump, accumulator_volume, p_work, p_relief, actuators, p_pre, **hpu):
     """One hydraulic power unit (`_hpu`, its keywords `hpu`) named prefix_*, its relief valve
-    cracking at p_relief (spring k = (p_relief - p_tank) pi r^2 / x0 on the 0.082 m disc);
-    returns its compensator (added to comps when there are actuators to feed it)."""
+    cracking at p_relief (spring k = (p_relief - p_tank) pi r^2 / x0 on the 0.082 m disc); its
+    compensator is added to comps when there are actuators to feed it."""
     r_disc = 0.082
     k_spring = (p_relief - P_TANK) * math.pi * r_disc ** 2 / 0.1
     comp = _hpu(nodes, comps, q_pump, accumulator_volume, p_work, p_pre, r_disc, k_spring, actuators,
                 prefix=f"{prefix}_", **hpu)
     if actuators:
         comps.append(comp)
-    return comp
 
 
 #: crane_operation's cylinders (both): piston and rod areas (0.4 m bore, 0.2 m rod)
@@ -995,20 +994,24 @@ def hydraulic_winch(nodes: list, comps: list, hook_load: float, crane: str = "ve
 def _static_tension(params: dict) -> float:
     """The hook load (N) of the crane vessel with `params` at its static start (calm water:
     the payload hanging still, its buoyancy and the wire's weight included)."""
-    from .simulator import Simulator
-    sim = Simulator(Case("static", [], [Component("crane_vessel", "vessel", params=dict(params))], Fluid(),
-                         SolverSettings()))
+    sim = _static_sim(params)
     return float(sim.signals(0.0, sim.initial_state())["vessel.tension"])
+
+
+def _static_sim(params: dict):
+    """A Simulator of the crane vessel alone with `params` (its static start is its initial state)."""
+    from .simulator import Simulator
+    return Simulator(Case("static", [], [Component("crane_vessel", "vessel", params=dict(params))], Fluid(),
+                          SolverSettings()))
 
 
 def _static_payload_depth(params: dict, wire_length: float) -> float:
     """Depth (m) of the payload's centre hanging still on wire_length over the side (the
     slew at its end, 90 deg), the hull in its static heave, heel and trim: the crane
     vessel's own static start (0.5 ms)."""
-    from .simulator import Simulator
     p = {k: v for k, v in params.items() if k not in ("q1_t", "q1_x", "winch_t", "winch_v")}
     p.update(q1_init=90 * DEG, wire_length=wire_length, ahc=0)
-    sim = Simulator(Case("static", [], [Component("crane_vessel", "vessel", params=p)], Fluid(), SolverSettings()))
+    sim = _static_sim(p)
     return float(sim.initial_state()[list(sim.state_names).index("vessel.payload_D")])
 
 

@@ -451,7 +451,11 @@ def open_replay(prefix, *, host: str = "127.0.0.1", port: int = 8765, speed: flo
 def start(case, **kw) -> LiveServer:
     """Start a live session of ``case`` in a background thread (see :func:`open_session`'s
     keywords); ``.url`` is the page, ``.stop()`` ends it and returns the Results."""
-    srv = open_session(case, **kw)
+    return _started(open_session(case, **kw))
+
+
+def _started(srv):
+    """srv started, or stopped (its run and thread ended) when starting fails."""
     try:
         return srv.start()
     except BaseException:
@@ -467,13 +471,7 @@ def serve(case, **kw):
 def serve_replay(prefix, **kw):
     """Serve the recording ``prefix`` (:func:`open_replay`) until its end or Ctrl-C; the
     recorded Results."""
-    srv = open_replay(prefix, **kw)
-    try:
-        srv.start()
-    except BaseException:
-        srv.stop()
-        raise
-    return _serve(srv, f"replay of {prefix}: ")
+    return _serve(_started(open_replay(prefix, **kw)), f"replay of {prefix}: ")
 
 
 def _serve(srv, what: str = ""):

@@ -137,13 +137,12 @@ class CellSearch:
             # other levels' (the margins' fit and the predictor leave this level out)
             failing.append(MODEL_RANGE)
             self.model_range[h] = out_of_range
-        for c in self.criteria:
-            if out_of_range is not None:
-                continue
-            v, se = estimate(extremes[c.name], self.estimator, c.sense)
-            est[c.name] = (v, se)
-            if not c.holds(v):
-                failing.append(c.name)
+        else:
+            for c in self.criteria:
+                v, se = estimate(extremes[c.name], self.estimator, c.sense)
+                est[c.name] = (v, se)
+                if not c.holds(v):
+                    failing.append(c.name)
         self.levels[h] = {"extremes": {k: list(map(float, v)) for k, v in extremes.items()}, "estimate": est,
                           "failing": failing, "passed": not failing}
         self.order.append(h)
@@ -302,8 +301,6 @@ class CellSearch:
             if not using:
                 continue
             pm = self.predicted_margin(c.name, h, using)
-            if pm is None:
-                continue
             am = c.headroom(estimate(extremes[c.name], self.estimator, c.sense)[0])
             d = self.tol / 10
             slope = (self.predicted_margin(c.name, h + d, using) - self.predicted_margin(c.name, max(h - d, 0.0), using)) \

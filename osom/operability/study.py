@@ -425,8 +425,9 @@ class Study:
         """Search every cell; returns the Dataset (see :meth:`dataset`)."""
         t_start = time.perf_counter()
         calm = self.calm()
-        calm_values = {c.name: c.value(calm) for c in self.criteria}
-        calm_series = {c.name: c.series(calm) for c in self.criteria} if self.predict else None
+        m = _Extremes(self.criteria, series=self.predict)(calm)
+        calm_values = {c.name: m[f"x.{c.name}"] for c in self.criteria}
+        calm_series = {c.name: m.get(f"s.{c.name}") for c in self.criteria} if self.predict else None
         fd = self.screen() if self.screening else {}
         self.searches = {(tp, hd): CellSearch(self.criteria, calm_values, fd.get((tp, hd)), self.tol, self.hs_max,
                                               self.estimator, self.max_levels, self.hs_min, calm_series)
