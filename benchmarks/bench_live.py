@@ -239,24 +239,6 @@ class _Stages:
                 for k, v in rows.items()}
 
 
-def _gpu_chromium():
-    """Headless Chromium compositing on the GPU, SwiftShader standing in for it (no
-    --disable-gpu): the page's WebGL frames are handed to the compositor as textures, as in
-    an operator's browser with a GPU, rather than read back for a software compositor."""
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
-
-    from osom.live_server.chromium import paths
-    chromium, driver = paths()
-    o = webdriver.ChromeOptions()
-    for a in ("--headless=new", "--no-sandbox", "--use-gl=angle", "--use-angle=swiftshader", "--ignore-gpu-blocklist",
-              "--enable-unsafe-swiftshader", "--window-size=1000,560", "--disable-dev-shm-usage",
-              "--disable-background-timer-throttling", "--disable-renderer-backgrounding"):
-        o.add_argument(a)
-    o.binary_location = chromium
-    return webdriver.Chrome(service=Service(driver), options=o)
-
-
 def _browser(n: int, fps: float, gpu: bool = False) -> int:
     import random
 
@@ -280,7 +262,7 @@ def _browser(n: int, fps: float, gpu: bool = False) -> int:
     with LiveServer(live, scene, port=0, fps=fps, levers=lever_scales(case)) as srv:
         stages.install(srv, live, scene)
         srv.start()
-        b = _gpu_chromium() if gpu else open_chromium()
+        b = open_chromium(gpu=gpu)
         try:
             b.get(srv.url)
             _until(b, "window.osom && osom.frames > 10", 60.0)
