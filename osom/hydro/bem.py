@@ -469,20 +469,20 @@ def _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, d
     cpt = _capytaine()
     full = cpt.Mesh(nodes * _FLIP, faces, name=name)
     half = _half_faces(nodes, faces)
-    lid_mesh, z_lid = None, None
-    if lid:
-        draft = float(np.max(nodes[:, 2]))
-        with np.errstate(invalid="ignore"):     # NaN when no panel limits the lid's depth
-            lowest = float(full.lowest_lid_position(float(omega[-1]), g=g))
-        # Capytaine's lowest lid still valid at the highest frequency, no deeper than half the
-        # draft: on a 100 x 20 x 5 m box a lid 0.1 m down left B33 < 0 at 2 rad/s (the
-        # irregular frequencies near 1.5-2.2 rad/s), one at -1.0 m (lowest: -1.44 m) did not
-        z_lid = -0.5 * draft if not math.isfinite(lowest) else max(-0.5 * draft, min(lowest, -0.02 * draft))
-        if lid_depth is not None:
-            z_lid = -float(lid_depth)
     mesh = full if half is None else cpt.ReflectionSymmetricMesh(cpt.Mesh(nodes * _FLIP, half, name=name),
                                                                   plane="xOz", name=name)
+    lid_mesh, z_lid = None, None
     if lid:
+        if lid_depth is not None:
+            z_lid = -float(lid_depth)
+        else:
+            draft = float(np.max(nodes[:, 2]))
+            with np.errstate(invalid="ignore"):     # NaN when no panel limits the lid's depth
+                lowest = float(full.lowest_lid_position(float(omega[-1]), g=g))
+            # Capytaine's lowest lid still valid at the highest frequency, no deeper than half the
+            # draft: on a 100 x 20 x 5 m box a lid 0.1 m down left B33 < 0 at 2 rad/s (the
+            # irregular frequencies near 1.5-2.2 rad/s), one at -1.0 m (lowest: -1.44 m) did not
+            z_lid = -0.5 * draft if not math.isfinite(lowest) else max(-0.5 * draft, min(lowest, -0.02 * draft))
         # on a symmetric mesh, Capytaine's lid for it: its half's lid, mirrored (the shipped hull's
         # tables depend on the lid's panels at 3 m: the whole waterplane's lid cut at y = 0
         # instead left heave's Kramers-Kronig residual 16.5 %, this one 2.0 %; RESULTS.md)
