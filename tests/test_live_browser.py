@@ -229,7 +229,8 @@ def test_the_sea_and_dp_forms_send_their_commands(browser, srv):
 
 
 def test_a_key_press_slews_the_crane(browser):
-    """ArrowRight held until the streamed slew angle has grown by 0.25 rad: the slew lever at
+    """ArrowRight held until the streamed slew angle has grown by 0.25 rad (and the crane's
+    projection by 16 px): the slew lever at
     +v_max (0.1 rad/s) moves the slew reference, so the slew angle q1 in the run's Results
     grows (at least 0.1 rad asked between the two frames read) and the crane's pixels move
     by the projected nodes' shift."""
@@ -238,18 +239,26 @@ def test_a_key_press_slews_the_crane(browser):
     s = osom.live_server.start(osom.cases.crane_operation(hs=2.5), port=0)
     try:
         _open(browser, s)
+        # the page's camera halfway to the crane column along its own line of sight (the
+        # page's view, 95 m away, makes the crane small: a 0.25 rad slew moved the projection
+        # by 7-9 px, about as much as the vessel's own motion did)
+        browser.execute_script("const t = osom.view; camera.position.set(t.x - 35, t.y + 25, t.z + 19);"
+                               "controls.target.copy(t); controls.update(); redraw = true;")
         time.sleep(0.5)
         t0, q0 = browser.execute_script("return [osom.last.t, osom.last.sig['vessel.q1']]")
         n0, x0, y0, _ = _crane_pixels(browser)
         p0 = _projected_crane(browser)
         body = browser.find_element("tag name", "body")
         ActionChains(browser).key_down(Keys.ARROW_RIGHT, body).perform()
-        # held until the streamed slew angle has grown by 0.25 rad (about 4 s paced to the
-        # clock; on a loaded machine the run falls behind the clock, so the hold is measured
-        # in the run's slew, not in wall seconds), at most 30 s
+        # held until the streamed slew angle has grown by 0.25 rad and the projected crane has
+        # moved by 16 px (twice the 8 px asserted below, which the vessel's own motion in the
+        # sea can undo in part after the key is released), measured in the run's slew and the
+        # page's camera, not in wall seconds (on a loaded machine the run falls behind the
+        # clock), at most 30 s
         deadline = time.monotonic() + 30.0
         while time.monotonic() < deadline:
-            if browser.execute_script("return osom.last.sig['vessel.q1']") - q0 > 0.25:
+            if (browser.execute_script("return osom.last.sig['vessel.q1']") - q0 > 0.25
+                    and np.hypot(*np.subtract(_projected_crane(browser), p0)) > 16.0):
                 break
             time.sleep(0.1)
         ActionChains(browser).key_up(Keys.ARROW_RIGHT, body).perform()
