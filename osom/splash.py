@@ -49,6 +49,19 @@ def slack_intervals(res, comp: str = "vessel") -> list:
     return out
 
 
+def _retensions(fn: str, ea: float, mass: float, slack) -> list:
+    """(k, end) per re-tension of a slack wire: k its last slack output, end the first slack
+    output after it (or the run's length); ``fn`` names the caller in the error for a bad
+    ``ea`` or ``mass``."""
+    if not (ea > 0 and mass > 0):
+        raise ValueError(f"{fn} needs ea > 0 N and mass > 0 kg, got ea = {ea!r}, mass = {mass!r}")
+    out = []
+    for k in np.flatnonzero(slack[:-1] & ~slack[1:]):
+        nxt = np.flatnonzero(slack[k + 1:])
+        out.append((k, k + 1 + (nxt[0] if len(nxt) else len(slack) - k - 1)))
+    return out
+
+
 def snap_events(res, *, ea: float, mass: float, comp: str = "vessel") -> list:
     """One dict per re-tension of a slack wire: ``t`` (s, the first taut output time),
     ``v_snap`` (m/s, the elongation rate at the last slack sample), ``stiffness``
@@ -57,19 +70,16 @@ def snap_events(res, *, ea: float, mass: float, comp: str = "vessel") -> list:
     next goes slack or the run ends) and ``static`` (N, the hook load at the end of the
     run, for comparison).  ``ea`` is the wire's EA (N) and ``mass`` the payload's (kg),
     as given to the case."""
-    if not (ea > 0 and mass > 0):
-        raise ValueError(f"snap_events needs ea > 0 N and mass > 0 kg, got ea = {ea!r}, mass = {mass!r}")
     slack = np.asarray(res[f"{comp}.slack"]) > 0
+    spans = _retensions("snap_events", ea, mass, slack)
     t = np.asarray(res.t)
     tension = np.asarray(res[f"{comp}.tension"])
     vs = np.asarray(res[f"{comp}.wire_v_snap"])
     length = np.asarray(res[f"{comp}.wire_length"])
     a33 = np.asarray(res[f"{comp}.payload_added_mass"])
     out = []
-    for k in np.flatnonzero(slack[:-1] & ~slack[1:]):
+    for k, end in spans:
         j = k + 1
-        nxt = np.flatnonzero(slack[j:])
-        end = j + (nxt[0] if len(nxt) else len(t) - j)
         K = ea / length[k]
         out.append({"t": float(t[j]), "v_snap": float(vs[k]), "stiffness": float(K), "added_mass": float(a33[k]),
                     "f_snap": float(abs(vs[k]) * math.sqrt(K * (mass + a33[k]))),
@@ -98,21 +108,17 @@ def snap_peaks_forced(res, *, ea: float, mass: float, comp: str = "vessel") -> l
     the undamped spring's closed form.  Left out: the change of A33 during the pulse and the
     wire's inclination (its vertical component is used).  The wire must be undamped
     (wire_c = 0), as DNV-RP-H103 4.7.2's formula assumes, and dt_out fine (1 ms)."""
-    if not (ea > 0 and mass > 0):
-        raise ValueError(f"snap_peaks_forced needs ea > 0 N and mass > 0 kg, got ea = {ea!r}, mass = {mass!r}")
+    col = lambda k: np.asarray(res[f"{comp}.{k}"], dtype=float)     # noqa: E731
+    spans = _retensions("snap_peaks_forced", ea, mass, col("slack") > 0)
     g = 9.81
     t = np.asarray(res.t, dtype=float)
-    col = lambda k: np.asarray(res[f"{comp}.{k}"], dtype=float)     # noqa: E731
-    slack = col("slack") > 0
     tip = col("tip_D")
     a_tip = np.gradient(np.gradient(tip, t), t)
     force = (mass * g - col("payload_f_buoy") - col("payload_f_slam") + col("payload_f_exit")
              - col("payload_f_drag"))
     length, a33, vs = col("wire_length"), col("payload_added_mass"), col("wire_v_snap")
     out = []
-    for k in np.flatnonzero(slack[:-1] & ~slack[1:]):
-        nxt = np.flatnonzero(slack[k + 1:])
-        end = k + 1 + (nxt[0] if len(nxt) else len(t) - k - 1)     # the first slack output after, or the end
+    for k, end in spans:
         K, m = ea / length[k], mass + a33[k]
         w = math.sqrt(K / m)
         tau = t[k:end] - t[k]

@@ -101,6 +101,7 @@ class CellSearch:
     def __init__(self, criteria, calm: dict, fd: dict | None, tol: float = 0.1, hs_max: float = 4.0,
                  estimator="mpm", max_levels: int = 12, hs_min: float = 0.0, calm_series: dict | None = None):
         self.criteria = list(criteria)
+        self._criterion = {c.name: c for c in self.criteria}
         # the series predictor: {criterion: calm-water records}, {h: {criterion: [records per seed]}}
         self.calm_series = {k: np.asarray(v, dtype=float) for k, v in (calm_series or {}).items() if v is not None}
         self.series: dict[float, dict] = {}
@@ -237,7 +238,7 @@ class CellSearch:
         using = self._using(name) if using is None else tuple(using)
         if not using:
             return None
-        c = next(c for c in self.criteria if c.name == name)
+        c = self._criterion[name]
         C = self.calm_series[name]
         return [c.reduce(C + h * (a + b * h)) for a, b in self._coefficients(name, using)]
 
@@ -246,7 +247,7 @@ class CellSearch:
         x = self.predicted_extremes(name, h, using)
         if x is None:
             return None
-        c = next(c for c in self.criteria if c.name == name)
+        c = self._criterion[name]
         return c.headroom(estimate(x, self.estimator, c.sense)[0])
 
     def _series_crossing(self, name: str):
@@ -325,7 +326,7 @@ class CellSearch:
 
     def margins(self, name: str) -> list[tuple[float, float]]:
         """(h, margin of the estimator to the limit) over the evaluated levels, by h."""
-        c = next(c for c in self.criteria if c.name == name)
+        c = self._criterion[name]
         return sorted((h, c.headroom(lv["estimate"][name][0])) for h, lv in self.levels.items()
                       if name in lv["estimate"])
 
