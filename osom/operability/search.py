@@ -69,6 +69,16 @@ def _first_fail(pts) -> int | None:
     return next((i for i, (_, m) in enumerate(pts) if m < 0), None)
 
 
+def _bracket(pts) -> tuple:
+    """(the highest passing level below the first failing one of ``pts`` [(hs, margin), ...]
+    by hs, or None when the lowest fails; that failing level, or None when none fails: then
+    the first is the highest level)."""
+    f = _first_fail(pts)
+    if f is None:
+        return pts[-1][0], None
+    return (pts[f - 1][0] if f > 0 else None), pts[f][0]
+
+
 def _parabola_root(p0, p1, p2, a, b):
     """The smallest root in [a, b] of the parabola through the points (h, margin) p0, p1,
     p2 (a straight line when its curvature is negligible); None when it has none there."""
@@ -158,11 +168,11 @@ class CellSearch:
         if name not in self.calm_series:
             return ()
         pts = self.margins(name)
-        f = _first_fail(pts)
-        if f is None:
+        lo, hi = _bracket(pts)
+        if hi is None:
             cand = [h for h, _ in pts][-2:]
         else:
-            cand = [pts[f - 1][0], pts[f][0]] if f > 0 else [pts[f][0]]
+            cand = [hi] if lo is None else [lo, hi]
         return tuple(h for h in cand if h > 0 and name in self.series.get(h, {}))
 
     def _coefficients(self, name: str, using: tuple):
@@ -260,10 +270,10 @@ class CellSearch:
         key = ("cross", name, using)
         if key in self._memo:
             return self._memo[key]
-        pts = self.margins(name)
-        f = _first_fail(pts)
-        a = pts[-1][0] if f is None else pts[f - 1][0]
-        top = self.hs_max if f is None else pts[f][0]
+        lo, hi = _bracket(self.margins(name))
+        bracketed = hi is not None
+        top = hi if bracketed else self.hs_max
+        a = top if lo is None else lo           # failing at its lowest level: no scan
         mg = lambda x: self.predicted_margin(name, x, using)         # noqa: E731
         step = self.tol / 4
         x0, x1, root = a, a, None
@@ -274,7 +284,7 @@ class CellSearch:
                 break
             x0 = x1
         if root is None:
-            out = (top if f is not None else math.inf), f is not None
+            out = (top if bracketed else math.inf), bracketed
         else:
             lo_, hi_ = x0, root
             while hi_ - lo_ > 1e-4:
@@ -283,7 +293,7 @@ class CellSearch:
                     hi_ = mid
                 else:
                     lo_ = mid
-            out = (hi_ if mg(lo_) >= 0 else lo_), f is not None
+            out = (hi_ if mg(lo_) >= 0 else lo_), bracketed
         self._memo[key] = out
         return out
 
