@@ -86,19 +86,36 @@ static int rad_check_hydro(const double *p, const struct osom_hydro_s *h, char *
 /* the force scale the vessel's inputs have (1e3 N, 1e3 N m) */
 #define RAD_FORCE_SCALE 1e3
 
+/* the floor of a state's rad_C column, relative to the largest entry of rad_C */
+#define RAD_C_FLOOR 1e-6
+/* a rad_C whose largest entry is below this counts as none (1e-290 N per unit
+ * state is no force on any hull; it keeps 1e3 / (1e-6 c) finite)          */
+#define RAD_C_NONE 1e-290
+
 /* state k's typical magnitude: a force of RAD_FORCE_SCALE through the largest
  * entry of its rad_C column, so that its tolerance is that of the force it
  * makes and does not depend on how the realisation is scaled (a diagonal
  * scaling of the states scales the tolerance with them: CVODE's error test
- * and Newton iteration are the same in exact arithmetic)                    */
+ * and Newton iteration are the same in exact arithmetic).  The column's
+ * entry is floored at RAD_C_FLOOR times the largest of rad_C: a state that
+ * makes (next to) no force would otherwise get a scale of 1e3 / c, which
+ * overflows to inf for a subnormal c (an infinite absolute tolerance: CVODE's
+ * weight 0, an infinite difference-quotient increment).  The floor only
+ * tightens: the force such a state's tolerance allows stays within the force
+ * tolerance (c_k * 1e3 / max(c_k, floor) <= 1e3), and its scale is at most
+ * 1e6 times the strongest state's.  No rad_C (RAD_C_NONE): RAD_FORCE_SCALE. */
 static double rad_state_scale(const double *p, const struct osom_hydro_s *h, int k)
 {
-    double c = 0.0;
+    double c = 0.0, cmax = 0.0;
     if (h && h->nr == (int)p[0] && k < h->nr)
         for (int i = 0; i < 6; i++)
-            for (int q = h->c_ptr[i]; q < h->c_ptr[i + 1]; q++)
-                if (h->c_col[q] == k && fabs(h->c_val[q]) > c) c = fabs(h->c_val[q]);
-    return c > 0.0 ? RAD_FORCE_SCALE / c : RAD_FORCE_SCALE;
+            for (int q = h->c_ptr[i]; q < h->c_ptr[i + 1]; q++) {
+                double v = fabs(h->c_val[q]);
+                if (v > cmax) cmax = v;
+                if (h->c_col[q] == k && v > c) c = v;
+            }
+    if (!(cmax >= RAD_C_NONE)) return RAD_FORCE_SCALE;
+    return RAD_FORCE_SCALE / fmax(c, RAD_C_FLOOR * cmax);
 }
 
 static void rad_outputs(osom_io *io)

@@ -18,6 +18,7 @@
 
 #include "marine/vessel.h"
 #include "marine/hydro_db.h"
+#include "core/names.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -863,6 +864,52 @@ static void test_hydro_db(void)
     osom_sea_free(sea);
 }
 
+/* radiation_type.c's state scale (each memory state's tolerance is that of the
+ * force it makes): 1e3 over the largest entry of the state's rad_C column,
+ * the column floored at 1e-6 of rad_C's largest entry, so that a state that
+ * makes no force (a zero or subnormal column: 1e3 / 1e-310 overflows to inf,
+ * an infinite absolute tolerance) has a finite scale, 1e6 times that of the
+ * strongest state, and one that makes a force keeps 1e3 / c exactly.       */
+static void test_radiation_scale(void)
+{
+    SECTION("radiation state scale");
+    const osom_comp_type *T = osom_comp_find("radiation");
+    CHECK(T != NULL && T->state_scale != NULL, "the radiation component has a state scale");
+    if (!T || !T->state_scale) return;
+    const double omega[2] = {0.5, 1.0}, heading[2] = {-M_PI / 2, M_PI / 2};
+    double xr[24] = {0}, xi[24] = {0}, A[36] = {0}, C[36] = {0};
+    for (int i = 0; i < 6; i++) A[7 * i] = 1.0 + i;
+    /* three 1 x 1 blocks; rad_C (6 x 3, row-major): state 0 makes 4 in heave,
+     * state 1 a subnormal 1e-310, state 2 nothing                          */
+    const double rA[9] = {-1.0, 0, 0, 0, -2.0, 0, 0, 0, -3.0};
+    double rB[18] = {0}, rC[18] = {0};
+    rB[0 * 6 + 2] = rB[1 * 6 + 2] = rB[2 * 6 + 2] = 1.0;
+    rC[2 * 3 + 0] = -4.0; rC[2 * 3 + 1] = 1e-310;
+    osom_hydro_db db = {2, 2, 3, omega, heading, xr, xi, NULL, A, C, rA, rB, rC};
+    const double w[1] = {0.75}, a[1] = {0.5}, ph[1] = {0.0}, dir[1] = {0.0};
+    char err[OSOM_ERRLEN];
+    osom_sea *sea = osom_sea_new(1, w, a, ph, dir, INFINITY, 9.81, err);
+    osom_hydro *h = sea ? osom_hydro_new(&db, sea, err, sizeof err) : NULL;
+    CHECK(h != NULL, "database built: %s", err);
+    if (!h) { osom_sea_free(sea); return; }
+    const double p[1] = {3};
+    double s0 = T->state_scale(p, h, 0), s1 = T->state_scale(p, h, 1), s2 = T->state_scale(p, h, 2);
+    CHECK(s0 == 1e3 / 4.0, "a state that makes a force: 1e3 / |c| = %g", s0);
+    CHECK(isfinite(s1) && s1 == 1e3 / (1e-6 * 4.0), "a subnormal column: floored, scale %g (finite, 1e6 x the strongest)", s1);
+    CHECK(s2 == s1, "a zero column: floored as the subnormal one, scale %g", s2);
+    osom_hydro_free(h);
+    /* a rad_C with nothing above 1e-290 makes no force: the default scale 1e3 */
+    rC[2 * 3 + 0] = 1e-300;
+    h = osom_hydro_new(&db, sea, err, sizeof err);
+    CHECK(h != NULL, "database built: %s", err);
+    if (h) {
+        double z = T->state_scale(p, h, 0);
+        CHECK(z == 1e3, "no rad_C to speak of: the scale of the force inputs, %g", z);
+    }
+    osom_hydro_free(h);
+    osom_sea_free(sea);
+}
+
 int main(void)
 {
     test_rotation();
@@ -878,5 +925,6 @@ int main(void)
     test_free_decay();
     test_damped_decay();
     test_hydro_db();
+    test_radiation_scale();
     return check_summary();
 }
