@@ -500,3 +500,87 @@ def test_a_published_frame_is_sent_at_once_not_at_the_next_poll():
                 f = _until(ws, lambda m: m["type"] == "frame", timeout=10.0)
                 assert f["seq"] == k and f["t"] == pytest.approx(k / 25, abs=1e-9)
                 assert time.monotonic() - t0 < 10.0
+
+
+def test_exit_at_end_sends_the_runs_last_frame(monkeypatch):
+    """With ``exit_at_end`` the server stops serving only once the pump has encoded and sent
+    every frame the run published: a browser connected through the run gets its last frame
+    (at the Results' last time) before the connection closes.  The encode is slowed to
+    60 ms a frame (the pump lags the run by a few frames at 25 fps) so that a server
+    ending at the run's end, before the pump is through, shows on every run; three runs."""
+    from websockets.exceptions import ConnectionClosed
+    encode = Scene.frame
+
+    def slow(self, *a, **k):
+        time.sleep(0.06)
+        return encode(self, *a, **k)
+
+    monkeypatch.setattr(Scene, "frame", slow)
+    for _ in range(3):
+        srv = osom.live_server.open_session(osom.cases.crane_operation(hs=2.5), port=0, t_end=0.32, paused=True)
+        assert srv.exit_at_end
+        srv.start()
+        last = None
+        with ws_client.connect(_ws_url(srv)) as ws:
+            _until(ws, lambda m: m["type"] == "hello")
+            srv.live.resume()
+            with pytest.raises(ConnectionClosed):     # the server's end closes it
+                while True:
+                    m = _recv(ws, timeout=20.0)
+                    if m["type"] == "frame":
+                        last = m
+        srv.wait()
+        res = srv.stop()
+        assert res.t[-1] == pytest.approx(0.32, abs=1e-9)
+        assert last is not None and last["t"] == pytest.approx(res.t[-1], abs=1e-9), \
+            f"the browser's last frame is at t = {last and last['t']}, the run ended at {res.t[-1]}"
+        assert last["seq"] == srv.seq
+
+
+def test_the_loop_runs_while_the_shutdown_waits_for_the_pump():
+    """The server's shutdown waits (up to 5 s) for the pump thread to finish the frame it is
+    on, in a worker thread: the event loop goes on meanwhile (other connections' sends, the
+    close handshakes).  A stand-in whose ``frames`` hangs holds the shutdown; while it does
+    (the server thread still alive), coroutines handed to the loop are answered, each within
+    1 s (a loop blocked in the join answers none until the pump returns)."""
+    import asyncio
+    import concurrent.futures
+    import threading
+    sim = osom.Simulator(osom.cases.crane_operation(hs=2.5))
+    scene = Scene(sim)
+
+    class Stuck(FakeLive):
+        stuck = False
+        entered, release, left = threading.Event(), threading.Event(), threading.Event()
+
+        def frames(self, timeout=1.0):
+            if not self.stuck:
+                return super().frames(timeout)
+            self.entered.set()
+            self.release.wait(10.0)
+            self.left.set()
+            return []
+
+    live = Stuck(sim, scene.signals)
+    srv = LiveServer(live, scene, port=0).start()
+    live.stuck = True
+    assert live.entered.wait(10.0)
+    stopper = threading.Thread(target=srv.stop)
+    stopper.start()
+    try:
+        time.sleep(0.5)                 # the shutdown reaches its wait for the pump
+        latencies = []
+        for _ in range(3):             # within the join's 5 s
+            t0 = time.monotonic()
+            fut = asyncio.run_coroutine_threadsafe(asyncio.sleep(0), srv._loop)
+            concurrent.futures.wait([fut], timeout=1.0)
+            answered = fut.done() and not fut.cancelled()
+            latencies.append(time.monotonic() - t0 if answered else math.inf)
+            fut.cancel()
+            time.sleep(0.1)
+        assert max(latencies) < 1.0, f"the loop answered after {max(latencies):.2f} s while the shutdown waited"
+        assert srv._thread.is_alive() and not live.left.is_set(), "the shutdown should still wait for the pump"
+    finally:
+        live.release.set()
+        stopper.join(30.0)
+    assert not srv._thread.is_alive()

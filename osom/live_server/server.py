@@ -67,6 +67,7 @@ class _Client:
         self.frames = deque(maxlen=frames)
         self.replies = deque(maxlen=64)
         self.event = asyncio.Event()
+        self.sending = False            # a message handed to the socket, not yet sent
         self.dropped = 0
         self.limit = RateLimit(rate, burst)
 
@@ -113,7 +114,9 @@ class LiveServer:
         self._lever_owner: dict = {}
         self._server = None
         self._thread = None
+        self._loop = None               # the event loop, while serving
         self._results = None
+        self._drained = False           # (the loop's) every frame of the ended run published
         self._hello = dumps({**scene.hello(), "fps": self.fps,
                              "levers": {k: {"full": v, "unit": protocol.LEVER_UNITS[k]} for k, v in self.levers.items()},
                              "limits": {"max_message_bytes": protocol.MAX_MESSAGE_BYTES, "rate": self._rate,
@@ -137,7 +140,7 @@ class LiveServer:
 
         @contextlib.asynccontextmanager
         async def lifespan(app):
-            loop = asyncio.get_running_loop()
+            loop = self._loop = asyncio.get_running_loop()
             halt = threading.Event()
             feeder = threading.Thread(target=self._feed, args=(loop, halt), name="osom-live-pump", daemon=True)
             feeder.start()
@@ -149,7 +152,9 @@ class LiveServer:
                 with contextlib.suppress(asyncio.CancelledError):
                     await task
                 halt.set()
-                feeder.join(5.0)
+                # in a worker thread: the loop goes on (other tasks, callbacks) while
+                # the pump finishes the frame it is encoding (at most 5 s)
+                await asyncio.to_thread(feeder.join, 5.0)
 
         from starlette.middleware import Middleware
         from starlette.middleware.trustedhost import TrustedHostMiddleware
@@ -170,9 +175,13 @@ class LiveServer:
         """The pump (a thread of its own): waits in ``live.frames`` (woken by each frame the
         run publishes), encodes each frame once and hands it to the event loop
         (:meth:`_publish`).  A ``frames`` that returns without waiting (a run that has ended,
-        or a stand-in that does not wait) is called again ``poll`` s later."""
+        or a stand-in that does not wait) is called again ``poll`` s later.  A ``frames``
+        call begun after the run ended yields all it has left: once it returns, the pump
+        tells the loop that every frame is published (:meth:`_drain`, queued behind the
+        last :meth:`_publish`), which :meth:`_watch_end` waits for."""
         while not halt.is_set():
             t_call = time.monotonic()
+            ended = not getattr(self.live, "running", True)
             try:
                 for f in self.live.frames(timeout=self._FEED_WAIT):
                     self.seq += 1
@@ -182,6 +191,10 @@ class LiveServer:
                         return
             except Exception as e:      # the run was stopped under the server: serve what there is
                 self.pump_error = f"{type(e).__name__}: {e}"
+                loop.call_soon_threadsafe(self._drain)
+                return
+            if ended:
+                loop.call_soon_threadsafe(self._drain)
                 return
             if time.monotonic() - t_call < 0.5 * self._FEED_WAIT:
                 halt.wait(self.poll)
@@ -192,14 +205,24 @@ class LiveServer:
         for c in tuple(self.clients):
             c.push(msg)
 
+    def _drain(self) -> None:
+        """In the event loop, behind the pump's last :meth:`_publish`: nothing more to come."""
+        self._drained = True
+
+    #: how long (s) after the run's end the server waits at most for the pump and the
+    #: browsers to have every frame (a stalled pump or browser cannot hold it longer)
+    _END_WAIT = 3.0
+
     async def _watch_end(self):
         """With ``exit_at_end``: once the run has ended (t_end, a failure, a replay's end),
-        stop serving when the browsers have their last frames (at most a second later)."""
+        stop serving when the pump has published every frame the run made and each browser
+        has been sent its frames (or has gone), at most :attr:`_END_WAIT` s later."""
         ended = None
         while True:
             if self.exit_at_end and self._server is not None and not getattr(self.live, "running", True):
                 ended = ended or time.monotonic()
-                if all(not c.frames for c in self.clients) or time.monotonic() - ended > 1.0:
+                sent = self._drained and all(not c.frames and not c.sending for c in self.clients)
+                if sent or time.monotonic() - ended > self._END_WAIT:
                     self._server.should_exit = True
             await asyncio.sleep(self.poll)
 
@@ -241,9 +264,12 @@ class LiveServer:
                 client.event.clear()
                 while client.replies or client.frames:
                     msg = client.replies.popleft() if client.replies else client.frames.popleft()
+                    client.sending = True
                     await client.ws.send_text(msg)
-        except Exception:
-            pass
+                    client.sending = False
+        except Exception:               # the socket closed: what it had is dropped
+            client.frames.clear()
+            client.sending = False
 
     def _message(self, client, data) -> None:
         if not client.limit.take():
@@ -394,7 +420,8 @@ def _jsonable(d: dict) -> dict:
 def open_session(case, *, host: str = "127.0.0.1", port: int = 8765, speed: float = 1.0, fps: float = 25.0,
                  t_end: float | None = None, paused: bool = False, **kw) -> LiveServer:
     """A Simulator of ``case``, its scene, its Live run and the server (not yet serving).
-    With ``t_end`` the run ends there and the server stops serving then (``exit_at_end``);
+    With ``t_end`` the run ends there and the server stops serving once the browsers have
+    been sent the run's last frame (``exit_at_end``);
     other keywords go to :class:`LiveServer`."""
 
     from ..simulator import Simulator
