@@ -194,9 +194,10 @@ class Live:
         from the case's, would need new components: the new spectrum is only sampled where
         the case's components are, and energy outside the case's band is lost); gamma,
         spreading and band stay; a sea built from components or a table takes only a new
-        heading.  The Simulator keeps the new sea after :meth:`stop`; its ``case`` does not
-        say so (the record's ``stats["live_sea"]`` lists the changes).  Refused (ValueError)
-        for a calm-water case (no components) and with ``hydro='bem'`` (its excitation is
+        heading.  The Simulator keeps the sea of its last frame after :meth:`stop` (a frame
+        the stop drops leaves the sea as it was); its ``case`` does not say so (the
+        record's ``stats["live_sea"]`` lists the changes asked).  Refused (ValueError) for a
+        calm-water case (no components) and with ``hydro='bem'`` (its excitation is
         bound to the amplitudes at the build)."""
         from . import waves
         sea0 = self._case.sea

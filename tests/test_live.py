@@ -246,3 +246,25 @@ def test_a_stop_within_a_frame_leaves_the_simulator_at_the_last_frame(case):
     assert sim.t == res.t[-1] == 0.0
     np.testing.assert_array_equal(sim.state, res.data[-1, 1:1 + len(sim.state_names)])
     assert sim.get_input("slew_ctrl.ref_offset") == 0.0
+
+
+def test_a_stop_within_a_sea_ramps_frame_leaves_the_sea_of_the_last_frame(case):
+    """A set_sea step is applied at the start of the frame it ramps (here the whole change,
+    ramp 0); a stop within that frame drops the frame, and the Simulator keeps the sea as of
+    its last frame, the case's (before: the dropped frame's new sea stayed).  The elevation
+    the run reports on a grid is the same, bit for bit, before the change and after the
+    stop.  As the test above, the 0.3 s only puts the stop inside the frame (a frame of
+    1000 s: seconds of solver work); a frame not yet started has not touched the sea."""
+    sim = osom.Simulator(case)
+    live = sim.live(speed=1.0, fps=0.001, paused=True)
+    grid = (5.0, -40.0, 20.0, 5, -30.0, 15.0, 5)
+    eta0 = live.sea_elevation(*grid)
+    live.set_sea(hs=5.0, heading=1.0, ramp=0.0)
+    live.step()
+    time.sleep(0.3)
+    res = live.stop()
+    assert res.data.shape[0] == 1 and live.stats()["frames"] == 0     # stopped within the first frame
+    assert sim.t == res.t[-1] == 0.0
+    eta = live.sea_elevation(*grid)
+    assert np.abs(eta0).max() > 0.1                                   # a sea to tell apart
+    np.testing.assert_array_equal(eta, eta0)

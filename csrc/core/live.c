@@ -41,6 +41,7 @@ struct osom_live {
      * when it was asked) to a1, d1 over [sea_t0, sea_t0 + sea_ramp]        */
     int sea_state;                /* 0 none, 1 asked, 2 ramping               */
     double *a0, *d0, *a1, *d1, *ab, *db, sea_t0, sea_ramp;
+    double *ak, *dk;              /* the sea of the last frame, while a frame of a ramp runs */
     osom_live_stats st;
     char err[OSOM_ERRLEN];
     /* the recording (the thread's own while it runs) */
@@ -72,14 +73,16 @@ int osom_live_frame_size(const osom_live *L) { return L->fsize; }
 /* the solver's poll: a stop halts the step under way */
 static int live_poll(void *ctx) { return ((osom_live *)ctx)->halt; }
 
+void *(*osom_live_realloc)(void *p, size_t n) = realloc;
+
 static int grow_rows(osom_live *L)
 {
     if (L->nrows < L->cap) return 0;
     long cap = L->cap ? 2 * L->cap : 1024;
-    double *r = realloc(L->rows, (size_t)cap * L->nrow_w * sizeof(double));
+    double *r = osom_live_realloc(L->rows, (size_t)cap * L->nrow_w * sizeof(double));
     if (!r) return -1;
     L->rows = r;
-    double *g = realloc(L->lags, (size_t)cap * sizeof(double));
+    double *g = osom_live_realloc(L->lags, (size_t)cap * sizeof(double));
     if (!g) return -1;
     L->lags = g;
     L->cap = cap;
@@ -235,9 +238,16 @@ static void *live_thread(void *arg)
                 L->u_set[in] = 1;
             }
         }
-        if (L->sea_state && sea_frame(L, t1)) {
-            L->failed = 1;
-            break;
+        /* a frame of a sea ramp: the sea as of the last frame kept, put back if the frame is dropped */
+        int sea_moved = L->sea_state, sea_state0 = L->sea_state;
+        double sea_t00 = L->sea_t0;
+        if (sea_moved) {
+            memcpy(L->ak, m->sea->amp, (size_t)m->sea->n * sizeof(double));
+            memcpy(L->dk, m->sea->dir, (size_t)m->sea->n * sizeof(double));
+            if (sea_frame(L, t1)) {
+                L->failed = 1;
+                break;
+            }
         }
         memcpy(L->u_prev, d->u, (size_t)m->ninput * sizeof(double));
         for (int i = 0; i < m->ninput; i++) {
@@ -267,13 +277,21 @@ static void *live_thread(void *arg)
             if (!L->halt || rec) {
                 L->failed = 1;
                 snprintf(L->err, sizeof L->err, "%s", grew ? "out of memory for the live run's records" : err);
-            } else if (rc) {
-                /* stopped within the frame: the Simulator back to the last frame (the
-                 * records' last row) and its inputs, so that the two agree; the frame under
-                 * way is dropped, as a frame never published                             */
+            }
+            if (rc || grew) {
+                /* the frame under way is not in the records (stopped within it, a solver
+                 * failure, no memory to keep it): dropped, as a frame never published, and
+                 * the Simulator back to the last frame (the records' last row), its inputs
+                 * and its sea, so that the two agree                                      */
                 const double *last = L->rows + (size_t)(L->nrows - 1) * w;
                 osom_data_set_state(d, last[0], last + 1);
                 for (int i = 0; i < m->ninput; i++) osom_data_set_input(d, i, L->u_prev[i]);
+                if (sea_moved) {
+                    char e[OSOM_ERRLEN];
+                    osom_sea_retune(m->sea, L->ak, L->dk, e);   /* the sea's own values: valid */
+                    L->sea_state = sea_state0;
+                    L->sea_t0 = sea_t00;
+                }
             }
             break;
         }
@@ -346,8 +364,11 @@ osom_live *osom_live_start(osom_data *d, const osom_live_opts *o, char *err)
     L->ring = calloc((size_t)o->queue * L->fsize, sizeof(double));
     L->latest = calloc((size_t)L->fsize, sizeof(double));
     int nsea = d->m->sea ? d->m->sea->n : 0;
-    double *sb = calloc(6 * (size_t)nsea + 1, sizeof(double));
-    if (sb) { L->a0 = sb; L->d0 = sb + nsea; L->a1 = sb + 2 * nsea; L->d1 = sb + 3 * nsea; L->ab = sb + 4 * nsea; L->db = sb + 5 * nsea; }
+    double *sb = calloc(8 * (size_t)nsea + 1, sizeof(double));
+    if (sb) {
+        L->a0 = sb; L->d0 = sb + nsea; L->a1 = sb + 2 * nsea; L->d1 = sb + 3 * nsea; L->ab = sb + 4 * nsea; L->db = sb + 5 * nsea;
+        L->ak = sb + 6 * nsea; L->dk = sb + 7 * nsea;
+    }
     if (!L->sig || !L->u_new || !L->u_set || !L->rate || !L->u_prev || !L->ring || !L->latest || !sb || grow_rows(L)) goto oom;
     memcpy(L->sig, o->sig, (size_t)o->nsig * sizeof(int));
     L->o.sig = L->sig;

@@ -108,4 +108,9 @@ const double *osom_live_lags(const osom_live *L, long *n);
 /* stop and free (NULL is fine) */
 void osom_live_free(osom_live *L);
 
+/* The allocator of the run's records (realloc): tests only (test_core.c)
+ * set it to inject an out-of-memory.  Called when the records grow (their
+ * capacity doubles), never in the right-hand side or per frame.           */
+extern void *(*osom_live_realloc)(void *p, size_t n);
+
 #endif

@@ -8,6 +8,8 @@
  * run under AddressSanitizer/LeakSanitizer by .ci/asan.sh.                  */
 #include "harness.h"
 #include "core/names.h"
+#include "core/live.h"
+#include <time.h>
 
 /* ---- model building ------------------------------------------------------------------ */
 
@@ -810,6 +812,95 @@ static void test_many(void)
 }
 
 
+/* ---- the paced run: an out-of-memory for its records ------------------------------------ */
+
+/* osom_live_realloc's stand-in: realloc until call fail_from, then NULL (the
+ * records' first two reallocations are the start's, rows then lags; the
+ * next, at 1024 rows, the frame 1024's).  With stop_in_hook, the failing call
+ * first has another thread stop the run and waits until it has asked: the
+ * out-of-memory then falls within the stop.                                */
+static struct {
+    int calls, fail_from, stop_in_hook, stop_rc;
+    volatile int asked;
+    osom_live *L;
+    pthread_t stopper;
+} oom;
+
+static void *oom_stopper(void *arg)
+{
+    (void)arg;
+    char e[OSOM_ERRLEN];
+    oom.asked = 1;
+    oom.stop_rc = osom_live_stop(oom.L, e);
+    return NULL;
+}
+
+static void *oom_realloc(void *p, size_t n)
+{
+    if (++oom.calls < oom.fail_from) return realloc(p, n);
+    if (oom.stop_in_hook == 1) {
+        oom.stop_in_hook = 2;
+        pthread_create(&oom.stopper, NULL, oom_stopper, NULL);
+        struct timespec ms = {0, 10000000L};
+        for (int i = 0; i < 500 && !oom.asked; i++) nanosleep(&ms, NULL);
+        ms.tv_nsec = 100000000L;            /* its stop under way: the halt set */
+        nanosleep(&ms, NULL);
+    }
+    return NULL;
+}
+
+static void test_live_out_of_memory(void)
+{
+    SECTION("the paced run: no memory for a frame's record leaves the Simulator at the last frame");
+    char err[OSOM_ERRLEN] = "";
+    osom_model *m = pump_volume(1e-3, 1e-3, 1e5, 1e9, err);
+    CHECK(m != NULL, "pump volume: %s", err);
+    if (!m) return;
+    int ns = osom_model_nstate(m), w = 1 + ns + osom_model_nsignal(m);
+    /* fail_from 3: the rows' realloc fails; 4: the lags'; 3 with a stop: within the stop */
+    const int cases[3][2] = {{3, 0}, {4, 0}, {3, 1}};
+    for (int c = 0; c < 3; c++) {
+        osom_data *d = osom_data_new(m, err);
+        osom_live_opts o = {.speed = 100, .fps = 1000, .t_end = INFINITY, .queue = 4, .paused = 1};
+        memset(&oom, 0, sizeof oom);
+        oom.fail_from = cases[c][0];
+        oom.stop_in_hook = cases[c][1];
+        osom_live_realloc = oom_realloc;
+        osom_live *L = d ? osom_live_start(d, &o, err) : NULL;
+        CHECK(L != NULL, "case %d: started: %s", c, err);
+        if (!L) { osom_live_realloc = realloc; osom_data_free(d); continue; }
+        oom.L = L;
+        osom_live_resume(L);
+        osom_live_stats st;
+        struct timespec t0, t1;                 /* 1024 frames: 10 ms of wall time at 100x; 60 s allowed */
+        clock_gettime(CLOCK_MONOTONIC, &t0);
+        for (;;) {
+            osom_live_stats_get(L, &st);
+            clock_gettime(CLOCK_MONOTONIC, &t1);
+            if (!st.running || t1.tv_sec - t0.tv_sec > 60) break;
+            osom_live_wait(L, st.frames, 0.1);
+        }
+        osom_live_stats_get(L, &st);
+        if (cases[c][1]) pthread_join(oom.stopper, NULL);
+        int rc = osom_live_stop(L, err);
+        long nrows;
+        const double *rows = osom_live_rows(L, &nrows);
+        const double *last = rows + (size_t)(nrows - 1) * w;
+        if (cases[c][1])
+            CHECK(oom.stop_rc == 0 && rc == 0, "case %d: a stop drops the frame it cannot keep: rc %d, %d", c,
+                  oom.stop_rc, rc);
+        else
+            CHECK(rc == -1 && strstr(err, "out of memory") != NULL, "case %d: the failure said: rc %d: %s", c, rc, err);
+        CHECK(!st.running && nrows == 1024 && st.frames == 1023, "case %d: %ld rows, %ld frames", c, nrows, st.frames);
+        CHECK(osom_data_time(d) == last[0] && memcmp(osom_data_state(d), last + 1, (size_t)ns * sizeof(double)) == 0,
+              "case %d: the Simulator at the last frame, t = %.6g s (records end at %.6g s)", c, osom_data_time(d), last[0]);
+        osom_live_free(L);
+        osom_live_realloc = realloc;
+        osom_data_free(d);
+    }
+    osom_model_free(m);
+}
+
 int main(void)
 {
     test_param_layout();
@@ -822,5 +913,6 @@ int main(void)
     test_shared_model();
     test_threads();
     test_many();
+    test_live_out_of_memory();
     return check_summary();
 }
