@@ -10,6 +10,7 @@ which do not depend on the clock."""
 import math
 import os
 import signal
+import sys
 import threading
 import time
 
@@ -182,12 +183,39 @@ def test_a_slow_consumer_loses_frames_not_time(case):
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT by os.kill")
 def test_ctrl_c_stops_the_live_run(case):
+    """Ctrl-C (SIGINT) while a loop waits in ``Live.frames`` stops the run and raises
+    KeyboardInterrupt with the Results, the Simulator where they end.  The signal is sent on
+    the states the test needs, not at a wall time (a Timer at 0.5 s failed once at load 9:
+    a first frame later than that leaves one row): once the loop has had a frame and the
+    main thread is back inside ``frames`` (its innermost Python frame; at 2 fps it waits
+    there ~0.5 s between frames, the loop body is microseconds), so that the
+    KeyboardInterrupt comes out of ``frames``, which stops the run."""
     sim = osom.Simulator(case)
-    live = sim.live(fps=FPS)
-    threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT)).start()
-    with pytest.raises(KeyboardInterrupt) as ei:
-        for _ in live.frames(timeout=5.0):
-            pass
+    live = sim.live(fps=2.0)
+    main, got, done, sent = threading.main_thread().ident, threading.Event(), threading.Event(), []
+
+    def interrupt():
+        while not got.wait(0.05):
+            if done.is_set():
+                return
+        while not done.is_set():        # done: the loop has ended (no stray SIGINT after it)
+            f = sys._current_frames().get(main)
+            if f is not None and f.f_code is type(live).frames.__code__:
+                sent.append(time.monotonic())
+                os.kill(os.getpid(), signal.SIGINT)
+                return
+            time.sleep(0.005)
+
+    killer = threading.Thread(target=interrupt, daemon=True)
+    killer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt) as ei:
+            for _ in live.frames(timeout=120.0):
+                got.set()
+    finally:
+        done.set()
+        killer.join()
+    assert sent, "the main thread never waited in frames()"
     res = ei.value.results
     assert not live.running and res.data.shape[0] >= 2
     assert sim.t == pytest.approx(res.t[-1], abs=1e-9)
