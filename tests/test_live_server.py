@@ -584,3 +584,36 @@ def test_the_loop_runs_while_the_shutdown_waits_for_the_pump():
         live.release.set()
         stopper.join(30.0)
     assert not srv._thread.is_alive()
+
+
+def test_a_pump_that_never_drains_cannot_hold_the_end():
+    """exit_at_end waits for the pump to have published the ended run's frames, but at most
+    ``_END_WAIT`` (3 s) after the end: with a stand-in whose ``frames`` hangs (a stalled
+    pump) the server waits, and decides to stop by then (2.5 to 4.5 s allowed: the start
+    is timed from start()'s return, the watch polls every 10 ms, plus a loaded machine's
+    scheduling)."""
+    import threading
+    sim = osom.Simulator(osom.cases.crane_operation(hs=2.5))
+    scene = Scene(sim)
+    release = threading.Event()
+
+    class Hung(FakeLive):
+        def frames(self, timeout=1.0):
+            release.wait(30.0)
+            return []
+
+    live = Hung(sim, scene.signals)
+    live.running = False                # the run has ended
+    srv = LiveServer(live, scene, port=0, exit_at_end=True)
+    try:
+        srv.start()
+        t0 = time.monotonic()
+        while not srv._server.should_exit and time.monotonic() - t0 < 10.0:
+            time.sleep(0.02)
+        waited = time.monotonic() - t0
+        # it waited for the pump (before: at once, no browser having frames queued) and no longer
+        assert srv._server.should_exit and LiveServer._END_WAIT - 0.5 < waited < LiveServer._END_WAIT + 1.5, waited
+    finally:
+        release.set()
+        srv.wait()
+        srv.stop()
