@@ -370,7 +370,7 @@ osom_live *osom_live_start(osom_data *d, const osom_live_opts *o, char *err)
         L->ak = sb + 6 * nsea; L->dk = sb + 7 * nsea;
     }
     if (!L->sig || !L->u_new || !L->u_set || !L->rate || !L->u_prev || !L->ring || !L->latest || !sb || grow_rows(L)) goto oom;
-    memcpy(L->sig, o->sig, (size_t)o->nsig * sizeof(int));
+    if (o->nsig) memcpy(L->sig, o->sig, (size_t)o->nsig * sizeof(int));   /* sig may be NULL with nsig 0 */
     L->o.sig = L->sig;
     /* the first row: where the run starts */
     L->rows[0] = d->t;
