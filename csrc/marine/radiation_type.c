@@ -86,10 +86,14 @@ static int rad_check_hydro(const double *p, const struct osom_hydro_s *h, char *
 /* the force scale the vessel's inputs have (1e3 N, 1e3 N m) */
 #define RAD_FORCE_SCALE 1e3
 
-/* the floor of a state's rad_C column, relative to the largest entry of rad_C */
-#define RAD_C_FLOOR 1e-6
+/* the floor of a state's rad_C column, relative to the largest entry of rad_C:
+ * a state whose force per unit state is below 1e-12 of the strongest state's
+ * is, for the force, as good as none (six orders below the solver's relative
+ * tolerance, 1e-6); the shipped hull's weakest column is 7.9e-8 of rad_C's
+ * largest entry, above the floor, which leaves it alone                    */
+#define RAD_C_FLOOR 1e-12
 /* a rad_C whose largest entry is below this counts as none (1e-290 N per unit
- * state is no force on any hull; it keeps 1e3 / (1e-6 c) finite)          */
+ * state is no force on any hull; it keeps 1e3 / (1e-12 c) finite)         */
 #define RAD_C_NONE 1e-290
 
 /* state k's typical magnitude: a force of RAD_FORCE_SCALE through the largest
@@ -103,7 +107,7 @@ static int rad_check_hydro(const double *p, const struct osom_hydro_s *h, char *
  * weight 0, an infinite difference-quotient increment).  The floor only
  * tightens: the force such a state's tolerance allows stays within the force
  * tolerance (c_k * 1e3 / max(c_k, floor) <= 1e3), and its scale is at most
- * 1e6 times the strongest state's.  No rad_C (RAD_C_NONE): RAD_FORCE_SCALE. */
+ * 1e12 times the strongest state's.  No rad_C (RAD_C_NONE): RAD_FORCE_SCALE. */
 static double rad_state_scale(const double *p, const struct osom_hydro_s *h, int k)
 {
     double c = 0.0, cmax = 0.0;

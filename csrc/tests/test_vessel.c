@@ -866,9 +866,9 @@ static void test_hydro_db(void)
 
 /* radiation_type.c's state scale (each memory state's tolerance is that of the
  * force it makes): 1e3 over the largest entry of the state's rad_C column,
- * the column floored at 1e-6 of rad_C's largest entry, so that a state that
+ * the column floored at 1e-12 of rad_C's largest entry, so that a state that
  * makes no force (a zero or subnormal column: 1e3 / 1e-310 overflows to inf,
- * an infinite absolute tolerance) has a finite scale, 1e6 times that of the
+ * an infinite absolute tolerance) has a finite scale, 1e12 times that of the
  * strongest state, and one that makes a force keeps 1e3 / c exactly.       */
 static void test_radiation_scale(void)
 {
@@ -895,7 +895,7 @@ static void test_radiation_scale(void)
     const double p[1] = {3};
     double s0 = T->state_scale(p, h, 0), s1 = T->state_scale(p, h, 1), s2 = T->state_scale(p, h, 2);
     CHECK(s0 == 1e3 / 4.0, "a state that makes a force: 1e3 / |c| = %g", s0);
-    CHECK(isfinite(s1) && s1 == 1e3 / (1e-6 * 4.0), "a subnormal column: floored, scale %g (finite, 1e6 x the strongest)", s1);
+    CHECK(isfinite(s1) && s1 == 1e3 / (1e-12 * 4.0), "a subnormal column: floored, scale %g (finite, 1e12 x the strongest)", s1);
     CHECK(s2 == s1, "a zero column: floored as the subnormal one, scale %g", s2);
     osom_hydro_free(h);
     /* a rad_C with nothing above 1e-290 makes no force: the default scale 1e3 */
