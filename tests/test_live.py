@@ -10,6 +10,7 @@ which do not depend on the clock."""
 import math
 import os
 import signal
+import sys
 import threading
 import time
 
@@ -182,12 +183,39 @@ def test_a_slow_consumer_loses_frames_not_time(case):
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT by os.kill")
 def test_ctrl_c_stops_the_live_run(case):
+    """Ctrl-C (SIGINT) while a loop waits in ``Live.frames`` stops the run and raises
+    KeyboardInterrupt with the Results, the Simulator where they end.  The signal is sent on
+    the states the test needs, not at a wall time (a Timer at 0.5 s failed once at load 9:
+    a first frame later than that leaves one row): once the loop has had a frame and the
+    main thread is back inside ``frames`` (its innermost Python frame; at 2 fps it waits
+    there ~0.5 s between frames, the loop body is microseconds), so that the
+    KeyboardInterrupt comes out of ``frames``, which stops the run."""
     sim = osom.Simulator(case)
-    live = sim.live(fps=FPS)
-    threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT)).start()
-    with pytest.raises(KeyboardInterrupt) as ei:
-        for _ in live.frames(timeout=5.0):
-            pass
+    live = sim.live(fps=2.0)
+    main, got, done, sent = threading.main_thread().ident, threading.Event(), threading.Event(), []
+
+    def interrupt():
+        while not got.wait(0.05):
+            if done.is_set():
+                return
+        while not done.is_set():        # done: the loop has ended (no stray SIGINT after it)
+            f = sys._current_frames().get(main)
+            if f is not None and f.f_code is type(live).frames.__code__:
+                sent.append(time.monotonic())
+                os.kill(os.getpid(), signal.SIGINT)
+                return
+            time.sleep(0.005)
+
+    killer = threading.Thread(target=interrupt, daemon=True)
+    killer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt) as ei:
+            for _ in live.frames(timeout=120.0):
+                got.set()
+    finally:
+        done.set()
+        killer.join()
+    assert sent, "the main thread never waited in frames()"
     res = ei.value.results
     assert not live.running and res.data.shape[0] >= 2
     assert sim.t == pytest.approx(res.t[-1], abs=1e-9)
@@ -246,3 +274,25 @@ def test_a_stop_within_a_frame_leaves_the_simulator_at_the_last_frame(case):
     assert sim.t == res.t[-1] == 0.0
     np.testing.assert_array_equal(sim.state, res.data[-1, 1:1 + len(sim.state_names)])
     assert sim.get_input("slew_ctrl.ref_offset") == 0.0
+
+
+def test_a_stop_within_a_sea_ramps_frame_leaves_the_sea_of_the_last_frame(case):
+    """A set_sea step is applied at the start of the frame it ramps (here the whole change,
+    ramp 0); a stop within that frame drops the frame, and the Simulator keeps the sea as of
+    its last frame, the case's (before: the dropped frame's new sea stayed).  The elevation
+    the run reports on a grid is the same, bit for bit, before the change and after the
+    stop.  As the test above, the 0.3 s only puts the stop inside the frame (a frame of
+    1000 s: seconds of solver work); a frame not yet started has not touched the sea."""
+    sim = osom.Simulator(case)
+    live = sim.live(speed=1.0, fps=0.001, paused=True)
+    grid = (5.0, -40.0, 20.0, 5, -30.0, 15.0, 5)
+    eta0 = live.sea_elevation(*grid)
+    live.set_sea(hs=5.0, heading=1.0, ramp=0.0)
+    live.step()
+    time.sleep(0.3)
+    res = live.stop()
+    assert res.data.shape[0] == 1 and live.stats()["frames"] == 0     # stopped within the first frame
+    assert sim.t == res.t[-1] == 0.0
+    eta = live.sea_elevation(*grid)
+    assert np.abs(eta0).max() > 0.1                                   # a sea to tell apart
+    np.testing.assert_array_equal(eta, eta0)
