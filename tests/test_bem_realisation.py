@@ -82,14 +82,24 @@ def test_each_block_balances_its_rate_and_its_acceleration():
         np.testing.assert_allclose(_K(a, b, c, w), _K(A, B, C, w), rtol=1e-14, atol=1e-14 * np.abs(_K(A, B, C, w)).max())
 
 
-def test_the_vessel_moves_as_with_the_old_realisation(old_run, new_run):
-    """The same physics: the scaled realisation's vessel and payload motions agree with the
-    old realisation's within the solver's tolerance, rtol max|y| + atol (rtol 1e-6, atol the
-    state's absolute tolerance), and its heave radiation force within rtol max|mu|; the
-    largest difference measured is 0.23 of that bound, on the roll rate p (the runs take different
-    steps, 4478 against 4543, each within its tolerance).  Each
-    memory state's tolerance scales with the state (radiation_type.c: that of the force it
-    makes), so CVODE's error test is the same test."""
+@pytest.fixture(scope="module")
+def reference_run():
+    """The same run at rtol 1e-9 (the scaled realisation): the motions to compare both with."""
+    case = cases.crane_operation(hydro="bem", hydro_db=DB, t_end=T_END)
+    case.solver.rtol = 1e-9
+    return Simulator(case).run()
+
+
+def test_the_vessel_moves_as_with_the_old_realisation(old_run, new_run, reference_run):
+    """The same physics: the scaled and the old realisation's vessel and payload motions each
+    within the solver's tolerance, rtol max|y| + atol (rtol 1e-6, atol the state's absolute
+    tolerance), of the same run at rtol 1e-9, and their heave radiation forces within rtol
+    max|mu| of each other.  Measured on the 126-state fit of the 1.5 m tables, of that bound:
+    the yaw rate r 0.57 (scaled) and 0.87 (old), the surge velocity u 0.37 and 0.56; the two
+    runs' difference (4461 against 4587 steps, each within its tolerance) is 1.29 of it on r, so
+    the runs are compared with the reference, not with each other (on the 3 m tables' 112-state
+    fit the difference was 0.69).  Each memory state's tolerance scales with the state
+    (radiation_type.c: that of the force it makes), so CVODE's error test is the same test."""
     (ro, so, simo), (rn, sn, simn) = old_run, new_run
     solver = cases.crane_operation(hydro="bem", hydro_db=DB).solver
     names = simn.state_names
@@ -97,7 +107,9 @@ def test_the_vessel_moves_as_with_the_old_realisation(old_run, new_run):
     for v in ("vessel.N", "vessel.E", "vessel.D", "vessel.phi", "vessel.theta", "vessel.psi", "vessel.u",
               "vessel.v", "vessel.w", "vessel.p", "vessel.q", "vessel.r", "vessel.payload_D"):
         atol = solver.rtol * solver.atol_scale * scale[names.index(v)]
-        assert np.abs(rn[v] - ro[v]).max() <= solver.rtol * np.abs(ro[v]).max() + atol, v
+        bound = solver.rtol * np.abs(reference_run[v]).max() + atol
+        for run in (rn, ro):
+            assert np.abs(run[v] - reference_run[v]).max() <= bound, v
     mu = "vessel_rad.mu_z"                                   # a signal: the relative part alone
     assert np.abs(rn[mu] - ro[mu]).max() <= solver.rtol * np.abs(ro[mu]).max()
     rad = [i for i, s in enumerate(names) if s.startswith("vessel_rad.")]

@@ -22,7 +22,7 @@ def shipped(request):
 
 def _mesh(name, db):
     if name == "supply_vessel":
-        return bem.hull_mesh(osom.cases.osom_vessel(), max_panel=3.0)
+        return bem.hull_mesh(osom.cases.osom_vessel(), max_panel=db.attrs["max_panel"])   # the file's mesh
     box = db.attrs["box"]
     return bem.box_mesh(box["length"], box["beam"], box["draft"], *box["panels"])
 
@@ -36,13 +36,15 @@ def test_the_files_are_small_and_say_where_they_come_from():
         assert a["source"] == "capytaine" and a["capytaine_version"] and a["panels"] > 100
         assert "make_hydro_db.py" in a["command"] and a["radiation_fit"]["method"].startswith("vector fitting")
         assert a["mass"] > 0 and len(a["cog"]) == 3
+    hull = VesselHydro.from_netcdf(DATA / "supply_vessel.nc").attrs       # the mesh it names is the one solved
+    assert len(bem.hull_mesh(osom.cases.osom_vessel(), max_panel=hull["max_panel"])[1]) == hull["panels"] == 2840
 
 
 def test_tables_cover_the_stated_frequencies_and_headings(shipped):
-    """The hull: 36 frequencies 0.1..2.5 rad/s; the box: 30 on 0.1..1.4 rad/s (below its first
+    """The hull: 43 frequencies 0.1..3.0 rad/s; the box: 30 on 0.1..1.4 rad/s (below its first
     irregular frequency, 1.53 rad/s); both: headings every 30 deg over the full circle."""
     name, db = shipped
-    top, n = (2.5, 36) if name == "supply_vessel" else (1.4, 30)
+    top, n = (3.0, 43) if name == "supply_vessel" else (1.4, 30)
     assert db.omega[0] == pytest.approx(0.1) and db.omega[-1] == pytest.approx(top) and len(db.omega) == n
     np.testing.assert_allclose(np.degrees(db.heading), np.arange(-180, 180, 30), atol=1e-9)
 
@@ -176,12 +178,12 @@ def test_the_shipped_fits_run_in_the_c_model(shipped):
 
 def test_the_hulls_heave_tables_are_kramers_kronig_consistent():
     """A33(w) and B33(w) of the shipped hull are one causal kernel's to 2 % of its peak (the
-    residual kramers_kronig_residual measures, with the fit's tail exponent; 1.96 %): the condition
-    for the 2 % radiation fit in heave.  The tables solved with the lid at half the draft (0.7 m
-    above this 1.39 m-draft hull's bottom, on 3 m panels) missed by 35 %, A33 falling towards
-    the table's top; with it 0.3 m below the waterline 1.96 % (the lid's panels matter at 3 m:
-    the whole waterplane's lid cut at y = 0 left 16.5 %; benchmarks/RESULTS.md, issue 17).
-    Surge-heave, heave-pitch, surge and others are not yet (the xfail below)."""
+    residual kramers_kronig_residual measures, with the fit's tail exponent; 1.00 % on the 1.5 m
+    panels to 3.0 rad/s): the condition for the 2 % radiation fit in heave.  On 3 m panels the
+    tables solved with the lid at half the draft (0.7 m above this 1.39 m-draft hull's bottom)
+    missed by 35 %, A33 falling towards the table's top; with it 0.3 m below the waterline 1.96 %
+    (the lid's panels matter at 3 m: the whole waterplane's lid cut at y = 0 left 16.5 %;
+    benchmarks/RESULTS.md, issue 17).  Surge-heave and yaw are not (the xfails below)."""
     db = VesselHydro.from_netcdf(DATA / "supply_vessel.nc")
     p = db.attrs["radiation_fit"]["pairs"]["33"]["tail_exponent"]
     r = kramers_kronig_residual(db.omega, db.added_mass[:, 2, 2], db.radiation_damping[:, 2, 2], p)
@@ -219,30 +221,46 @@ def _fit_errors(db):
     return out
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "not reached (measured; the fit of scripts/make_hydro_db.py: B(w) continued by a power-law "
-    "tail in both the fit and the transform, A_inf identified with the memory, orders <= 12 "
-    "diagonal / 8 coupling; 112 and 86 states), frequency / time error of the pair's peak: the "
-    "hull's surge-heave 15.7 / 22.2 %, surge 4.7 / 1.0 %, heave-pitch 4.4 / 2.5 %, yaw 3.6 / 2.5 %, "
-    "pitch 2.7 / 0.6 %, sway 1.6 / 2.5 %, surge-pitch 2.06 / 0.44 % (5 of 12 pairs within 2 % in both, "
-    "heave 1.1 / 0.25 % among them; 4 of 12 with the tables solved with the lid at half the draft, "
-    "heave 15.5 / 7.3 %); the box's sway-roll 2.9 / 9.2 %, surge-pitch 3.3 / 1.5 %, sway 2.6 / "
-    "1.3 % (5 of 8 within). The missing hull pairs are limited by the tables: A - KK[B] "
-    "(kramers_kronig_residual) varies by 67 % of the pair's peak in surge-heave, 12 % in "
-    "heave-pitch, 7 % in surge, 9 % in sway and yaw, 6 % in pitch where it should be the constant "
-    "A_inf (heave 2.0 %), so no causal K matches the table's A and B and the tail within 2 %; "
-    "at 3 m panels the tables move by more than that with the lid's panels (heave's residual "
-    "2.0 % with this lid, 16.5 % with the whole waterplane's lid cut at y = 0; lids 0.2 / 0.3 / "
-    "0.4 m down: 7.6 / 1.9 / 2.4 %; benchmarks/RESULTS.md); orders 16 / 10 bring surge-pitch "
-    "and yaw within (7 of 12) at 126 states, near OSOM_RAD_MAX and against the speed target"))
-@pytest.mark.parametrize("name", NAMES)
-def test_the_radiation_fit_matches_the_database_within_two_percent(name):
-    """The issue's first show item: per fitted pair, the fitted K(jw) within 2 % (of its peak)
-    of the database's, and the fit's K(t) within 2 % of the numerical transform's peak."""
-    db = VesselHydro.from_netcdf(DATA / f"{name}.nc")
-    err = _fit_errors(db)
-    rep = db.attrs["radiation_fit"]["pairs"]
-    for key, (ef, et) in err.items():
-        assert ef == pytest.approx(rep[key]["error_freq"], rel=1e-6, abs=1e-9)
-    bad = {k: (round(ef, 4), round(et, 4)) for k, (ef, et) in err.items() if ef > 0.02 or et > 0.02}
-    assert not bad, f"pairs beyond 2 % (frequency, time): {bad}"
+#: per shipped database, the pairs its fit models (the rest below 2 % of the diagonals' scale, left out)
+FITTED = {"supply_vessel": ["11", "13", "15", "22", "24", "26", "33", "35", "44", "46", "55", "66"],
+          "box_barge": ["11", "15", "22", "24", "33", "44", "55", "66"]}
+_HOW = ("the fit of scripts/make_hydro_db.py: B(w) continued by a power-law tail in both the fit and the "
+        "transform, A_inf identified with the memory")
+_HULL = "hull tables of 1.5 m panels to 3.0 rad/s, orders <= 20 diagonal / 12 coupling, 126 states: "
+#: the pairs not yet within 2 %, measured frequency / time error of the pair's peak, and the pair's
+#: Kramers-Kronig residual (kramers_kronig_residual: the part of |K| no causal kernel matches; heave 1.0 %)
+MISSING = {
+    ("supply_vessel", "13"): _HULL + "surge-heave 16.9 / 9.6 % at order 4 (13.9 / 5.6 % at order 6), residual "
+                                     "25.5 % (15.7 / 22.2 % on the 3 m tables to 2.5 rad/s)",
+    ("supply_vessel", "66"): _HULL + "yaw 2.59 / 2.69 %, residual 6.0 % (3.6 / 2.5 % on the 3 m tables)",
+    ("box_barge", "15"): "orders <= 12 / 8: surge-pitch 3.26 / 1.51 %, residual 3.4 %",
+    ("box_barge", "22"): "orders <= 12 / 8: sway 2.65 / 1.28 %, residual 4.7 %",
+    ("box_barge", "24"): "orders <= 12 / 8: sway-roll 2.93 / 9.18 %, residual 19.1 %",
+}
+
+
+_ERRORS = {}
+
+
+def _shipped_fit_errors(name):
+    if name not in _ERRORS:
+        db = VesselHydro.from_netcdf(DATA / f"{name}.nc")
+        assert sorted(db.attrs["radiation_fit"]["pairs"]) == FITTED[name]
+        _ERRORS[name] = db.attrs["radiation_fit"]["pairs"], _fit_errors(db)
+    return _ERRORS[name]
+
+
+@pytest.mark.parametrize("name, pair", [
+    pytest.param(n, k, marks=pytest.mark.xfail(strict=True, reason=f"not reached ({_HOW}): {MISSING[n, k]}"))
+    if (n, k) in MISSING else (n, k) for n in NAMES for k in FITTED[n]])
+def test_the_radiation_fit_matches_the_database_within_two_percent(name, pair):
+    """The issue's first show item, per fitted pair: the fitted K(jw) within 2 % (of its peak)
+    of the database's, and the fit's K(t) within 2 % of the numerical transform's peak (the
+    errors recomputed from the state-space model, the frequency error equal to the fit's report).
+    On the hull's 1.5 m-panel tables to 3.0 rad/s 10 of 12 pairs pass (5 of 12 on the 3 m tables
+    to 2.5 rad/s: surge, surge-pitch, sway, heave-pitch and pitch joined; benchmarks/RESULTS.md,
+    issue 17); the box's 5 of 8."""
+    rep, err = _shipped_fit_errors(name)
+    ef, et = err[pair]
+    assert ef == pytest.approx(rep[pair]["error_freq"], rel=1e-6, abs=1e-9)
+    assert ef <= 0.02 and et <= 0.02, f"pair {pair} beyond 2 % (frequency, time): {ef:.4f}, {et:.4f}"
