@@ -231,8 +231,11 @@ _HULL = "hull tables of 1.5 m panels to 3.0 rad/s, orders <= 20 diagonal / 12 co
 #: Kramers-Kronig residual (kramers_kronig_residual: the part of |K| no causal kernel matches; heave 1.0 %)
 MISSING = {
     ("supply_vessel", "13"): _HULL + "surge-heave 16.9 / 9.6 % at order 4 (13.9 / 5.6 % at order 6), residual "
-                                     "25.5 % (15.7 / 22.2 % on the 3 m tables to 2.5 rad/s)",
-    ("supply_vessel", "66"): _HULL + "yaw 2.59 / 2.69 %, residual 6.0 % (3.6 / 2.5 % on the 3 m tables)",
+                                     "25.5 % (15.7 / 22.2 % on the 3 m tables to 2.5 rad/s); not converged: 1.2 m "
+                                     "panels move B13 by 25-57 % of the pair's peak at 1-3 rad/s",
+    ("supply_vessel", "66"): _HULL + "yaw 2.59 / 2.69 %, residual 6.0 % (3.6 / 2.5 % on the 3 m tables); "
+                                     "converged in the mesh (1.2 m: 0.3 %), its damping 91 % of its peak at "
+                                     "the table's top: to 3.2 rad/s 0.41 / 0.96 %, but heave-pitch then 3.1 %",
     ("box_barge", "15"): "orders <= 12 / 8: surge-pitch 3.26 / 1.51 %, residual 3.4 %",
     ("box_barge", "22"): "orders <= 12 / 8: sway 2.65 / 1.28 %, residual 4.7 %",
     ("box_barge", "24"): "orders <= 12 / 8: sway-roll 2.93 / 9.18 %, residual 19.1 %",
