@@ -22,7 +22,8 @@ The hull at 43 frequencies 0.1 .. 3.0 rad/s; both also at omega = inf for A_inf,
 30 deg over the full circle, deep water, rho 1025 kg/m^3, g 9.81 m/s^2, a lid against irregular
 frequencies (the hull's 0.3 m below the waterline: HULL_LID_DEPTH; the box's at solve()'s default);
 both xOz-symmetric meshes, solved as such (osom.hydro.bem.solve).  The hull takes about 10 minutes on
-one core (OMP_NUM_THREADS=1; 612 s measured at load ~3), the box under a minute.  ``--only supply_vessel`` (or ``box_barge``) makes one of them.
+one core (OMP_NUM_THREADS=1; 612 s measured at load ~3), the box under a minute.  ``--only
+supply_vessel`` (or ``box_barge``) makes one of them.
 
 ``--hydrostatics-only``: keep the tables of the files already in ``--out`` (A, B, X do not
 depend on the mass or the CoG: the modes are about the reference point) and recompute their
@@ -65,7 +66,8 @@ BOX_FIT = FIT
 HULL_FIT = {**FIT, "max_order": 20, "max_order_coupling": 12, "settle": 1.0}
 # m: 4.6 panels per wavelength at 3.0 rad/s (6.8 m), 6.6 at 2.5 rad/s.  The 3 m panels shipped before
 # (1136) left the couplings unconverged (B13 1.8-1.9x the 1.5 m mesh's at 2.0-2.5 rad/s, B35 10-11 %) and
-# surge's damping still peaking at the 2.5 rad/s top: 5 of 12 pairs fitted within 2 %, 8 of 12 on these
+# surge's damping still peaking at the 2.5 rad/s top: 5 of 12 pairs fitted within 2 %; 8 of 12 on these
+# at the same orders, 10 with HULL_FIT
 MAX_PANEL = 1.5
 # the hull's lid 0.3 m below the waterline (a fifth of its 1.39 m draft), not solve()'s default half
 # draft: on 3 m panels the half-draft lid, 0.7 m above the bottom, left A33(w) and B33(w) 35 % of
