@@ -73,6 +73,8 @@ int osom_live_frame_size(const osom_live *L) { return L->fsize; }
 /* the solver's poll: a stop halts the step under way */
 static int live_poll(void *ctx) { return ((osom_live *)ctx)->halt; }
 
+int osom_live_stopping(const osom_live *L) { return L->halt; }
+
 void *(*osom_live_realloc)(void *p, size_t n) = realloc;
 
 static int grow_rows(osom_live *L)
@@ -249,6 +251,7 @@ static void *live_thread(void *arg)
                 break;
             }
         }
+        int sea_state1 = L->sea_state;    /* as sea_frame left it: a set_sea during the frame changes it */
         memcpy(L->u_prev, d->u, (size_t)m->ninput * sizeof(double));
         for (int i = 0; i < m->ninput; i++) {
             double v = L->u_set[i] ? L->u_new[i] : d->u[i];
@@ -289,8 +292,10 @@ static void *live_thread(void *arg)
                 if (sea_moved) {
                     char e[OSOM_ERRLEN];
                     osom_sea_retune(m->sea, L->ak, L->dk, e);   /* the sea's own values: valid */
-                    L->sea_state = sea_state0;
-                    L->sea_t0 = sea_t00;
+                    if (L->sea_state == sea_state1) {           /* no new set_sea asked meanwhile */
+                        L->sea_state = sea_state0;
+                        L->sea_t0 = sea_t00;
+                    }
                 }
             }
             break;

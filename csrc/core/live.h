@@ -112,5 +112,8 @@ void osom_live_free(osom_live *L);
  * set it to inject an out-of-memory.  Called when the records grow (their
  * capacity doubles), never in the right-hand side or per frame.           */
 extern void *(*osom_live_realloc)(void *p, size_t n);
+/* 1 once a stop has been asked (osom_live_stop has set the halt the solver
+ * polls), else 0: for tests that need the stop to be under way           */
+int osom_live_stopping(const osom_live *L);
 
 #endif

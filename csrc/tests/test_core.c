@@ -817,11 +817,10 @@ static void test_many(void)
 /* osom_live_realloc's stand-in: realloc until call fail_from, then NULL (the
  * records' first two reallocations are the start's, rows then lags; the
  * next, at 1024 rows, the frame 1024's).  With stop_in_hook, the failing call
- * first has another thread stop the run and waits until it has asked: the
+ * first has another thread stop the run and waits until the stop is under way: the
  * out-of-memory then falls within the stop.                                */
 static struct {
     int calls, fail_from, stop_in_hook, stop_rc;
-    volatile int asked;
     osom_live *L;
     pthread_t stopper;
 } oom;
@@ -830,7 +829,6 @@ static void *oom_stopper(void *arg)
 {
     (void)arg;
     char e[OSOM_ERRLEN];
-    oom.asked = 1;
     oom.stop_rc = osom_live_stop(oom.L, e);
     return NULL;
 }
@@ -841,10 +839,8 @@ static void *oom_realloc(void *p, size_t n)
     if (oom.stop_in_hook == 1) {
         oom.stop_in_hook = 2;
         pthread_create(&oom.stopper, NULL, oom_stopper, NULL);
-        struct timespec ms = {0, 10000000L};
-        for (int i = 0; i < 500 && !oom.asked; i++) nanosleep(&ms, NULL);
-        ms.tv_nsec = 100000000L;            /* its stop under way: the halt set */
-        nanosleep(&ms, NULL);
+        struct timespec ms = {0, 10000000L};    /* until its stop is under way (the halt set), 5 s at most */
+        for (int i = 0; i < 500 && !osom_live_stopping(oom.L); i++) nanosleep(&ms, NULL);
     }
     return NULL;
 }
@@ -881,7 +877,7 @@ static void test_live_out_of_memory(void)
             osom_live_wait(L, st.frames, 0.1);
         }
         osom_live_stats_get(L, &st);
-        if (cases[c][1]) pthread_join(oom.stopper, NULL);
+        if (oom.stop_in_hook == 2) pthread_join(oom.stopper, NULL);   /* the hook started it */
         int rc = osom_live_stop(L, err);
         long nrows;
         const double *rows = osom_live_rows(L, &nrows);
