@@ -104,10 +104,14 @@ static int rad_check_hydro(const double *p, const struct osom_hydro_s *h, char *
  * entry is floored at RAD_C_FLOOR times the largest of rad_C: a state that
  * makes (next to) no force would otherwise get a scale of 1e3 / c, which
  * overflows to inf for a subnormal c (an infinite absolute tolerance: CVODE's
- * weight 0, an infinite difference-quotient increment).  The floor only
- * tightens: the force such a state's tolerance allows stays within the force
- * tolerance (c_k * 1e3 / max(c_k, floor) <= 1e3), and its scale is at most
- * 1e12 times the strongest state's.  No rad_C (RAD_C_NONE): RAD_FORCE_SCALE. */
+ * weight 0, an infinite difference-quotient increment).  Against 1e3 / c the
+ * floor only tightens: the force such a state's tolerance allows stays within
+ * the force tolerance (c_k * 1e3 / max(c_k, floor) <= 1e3), and its scale is
+ * at most 1e12 times the strongest state's.  A column that is exactly zero
+ * gets the floor's scale (it had 1e3): such a state makes no force itself, but
+ * in a modal pair it drives its partner, so its tolerance would better be its
+ * block's (as osom.vessel_hydro.scale_realisation scales per block); no
+ * shipped database has such a column.  No rad_C (RAD_C_NONE): RAD_FORCE_SCALE. */
 static double rad_state_scale(const double *p, const struct osom_hydro_s *h, int k)
 {
     double c = 0.0, cmax = 0.0;
