@@ -617,3 +617,20 @@ def test_a_pump_that_never_drains_cannot_hold_the_end():
         release.set()
         srv.wait()
         srv.stop()
+
+
+def test_a_pump_outliving_the_event_loop_ends_quietly():
+    """A shutdown that stopped waiting for the pump (its join's 5 s) closes the event loop
+    while the pump may still be in ``frames``: the pump's next frame then ends it quietly
+    (before, ``call_soon_threadsafe`` raised "Event loop is closed" out of the pump's
+    thread, an unhandled thread exception, and its handler raised it again, having
+    overwritten ``pump_error``, the run's own error slot)."""
+    import asyncio
+    import threading
+    sim = osom.Simulator(osom.cases.crane_operation(hs=2.5))
+    scene = Scene(sim)
+    srv = LiveServer(FakeLive(sim, scene.signals), scene, port=0)
+    loop = asyncio.new_event_loop()
+    loop.close()
+    srv._feed(loop, threading.Event())          # returns, raising nothing
+    assert srv.pump_error is None

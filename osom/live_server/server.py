@@ -61,6 +61,16 @@ def lever_scales(case) -> dict:
 _CLOCK = ("pause", "resume", "step")
 
 
+
+def _tell(loop, fn, *args) -> bool:
+    """``fn(*args)`` in the event loop ``loop`` from another thread; False when the loop has
+    closed (a shutdown that stopped waiting for the pump: nothing is left to tell)."""
+    try:
+        loop.call_soon_threadsafe(fn, *args)
+    except RuntimeError:        # "Event loop is closed"
+        return False
+    return True
+
 class _Client:
     def __init__(self, ws, frames: int, rate: float, burst: int):
         self.ws = ws
@@ -186,15 +196,14 @@ class LiveServer:
                 for f in self.live.frames(timeout=self._FEED_WAIT):
                     self.seq += 1
                     msg = dumps(self.scene.frame(f, self.seq, self.live))
-                    loop.call_soon_threadsafe(self._publish, msg)
-                    if halt.is_set():
+                    if not _tell(loop, self._publish, msg) or halt.is_set():
                         return
             except Exception as e:      # the run was stopped under the server: serve what there is
                 self.pump_error = f"{type(e).__name__}: {e}"
-                loop.call_soon_threadsafe(self._drain)
+                _tell(loop, self._drain)
                 return
             if ended:
-                loop.call_soon_threadsafe(self._drain)
+                _tell(loop, self._drain)
                 return
             if time.monotonic() - t_call < 0.5 * self._FEED_WAIT:
                 halt.wait(self.poll)
