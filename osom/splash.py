@@ -49,12 +49,15 @@ def slack_intervals(res, comp: str = "vessel") -> list:
     return out
 
 
-def _retensions(fn: str, ea: float, mass: float, slack) -> list:
-    """(k, end) per re-tension of a slack wire: k its last slack output, end the first slack
-    output after it (or the run's length); ``fn`` names the caller in the error for a bad
-    ``ea`` or ``mass``."""
+def _check_wire(fn: str, ea: float, mass: float) -> None:
+    """The wire's EA and the payload's mass, checked; ``fn`` names the caller in the error."""
     if not (ea > 0 and mass > 0):
         raise ValueError(f"{fn} needs ea > 0 N and mass > 0 kg, got ea = {ea!r}, mass = {mass!r}")
+
+
+def _retensions(slack) -> list:
+    """(k, end) per re-tension of a slack wire: k its last slack output, end the first slack
+    output after it (or the run's length)."""
     out = []
     for k in np.flatnonzero(slack[:-1] & ~slack[1:]):
         nxt = np.flatnonzero(slack[k + 1:])
@@ -70,8 +73,9 @@ def snap_events(res, *, ea: float, mass: float, comp: str = "vessel") -> list:
     next goes slack or the run ends) and ``static`` (N, the hook load at the end of the
     run, for comparison).  ``ea`` is the wire's EA (N) and ``mass`` the payload's (kg),
     as given to the case."""
+    _check_wire("snap_events", ea, mass)
     slack = np.asarray(res[f"{comp}.slack"]) > 0
-    spans = _retensions("snap_events", ea, mass, slack)
+    spans = _retensions(slack)
     t = np.asarray(res.t)
     tension = np.asarray(res[f"{comp}.tension"])
     vs = np.asarray(res[f"{comp}.wire_v_snap"])
@@ -108,8 +112,9 @@ def snap_peaks_forced(res, *, ea: float, mass: float, comp: str = "vessel") -> l
     the undamped spring's closed form.  Left out: the change of A33 during the pulse and the
     wire's inclination (its vertical component is used).  The wire must be undamped
     (wire_c = 0), as DNV-RP-H103 4.7.2's formula assumes, and dt_out fine (1 ms)."""
+    _check_wire("snap_peaks_forced", ea, mass)
     col = lambda k: np.asarray(res[f"{comp}.{k}"], dtype=float)     # noqa: E731
-    spans = _retensions("snap_peaks_forced", ea, mass, col("slack") > 0)
+    spans = _retensions(col("slack") > 0)
     g = 9.81
     t = np.asarray(res.t, dtype=float)
     tip = col("tip_D")

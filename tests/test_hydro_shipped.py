@@ -265,5 +265,15 @@ def test_the_radiation_fit_matches_the_database_within_two_percent(name, pair):
     issue 17); the box's 5 of 8."""
     rep, err = _shipped_fit_errors(name)
     ef, et = err[pair]
-    assert ef == pytest.approx(rep[pair]["error_freq"], rel=1e-6, abs=1e-9)
     assert ef <= 0.02 and et <= 0.02, f"pair {pair} beyond 2 % (frequency, time): {ef:.4f}, {et:.4f}"
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_fits_reported_errors_are_the_state_space_models(name):
+    """The shipped database's fitted pairs are FITTED's, and each pair's frequency error in
+    its fit report equals the one recomputed from its state-space model (to 1e-6), the
+    strict xfails' pairs included (outside them, so a broken recomputation or a changed set
+    of pairs cannot pass as an expected failure)."""
+    rep, err = _shipped_fit_errors(name)
+    for pair in FITTED[name]:
+        assert err[pair][0] == pytest.approx(rep[pair]["error_freq"], rel=1e-6, abs=1e-9), pair

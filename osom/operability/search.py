@@ -112,6 +112,8 @@ class CellSearch:
                  estimator="mpm", max_levels: int = 12, hs_min: float = 0.0, calm_series: dict | None = None):
         self.criteria = list(criteria)
         self._criterion = {c.name: c for c in self.criteria}
+        if len(self._criterion) < len(self.criteria):
+            raise ValueError(f"criterion names must be unique, got {[c.name for c in self.criteria]}")
         # the series predictor: {criterion: calm-water records}, {h: {criterion: [records per seed]}}
         self.calm_series = {k: np.asarray(v, dtype=float) for k, v in (calm_series or {}).items() if v is not None}
         self.series: dict[float, dict] = {}
