@@ -20,6 +20,9 @@ The first command runs everything on a quiet machine (the full brute force is 42
 * ``brute``: the same cells at every Hs from 0.5 to 4 m in 0.25 m steps, all in the time
   domain (15 levels x 3 seeds a cell), and the check that the search's limit lies within
   one tolerance (the table's) of the brute-force bracket [largest passing grid level, next level).
+* ``bias``: each criterion's screening estimate against its own brute-force limit, cell by
+  cell (:func:`part_bias`; with ``--cache`` holding the brute force's runs nothing is
+  simulated).
 * ``fdtd``: in Hs 1 m, Tp 8 s, three headings, the screening's standard deviations (vessel
   heave, roll, pitch, crane tip, payload swing, chamber pressures) against 3 seeds of 400 s
   runs held at the critical pose (the first 100 s dropped), with 200 wave components.
@@ -181,6 +184,40 @@ def compare(table, brute):
     return out
 
 
+def part_bias(args):
+    """Each criterion's screening estimate against its own brute-force limit, per cell: the
+    ratio of the brute force's bracket middle (the criterion alone, its first failing grid
+    level) to the frequency-domain estimate, over the cells where that criterion's limit lies
+    inside the grid.  It says how far a per-criterion calibration of the linear screening
+    (one factor per criterion, learnt from finished cells) could place a cell's first pair:
+    to close a bracket in one round the factor must be known to about tol / (2 limit).
+    Needs the brute force's runs: with ``--cache`` holding them nothing is simulated (else
+    this runs the whole brute force)."""
+    st = _study(args.tp, args.headings, progress=False)
+    bf = st.brute_force(GRID)
+    fd = st.screen()
+    est = bf.estimate.values
+    out = {"runs_simulated": st.runs, "runs_cached": st.cached, "criteria": {}}
+    for ci, c in enumerate(st.criteria):
+        ratios = []
+        for i, tp in enumerate(st.tp):
+            for j, hd in enumerate(st.heading):
+                e = est[i, j, :, ci]
+                first = next((g for g in range(len(GRID)) if not np.isfinite(e[g]) or not c.holds(e[g])), None)
+                f = fd[(tp, hd)].get(c.name, math.nan)
+                if first is None or first == 0 or not (f > 0 and math.isfinite(f)):
+                    continue
+                ratios.append(0.5 * (GRID[first - 1] + GRID[first]) / f)
+        if ratios:
+            r = np.array(ratios)
+            out["criteria"][c.name] = {"cells": len(r), "min": float(r.min()), "median": float(np.median(r)),
+                                       "max": float(r.max())}
+            print(f"  {c.name:18s} {len(r):2d} cells: brute force / screening min {r.min():.2f} "
+                  f"median {np.median(r):.2f} max {r.max():.2f}")
+    print(f"bias: {st.runs} runs simulated, {st.cached} from the cache")
+    return out
+
+
 def part_fdtd(args):
     from osom.operability.criteria import Channel
     from osom.waves import jonswap
@@ -228,7 +265,7 @@ def part_fdtd(args):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--parts", nargs="+", default=["table", "brute", "fdtd"], choices=["table", "brute", "fdtd", "compare"])
+    p.add_argument("--parts", nargs="+", default=["table", "brute", "fdtd"], choices=["table", "brute", "fdtd", "compare", "bias"])
     p.add_argument("--tp", type=float, nargs="+", default=TP)
     p.add_argument("--headings", type=float, nargs="+", default=HEADINGS_DEG, help="deg")
     p.add_argument("--brute-tp", type=float, nargs="+", default=None)
@@ -256,18 +293,28 @@ def main(argv=None):
     res["machine"] = {"cpus": os.cpu_count(), "python": sys.version.split()[0], "osom": osom.__version__}
     if "table" in args.parts:
         res["table"] = part_table(args)
-        path.write_text(json.dumps(res, indent=1))
+        _write(path, res)
     if "brute" in args.parts:
         res["brute"] = part_brute(args)
-        path.write_text(json.dumps(res, indent=1))
+        _write(path, res)
     if "table" in res and "brute" in res and ("table" in args.parts or "brute" in args.parts
                                              or "compare" in args.parts):
         res["compare"] = compare(res["table"], res["brute"])
-        path.write_text(json.dumps(res, indent=1))
+        _write(path, res)
     if "fdtd" in args.parts:
         res["fdtd"] = part_fdtd(args)
-        path.write_text(json.dumps(res, indent=1))
+        _write(path, res)
+    if "bias" in args.parts:
+        res["bias"] = part_bias(args)
+        _write(path, res)
     return 0
+
+
+def _write(path, res):
+    """The results file, replaced whole (an interrupted write leaves the old file)."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(res, indent=1))
+    os.replace(tmp, path)
 
 
 if __name__ == "__main__":

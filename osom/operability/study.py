@@ -551,7 +551,10 @@ class Study:
                                                                             "the criterion predicted to govern); NaN: "
                                                                             "no prediction made"}),
              "fd_limit": (dims2 + ("criterion",), fdl, {"units": "m", "description": "frequency-domain estimate of "
-                                                                                  "each criterion's limiting Hs"}),
+                                                                                  "each criterion's limiting Hs (the linearised "
+                                                                                  "model's: where the search starts, not a limit; "
+                                                                                  "for a criterion with linear=False, and for DP "
+                                                                                  "drift, it can be far off either way)"}),
              "limit_bracketed": (dims2 + ("criterion",), brk.astype(np.int8),
                                  {"units": "", "description": "1: limit_<criterion> interpolated between evaluated "
                                                               "levels; 0: extrapolated (or the screening estimate)"}),
