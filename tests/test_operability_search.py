@@ -268,3 +268,19 @@ def test_the_benchmark_checks_each_cell_within_the_tables_own_tolerance():
 
     assert bench.compare(table(0.25), brute)["cells_within_one_tol"] == 1
     assert bench.compare(table(0.1), brute)["cells_within_one_tol"] == 0
+
+
+def test_the_cells_coordinates_are_refused_with_their_units(capsys):
+    """A bad Tp or heading is named with its value as a plain number and its unit (the
+    message showed the NumPy scalar's repr, np.float64(0.0), and no unit)."""
+    import argparse
+    import osom
+    from osom.operability import PayloadSwing, Study, cli
+    p = argparse.ArgumentParser()
+    cli.add_parser(p.add_subparsers())
+    args = p.parse_args(["operability", "crane_operation", "--tp", "0", "--no-progress"])
+    assert args.fn(args) == 2
+    assert "tp = 0.0 is out of range: allowed (0, inf) s" in capsys.readouterr().err
+    case = osom.cases.crane_operation(hs=1.0, tp=8.0, t_end=20.0)
+    with pytest.raises(ValueError, match=r"^heading = nan is out of range: allowed \(-inf, inf\) rad$"):
+        Study(case, [PayloadSwing(limit=0.5)], tp=[8.0], heading=[float("nan")])

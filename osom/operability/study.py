@@ -100,13 +100,14 @@ def _decode_row(row: dict) -> dict:
     return out
 
 
-def _number_list(name, v, lo=0.0, lo_open=True):
+def _number_list(name, v, lo=0.0, lo_open=True, unit=""):
     vals = np.atleast_1d(np.asarray(v, dtype=float)).ravel()
     if vals.size == 0:
         raise ValueError(f"{name} must hold at least one value")
-    bad = [x for x in vals if not math.isfinite(x) or (x <= lo if lo_open else x < lo)]
+    bad = [float(x) for x in vals if not math.isfinite(x) or (x <= lo if lo_open else x < lo)]
     if bad:
-        raise ValueError(f"{name} = {bad[0]!r} is out of range: allowed {'(' if lo_open else '['}{lo:g}, inf)")
+        unit = f" {unit}" if unit else ""
+        raise ValueError(f"{name} = {bad[0]!r} is out of range: allowed {'(' if lo_open else '['}{lo:g}, inf){unit}")
     if len(set(vals.tolist())) != vals.size:
         raise ValueError(f"{name} has repeated values: {vals.tolist()}")
     return [float(x) for x in vals]
@@ -229,8 +230,8 @@ class Study:
                  cache=None, progress: bool = True, max_levels: int = 12, fd_dt: float = 0.25,
                  n_omega: int = 120, fd_start: float | None = None, predict: bool = True):
         self.base = case
-        self.tp = _number_list("tp", tp)
-        self.heading = _number_list("heading", heading, lo=-math.inf)
+        self.tp = _number_list("tp", tp, unit="s")
+        self.heading = _number_list("heading", heading, lo=-math.inf, unit="rad")
         if isinstance(seeds, (int, np.integer)) and not isinstance(seeds, bool):
             if seeds < 1:
                 raise ValueError(f"seeds = {seeds!r} is out of range: allowed an integer >= 1 or a list of seeds")
@@ -612,7 +613,7 @@ class Study:
         import xarray as xr
         from .stats import estimate
         t = time.perf_counter()
-        grid = sorted(_number_list("hs_grid", hs_grid))
+        grid = sorted(_number_list("hs_grid", hs_grid, unit="m"))
         runs0, sim0 = self.runs, self.sim_seconds
         jobs = [(h, tp, hd, s) for tp in self.tp for hd in self.heading for h in grid for s in self.seeds]
         rows = self._evaluate(jobs, metrics=_Extremes(self.criteria))          # extremes only: no series
