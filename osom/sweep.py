@@ -146,8 +146,8 @@ def run_cases(cases, metrics: Callable | None = None, executor: Executor | None 
             pass
     try:
         if executor is None:
-            n = max_workers or min(len(jobs), os.cpu_count() or 1)
-            if int(n) != n or n < 1:
+            n = min(len(jobs), os.cpu_count() or 1) if max_workers is None else max_workers
+            if isinstance(n, bool) or not isinstance(n, (int, float)) or int(n) != n or n < 1:
                 raise ValueError(f"max_workers = {max_workers!r} is out of range: allowed an integer >= 1")
             return _own_pool(jobs, metrics, int(n), bar, on_row)
         return _on_executor(executor, jobs, metrics, bar, on_row)

@@ -301,3 +301,22 @@ def test_ctrl_c_stops_the_sweep_promptly_and_returns_finished_rows(tmp_path):
     assert [r["t_end"] for r in rows] == [0.2, 0.2, 900.0, 900.0, 900.0]
     assert [r["error"] for r in rows[:2]] == [None, None] and [r["t_last"] for r in rows[:2]] == [0.2, 0.2]
     assert all("interrupted" in r["error"] for r in rows[2:]), rows
+
+
+def test_zero_workers_is_refused_not_taken_for_the_default(capsys):
+    """max_workers = 0 (or --workers 0) is nonsense and is refused with the parameter's name
+    and range; it was taken for "one per CPU" (0 is falsy) and the sweep ran."""
+    for bad in (0, -1, 1.5, True):
+        with pytest.raises(ValueError, match=r"max_workers = .* is out of range: allowed an integer >= 1"):
+            run_cases([_base()], max_workers=bad)
+    from osom.operability import PayloadSwing, Study
+    case = osom.cases.crane_operation(hs=1.0, tp=8.0, t_end=60.0)
+    with pytest.raises(ValueError, match=r"max_workers = 0 is out of range: allowed an integer >= 1"):
+        Study(case, [PayloadSwing(limit=0.5)], tp=[8.0], heading=[0.0], max_workers=0)
+    import argparse
+    from osom.operability import cli
+    p = argparse.ArgumentParser()
+    cli.add_parser(p.add_subparsers())
+    args = p.parse_args(["operability", "crane_operation", "--workers", "0", "--no-progress"])
+    assert args.fn(args) == 2                                  # refused before any run
+    assert "--workers = 0 is out of range: allowed >= 1" in capsys.readouterr().err

@@ -83,6 +83,8 @@ def run(args) -> int:
             raise ValueError(f"case {args.name!r} has no crane: the command line has criteria for the crane "
                              "operation only; build others in Python (osom.operability)")
         crit = crane_operation_criteria(case)
+        if args.workers is not None and args.workers < 1:
+            raise ValueError(f"--workers = {args.workers} is out of range: allowed >= 1")
         if args.threads is not None:
             from concurrent.futures import ThreadPoolExecutor
             if args.threads < 1:
