@@ -3,6 +3,7 @@ writer of osom uses (results tables, netCDF datasets, hydrodynamic databases, WA
 summaries), and the netCDF engine they share."""
 from __future__ import annotations
 
+import errno
 import os
 from pathlib import Path
 from typing import Callable
@@ -14,9 +15,16 @@ def atomic_write(path, write: Callable) -> Path:
     file, and an interrupted write leaves the previous file (or none) and no temporary."""
     path = Path(path)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    if not path.parent.is_dir():
+        raise FileNotFoundError(errno.ENOENT, f"no such folder {str(path.parent)!r} for the file", str(path))
     try:
         write(tmp)
         os.replace(tmp, path)
+    except OSError as e:
+        if e.filename is not None and os.fspath(e.filename) == os.fspath(tmp):
+            # the error names the user's file, not the hidden temporary it was written to
+            raise type(e)(e.errno, e.strerror, str(path)) from e
+        raise
     finally:
         if tmp.exists():
             tmp.unlink()

@@ -396,3 +396,23 @@ def test_a_killed_plot_process_takes_its_second_process_along(tmp_path):
     while alive(second) and time.monotonic() - t0 < 10:
         time.sleep(0.05)
     assert not alive(second)
+
+
+def test_a_file_that_cannot_be_written_is_named_not_its_temporary(tmp_path):
+    """Every writer goes through osom._files.atomic_write; its errors name the user's path:
+    a missing folder said "No such file or directory: '/x/.out.fmu.<pid>.tmp'" (the hidden
+    temporary), now it names the file and the folder that is missing, and a failed write
+    leaves neither file nor temporary behind."""
+    from osom._files import atomic_write
+    target = tmp_path / "no" / "such" / "out.nc"
+    with pytest.raises(FileNotFoundError) as e:
+        atomic_write(target, lambda p: p.write_text("x"))
+    assert str(target) in str(e.value) and ".tmp" not in str(e.value) and e.value.filename == str(target)
+
+    def refuse(p):
+        raise PermissionError(13, "Permission denied", str(p))
+    target = tmp_path / "out.nc"
+    with pytest.raises(PermissionError) as e:
+        atomic_write(target, refuse)
+    assert str(target) in str(e.value) and ".tmp" not in str(e.value)
+    assert list(tmp_path.iterdir()) == [tmp_path / "no"] or list(tmp_path.iterdir()) == []
