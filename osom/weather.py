@@ -99,8 +99,12 @@ def tz_over_tp(gamma: float = 3.3) -> float:
 
 
 def tz_to_tp(tz, gamma: float = 3.3):
-    """Peak period Tp (s) of a JONSWAP sea with zero up-crossing period ``tz`` (s)."""
-    out = np.asarray(tz, dtype=float) / tz_over_tp(gamma)
+    """Peak period Tp (s) of a JONSWAP sea with zero up-crossing period ``tz`` (s, > 0)."""
+    tz_a = np.asarray(tz, dtype=float)
+    bad = tz_a[~(np.isfinite(tz_a) & (tz_a > 0))]
+    if bad.size:
+        raise ValueError(f"tz = {float(bad.flat[0])!r} is out of range: allowed (0, inf) s")
+    out = tz_a / tz_over_tp(gamma)
     return float(out) if out.ndim == 0 else out
 
 
@@ -314,8 +318,10 @@ def operability(hs_limit, scatter, gamma: float = 3.3, headings: Sequence[float]
                 heading_weights: Sequence[float] | None = None, partial: bool = False) -> "xr.Dataset":
     """Percentage of time the operation is possible over a scatter table, per heading and overall.
 
-    hs_limit         the limiting-Hs Dataset of ``osom.operability`` (its ``hs_limit``) or a
-                     DataArray with dims ``(tp, heading)`` in m (NaN where a cell failed).
+    hs_limit         the limiting-Hs Dataset of ``osom.operability`` (its ``hs_limit``), a
+                     DataArray with dims ``(tp, heading)`` in m (NaN where a cell failed), or
+                     a number: one limit (m) at every Tp and heading (the result then has the
+                     one heading 0).
     scatter          a scatter table: anything :func:`load_scatter` reads (a CSV path, a
                      DataFrame, a DataArray with dims ``(hs, tz)`` or ``(hs, tp)``).
     gamma            JONSWAP peak enhancement used to map Tz classes to Tp (1 <= gamma < 7;
@@ -333,14 +339,28 @@ def operability(hs_limit, scatter, gamma: float = 3.3, headings: Sequence[float]
     ``not_covered`` (heading, %: the share of sea states whose limit is unknown).
     """
     xr = _xr()
-    tp_grid, hd_all, lim = _limit_table(hs_limit)
+    constant = isinstance(hs_limit, (int, float, np.integer, np.floating)) and not isinstance(hs_limit, bool)
+    if constant:
+        # one limit for every Tp and heading (e.g. an operation's design limit OP_LIM)
+        value = float(hs_limit)
+        if not (math.isfinite(value) and value >= 0):
+            raise ValueError(f"hs_limit = {hs_limit!r} is out of range: allowed [0, inf) m")
+        if headings is not None or heading_weights is not None:
+            raise ValueError("headings and heading_weights need an hs_limit table per heading: a number "
+                             "is the same limit at every heading")
+        hd_all = np.array([0.0])
+    else:
+        tp_grid, hd_all, lim = _limit_table(hs_limit)
     sc = load_scatter(scatter)
     p = "tz" if "tz" in sc.dims else "tp"
     sc = sc.transpose("hs", p)
     pc = np.asarray(sc[p].values, dtype=float)
     tp_col = tz_to_tp(pc, gamma) if p == "tz" else pc
     idx, w = _heading_weights(hd_all, headings, heading_weights)
-    cell = _interp_nan(tp_col, tp_grid, lim[:, idx])            # (n_period, n_heading)
+    if constant:
+        cell = np.full((tp_col.size, 1), value)
+    else:
+        cell = _interp_nan(tp_col, tp_grid, lim[:, idx])        # (n_period, n_heading)
     lo = np.asarray(sc["hs_lo"].values, float)[None, :, None]    # (1, n_hs, 1)
     hi = np.asarray(sc["hs_hi"].values, float)[None, :, None]
     L = cell.T[:, None, :]                                       # (n_heading, 1, n_period)

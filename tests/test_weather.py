@@ -151,6 +151,26 @@ def test_operability_at_a_class_boundary_is_the_cumulative_share():
     assert np.allclose(ow.operability(limit_table(2.5), sc)["operability"].values, 30.1, rtol=0, atol=1e-12)
 
 
+def test_operability_of_one_limit_for_every_sea_state():
+    """A number is one limit at every Tp and heading (the message asked for "a number" and
+    refused every one): the class-boundary figures above (56.1 % at 3 m, 30.1 % at 2.5 m)
+    follow from a number as from the table; nonsense limits are refused with the range."""
+    sc = ow.load_scatter(ow.EXAMPLE_SCATTER)
+    assert float(ow.operability(3.0, sc)["operability_total"]) == pytest.approx(56.1, abs=1e-12)
+    assert float(ow.operability(np.float64(2.5), sc)["operability_total"]) == pytest.approx(30.1, abs=1e-12)
+    assert float(ow.operability(2, sc, partial=True)["operability_total"]) == pytest.approx(30.1, abs=1e-12)
+    for bad in (-1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match=r"hs_limit = .* is out of range: allowed \[0, inf\) m"):
+            ow.operability(bad, sc)
+    with pytest.raises(ValueError, match="a number is the same limit at every heading"):
+        ow.operability(3.0, sc, headings=[0.0])
+    for bad in (0.0, -3.0, float("nan")):
+        with pytest.raises(ValueError, match=r"tz = .* is out of range: allowed \(0, inf\) s"):
+            ow.tz_to_tp(bad)
+    with pytest.raises(ValueError, match=r"tz = 0.0 is out of range"):
+        ow.tz_to_tp([7.0, 0.0])
+
+
 def test_operability_headings_weights_and_coverage():
     sc = ow.load_scatter(ow.EXAMPLE_SCATTER)
     # head seas always workable, beam seas never, stern seas up to 3 m (56.1 %)
