@@ -508,10 +508,14 @@ def _read_series(series):
         dup = pd.Timestamp(int(t[1:][np.diff(t) == 0][0]))
         raise ValueError(f"series has two samples at {dup}: times must be distinct")
     hs = hs[order]
-    if np.any(hs[np.isfinite(hs)] < 0):
+    if np.any(hs[np.isfinite(hs)] < 0) or np.any(np.isinf(hs)):
         raise ValueError("series hs must be non-negative metres (NaN where unknown)")
     tp = tp[order] if tp is not None else None
+    if tp is not None and (np.any(tp[np.isfinite(tp)] <= 0) or np.any(np.isinf(tp))):
+        raise ValueError("series tp must be positive seconds (NaN where unknown)")
     hd = hd[order] if hd is not None else None
+    if hd is not None and np.any(np.isinf(hd)):
+        raise ValueError("series heading must be finite radians (NaN where unknown)")
     return t, hs, tp, hd
 
 
@@ -659,6 +663,9 @@ def weather_windows(series, hs_limit, t_pop, t_c, forecast_level: str = "C", *, 
     # OP_LIM per sample
     if isinstance(hs_limit, (int, float, np.integer, np.floating)) and not isinstance(hs_limit, bool):
         op_lim = np.full(t.size, _number("hs_limit", hs_limit, 0, math.inf, lo_open=True, hi_open=True, unit="m"))
+        if heading is not None:
+            raise ValueError(f"heading = {heading!r} needs an hs_limit table per heading: a number is the same "
+                             "limit at every heading")
         needs_tp = False
     else:
         tp_grid, hd_grid, lim = _limit_table(hs_limit)

@@ -350,6 +350,15 @@ def test_windows_bad_input_names_the_parameter():
         ow.weather_windows(df, lim, t_pop=4 * H, t_c=0)            # three headings, none chosen
     with pytest.raises(ValueError, match="'hs'"):
         ow.weather_windows(df.rename(columns={"hs": "swh"}), 4.0, t_pop=4 * H, t_c=0)
+    # a negative or infinite Tp, an infinite Hs and a heading for a single limit were taken
+    for col, v, what in (("tp", -9.0, "series tp must be positive"), ("tp", np.inf, "series tp must be positive"),
+                         ("hs", np.inf, "series hs must be non-negative")):
+        bad = df.copy()
+        bad.iloc[3, bad.columns.get_loc(col)] = v
+        with pytest.raises(ValueError, match=what):
+            ow.weather_windows(bad, lim, t_pop=4 * H, t_c=0, heading=0.0)
+    with pytest.raises(ValueError, match="heading = 'x' needs an hs_limit table per heading"):
+        ow.weather_windows(df, 4.0, t_pop=4 * H, t_c=0, heading="x")
     with pytest.raises(ValueError, match="distinct"):
         ow.weather_windows(pd.concat([df, df.iloc[:1]]), 4.0, t_pop=4 * H, t_c=0)
     with pytest.raises(ValueError, match="alpha"):
