@@ -74,6 +74,12 @@ MAX_PANEL = 1.5
 # the peak away from Kramers-Kronig consistent (A33 falling towards the table's top), 0.3 m down 1.9 %
 # (lids 0.2, 0.3, 0.4 m tried: 7.6, 1.9, 2.4 %; benchmarks/RESULTS.md, issue 17)
 HULL_LID_DEPTH = 0.3
+# both tables' lids are Capytaine's generate_lid (solve(lid_kind="grid")), as when they were solved, so
+# this script reproduces them from their solve's cache; osom's section lid (solve()'s default since
+# osom.hydro.bem 6, bem.section_lid), tried on the hull's 1.2 m mesh 0.3 m down, left heave's
+# Kramers-Kronig residual 2.5-2.6 % (the grid's 2.03 %) by the lid scan's proxy (benchmarks/RESULTS.md,
+# issue 17), so the hull's table stays on the grid lid; --lid-kind section solves with it
+LID_KIND = "grid"
 
 
 def main(argv=None):
@@ -87,6 +93,8 @@ def main(argv=None):
                     help=f"the hull's largest panel edge, m (default {MAX_PANEL:g})")
     ap.add_argument("--omega-top", type=float, default=float(OMEGA[-1]),
                     help=f"the hull's highest frequency, rad/s, on OMEGA's spacing from 0.1 (default {OMEGA[-1]:g})")
+    ap.add_argument("--lid-kind", choices=("grid", "section"), default=LID_KIND,
+                    help=f"the lid against irregular frequencies (osom.hydro.bem.solve's lid_kind; default {LID_KIND})")
     ap.add_argument("--only", choices=("supply_vessel", "box_barge"), default=None,
                     help="make only this database (default both)")
     args = ap.parse_args(argv)
@@ -97,7 +105,7 @@ def main(argv=None):
     def build(path, nodes, faces, omega, mass, cog, name, gm_l=None, lid_depth=None):
         if not args.hydrostatics_only:
             return bem.solve(nodes, faces, omega, HEADING, mass=mass, cog=cog, rho=RHO, g=G, cache_dir=args.cache,
-                             fit=False, name=name, gm_l=gm_l, lid_depth=lid_depth)
+                             fit=False, name=name, gm_l=gm_l, lid_depth=lid_depth, lid_kind=args.lid_kind)
         old = VesselHydro.from_netcdf(path)
         attrs = {k: v for k, v in old.attrs.items() if k not in ("radiation_fit", "netcdf")}
         old = replace(old, rad_A=None, rad_B=None, rad_C=None,

@@ -236,7 +236,8 @@ def test_a_symmetric_mesh_is_solved_as_one_to_the_same_tables(monkeypatch):
 
 @pytest.mark.parametrize("kw, words", [({"omega": [0.5]}, "omega"), ({"heading": [0.0, 2 * math.pi]}, "heading"),
                                        ({"mass": 0.0}, "mass"), ({"depth": -1.0}, "depth"),
-                                       ({"lid_depth": T}, "lid_depth"), ({"lid_depth": 0.0}, "lid_depth")])
+                                       ({"lid_depth": T}, "lid_depth"), ({"lid_depth": 0.0}, "lid_depth"),
+                                       ({"lid_kind": "staircase"}, "lid_kind")])
 def test_solve_refuses_bad_settings(kw, words):
     nodes, faces = bem.box_mesh(L, B, T, 2, 1, 1)
     args = dict(omega=OMEGA, heading=HEADING, mass=1.0, cog=[0, 0, 0], cache_dir=False, fit=False)
@@ -256,3 +257,132 @@ def test_subdivide_keeps_the_surface_and_bounds_the_panels():
     assert a1 == pytest.approx(a0, rel=1e-12) and x1 == pytest.approx(x0, rel=1e-3)
     with pytest.raises(ValueError, match="max_panel"):
         bem.subdivide(nodes, faces, 0.0)
+
+
+def _cylinder(R, T, nt, nz, nr):
+    """A vertical circular cylinder of radius R and draft T (m), osom's frame (z down, normals
+    out): nt panels around, nz down the side, nr rings on the bottom (the centre's triangles)."""
+    nodes, faces = [], []
+    node = bem._node_index(nodes)
+    th = np.linspace(0.0, 2 * np.pi, nt + 1)
+
+    def P(r, t, z):
+        return np.array([r * math.cos(t), r * math.sin(t), z])
+    for i in range(nt):
+        for j in range(nz):
+            z0, z1 = T * j / nz, T * (j + 1) / nz
+            faces.append([node(P(R, th[i], z0)), node(P(R, th[i + 1], z0)), node(P(R, th[i + 1], z1)),
+                          node(P(R, th[i], z1))])
+        for j in range(nr):
+            r0, r1 = R * (nr - j) / nr, R * (nr - j - 1) / nr
+            q = [node(P(r0, th[i], T)), node(P(r0, th[i + 1], T)), node(P(r1, th[i + 1], T)), node(P(r1, th[i], T))]
+            faces.append([a for k, a in enumerate(q) if a != q[k - 1]])
+    return np.array(nodes), faces
+
+
+def _section_area(nodes, faces, z):
+    """The area of the wetted surface's section at depth z by the divergence theorem, apart
+    from osom.hydro.bem's section: the faces clipped to their part below z (Sutherland-Hodgman
+    on one plane) close, with the section, a volume, so sum n_z dS over them is the section's
+    area (projected area vectors, exact for any planar polygon)."""
+    total = 0.0
+    for f in faces:
+        p = np.asarray(nodes, float)[f]
+        keep = []
+        for k in range(len(p)):
+            a, b = p[k], p[(k + 1) % len(p)]
+            if a[2] >= z:
+                keep.append(a)
+            if (a[2] >= z) != (b[2] >= z):
+                keep.append(a + (z - a[2]) / (b[2] - a[2]) * (b - a))
+        if len(keep) >= 3:
+            q = np.array(keep)
+            total += 0.5 * np.sum(q[:, 0] * np.roll(q[:, 1], -1) - np.roll(q[:, 0], -1) * q[:, 1])
+    return total
+
+
+def test_the_section_lid_covers_the_section_with_no_gap_and_no_panel_outside():
+    """osom's lid (section_lid) on osom's 1.2 m-panel hull (its starboard half, as solve() gives
+    it on the symmetric mesh) 0.3 m down, and on a 24-sided cylinder:
+
+    * its area is the section's: the hull's against the section's area by the divergence theorem
+      on the faces clipped below the lid (_section_area, computed apart from the lid's loops),
+      to 1e-9 (both exact for planar polygons: rounding only); the cylinder's against the
+      24-gon's (12 R^2 sin(2 pi / 24)) to 1e-12.  Capytaine's generate_lid covered 92.4 % of
+      this hull's section (benchmarks/RESULTS.md, issue 17);
+    * every panel's centroid inside the section (the half's loop, closed along y = 0), its
+      nodes at the lid's depth: with the areas equal, no gap along the hull and no panel outside;
+    * every normal +z in osom's frame (down, away from the free surface; -z in Capytaine's, the
+      direction Capytaine turns a lid's normals to);
+    * panels about the hull's: no edge longer than 1.5x the median longest edge of the cut
+      faces (a strip's cell is at most that wide and high; its slanted sides the section's)."""
+    nodes, faces = bem.hull_mesh(max_panel=1.2)
+    half = bem._half_faces(nodes, faces)
+    d = 0.3
+    ln, lf = bem.section_lid(nodes, half, d)
+    av, cen = bem._face_vectors(ln, lf)
+    section = _section_area(nodes, half, d)
+    assert 900 < section < 1100 and av[:, 2].sum() == pytest.approx(section, rel=1e-9)
+    (loop,) = bem._section_loops(nodes, half, d)
+    assert bem.polygon_area([loop]) == pytest.approx(section, rel=1e-9)
+    assert np.all(np.abs(loop[[0, -1], 1]) < 1e-9)           # the half's chain ends on y = 0
+    assert all(bem._in_loop(c[:2], loop) for c in cen) and np.all(ln[:, 2] == d)
+    assert np.all(av[:, 2] > 0) and np.abs(av[:, :2]).max() < 1e-9 * np.abs(av[:, 2]).max()
+    cut = [max(np.linalg.norm(nodes[f[(k + 1) % len(f)]] - nodes[f[k]]) for k in range(len(f)))
+           for f in half if np.any(nodes[f, 2] >= d) and np.any(nodes[f, 2] < d)]
+    edges = [np.linalg.norm(ln[f[(k + 1) % len(f)]] - ln[f[k]]) for f in lf for k in range(len(f))]
+    assert max(edges) <= 1.5 * np.median(cut)
+    cn, cf = _cylinder(1.0, 1.0, 24, 4, 3)
+    ln, lf = bem.section_lid(cn, cf, 0.3)
+    av, cen = bem._face_vectors(ln, lf)
+    assert av[:, 2].sum() == pytest.approx(12 * math.sin(2 * math.pi / 24), rel=1e-12)
+    assert np.all(np.hypot(cen[:, 0], cen[:, 1]) < 1.0) and np.all(av[:, 2] > 0)
+    n0, f0 = bem.section_lid(cn, cf, 2.0)              # below the keel: no lid
+    assert f0 == [] and n0.shape == (0, 3)
+    with pytest.raises(ValueError, match="panel"):
+        bem.section_lid(cn, cf, 0.3, panel=0.0)
+
+
+def test_the_section_lid_removes_the_cylinders_irregular_frequency():
+    """A vertical cylinder, radius and draft 1 m (168 panels, xOz-symmetric: solved as half), in
+    heave: its first irregular frequency is the interior Dirichlet problem's lowest axisymmetric
+    mode, J0(k R) = 0 (k = 2.405 / R) with w^2 = g k coth(k T): 4.90 rad/s (e.g. Newman's Marine
+    Hydrodynamics; the box's in scripts/make_hydro_db.py likewise).  Heave damping above its peak
+    falls monotonically with the frequency and stays positive.  Without a lid the solution
+    shows the irregular frequency (B33 not monotone over 4.0-6.0 rad/s: the test can see it);
+    with osom's section lid 0.3 m down B33 is positive and strictly decreasing over the same
+    frequencies, the spike gone.  (Capytaine's grid lid, solve()'s before the section lid, removes
+    the spike too but left B33 < 0 at 5.6 and 6.0 rad/s on this mesh, -38 and -3.6 kg/s:
+    benchmarks/RESULTS.md, issue 17.)"""
+    pytest.importorskip("capytaine")
+    nodes, faces = _cylinder(1.0, 1.0, 24, 4, 3)
+    k = 2.4048
+    w_irr = math.sqrt(G * k / math.tanh(k))
+    omega = np.array([4.0, 4.4, 4.7, 4.8, 4.85, w_irr, 4.95, 5.0, 5.2, 5.6, 6.0])
+    args = dict(mass=RHO * math.pi, cog=[0.0, 0.0, 0.0], cache_dir=False, fit=False)
+    bare = bem.solve(nodes, faces, omega, [0.0], lid=False, **args).radiation_damping[:, 2, 2]
+    assert np.any(np.diff(bare) >= 0) or np.any(bare <= 0)
+    db = bem.solve(nodes, faces, omega, [0.0], lid_depth=0.3, **args)
+    assert db.attrs["lid_kind"] == "section" and db.attrs["lid_panels"] > 0
+    assert db.attrs["symmetry"].startswith("xOz")
+    b33 = db.radiation_damping[:, 2, 2]
+    assert np.all(b33 > 0) and np.all(np.diff(b33) < 0), b33
+
+
+def test_the_section_lid_removes_the_box_barges_irregular_frequencies():
+    """The shipped box barge's mesh (100 x 20 x 5 m, 512 panels, bem.box_mesh(..., 40, 8, 2)) at
+    solve()'s default lid depth (Capytaine's lowest_lid_position for the top frequency, 1.80 m
+    down): its first irregular frequencies, the interior Dirichlet modes w^2 = g k coth(k T) with
+    k = pi n / 20 m, are 1.53, 1.83 and 2.17 rad/s (scripts/make_hydro_db.py).  Heave damping
+    above its peak falls monotonically: with osom's section lid B33 is positive and strictly
+    decreasing at 9 frequencies 1.3-2.25 rad/s through all three.  (Capytaine's grid lid, solve()'s before the
+    section lid, at the same depth: B33 -43.9e6 kg/s at 2.0 rad/s, < 0 at 2.1 and 2.25; without a
+    lid B33 < 0 at 2.1-2.25 rad/s and 0.15e6 at 1.53: benchmarks/RESULTS.md, issue 17.)"""
+    pytest.importorskip("capytaine")
+    nodes, faces = bem.box_mesh(100.0, 20.0, 5.0, 40, 8, 2)
+    omega = np.array([1.3, 1.53, 1.75, 1.83, 1.9, 2.0, 2.1, 2.17, 2.25])
+    db = bem.solve(nodes, faces, omega, [0.0], mass=RHO * 100.0 * 20.0 * 5.0, cog=[0.0, 0.0, 0.0],
+                   cache_dir=False, fit=False)
+    assert db.attrs["lid_kind"] == "section"
+    b33 = db.radiation_damping[:, 2, 2]
+    assert np.all(b33 > 0) and np.all(np.diff(b33) < 0), b33

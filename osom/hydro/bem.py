@@ -28,13 +28,18 @@ import numpy as np
 
 from .database import VesselHydro, from_capytaine
 
-__all__ = ["hull_mesh", "subdivide", "box_mesh", "read_mesh", "waterplane", "hull_hydrostatics", "cog_for_gm",
-           "vessel_mass_properties", "hydrostatic_stiffness", "with_hydrostatics", "solve", "cache_key"]
+__all__ = ["hull_mesh", "subdivide", "section_lid", "polygon_area", "box_mesh", "read_mesh", "waterplane",
+           "hull_hydrostatics", "cog_for_gm", "vessel_mass_properties", "hydrostatic_stiffness", "with_hydrostatics", "solve", "cache_key"]
 
 _FLIP = np.array([1.0, -1.0, -1.0])      # osom body frame <-> Capytaine's (a rotation by pi about x)
 #: part of every cache key: bump it whenever the solution procedure changes (lid, conversion)
-_PROCEDURE = ("osom.hydro.bem 5: lid at lowest_lid_position(max omega), >= -draft/2, or at lid_depth; A_inf "
-              "without the lid; hydrostatics outside the cache; xOz symmetry when the mesh has it")
+_PROCEDURE = ("osom.hydro.bem 6: the section lid (section_lid) at lowest_lid_position(max omega), >= -draft/2, "
+              "or at lid_depth; A_inf without the lid; hydrostatics outside the cache; xOz symmetry when the mesh has it")
+#: the procedure with Capytaine's generate_lid (``lid_kind="grid"``), unchanged since osom.hydro.bem 5: its
+#: cached solutions (the shipped tables') stay valid
+_PROCEDURE_GRID = ("osom.hydro.bem 5: lid at lowest_lid_position(max omega), >= -draft/2, or at lid_depth; A_inf "
+                   "without the lid; hydrostatics outside the cache; xOz symmetry when the mesh has it")
+_LID_KINDS = ("section", "grid")
 
 
 def _capytaine():
@@ -126,6 +131,146 @@ def _node_index(nodes: list):
             nodes.append(p)
         return index[key]
     return node
+
+
+def _section_loops(nodes, faces, z: float):
+    """The wetted surface's section at depth ``z`` (osom's frame, z down): the closed loops
+    (each an (n, 2) array of x, y) in which the plane z = const cuts the faces.  A face whose
+    nodes lie on both sides (a node at exactly z counts as below) gives one segment between its
+    two edge crossings; the segments are chained end to end (ends within 1e-7 of the mesh's
+    size merge: neighbours that split a shared edge differently cut it at the same point); an
+    open chain (the half of a symmetric mesh, open along y = 0) is closed by the straight
+    segment between its ends."""
+    nodes = np.asarray(nodes, float)
+    size = float(np.ptp(nodes, axis=0).max()) or 1.0
+    seg = []
+    for f in faces:
+        p = nodes[f]
+        below = p[:, 2] >= z
+        if below.all() or not below.any():
+            continue
+        cut = []
+        for k in range(len(f)):
+            a, b = p[k], p[(k + 1) % len(f)]
+            if below[k] != below[(k + 1) % len(f)]:
+                t = (z - a[2]) / (b[2] - a[2])
+                cut.append(a[:2] + t * (b[:2] - a[:2]))
+        if len(cut) == 2 and np.linalg.norm(cut[1] - cut[0]) > 1e-9 * size:
+            seg.append(cut)
+    if not seg:
+        return []
+    ends = np.array([q for s in seg for q in s])                  # 2 per segment
+    tol = 1e-7 * size
+    label = -np.ones(len(ends), dtype=int)                        # each end's point number
+    pts = []
+    order = np.lexsort((ends[:, 1], ends[:, 0]))
+    for i in order:                                               # merge ends within tol
+        if label[i] >= 0:
+            continue
+        near = np.nonzero(np.all(np.abs(ends - ends[i]) <= tol, axis=1))[0]
+        label[near[label[near] < 0]] = len(pts)
+        pts.append(ends[i])
+    pts = np.array(pts)
+    adj = {}
+    for s in range(len(seg)):
+        a, b = label[2 * s], label[2 * s + 1]
+        if a != b:
+            adj.setdefault(a, []).append(b)
+            adj.setdefault(b, []).append(a)
+    if any(len(v) > 2 for v in adj.values()):
+        raise ValueError(f"section_lid: the mesh's section at lid_depth = {z:g} m is not a set of simple loops "
+                         f"(a point joins {max(len(v) for v in adj.values())} segments); lid_kind='grid' meshes it")
+    loops, seen = [], set()
+    starts = [p for p, v in adj.items() if len(v) == 1] + list(adj)     # open chains first
+    for p0 in starts:
+        if p0 in seen:
+            continue
+        chain, prev, p = [p0], None, p0
+        seen.add(p0)
+        while True:
+            nxt = [q for q in adj[p] if q != prev and q not in seen]
+            if not nxt:
+                break
+            prev, p = p, nxt[0]
+            chain.append(p)
+            seen.add(p)
+        if len(chain) >= 3:
+            loops.append(pts[chain])
+    return loops
+
+
+def polygon_area(loops) -> float:
+    """The area enclosed by closed loops ((n, 2) arrays of x, y), by the even-odd rule for
+    loops of either orientation that do not cross (shoelace per loop, nested ones subtract)."""
+    total = 0.0
+    for k, L in enumerate(loops):
+        a = 0.5 * abs(float(np.sum(L[:, 0] * np.roll(L[:, 1], -1) - np.roll(L[:, 0], -1) * L[:, 1])))
+        inside = sum(_in_loop(L[0], M) for j, M in enumerate(loops) if j != k)
+        total += a if inside % 2 == 0 else -a
+    return total
+
+
+def _in_loop(p, L) -> bool:
+    x, y = L[:, 0], L[:, 1]
+    x2, y2 = np.roll(x, -1), np.roll(y, -1)
+    c = (y > p[1]) != (y2 > p[1])
+    xc = x[c] + (p[1] - y[c]) * (x2[c] - x[c]) / (y2[c] - y[c])
+    return bool(np.count_nonzero(xc > p[0]) % 2)
+
+
+def section_lid(nodes, faces, lid_depth: float, panel: float | None = None):
+    """A lid (against irregular frequencies) that covers the wetted surface's own section at
+    ``lid_depth`` m below the waterline exactly: the faces cut at z = lid_depth (osom's frame,
+    z down; :func:`_section_loops`: the half of a symmetric mesh gives its half-section, closed
+    along y = 0), and the region inside meshed by vertical strips (a trapezoidal decomposition:
+    the strips' sides at every loop vertex's x, inside a strip the region between consecutive
+    crossings of its mid-line by the even-odd rule, each a trapezoid whose slanted sides are
+    the section's own edges), each strip split into about ``panel`` m quads (triangles where a
+    strip closes to a point).  So the lid has no gap along the hull and no panel outside it.
+    ``panel`` (m): default the median longest edge of the faces the plane cuts (the hull's own
+    panel size there).  Normals +z in osom's frame (down, away from the free surface:
+    Capytaine's for a lid).  Returns (nodes (n, 3), faces), osom's frame; (empty, []) when
+    the plane cuts no face."""
+    nodes = np.asarray(nodes, float)
+    z = float(lid_depth)
+    loops = _section_loops(nodes, faces, z)
+    if not loops:
+        return np.zeros((0, 3)), []
+    if panel is None:
+        cut = [max(np.linalg.norm(nodes[f[(k + 1) % len(f)]] - nodes[f[k]]) for k in range(len(f)))
+               for f in faces if np.any(nodes[f, 2] >= z) and np.any(nodes[f, 2] < z)]
+        panel = float(np.median(cut))
+    if not (math.isfinite(panel) and panel > 0):
+        raise ValueError(f"section_lid: panel = {panel}; allowed: > 0 m")
+    edges = np.concatenate([np.stack([L, np.roll(L, -1, axis=0)], axis=1) for L in loops])   # (m, 2, 2)
+    xs = np.unique(np.concatenate([L[:, 0] for L in loops]))
+    out_nodes, out_faces = [], []
+    node = _node_index(out_nodes)
+
+    def at(e, x):       # the edge e's y at x
+        (xa, ya), (xb, yb) = e
+        return ya + (x - xa) * (yb - ya) / (xb - xa)
+    for x0, x1 in zip(xs[:-1], xs[1:]):
+        xm = 0.5 * (x0 + x1)
+        lo, hi = np.minimum(edges[:, 0, 0], edges[:, 1, 0]), np.maximum(edges[:, 0, 0], edges[:, 1, 0])
+        span = edges[(lo < xm) & (hi > xm)]
+        span = span[np.argsort([at(e, xm) for e in span])]
+        nx = max(1, int(math.ceil((x1 - x0) / panel - 1e-9)))
+        for e_lo, e_hi in zip(span[0::2], span[1::2]):
+            h = max(at(e_hi, x0) - at(e_lo, x0), at(e_hi, x1) - at(e_lo, x1))
+            ny = max(1, int(math.ceil(h / panel - 1e-9)))
+
+            def p(i, j):
+                x = x0 + (x1 - x0) * i / nx
+                y0, y1 = at(e_lo, x), at(e_hi, x)
+                return np.array([x, y0 + (y1 - y0) * j / ny, z])
+            for i in range(nx):
+                for j in range(ny):
+                    q = [node(p(i, j)), node(p(i + 1, j)), node(p(i + 1, j + 1)), node(p(i, j + 1))]
+                    q = [a for k, a in enumerate(q) if a != q[k - 1]]       # a strip closing to a point
+                    if len(q) >= 3:
+                        out_faces.append(q)
+    return np.array(out_nodes), out_faces
 
 
 def box_mesh(length: float, beam: float, draft: float, nx: int = 16, ny: int = 4, nz: int = 2):
@@ -355,7 +500,7 @@ def hydrostatic_stiffness(nodes, faces, *, mass: float, cog, ref_point=(0.0, 0.0
 def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0, 0.0),
           rho: float = 1025.0, g: float = 9.81, depth: float = math.inf, lid: bool = True,
           cache_dir=None, name: str = "hull", fit: bool = True, n_threads: int | None = None,
-          gm_l: float | None = None, lid_depth: float | None = None) -> VesselHydro:
+          gm_l: float | None = None, lid_depth: float | None = None, lid_kind: str = "section") -> VesselHydro:
     """Solve the wetted surface (``nodes``, ``faces``: osom's body frame, outward normals) with
     Capytaine and return the database (osom's convention), A_inf included.
 
@@ -366,7 +511,10 @@ def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0
     ``compute_hydrostatic_stiffness`` about ``ref_point``: buoyancy from the mesh, weight from
     ``mass`` at ``cog``; the mesh's own displacement is in ``attrs``; a vessel's CoG height
     from its GM_t: :func:`cog_for_gm`; ``gm_l``: see :func:`hydrostatic_stiffness`).  ``lid``: a lid inside
-    the waterplane (Capytaine's ``generate_lid``) against irregular frequencies, at
+    the waterplane against irregular frequencies (``lid_kind``: ``"section"``, :func:`section_lid`, the
+    hull's own section at the lid's depth meshed with no gap along the hull; ``"grid"``, Capytaine's
+    ``generate_lid``, a rectangular grid's faces inside the section, which covered 92 % of the shipped
+    hull's section, a ragged ring left along the hull: benchmarks/RESULTS.md, issue 17), at
     Capytaine's ``lowest_lid_position(max(omega))``, no deeper than half the draft, or
     ``lid_depth`` m below the waterline (0 < lid_depth < the draft; on the shipped hull, 1.39 m
     draft on 3 m panels, the half-draft lid left A33(w) and B33(w) 35 % of the peak away from
@@ -400,9 +548,12 @@ def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0
     draft = float(np.max(nodes[:, 2]))
     if lid_depth is not None and not (math.isfinite(lid_depth) and 0 < lid_depth < draft):
         raise ValueError(f"solve: lid_depth = {lid_depth}; allowed: 0 < lid_depth < the draft ({draft:g} m)")
+    if lid_kind not in _LID_KINDS:
+        raise ValueError(f"solve: lid_kind = {lid_kind!r}; allowed: {', '.join(map(repr, _LID_KINDS))}")
     settings = {"omega": omega.tolist(), "heading": heading.tolist(), "ref_point": ref_point.tolist(), "rho": float(rho), "g": float(g),
                 "depth": "inf" if math.isinf(depth) else float(depth), "lid": bool(lid), "fit": bool(fit),
-                "procedure": _PROCEDURE, **({} if lid_depth is None else {"lid_depth": float(lid_depth)})}
+                "procedure": _PROCEDURE if lid_kind == "section" else _PROCEDURE_GRID,
+                **({} if lid_depth is None else {"lid_depth": float(lid_depth)})}
     key = cache_key(nodes, faces, settings)
     cache = None if cache_dir is False else Path(cache_dir) if cache_dir is not None else _default_cache()
     C, cinfo = hydrostatic_stiffness(nodes, faces, mass=mass, cog=cog, ref_point=ref_point, rho=rho, g=g, gm_l=gm_l)
@@ -417,7 +568,7 @@ def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0
             except Exception:          # a file from another osom version: solve again
                 pass
     ds, info = _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, depth, lid, name,
-                              n_threads, lid_depth=lid_depth, stiffness=C)
+                              n_threads, lid_depth=lid_depth, stiffness=C, lid_kind=lid_kind)
     db = from_capytaine(ds, attrs={"mesh": name, "panels": len(faces), "cache_key": key, **info})
     if fit:
         db = db.with_radiation_fit()
@@ -460,7 +611,7 @@ def _half_faces(nodes, faces):
 
 
 def _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, depth, lid, name, n_threads,
-                   lid_depth=None, stiffness=None):
+                   lid_depth=None, stiffness=None, lid_kind="section"):
     """Capytaine's dataset and the solve's provenance; ``stiffness``: the hydrostatic stiffness
     (osom's frame) the dataset carries (solve's, :func:`hydrostatic_stiffness`), else
     Capytaine's ``compute_hydrostatic_stiffness``."""
@@ -483,13 +634,20 @@ def _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, d
             # draft: on a 100 x 20 x 5 m box a lid 0.1 m down left B33 < 0 at 2 rad/s (the
             # irregular frequencies near 1.5-2.2 rad/s), one at -1.0 m (lowest: -1.44 m) did not
             z_lid = -0.5 * draft if not math.isfinite(lowest) else max(-0.5 * draft, min(lowest, -0.02 * draft))
-        # on a symmetric mesh, Capytaine's lid for it: its half's lid, mirrored (the shipped hull's
-        # tables depend on the lid's panels at 3 m: the whole waterplane's lid cut at y = 0
-        # instead left heave's Kramers-Kronig residual 16.5 %, this one 2.0 %; RESULTS.md)
-        lid_mesh = mesh.generate_lid(z=z_lid)
-        if half is not None and lid_mesh.nb_faces == 0:       # a half too coarse for a lid of its own
-            mesh, half = full, None
-            lid_mesh = full.generate_lid(z=z_lid)
+        if lid_kind == "section":
+            # the half's section lid, mirrored, on a symmetric mesh (the section closed along y = 0)
+            ln, lf = section_lid(nodes, faces if half is None else half, -z_lid)
+            lid_mesh = None if not lf else cpt.Mesh(ln * _FLIP, lf, name=f"section lid for {name}")
+            if lid_mesh is not None and half is not None:
+                lid_mesh = cpt.ReflectionSymmetricMesh(lid_mesh, plane="xOz", name=lid_mesh.name)
+        else:
+            # on a symmetric mesh, Capytaine's lid for it: its half's lid, mirrored (the shipped hull's
+            # tables depend on the lid's panels at 3 m: the whole waterplane's lid cut at y = 0
+            # instead left heave's Kramers-Kronig residual 16.5 %, this one 2.0 %; RESULTS.md)
+            lid_mesh = mesh.generate_lid(z=z_lid)
+            if half is not None and lid_mesh.nb_faces == 0:       # a half too coarse for a lid of its own
+                mesh, half = full, None
+                lid_mesh = full.generate_lid(z=z_lid)
     body = cpt.FloatingBody(mesh=mesh, lid_mesh=lid_mesh, name=name,
                             dofs=cpt.rigid_body_dofs(rotation_center=ref_point * _FLIP),
                             center_of_mass=cog * _FLIP, mass=float(mass))
@@ -521,6 +679,7 @@ def _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, d
         ds["added_mass"].loc[{"omega": np.inf}] = inf["added_mass"].sel(omega=np.inf)
     ds["hydrostatic_stiffness"] = C
     info = {"capytaine_version": cpt.__version__, "lid_z": z_lid,
+            "lid_kind": None if lid_mesh is None else lid_kind,
             "lid_panels": 0 if lid_mesh is None else int(lid_mesh.nb_faces),
             "symmetry": "none" if half is None else "xOz (Capytaine ReflectionSymmetricMesh)",
             "disp_mass_mesh": float(body.disp_mass(rho=rho)),
