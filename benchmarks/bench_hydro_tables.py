@@ -1,13 +1,15 @@
 """The shipped hull's BEM tables: mesh, lid and symmetry against the tables' accuracy (issue 17).
 
     OMP_NUM_THREADS=1 python -P benchmarks/bench_hydro_tables.py --panel 3 --lid-depth 0.3 \\
-        --omega 0.1:2.5:36 [--whole] [--no-lid] [--inf]
+        --omega 0.1:2.5:36 [--lid-kind grid|section] [--lid-panel M] [--whole] [--no-lid] [--inf]
 
 solves the radiation of osom's parametric hull (osom.hydro.bem.hull_mesh at the Table 3.1
 dimensions, faces split to --panel m) in surge, heave and pitch with Capytaine at the given
 frequencies (a list a,b,c or start:stop:count), on its xOz symmetry (Capytaine's
 ReflectionSymmetricMesh and its lid, as osom.hydro.bem.solve does) unless --whole, with a lid
---lid-depth m down unless --no-lid; prints A33, B33 and the CPU seconds per frequency, and with
+--lid-depth m down unless --no-lid (--lid-kind: Capytaine's grid, the default, or osom's
+section lid, osom.hydro.bem.section_lid, its cells --lid-panel m; the header gives the lid's
+share of the section's area); prints A33, B33 and the CPU seconds per frequency, and with
 --inf A_inf (no lid), and, for 8 or more frequencies, the Kramers-Kronig residual of each pair
 (osom.hydro.retardation.kramers_kronig_residual, tail exponent from the last 4 frequencies).
 Capytaine's frame (z up; the couplings' signs differ from osom's).  Needs Capytaine (osom[bem]).
@@ -41,6 +43,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--panel", type=float, default=3.0)
     ap.add_argument("--lid-depth", type=float, default=0.3)
+    ap.add_argument("--lid-kind", choices=("grid", "section"), default="grid")
+    ap.add_argument("--lid-panel", type=float, default=None, help="the section lid's cells, m (default the hull's)")
     ap.add_argument("--no-lid", action="store_true")
     ap.add_argument("--whole", action="store_true", help="solve the whole mesh, not its symmetric half")
     ap.add_argument("--omega", default="1.0,2.0,2.5")
@@ -50,14 +54,17 @@ def main(argv=None):
     logging.getLogger("capytaine").setLevel(logging.ERROR)
     nodes, faces = bem.hull_mesh(max_panel=args.panel)
     half = None if args.whole else bem._half_faces(nodes, faces)
-    full = cpt.Mesh(nodes * bem._FLIP, faces, name="hull")
-    mesh = full if half is None else cpt.ReflectionSymmetricMesh(cpt.Mesh(nodes * bem._FLIP, half, name="hull"),
-                                                                  plane="xOz", name="hull")
-    lid = None if args.no_lid else mesh.generate_lid(z=-args.lid_depth)
+    if args.no_lid:
+        mesh, lid = bem._capytaine_mesh(cpt, nodes, faces, half, "hull"), None
+    else:
+        mesh, half, lid = bem._capytaine_lid(cpt, nodes, faces, half, "hull", -args.lid_depth, args.lid_kind,
+                                             panel=args.lid_panel)
+    section = bem.polygon_area(bem._section_loops(nodes, faces, args.lid_depth))
+    cover = "" if lid is None else f" ({args.lid_kind}: {100 * lid.merged().faces_areas.sum() / section:.1f} % of the section)"
     dofs = cpt.rigid_body_dofs(rotation_center=(0.0, 0.0, 0.0))
     solver = cpt.BEMSolver()
     print(f"# {len(faces)} panels (max {args.panel:g} m), lid {0 if lid is None else lid.nb_faces} panels "
-          f"{'none' if lid is None else f'{args.lid_depth:g} m down'}, {'whole' if half is None else 'xOz symmetry'}; "
+          f"{'none' if lid is None else f'{args.lid_depth:g} m down'}{cover}, {'whole' if half is None else 'xOz symmetry'}; "
           f"load average {load_average()}")
     om = frequencies(args.omega) + ([math.inf] if args.inf else [])
     W, A, B = [], [], []

@@ -76,9 +76,10 @@ MAX_PANEL = 1.5
 HULL_LID_DEPTH = 0.3
 # both tables' lids are Capytaine's generate_lid (solve(lid_kind="grid")), as when they were solved, so
 # this script reproduces them from their solve's cache; osom's section lid (solve()'s default since
-# osom.hydro.bem 6, bem.section_lid), tried on the hull's 1.2 m mesh 0.3 m down, left heave's
-# Kramers-Kronig residual 2.5-2.6 % (the grid's 2.03 %) by the lid scan's proxy (benchmarks/RESULTS.md,
-# issue 17), so the hull's table stays on the grid lid; --lid-kind section solves with it
+# osom.hydro.bem 6, bem.section_lid), tried on the hull's 1.2 m mesh, left heave's Kramers-Kronig
+# residual 2.3-2.4 % (0.2 m down), 2.5-2.6 % (0.3 m), 5.4-5.9 % (0.5 m) by the lid scan's proxy, the
+# grid's 2.03 % (benchmarks/RESULTS.md 4g, issue 17), so the hull's table stays on the grid lid;
+# --lid-kind section solves with it
 LID_KIND = "grid"
 
 

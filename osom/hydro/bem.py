@@ -512,9 +512,11 @@ def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0
     ``mass`` at ``cog``; the mesh's own displacement is in ``attrs``; a vessel's CoG height
     from its GM_t: :func:`cog_for_gm`; ``gm_l``: see :func:`hydrostatic_stiffness`).  ``lid``: a lid inside
     the waterplane against irregular frequencies (``lid_kind``: ``"section"``, :func:`section_lid`, the
-    hull's own section at the lid's depth meshed with no gap along the hull; ``"grid"``, Capytaine's
+    mesh's own section at the lid's depth meshed with no gap along the hull; ``"grid"``, Capytaine's
     ``generate_lid``, a rectangular grid's faces inside the section, which covered 92 % of the shipped
-    hull's section, a ragged ring left along the hull: benchmarks/RESULTS.md, issue 17), at
+    hull's section on 1.2 m panels and 56-61 % of a cylinder's and the box barge's, and left B33 < 0
+    near their irregular frequencies where the section lid did not; the shipped hull's tables are
+    the grid's: its heave there was more causal, 2.03 % against 2.3-2.6 %: benchmarks/RESULTS.md 4g), at
     Capytaine's ``lowest_lid_position(max(omega))``, no deeper than half the draft, or
     ``lid_depth`` m below the waterline (0 < lid_depth < the draft; on the shipped hull, 1.39 m
     draft on 3 m panels, the half-draft lid left A33(w) and B33(w) 35 % of the peak away from
@@ -610,6 +612,33 @@ def _half_faces(nodes, faces):
     return [f for f, c in zip(faces, cen) if c[1] > 0]
 
 
+def _capytaine_mesh(cpt, nodes, faces, half, name):
+    """Capytaine's mesh of the wetted surface (Capytaine's frame): its xOz-symmetric half
+    mirrored (``ReflectionSymmetricMesh``) when ``half`` (:func:`_half_faces`) is not None."""
+    if half is None:
+        return cpt.Mesh(nodes * _FLIP, faces, name=name)
+    return cpt.ReflectionSymmetricMesh(cpt.Mesh(nodes * _FLIP, half, name=name), plane="xOz", name=name)
+
+
+def _capytaine_lid(cpt, nodes, faces, half, name, z_lid, lid_kind, panel=None):
+    """(mesh, half, lid mesh or None) for a lid at ``z_lid`` (Capytaine's frame, < 0): ``"section"``,
+    :func:`section_lid` (on a symmetric mesh the half's, mirrored: its section closed along y = 0;
+    ``panel`` its cells), or ``"grid"``, Capytaine's ``generate_lid`` (on a symmetric mesh its half's
+    lid, mirrored: the shipped hull's tables depend on the lid's panels at 3 m, the whole
+    waterplane's lid cut at y = 0 instead left heave's Kramers-Kronig residual 16.5 %, this one
+    2.0 %; RESULTS.md; a half too coarse for a lid of its own is solved whole)."""
+    mesh = _capytaine_mesh(cpt, nodes, faces, half, name)
+    if lid_kind == "section":
+        ln, lf = section_lid(nodes, faces if half is None else half, -z_lid, panel=panel)
+        lid = None if not lf else _capytaine_mesh(cpt, ln, lf, None if half is None else lf, f"section lid for {name}")
+        return mesh, half, lid
+    lid = mesh.generate_lid(z=z_lid)
+    if half is not None and lid.nb_faces == 0:
+        mesh, half = _capytaine_mesh(cpt, nodes, faces, None, name), None
+        lid = mesh.generate_lid(z=z_lid)
+    return mesh, half, (lid if lid.nb_faces else None)
+
+
 def _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, depth, lid, name, n_threads,
                    lid_depth=None, stiffness=None, lid_kind="section"):
     """Capytaine's dataset and the solve's provenance; ``stiffness``: the hydrostatic stiffness
@@ -620,8 +649,7 @@ def _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, d
     cpt = _capytaine()
     full = cpt.Mesh(nodes * _FLIP, faces, name=name)
     half = _half_faces(nodes, faces)
-    mesh = full if half is None else cpt.ReflectionSymmetricMesh(cpt.Mesh(nodes * _FLIP, half, name=name),
-                                                                  plane="xOz", name=name)
+    mesh = _capytaine_mesh(cpt, nodes, faces, half, name)
     lid_mesh, z_lid = None, None
     if lid:
         if lid_depth is not None:
@@ -634,20 +662,7 @@ def _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, d
             # draft: on a 100 x 20 x 5 m box a lid 0.1 m down left B33 < 0 at 2 rad/s (the
             # irregular frequencies near 1.5-2.2 rad/s), one at -1.0 m (lowest: -1.44 m) did not
             z_lid = -0.5 * draft if not math.isfinite(lowest) else max(-0.5 * draft, min(lowest, -0.02 * draft))
-        if lid_kind == "section":
-            # the half's section lid, mirrored, on a symmetric mesh (the section closed along y = 0)
-            ln, lf = section_lid(nodes, faces if half is None else half, -z_lid)
-            lid_mesh = None if not lf else cpt.Mesh(ln * _FLIP, lf, name=f"section lid for {name}")
-            if lid_mesh is not None and half is not None:
-                lid_mesh = cpt.ReflectionSymmetricMesh(lid_mesh, plane="xOz", name=lid_mesh.name)
-        else:
-            # on a symmetric mesh, Capytaine's lid for it: its half's lid, mirrored (the shipped hull's
-            # tables depend on the lid's panels at 3 m: the whole waterplane's lid cut at y = 0
-            # instead left heave's Kramers-Kronig residual 16.5 %, this one 2.0 %; RESULTS.md)
-            lid_mesh = mesh.generate_lid(z=z_lid)
-            if half is not None and lid_mesh.nb_faces == 0:       # a half too coarse for a lid of its own
-                mesh, half = full, None
-                lid_mesh = full.generate_lid(z=z_lid)
+        mesh, half, lid_mesh = _capytaine_lid(cpt, nodes, faces, half, name, z_lid, lid_kind)
     body = cpt.FloatingBody(mesh=mesh, lid_mesh=lid_mesh, name=name,
                             dofs=cpt.rigid_body_dofs(rotation_center=ref_point * _FLIP),
                             center_of_mass=cog * _FLIP, mass=float(mass))
