@@ -213,9 +213,10 @@ def test_a_symmetric_mesh_is_solved_as_one_to_the_same_tables(monkeypatch):
     """A mesh that is its own mirror image in xOz (the box, 2 panels across) is solved as
     Capytaine's ReflectionSymmetricMesh (attrs["symmetry"]); without a lid the same mesh solved
     whole (the symmetry search disabled) gives the same A, B, X to 1e-6 of each table's largest
-    entry (the same linear system, reordered).  With a lid the lid is the whole waterplane's cut
-    at y = 0 (so its panels differ from the whole mesh's lid), ``lid_depth`` m down
-    (attrs["lid_z"]).  A mesh with a row of panels on y = 0 is not split."""
+    entry (the same linear system, reordered).  With a lid (the section lid) the symmetric mesh's
+    is its half-section's, mirrored (so its panels differ from the whole mesh's lid, the whole
+    section's), ``lid_depth`` m down (attrs["lid_z"]).  A mesh with a row of panels on y = 0 is
+    not split."""
     pytest.importorskip("capytaine")
     nodes, faces = bem.box_mesh(L, B, T, 4, 2, 1)
     assert len(bem._half_faces(nodes, faces)) == len(faces) // 2
@@ -229,6 +230,8 @@ def test_a_symmetric_mesh_is_solved_as_one_to_the_same_tables(monkeypatch):
     monkeypatch.setattr(bem, "_half_faces", lambda *a: None)
     whole = bem.solve(nodes, faces, lid=False, **args)
     assert sym.attrs["symmetry"].startswith("xOz") and whole.attrs["symmetry"] == "none"
+    whole_lid = bem.solve(nodes, faces, lid_depth=0.4, **args).attrs
+    assert whole_lid["symmetry"] == "none" and whole_lid["lid_kind"] == "section" and whole_lid["lid_panels"] > 0
     for k in ("added_mass", "radiation_damping", "added_mass_inf", "excitation"):
         a, b = getattr(sym, k), getattr(whole, k)
         assert np.abs(a - b).max() <= 1e-6 * np.abs(b).max(), k
