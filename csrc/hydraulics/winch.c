@@ -92,15 +92,17 @@ static void w_init(const double *p, double *x)
     for (int i = 1; i < 6; i++) x[i] = 0.0;
 }
 
-/* the drum's speed w, the torques and the drum torque paying out */
-typedef struct { double w, tau_h, th_g, th_b, tg, tb, tau; } w_torques;  /* th_*: the tanh laws */
+/* the drum's speed w, the load pressure dp = p_a - p_b, the torques and the
+ * drum torque paying out: what w_outputs, w_eval and w_jac all read         */
+typedef struct { double w, dp, tau_h, th_g, th_b, tg, tb, tau; } w_torques;  /* th_*: the tanh laws */
 
 static w_torques w_eval_torques(const osom_io *io)
 {
     const double *p = io->p;
     w_torques t;
     t.w = io->in[1] / p[W_R];                /* the wire's speed l' (one link: nin = 3) */
-    t.tau_h = p[W_N] * p[W_D] * (io->pn[0] - io->pn[1]);
+    t.dp = io->pn[0] - io->pn[1];
+    t.tau_h = p[W_N] * p[W_D] * t.dp;
     t.th_g = tanh(t.w / p[W_WS]);
     t.th_b = tanh(t.w / p[W_WB]);
     t.tg = (1.0 - p[W_ETA]) * fabs(t.tau_h) * t.th_g;
@@ -121,14 +123,14 @@ static void w_outputs(osom_io *io)
     io->out[WO_V] = io->in[1];
     io->out[WO_CMD] = !w_estop(io) ? io->in[2] : 0.0;
     io->out[WO_B] = io->x[0];
-    io->out[WO_LP] = fabs(io->pn[0] - io->pn[1]);
+    io->out[WO_LP] = fabs(t.dp);
 }
 
 static void w_eval(osom_io *io)
 {
     const double *p = io->p;
     w_torques t = w_eval_torques(io);
-    double dp = io->pn[0] - io->pn[1], ql = p[W_LEAK] * dp, qm = -p[W_D] * p[W_N] * t.w;
+    double ql = p[W_LEAK] * t.dp, qm = -p[W_D] * p[W_N] * t.w;
     double ld = io->in[1], vc = io->in[2];
     /* engages when the command and the wire are still, and once engaged holds
      * while the command is still (the wire's creep under the brake does not
@@ -144,7 +146,7 @@ static void w_eval(osom_io *io)
     io->dx[2] = t.tau * t.w;
     io->dx[3] = t.tg * t.w;
     io->dx[4] = t.tb * t.w;
-    io->dx[5] = ql * dp;
+    io->dx[5] = ql * t.dp;
     if (io->sig) {
         double *s = io->sig;
         s[0] = io->pn[0]; s[1] = io->pn[1]; s[2] = t.tau_h; s[3] = t.tg; s[4] = t.tb; s[5] = qm;
@@ -162,15 +164,14 @@ static void w_jac(osom_io *io, osom_jac_local *jl)
     const double *p = io->p;
     w_torques t = w_eval_torques(io);
     double nd = p[W_N] * p[W_D], r = p[W_R];
-    double th_g = t.th_g, th_b = t.th_b;
-    double dtau_dp = -nd - (1.0 - p[W_ETA]) * osom_dabs(t.tau_h) * nd * th_g;     /* d tau / d p_a */
-    double dtau_dw = -(1.0 - p[W_ETA]) * fabs(t.tau_h) * (1.0 - th_g * th_g) / p[W_WS] -
-                     io->x[0] * p[W_TB] * (1.0 - th_b * th_b) / p[W_WB];
+    double dtau_dp = -nd - (1.0 - p[W_ETA]) * osom_dabs(t.tau_h) * nd * t.th_g;     /* d tau / d p_a */
+    double dtau_dw = -(1.0 - p[W_ETA]) * fabs(t.tau_h) * (1.0 - t.th_g * t.th_g) / p[W_WS] -
+                     io->x[0] * p[W_TB] * (1.0 - t.th_b * t.th_b) / p[W_WB];
     int rf = OSOM_JR_OUT(jl, WO_F);
     OSOM_J(jl, OSOM_JR_DX(jl, 0), OSOM_JC_X(jl, 0)) = -1.0 / p[W_TAUB];
     OSOM_J(jl, rf, OSOM_JC_P(jl, 0)) = dtau_dp / r;
     OSOM_J(jl, rf, OSOM_JC_P(jl, 1)) = -dtau_dp / r;
-    OSOM_J(jl, rf, OSOM_JC_X(jl, 0)) = -p[W_TB] * th_b / r;
+    OSOM_J(jl, rf, OSOM_JC_X(jl, 0)) = -p[W_TB] * t.th_b / r;
     OSOM_J(jl, OSOM_JR_OUT(jl, WO_B), OSOM_JC_X(jl, 0)) = 1.0;
     osom_jac_leak_load_pressure(io, jl, p[W_LEAK], WO_LP);
     int cv = OSOM_JC_IN(jl, 1);
