@@ -84,6 +84,16 @@ double osom_crane_vessel_wire_length(const double *p, const double *x)
 {
     return p[CV_PHC] != 0.0 ? x[S_L] + x[S_PHC] : x[S_L];
 }
+
+/* v plus the rate of osom_crane_vessel_wire_length, the wire's paid-out speed
+ * below the compensator: v + l' (+ s' with phc = 1), summed in that order.
+ * v = -0.0 gives the rate itself bit for bit (x + -0.0 == x for every x; +0.0
+ * would turn a -0.0 speed into +0.0).                                        */
+static double plus_wire_rate(const double *p, const double *x, double v)
+{
+    v += x[S_LD];
+    return p[CV_PHC] != 0.0 ? v + x[S_PHC + 1] : v;
+}
 /* ---- kinematics shared by init, eval and the checks ---------------------- */
 
 /* tip position and inertial velocity in {n} */
@@ -266,13 +276,12 @@ static double winch_command(const osom_io *io, const osom_winch_par *wi, double 
         mru_measure(p, x, io->t, tip_z, tip_w, dx + S_MRU, &zm, &wm);
         /* with a passive compensator in the wire path (phc = 1) its measured stroke
          * is in the paid-out length: the estimate is z_m + l + s */
-        const int phc = p[CV_PHC] != 0.0;
         double e = x[S_AREF] - (zm + osom_crane_vessel_wire_length(p, x));
         if (io->t >= p[CV_ATON]) {
             dx[S_AREF] = vc;
             vc += -wm + p[CV_AKP] * e;
         } else {
-            dx[S_AREF] = phc ? wm + x[S_LD] + x[S_PHC + 1] : wm + x[S_LD];
+            dx[S_AREF] = plus_wire_rate(p, x, wm);           /* w_m + l' (+ s') */
         }
         dg->mru_z = zm; dg->mru_w = wm; dg->aerr = e;
     } else if (osom_crane_vessel_nstates(p) > S_MRU) {
@@ -349,8 +358,7 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
                            osom_sea_elevation(io->sea, xp[0], xp[1], io->t - dt)) / (2.0 * dt);
         }
         double l = lw > 1e-6 ? lw : 1e-6;                  /* the wire never vanishes */
-        osom_wire_deriv(&w, &pl, &env, l, phc ? x[S_LD] + x[S_PHC + 1] : x[S_LD], dg->tip_n, vt, xn, vn, dxn, dvn,
-                        &dg->wo);
+        osom_wire_deriv(&w, &pl, &env, l, plus_wire_rate(p, x, -0.0), dg->tip_n, vt, xn, vn, dxn, dvn, &dg->wo);
         if (phc) {
             osom_phc_par ph;
             osom_crane_vessel_phc_par(p, &ph);
