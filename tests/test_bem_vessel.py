@@ -8,6 +8,7 @@ C / (M + A(w_n)) = w_n^2; RAOs against the frequency-domain solution of the same
 B(w), C, X; the analytic Jacobian against whole-model differences; the crane operation and a
 visualisation case with the bem model; the panel model unchanged.
 """
+import dataclasses
 import math
 import pickle
 
@@ -84,6 +85,21 @@ def test_missing_field_and_model_without_database():
     bad[5] = np.zeros(35)
     with pytest.raises(ValueError, match=r"hydro_db\.added_mass_inf has 35 numbers"):
         _core.Simulator(nodes, case.to_core()[1], fluid, sea, tuple(bad))
+
+
+def test_radiation_memory_without_a_database_stops_the_build_by_name():
+    """A radiation component with no database (its vessel on the panel model, hydro_model =
+    0, so that the vessel's own check passes): the build stops at the radiation memory's
+    check_hydro with its message, in osom_model_finalize before the state scales and the
+    Jacobian's pattern, so rad_state_scale, rad_state_deps and rad_out_deps, which read the
+    database unguarded, never run without one (radiation_type.c)."""
+    case = cases.vessel_in_waves(hydro="bem", hydro_db=bs.database(), t_end=1.0)
+    comps = [dataclasses.replace(c, params=dict(c.params, hydro_model=0)) if c.type == "vessel" else c
+             for c in case.components]
+    assert any(c.type == "radiation" for c in comps)
+    with pytest.raises(ValueError, match=r"radiation 'vessel_rad': the radiation memory needs a hydrodynamic "
+                                         r"database \(hydro_db\); the model has none"):
+        Simulator(dataclasses.replace(case, components=comps, hydro=None))
 
 
 def test_warnings_name_the_database_not_the_panels():

@@ -160,7 +160,10 @@ typedef struct {
      * (return 1); out_deps: the same for output k.  hydro: the model's
      * database (NULL: none; the radiation memory's pattern is its matrices'
      * nonzeros).  NULL: everything may read everything, which is always
-     * safe; a missing entry is not (the Newton matrix would lack it).       */
+     * safe; a missing entry is not (the Newton matrix would lack it).
+     * state_scale, state_deps and out_deps run after check_hydro passed
+     * (core/layout.c), so a type whose check_hydro demands a database may
+     * read it there unguarded (radiation_type.c).                           */
     int  (*state_deps)(const double *p, const struct osom_hydro_s *hydro, int r, unsigned char *own);
     int  (*out_deps)(const double *p, const struct osom_hydro_s *hydro, int k, unsigned char *own);
     /* Analytic local partial derivatives (solver.jacobian = 'analytic'): io

@@ -69,6 +69,11 @@ static int rad_check(const double *p, char *err, size_t n)
     return 0;
 }
 
+/* Run by osom_model_finalize (core/layout.c) before this component's state
+ * scales and the Jacobian's pattern, and a failure ends the build: so
+ * rad_state_scale, rad_state_deps and rad_out_deps see h set and h->nr ==
+ * states (neither changes after: osom_model_set_hydro refuses a finalized
+ * model, and states is a fixed parameter).                                 */
 static int rad_check_hydro(const double *p, const struct osom_hydro_s *h, char *err, size_t n)
 {
     if (!h) {
@@ -111,17 +116,18 @@ static int rad_check_hydro(const double *p, const struct osom_hydro_s *h, char *
  * gets the floor's scale (it had 1e3): such a state makes no force itself, but
  * in a modal pair it drives its partner, so its tolerance would better be its
  * block's (as osom.vessel_hydro.scale_realisation scales per block); no
- * shipped database has such a column.  No rad_C (RAD_C_NONE): RAD_FORCE_SCALE. */
+ * shipped database has such a column.  No rad_C (RAD_C_NONE): RAD_FORCE_SCALE.
+ * h: the database rad_check_hydro passed, k < h->nr.                        */
 static double rad_state_scale(const double *p, const struct osom_hydro_s *h, int k)
 {
+    (void)p;
     double c = 0.0, cmax = 0.0;
-    if (h && h->nr == (int)p[0] && k < h->nr)
-        for (int i = 0; i < 6; i++)
-            for (int q = h->c_ptr[i]; q < h->c_ptr[i + 1]; q++) {
-                double v = fabs(h->c_val[q]);
-                if (v > cmax) cmax = v;
-                if (h->c_col[q] == k && v > c) c = v;
-            }
+    for (int i = 0; i < 6; i++)
+        for (int q = h->c_ptr[i]; q < h->c_ptr[i + 1]; q++) {
+            double v = fabs(h->c_val[q]);
+            if (v > cmax) cmax = v;
+            if (h->c_col[q] == k && v > c) c = v;
+        }
     if (!(cmax >= RAD_C_NONE)) return RAD_FORCE_SCALE;
     return RAD_FORCE_SCALE / fmax(c, RAD_C_FLOOR * cmax);
 }
@@ -161,23 +167,18 @@ static void rad_jac(osom_io *io, osom_jac_local *jl)
  * row r and, where rad_B's row r has a nonzero, the link (the velocities);
  * the forces read rad_C's row's states alone, tau1.. and the winch's nothing.
  * A fit's blocks are 1 x 1 or 2 x 2, so the memory adds O(nr) entries to the
- * Newton matrix, not nr^2 (and its colouring a few colours, not nr).        */
+ * Newton matrix, not nr^2 (and its colouring a few colours, not nr).  h:
+ * the database rad_check_hydro passed.                                      */
 static int rad_state_deps(const double *p, const struct osom_hydro_s *h, int r, unsigned char *own)
 {
-    if (!h || h->nr != (int)p[0]) {              /* no database yet: everything (safe) */
-        for (int q = 0; q < (int)p[0]; q++) own[q] = 1;
-        return 1;
-    }
+    (void)p;
     for (int k = h->a_ptr[r]; k < h->a_ptr[r + 1]; k++) own[h->a_col[k]] = 1;
     return h->b_ptr[r + 1] > h->b_ptr[r];
 }
 
 static int rad_out_deps(const double *p, const struct osom_hydro_s *h, int k, unsigned char *own)
 {
-    if (!h || h->nr != (int)p[0]) {
-        for (int q = 0; q < (int)p[0]; q++) own[q] = 1;
-        return 1;
-    }
+    (void)p;
     if (k < 6)
         for (int q = h->c_ptr[k]; q < h->c_ptr[k + 1]; q++) own[h->c_col[q]] = 1;
     return 0;
