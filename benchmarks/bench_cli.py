@@ -19,7 +19,7 @@ OUT/crane_operation.vtf` (60 s in Hs 2.5 m, Tp 8 s, with the GLview animation), 
    tends to when every core is busy with other jobs;
 4. where the time goes, once, in-process: the time in each phase (imports, the run, the
    CSV, the summary, the wait for the figures, each figure where they are drawn in-process)
-   and the plot worker's own phases (matplotlib's import, the skeletons, the wait for the
+   and the plot worker's own phases (matplotlib's import, the wait for the
    records, the figures) where it reports them.
 
 ``--python`` runs another interpreter or osom; given more than once, the runs of each

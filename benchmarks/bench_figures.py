@@ -1,17 +1,17 @@
 #!/usr/bin/env python3
 """The figures of `osom run crane_operation` alone: CPU time of the plot worker's work after
-the records arrive, with and without the skeletons built beforehand (issue 15).
+the records arrive (issue 15).
 
     python3 benchmarks/bench_figures.py [--repeat N] [--python EXE ...]
 
 Runs the main job's solver once (60 s in Hs 2.5 m, Tp 8 s, no VTF) with the first
 interpreter and keeps its case and records; then, N times in turn for each interpreter
 (default: this one), a fresh process does what the plot worker does: imports matplotlib
-and draws one text, builds the skeletons where its osom has ``report.skeletons`` (each
-drawn once empty, as the worker does while the solver still runs), then draws and saves
-the five figures (``report.plots``).  Prints the CPU seconds (``time.process_time``: the
-work, not the machine's other jobs' share) of each phase, the median and best of N.  An
-osom without skeletons is measured without them.  No timed assertions.
+and draws one text, then draws and saves the five figures (``report.plots``).  Prints the
+CPU seconds (``time.process_time``: the work, not the machine's other jobs' share) of each
+phase, the median and best of N.  (osom once also built the figures' skeletons before
+the records came, ``report.skeletons``; `osom run` never used them and they were removed:
+benchmarks/RESULTS.md, issue 15.)  No timed assertions.
 """
 from __future__ import annotations
 
@@ -43,13 +43,9 @@ c1 = time.process_time()
 with open(sys.argv[1], "rb") as f:
     case, res = pickle.load(f)
 c2 = time.process_time()
-skel = getattr(report, "skeletons", None) if sys.argv[3] == "1" else None
-prep = skel(case, res, (float(res.t[0]), float(res.t[-1]))) if skel else None
+files = report.plots(case, res, sys.argv[2])
 c3 = time.process_time()
-files = report.plots(case, res, sys.argv[2], **({"prepared": prep} if prep is not None else {}))
-c4 = time.process_time()
-print(json.dumps({"import matplotlib": c1 - c0, "skeletons": c3 - c2, "figures after the records": c4 - c3,
-                  "figures": len(files), "skeleton": prep is not None}))
+print(json.dumps({"import matplotlib": c1 - c0, "figures after the records": c3 - c2, "figures": len(files)}))
 """
 
 
@@ -62,24 +58,17 @@ def main():
     with tempfile.TemporaryDirectory(prefix="osom_bench_figures_") as tmp:
         rec = os.path.join(tmp, "records.pkl")
         subprocess.run([pythons[0], "-c", _RUN, rec], cwd=tmp, check=True)
-        rows, without = {}, set()               # without: the interpreters whose osom has no skeletons
+        rows = {}
         for _ in range(a.repeat):
             for py in pythons:
-                for skel in ("0", "1"):
-                    if skel == "1" and py in without:
-                        continue
-                    out = subprocess.run([py, "-c", _DRAW, rec, os.path.join(tmp, "plots"), skel], cwd=tmp,
-                                         check=True, capture_output=True, text=True).stdout
-                    r = json.loads(out.strip().splitlines()[-1])
-                    if skel == "1" and not r["skeleton"]:
-                        without.add(py)
-                        continue
-                    rows.setdefault((py, r["skeleton"]), []).append(r)
+                out = subprocess.run([py, "-c", _DRAW, rec, os.path.join(tmp, "plots")], cwd=tmp,
+                                     check=True, capture_output=True, text=True).stdout
+                rows.setdefault(py, []).append(json.loads(out.strip().splitlines()[-1]))
     print(f"CPU seconds, median (best) of {a.repeat}; load average {os.getloadavg()[0]:.1f} at the end")
-    for (py, skel), rs in rows.items():
+    for py, rs in rows.items():
         cells = ", ".join(f"{k} {statistics.median(r[k] for r in rs):.2f} ({min(r[k] for r in rs):.2f})"
-                          for k in ("import matplotlib", "skeletons", "figures after the records"))
-        print(f"{py} {'with' if skel else 'without'} skeletons ({rs[0]['figures']} figures): {cells}")
+                          for k in ("import matplotlib", "figures after the records"))
+        print(f"{py} ({rs[0]['figures']} figures): {cells}")
 
 
 if __name__ == "__main__":

@@ -211,8 +211,6 @@ def _cmd_run(args) -> int:
         export = dict(vtf=args.vtf, vtk=args.vtk, fps=args.fps, vtf_method=args.vtf_method)
     plotter = None if args.no_plots else _Plotter()   # a worker process: matplotlib loads while the solver runs
     try:
-        # Plotter.prepare (the figures' skeletons built during the run) is not called: on 2 shared
-        # cores it slowed the solver more than it saved after it (benchmarks/RESULTS.md)
         res = Simulator(case).run(t_end, dt_out, **export)
     except SolverError as e:
         res, failed = e.results, str(e)

@@ -21,7 +21,7 @@ import numpy as np
 
 from .circuit import circuit
 
-__all__ = ["summary", "setup", "plots", "skeletons", "Plotter"]
+__all__ = ["summary", "setup", "plots", "Plotter"]
 
 _SOLVERS = {"bdf": "CVODE BDF", "adams": "CVODE Adams", "euler": "explicit Euler", "rk4": "explicit RK4",
             "mri": "ARKODE MRIStep multirate"}
@@ -129,21 +129,15 @@ def summary(case, res) -> dict:
 
 # -- figures ------------------------------------------------------------------------------------
 class Plotter:
-    """:func:`plots` in a worker process, so that matplotlib's import (about 1.4 s) and the
-    figures' skeletons overlap the solver's run and the figures are drawn while the caller
-    writes the table:
+    """:func:`plots` in a worker process, so that matplotlib's import (about 1.4 s) overlaps
+    the solver's run and the figures are drawn while the caller writes the table:
 
         plotter = Plotter()                    # starts the worker: it loads matplotlib
-        sim = Simulator(case)
-        plotter.prepare(case, sim.state_names + sim.signal_names, (0.0, t_end))   # optional
-        res = sim.run(t_end)                   # meanwhile the worker builds the figures' skeletons
+        res = Simulator(case).run(t_end)       # meanwhile
         plotter.start(case, res, folder)       # the case and records go to the worker
         res.to_csv(path)                       # while it draws
         files = plotter.files()                # waits for it: the figures' paths
 
-    :meth:`prepare` tells the worker which figures the run will get and its time span, so
-    that it builds them (:func:`skeletons`: the panels, their ticks, the renderer) while
-    the solver runs; after the run only the lines, labels, legends and ``savefig`` remain.
     The worker is ``sys.executable`` importing the same osom (run in the folder that holds
     the package); on a machine of two cores or more it draws in two processes
     (:func:`plots` with ``processes=2``).  If it cannot start or fails, :meth:`files` draws the figures here
@@ -164,48 +158,35 @@ class Plotter:
         except OSError as e:
             self._proc, self._why = None, f"the plot worker did not start ({e})"
 
-    def _send(self, message, close: bool) -> bool:
+    def _send(self, message) -> bool:
         """Pickle ``message`` to the worker's input in a thread (the pipe holds 64 kB until the
-        worker reads), after the previous message; ``close`` ends the input.  False (and the
-        worker stopped) if it does not pickle."""
+        worker reads) and end the input.  False (and the worker stopped) if it does not pickle."""
         import pickle
         try:
             data = pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL)
         except (pickle.PicklingError, TypeError, AttributeError) as e:
             self._stop(f"the case or the records do not pickle ({e})")
             return False
-        before, stdin = self._sender, self._proc.stdin
+        stdin = self._proc.stdin
 
         def send():
-            if before is not None:
-                before.join()
             try:
                 stdin.write(len(data).to_bytes(8, "little") + data)      # a length, then the pickle
                 stdin.flush()
-                if close:
-                    stdin.close()
+                stdin.close()
             except (OSError, ValueError) as e:      # the worker died: files() sees its exit and says why
                 self._send_error = e
-        if close:
-            self._proc.stdin = None                 # communicate() must not touch it
+        self._proc.stdin = None                     # communicate() must not touch it
         self._sender = threading.Thread(target=send, name="osom-plot-worker-input", daemon=True)
         self._sender.start()
         return True
-
-    def prepare(self, case, names, t_span, dpi: int = 100) -> None:
-        """Tell the worker the figures to expect: the run of ``case`` records the signals
-        ``names`` over ``t_span`` = (t_start, t_end) [s]; it builds their skeletons meanwhile.
-        Optional (without it the worker builds them after :meth:`start`); call it once, before
-        :meth:`start`."""
-        if self._proc is not None and self._args is None:
-            self._send(("prepare", case, list(names), tuple(map(float, t_span)), int(dpi)), close=False)
 
     def start(self, case, res, folder, dpi: int = 100) -> None:
         """Send the case and the records to the worker, which draws :func:`plots` of them."""
         self._folder = Path(folder)
         self._args = (case, res, self._folder.resolve(), dpi)      # the worker runs elsewhere
         if self._proc is not None:
-            self._send(("draw", *self._args), close=True)
+            self._send(("draw", *self._args))
 
     def files(self) -> list:
         """The figures' paths, once drawn (here, if the worker failed)."""
@@ -247,11 +228,10 @@ class Plotter:
 
 
 def _worker() -> None:
-    """The plot worker: loads matplotlib, reads messages on stdin (:func:`_receive`), an optional
-    ``("prepare", case, names, t_span, dpi)`` (it then builds the :func:`skeletons`) and
-    ``("draw", case, res, folder, dpi)``, draws (in two processes where the machine has two
-    cores: :func:`plots`) and prints ``TIMES {phase: s}`` and ``FILES
-    [paths]`` (JSON).  Exits quietly on an input that ends before a draw message."""
+    """The plot worker: loads matplotlib, reads ``("draw", case, res, folder, dpi)`` on stdin
+    (:func:`_receive`), draws (in two processes where the machine has two cores:
+    :func:`plots`) and prints ``TIMES {phase: s}`` and ``FILES [paths]`` (JSON).  Exits
+    quietly on an input that ends before the message."""
     import time
     clock = time.perf_counter
     times, t = {}, clock()
@@ -264,25 +244,12 @@ def _worker() -> None:
     fig.text(0.5, 0.5, "0")
     FigureCanvasAgg(fig).draw()
     times["import matplotlib"], t = clock() - t, clock()
-    fd, prepared = sys.stdin.fileno(), None
-    msg = _receive(fd)
-    if msg is not None and msg[0] == "prepare":
-        times["waited for the case"], t = clock() - t, clock()
-        drawn = []
-
-        def stop():                             # draw the skeletons while the records have not come
-            come = _waiting(fd)
-            drawn.append(not come)
-            return come
-        prepared = skeletons(*msg[1:], stop=stop)
-        times["skeletons"], t = clock() - t, clock()
-        times["skeletons drawn empty (a count)"] = sum(drawn)
-        msg = _receive(fd)
+    msg = _receive(sys.stdin.fileno())
     if msg is None:
         return
     times["waited for the records"], t = clock() - t, clock()
     cpu, cpu2 = time.process_time(), _children_cpu()
-    files = plots(*msg[1:], prepared=prepared, processes=2 if (os.cpu_count() or 1) > 1 else 1)
+    files = plots(*msg[1:], processes=2 if (os.cpu_count() or 1) > 1 else 1)
     times["figures"], times["figures (CPU)"] = clock() - t, time.process_time() - cpu
     times["figures, second process (CPU)"] = _children_cpu() - cpu2
     print("TIMES " + json.dumps(times))
@@ -300,8 +267,8 @@ def _children_cpu() -> float:
 
 
 def _receive(fd: int):
-    """The next message on the file descriptor (8 bytes of length, then a pickle), read
-    unbuffered so that :func:`_waiting` sees what is still to read; None at its end."""
+    """The next message on the file descriptor (8 bytes of length, then a pickle); None at
+    its end."""
     import os
     import pickle
     chunks, need, header = [], 8, None
@@ -317,20 +284,10 @@ def _receive(fd: int):
             header, need, chunks = b"".join(chunks), int.from_bytes(b"".join(chunks), "little"), []
 
 
-def _waiting(fd: int) -> bool:
-    """True if a message (or the input's end) waits on the file descriptor; True also where
-    that cannot be told (select() on a pipe is not everywhere)."""
-    import select
-    try:
-        return bool(select.select([fd], [], [], 0)[0])
-    except (OSError, ValueError):
-        return True
-
-
 def _plan(case, names) -> list:
     """The figures :func:`plots` draws for a run of ``case`` that records the signals
-    ``names`` (a Results, or any container of names): (file-name suffix, panels, figure
-    size or None, titled, fill(res, title, axes)) each."""
+    ``names`` (its Results): (file-name suffix, panels, figure size or None, titled,
+    fill(res, title, axes)) each."""
     from . import viz
     plan = []
 
@@ -382,42 +339,13 @@ def _panels(n, figsize, titled):
     return fig, axes
 
 
-def skeletons(case, names, t_span, dpi: int = 100, stop=None) -> dict:
-    """The empty figures of :func:`_plan` for a run of ``case`` recording ``names`` over
-    ``t_span`` = (t_start, t_end) [s], drawn once at ``dpi``, so that their subplots, tick
-    objects, time-axis labels and renderer exist before the records do (:class:`Plotter`
-    builds them while the solver runs).  The time axis keeps autoscaling: the figure drawn
-    from the records is the same as one drawn without a skeleton.  ``stop``: a callable;
-    once it returns True the figures not yet drawn are left undrawn (the panels and ticks
-    of all are made first: they save the most; the empty draw saves less than it costs,
-    so the worker does it only while the records have not come)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    title = case.description or None
-    t0, t1 = t_span
-    pad = 0.05 * (t1 - t0)                      # matplotlib's default x margin: the limits the records give
-    out = {}
-    for name, n, figsize, titled, _ in _plan(case, names):
-        fig, axes = _panels(n, figsize, titled and bool(title))
-        for ax in axes:
-            ax.set_xlim(t0 - pad, t1 + pad, auto=None)
-            ax.yaxis.get_major_ticks(9)         # the most the value locator gives (in view and beyond), made now
-        fig.set_dpi(dpi)
-        out[name] = (fig, axes)
-    for fig, _ in out.values():
-        if stop is not None and stop():
-            break
-        FigureCanvasAgg(fig).draw()
-    return out
-
-
-def plots(case, res, folder: Path, dpi: int = 100, prepared: dict | None = None,
-          processes: int = 1) -> list:
+def plots(case, res, folder: Path, dpi: int = 100, processes: int = 1) -> list:
     """Draw the figures that fit the case's signals into ``folder`` (PNG at ``dpi``, on the
     fixed margins of :func:`osom.viz.panels`): the rig (cylinder, motor, relief valve), the
     vessel (position, attitude, DP), the crane and the hydraulic circuit
     (:func:`osom.viz.plot_hydraulics`) where the case has them; returns their paths.
-    ``prepared``: the :func:`skeletons` to draw into (a figure without one is made here, or
-    is the previous figure of its shape, saved and emptied: :func:`_emptied`).
+    A figure is drawn into the previous one of its shape, saved and emptied
+    (:func:`_emptied`), or made here.
     ``processes``: 2 draws the plan's last figures in a forked copy of this process
     (:func:`_halves`: the two halves' panels about equal) while this one draws the first;
     the same PNGs, pixel for pixel (where ``os.fork`` is missing, one process draws all).
@@ -433,7 +361,7 @@ def plots(case, res, folder: Path, dpi: int = 100, prepared: dict | None = None,
             code = 1
             try:
                 _end_with(parent)
-                _draw(case, res, folder, dpi, prepared, last)
+                _draw(case, res, folder, dpi, last)
                 code = 0
             except BaseException:
                 import traceback
@@ -442,7 +370,7 @@ def plots(case, res, folder: Path, dpi: int = 100, prepared: dict | None = None,
                 sys.stderr.flush()
                 os._exit(code)
         try:
-            files = _draw(case, res, folder, dpi, prepared, first)
+            files = _draw(case, res, folder, dpi, first)
         except BaseException:
             os.kill(pid, signal.SIGKILL)
             os.waitpid(pid, 0)
@@ -452,7 +380,7 @@ def plots(case, res, folder: Path, dpi: int = 100, prepared: dict | None = None,
             raise RuntimeError(f"the second plot process failed (exit {status}) drawing "
                                f"{', '.join(name for name, *_ in last)}")
         return files + [Path(folder) / f"{case.name}_{name}.png" for name, *_ in last]
-    return _draw(case, res, folder, dpi, prepared, plan)
+    return _draw(case, res, folder, dpi, plan)
 
 
 def _end_with(parent: int) -> None:
@@ -479,21 +407,20 @@ def _halves(plan) -> tuple:
     return plan[:cut], plan[cut:]
 
 
-def _draw(case, res, folder, dpi, prepared, plan) -> list:
+def _draw(case, res, folder, dpi, plan) -> list:
     """:func:`plots` of the figures in ``plan`` in this process."""
     from . import viz
     folder = Path(folder)
     files = []
     title = case.description or None
-    prepared = dict(prepared or {})
     # zlib's fastest level (0.07 s less per figure than 6, files ~1.5x) and its run-length strategy
     # (Pillow's compress_type 3, Z_RLE: a quarter less time again on these flat-coloured plots, the
     # same size; lossless, so the same pixels)
     png = {"pil_kwargs": {"compress_level": 1, "compress_type": 3}}
     saved = {}                                   # (panels, size): a figure saved, to draw the next of its shape into
     for name, n, figsize, titled, fill in plan:
-        fig_axes = prepared.pop(name, None)
-        if fig_axes is None and (n, figsize) in saved:
+        fig_axes = None
+        if (n, figsize) in saved:
             fig_axes = _emptied(*saved.pop((n, figsize)), n, titled and bool(title))
         fig, axes = fig_axes or _panels(n, figsize, titled and bool(title))
         fill(res, title if titled else None, axes)

@@ -254,30 +254,12 @@ def test_the_plot_worker_falls_back_to_drawing_here(cyl, tmp_path, monkeypatch, 
     assert "drawing the figures in this process" in capsys.readouterr().err
 
 
-def test_figures_drawn_into_prepared_skeletons_are_the_same(cyl, tmp_path):
-    """The skeletons the plot worker builds while the solver runs (report.skeletons: the
-    panels, their ticks and renderer, drawn once empty over the expected time span) change
-    nothing a user sees: every PNG is pixel for pixel the one drawn without them."""
+def test_the_plot_worker_draws_what_is_drawn_here(cyl, tmp_path):
+    """The plot worker (Plotter: started before the run, the records sent after it) draws
+    the figures drawn here, pixel for pixel; close() stops a worker that got nothing."""
     from matplotlib.image import imread
     case, res = cyl
-    fresh = report.plots(case, res, tmp_path / "fresh")
-    names = Simulator(case).state_names + Simulator(case).signal_names
-    prepared = report.skeletons(case, names, (float(res.t[0]), float(res.t[-1])))
-    assert set(prepared) == {p.stem.split("_")[-1] for p in fresh}         # the same figures, planned from the names
-    drawn = report.plots(case, res, tmp_path / "prepared", prepared=prepared)
-    assert [p.name for p in drawn] == [p.name for p in fresh]
-    for a, b in zip(fresh, drawn):
-        assert np.array_equal(imread(a), imread(b)), a.name
-
-
-def test_the_plot_worker_draws_into_what_it_prepared(cyl, tmp_path):
-    """Plotter.prepare before the run, start after it: the worker's figures are the ones
-    drawn here; close() stops a worker that was prepared and got no run."""
-    from matplotlib.image import imread
-    case, res = cyl
-    sim = Simulator(case)
     p = report.Plotter()
-    p.prepare(case, sim.state_names + sim.signal_names, (0.0, case.t_end))
     p.start(case, res, tmp_path / "worker")
     files = p.files()
     here = report.plots(case, res, tmp_path / "here")
@@ -285,7 +267,6 @@ def test_the_plot_worker_draws_into_what_it_prepared(cyl, tmp_path):
     for a, b in zip(files, here):
         assert np.array_equal(imread(a), imread(b)), a.name
     idle = report.Plotter()
-    idle.prepare(case, sim.state_names + sim.signal_names, (0.0, case.t_end))
     proc = idle._proc
     idle.close()
     assert proc.returncode is not None
