@@ -111,6 +111,44 @@ void osom_crane_vessel_tip(const osom_crane_par *c, const double *eta, const dou
     }
 }
 
+/* The crane's kinematics at a state: the hull's rotation R, the links' poses
+ * T, the tip in {b} and {n} and its inertial velocity vt in {n}, from the
+ * first 18 states (eta, nu, q, qd).  With winch_drive = 1 the outputs, which
+ * the hydraulic winch reads and which core/rhs.c and core/jacobian.c run
+ * before eval at the same state, need the tip too: they keep these in the
+ * component's scratch (after the ballast's two doubles) with the states they
+ * came from, and cv_rhs takes them from there where its states are the same
+ * bit for bit (the same function of the same numbers: no number changes),
+ * computing them itself otherwise (winch_drive = 0, or any other caller).   */
+#define CV_KIN_KEY 18                     /* x[S_ETA .. S_QD + 2]: what the kinematics read */
+typedef struct {
+    double valid, key[CV_KIN_KEY];        /* valid = 1 once computed; the states they are of */
+    double R[9], tip_b[3], tip_n[3], vt[3];
+    osom_crane_pose T[3];
+} cv_kin;
+_Static_assert(S_ETA == 0 && S_NU == 6 && S_Q == 12 && S_QD == 15, "the kinematics' key is x[0 .. 17]");
+
+int osom_crane_vessel_nwork_kin(const double *p)
+{
+    return p[CV_WDRIVE] != 0.0 ? (int)((sizeof(cv_kin) + sizeof(double) - 1) / sizeof(double)) : 0;
+}
+
+static void cv_kinematics(const osom_crane_par *c, const double *x, int fixed, cv_kin *k)
+{
+    double v9[9], J[27];
+    for (int i = 0; i < 6; i++) v9[i] = fixed ? 0.0 : x[S_NU + i];
+    for (int i = 0; i < 3; i++) v9[6 + i] = x[S_QD + i];
+    osom_rot_zyx(x + S_ETA + 3, k->R);
+    osom_crane_poses(c, x + S_Q, k->T);
+    osom_crane_vessel_tip(c, x + S_ETA, k->R, k->T, v9, k->tip_b, k->tip_n, k->vt, J);
+}
+
+/* where the scratch keeps them (winch_drive = 1: osom_crane_vessel_nwork_kin) */
+static cv_kin *kin_scratch(const osom_io *io)
+{
+    return (cv_kin *)(void *)(io->work + osom_vessel_type_nwork(io->p) + 2);
+}
+
 /* joint reference of the schedule (linear ramps); before the first
  * breakpoint it holds the initial angle */
 static double joint_ref(const double *p, int j, double t)
@@ -309,17 +347,18 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
     osom_crane_vessel_crane_par(p, &c);
     osom_vessel_par v;
     osom_vessel_type_par(io, &v);                    /* bem: A_inf in the vessel's block */
-    double R[9];
-    osom_rot_zyx(eta + 3, R);
+    cv_kin own;                                      /* the outputs' where they are of this state */
+    const cv_kin *K = p[CV_WDRIVE] != 0.0 ? kin_scratch(io) : NULL;
+    if (!K || K->valid != 1.0 || memcmp(K->key, x, sizeof K->key) != 0) {
+        cv_kinematics(&c, x, fixed, &own);
+        K = &own;
+    }
+    const double *R = K->R, *vt = K->vt;
+    const osom_crane_pose *T = K->T;                 /* the links' poses, for all of the below */
+    memcpy(dg->tip_b, K->tip_b, sizeof dg->tip_b);
+    memcpy(dg->tip_n, K->tip_n, sizeof dg->tip_n);
     const double g = p[CV_GRAV];
     double gb[3] = {R[6] * g, R[7] * g, R[8] * g};
-    double v9[9];
-    for (int i = 0; i < 6; i++) v9[i] = nu[i];
-    for (int i = 0; i < 3; i++) v9[6 + i] = qd[i];
-    double vt[3], Jt[27];
-    osom_crane_pose T[3];                            /* the links' poses, for all of the below */
-    osom_crane_poses(&c, q, T);
-    osom_crane_vessel_tip(&c, eta, R, T, v9, dg->tip_b, dg->tip_n, vt, Jt);
 
     /* winch, wire and payload */
     for (int i = 0; i < 9; i++) dg->Qw[i] = 0.0;
@@ -600,20 +639,19 @@ void osom_crane_vessel_outputs(osom_io *io)
     io->out[CV_OUT_WL] = x[S_L];
     io->out[CV_OUT_WL + 1] = x[S_LD];
     if (p[CV_WDRIVE] == 0.0) return;
-    /* the command a hydraulic winch follows: the tip's heave and its rate for the AHC */
+    /* the command a hydraulic winch follows: the tip's heave and its rate for the
+     * AHC, from the kinematics kept for cv_rhs (cv_kin)                         */
     osom_crane_par c;
     osom_crane_vessel_crane_par(p, &c);
-    double R[9], v9[9], rt[3], tip[3], vt[3], J[27], dxs[CV_NX_MAX];
-    osom_rot_zyx(x + S_ETA + 3, R);
-    for (int i = 0; i < 6; i++) v9[i] = fixed ? 0.0 : x[S_NU + i];
-    for (int i = 0; i < 3; i++) v9[6 + i] = x[S_QD + i];
-    osom_crane_pose T[3];
-    osom_crane_poses(&c, x + S_Q, T);
-    osom_crane_vessel_tip(&c, x + S_ETA, R, T, v9, rt, tip, vt, J);
+    cv_kin *K = kin_scratch(io);
+    cv_kinematics(&c, x, fixed, K);
+    memcpy(K->key, x, sizeof K->key);
+    K->valid = 1.0;
+    double dxs[CV_NX_MAX];
     osom_winch_par wi;                  /* the winch's limits only: no wire, payload or splash set-up here */
     winch_from_params(p, &wi);
     cv_diag dg;
-    io->out[CV_OUT_WCMD] = winch_command(io, &wi, tip[2], vt[2], dxs, &dg);
+    io->out[CV_OUT_WCMD] = winch_command(io, &wi, K->tip_n[2], K->vt[2], dxs, &dg);
 }
 void osom_crane_vessel_poses(const osom_io *io, double *pose)
 {

@@ -354,7 +354,8 @@ static int cv_check(const double *p, char *err, size_t n)
     return 0;
 }
 
-static int cv_nwork(const double *p) { return osom_vessel_type_nwork(p) + 2; }
+/* the vessel's, the ballast's two (ballast_force) and the kinematics kept for eval */
+static int cv_nwork(const double *p) { return osom_vessel_type_nwork(p) + 2 + osom_crane_vessel_nwork_kin(p); }
 
 static void cv_init(const double *p, double *x)
 {

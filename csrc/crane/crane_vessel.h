@@ -77,6 +77,8 @@ void osom_crane_vessel_tip(const osom_crane_par *c, const double *eta, const dou
  * the payload's position too if place_payload): the top tension (N), or -1 if
  * the payload floats */
 double osom_crane_vessel_hang(const double *p, const osom_crane_par *c, double *x, int place_payload);
+/* the scratch doubles the kinematics the outputs keep for eval take (winch_drive = 1) */
+int osom_crane_vessel_nwork_kin(const double *p);
 /* the ballast buoyancy (N) of the parameters p (ballast = 1) */
 double osom_crane_vessel_ballast(const double *p);
 /* the type's hooks: eval, outputs, poses and the wire's polyline */

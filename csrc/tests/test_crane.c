@@ -18,7 +18,11 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <stdlib.h>
+
 #include "crane/crane.h"
+#include "crane/crane_vessel.h"
+#include "core/names.h"
 #include "marine/vessel.h"
 
 #ifndef M_PI
@@ -645,6 +649,62 @@ static void test_energy(void)
     }
 }
 
+/* With winch_drive = 1 the crane vessel's outputs keep the crane's kinematics
+ * in its scratch for eval (crane_rhs.c, cv_kin), keyed by the states they are
+ * of: an eval at a state other than the outputs' must compute its own.  Here
+ * outputs at x1 then eval at x2 gives, bit for bit, the derivatives of
+ * outputs then eval at x2 and of an eval at x2 with nothing kept, and those
+ * differ from x1's (the check can tell a stale kinematics).               */
+static void test_winch_drive_kinematics_kept(void)
+{
+    SECTION("winch_drive = 1: the kinematics the outputs keep for eval");
+    const osom_comp_type *T = osom_comp_find("crane_vessel");
+    CHECK(T != NULL, "crane_vessel registered");
+    if (!T) return;
+    double p[4096] = {0};
+    int off = 0;
+    for (int i = 0; i < T->np && off < 4000; i++) {
+        osom_param_spec ps = T->params[i];
+        if (ps.len > 1) off += 1 + ps.len;                      /* an empty array */
+        else p[off++] = ps.def;
+    }
+    p[CV_WDRIVE] = 1.0;
+    p[CV_PAYLOAD] = 1.0;
+    int nw = T->nwork(p), nx = T->nstates(p);
+    double *work = calloc((size_t)nw + 1, sizeof(double));
+    double x1[CV_NX_MAX] = {0}, x2[CV_NX_MAX], dxa[CV_NX_MAX], dxb[CV_NX_MAX], dxc[CV_NX_MAX], dx1[CV_NX_MAX];
+    double in[CV_LINKW] = {0}, u[16] = {0}, out[CV_NOUT];
+    in[9] = -2e5; in[10] = 3e4;                                 /* the winch's force and reflected mass */
+    T->init(p, x1);
+    for (int i = 0; i < 6; i++) x1[S_NU + i] = 0.01 * (i + 1);
+    for (int j = 0; j < 3; j++) x1[S_QD + j] = 0.02 * (j + 1);
+    memcpy(x2, x1, sizeof x2);
+    x2[S_ETA + 4] += 0.01; x2[S_Q] += 0.1; x2[S_QD + 1] += 0.05;
+    osom_io io;
+    memset(&io, 0, sizeof io);
+    io.p = p; io.in = in; io.nin = CV_LINKW; io.u = u; io.out = out; io.work = work;
+    CHECK(work != NULL && nx <= CV_NX_MAX, "scratch %d doubles, %d states", nw, nx);
+    if (!work) return;
+    io.x = x2; io.dx = dxa;                                     /* nothing kept yet: eval computes */
+    T->eval(&io);
+    io.x = x1; io.dx = dx1;
+    T->outputs(&io);
+    T->eval(&io);                                               /* x1's, from the kept kinematics */
+    T->outputs(&io);                                            /* x1's kept again ... */
+    io.x = x2; io.dx = dxb;
+    T->eval(&io);                                               /* ... and eval at x2 */
+    T->outputs(&io);
+    io.dx = dxc;
+    T->eval(&io);                                               /* outputs then eval at x2 */
+    CHECK(memcmp(dxb, dxc, (size_t)nx * sizeof(double)) == 0,
+          "eval at x2 after outputs at x1: x2's derivatives bit for bit (q2'' %.17g, %.17g)", dxb[S_QD + 1],
+          dxc[S_QD + 1]);
+    CHECK(memcmp(dxa, dxc, (size_t)nx * sizeof(double)) == 0, "eval with nothing kept: the same bits");
+    CHECK(dx1[S_QD] != dxc[S_QD] && dx1[S_NU + 4] != dxc[S_NU + 4], "x1's derivatives differ from x2's: "
+          "q1'' %g against %g", dx1[S_QD], dxc[S_QD]);
+    free(work);
+}
+
 int main(void)
 {
     test_geometry();
@@ -653,5 +713,6 @@ int main(void)
     test_fixed_base();
     test_quasi_lagrange();
     test_energy();
+    test_winch_drive_kinematics_kept();
     return check_summary();
 }
