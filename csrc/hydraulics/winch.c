@@ -214,39 +214,37 @@ static const osom_var_spec wc_states[] = { {"v_ref", "m/s", 1e-1}, {"ie", "m", 1
 static const osom_var_spec wc_signals[] = { {"v_cmd", "m/s", 1e-1}, {"error", "m/s", 1e-1}, {"u", "m^2", 1e-4} };
 static const osom_var_spec wc_outs[] = { {"u", "m^2", 1e-4} };
 
-/* the valve command u = -(1 - b) clip(raw); *raw (if not NULL) the command
- * before the clip and the brake's factor, u_ff v_ref + kp (v_ref - v) + ki ie;
- * *vc the speed command clipped to +-v_max                                  */
-static double wc_command(const osom_io *io, double *vc, int *hold, double *raw)
+/* the controller at a state, what wc_outputs, wc_eval and wc_jac all read:
+ * the speed command clipped to +-v_max (vc), the speed error e = v_ref - v,
+ * the command before the clip and the brake's factor (raw = u_ff v_ref + kp e
+ * + ki ie), the valve command u = -(1 - b) clip(raw), and whether the clip
+ * holds the integral (hold: clipped the way e pushes)                       */
+typedef struct { double vc, e, raw, u; int hold; } wc_cmd;
+
+static wc_cmd wc_command(const osom_io *io)
 {
     const double *p = io->p;
-    double v = io->in[0], b = io->in[2], vr = io->x[0], e = vr - v;
-    *vc = fmax(-p[WC_VMAX], fmin(p[WC_VMAX], io->in[1]));
-    double u = (vr >= 0.0 ? p[WC_UFF] : p[WC_UFFIN]) * vr + p[WC_KP] * e + p[WC_KI] * io->x[1];
-    if (raw) *raw = u;
-    u = osom_clip_command(u, p[WC_UMAX], e, hold);
-    return -(1.0 - b) * u;
+    double v = io->in[0], b = io->in[2], vr = io->x[0];
+    wc_cmd c;
+    c.e = vr - v;
+    c.vc = fmax(-p[WC_VMAX], fmin(p[WC_VMAX], io->in[1]));
+    c.raw = (vr >= 0.0 ? p[WC_UFF] : p[WC_UFFIN]) * vr + p[WC_KP] * c.e + p[WC_KI] * io->x[1];
+    c.u = -(1.0 - b) * osom_clip_command(c.raw, p[WC_UMAX], c.e, &c.hold);
+    return c;
 }
 
-static void wc_outputs(osom_io *io)
-{
-    double vc;
-    int hold;
-    io->out[0] = wc_command(io, &vc, &hold, NULL);
-}
+static void wc_outputs(osom_io *io) { io->out[0] = wc_command(io).u; }
 
 static void wc_eval(osom_io *io)
 {
     const double *p = io->p;
-    double vc;
-    int hold;
-    double u = wc_command(io, &vc, &hold, NULL);
-    io->dx[0] = osom_rate_filter(vc, io->x[0], p[WC_TAU], p[WC_AMAX]);
+    wc_cmd c = wc_command(io);
+    io->dx[0] = osom_rate_filter(c.vc, io->x[0], p[WC_TAU], p[WC_AMAX]);
     /* conditional integration: not while the command is clipped in the error's
      * direction, nor while the brake holds */
-    io->dx[1] = (p[WC_KI] > 0.0 && !hold && io->in[2] < 0.5) ? io->x[0] - io->in[0] : 0.0;
+    io->dx[1] = (p[WC_KI] > 0.0 && !c.hold && io->in[2] < 0.5) ? c.e : 0.0;
     if (io->sig) {
-        io->sig[0] = vc; io->sig[1] = io->x[0] - io->in[0]; io->sig[2] = u;
+        io->sig[0] = c.vc; io->sig[1] = c.e; io->sig[2] = c.u;
     }
 }
 
@@ -257,21 +255,20 @@ static void wc_eval(osom_io *io)
 static void wc_jac(osom_io *io, osom_jac_local *jl)
 {
     const double *p = io->p;
-    double vc, raw, vr = io->x[0], b = io->in[2];
-    int hold;
-    (void)wc_command(io, &vc, &hold, &raw);
-    double uc = fmax(-p[WC_UMAX], fmin(p[WC_UMAX], raw));  /* the clipped command before the brake's factor */
+    double vr = io->x[0], b = io->in[2];
+    wc_cmd c = wc_command(io);
+    double uc = fmax(-p[WC_UMAX], fmin(p[WC_UMAX], c.raw));  /* the clipped command before the brake's factor */
     int ro = OSOM_JR_OUT(jl, 0);
-    if (fabs(raw) < p[WC_UMAX]) {
+    if (fabs(c.raw) < p[WC_UMAX]) {
         OSOM_J(jl, ro, OSOM_JC_X(jl, 0)) = -(1.0 - b) * ((vr >= 0.0 ? p[WC_UFF] : p[WC_UFFIN]) + p[WC_KP]);
         OSOM_J(jl, ro, OSOM_JC_X(jl, 1)) = -(1.0 - b) * p[WC_KI];
         OSOM_J(jl, ro, OSOM_JC_IN(jl, 0)) = (1.0 - b) * p[WC_KP];
     }
     OSOM_J(jl, ro, OSOM_JC_IN(jl, 2)) = uc;
-    double g = osom_rate_filter_d(vc, vr, p[WC_TAU], p[WC_AMAX]);
+    double g = osom_rate_filter_d(c.vc, vr, p[WC_TAU], p[WC_AMAX]);
     OSOM_J(jl, OSOM_JR_DX(jl, 0), OSOM_JC_X(jl, 0)) = -g;
     if (fabs(io->in[1]) < p[WC_VMAX]) OSOM_J(jl, OSOM_JR_DX(jl, 0), OSOM_JC_IN(jl, 1)) = g;
-    if (p[WC_KI] > 0.0 && !hold && b < 0.5) {
+    if (p[WC_KI] > 0.0 && !c.hold && b < 0.5) {
         OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_X(jl, 0)) = 1.0;
         OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_IN(jl, 0)) = -1.0;
     }
