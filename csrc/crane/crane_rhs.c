@@ -118,8 +118,10 @@ void osom_crane_vessel_tip(const osom_crane_par *c, const double *eta, const dou
  * before eval at the same state, need the tip too: they keep these in the
  * component's scratch (after the ballast's two doubles) with the states they
  * came from, and cv_rhs takes them from there where its states are the same
- * bit for bit (the same function of the same numbers: no number changes),
- * computing them itself otherwise (winch_drive = 0, or any other caller).   */
+ * bit for bit (the same function of the same numbers: no number changes;
+ * the parameters they read, the crane's geometry and vessel_fixed, are fixed
+ * ones), computing them itself otherwise (winch_drive = 0, or any caller
+ * that evaluates without the outputs first).                                */
 #define CV_KIN_KEY 18                     /* x[S_ETA .. S_QD + 2]: what the kinematics read */
 typedef struct {
     double valid, key[CV_KIN_KEY];        /* valid = 1 once computed; the states they are of */
