@@ -671,7 +671,7 @@ static void test_winch_drive_kinematics_kept(void)
     p[CV_WDRIVE] = 1.0;
     p[CV_PAYLOAD] = 1.0;
     int nw = T->nwork(p), nx = T->nstates(p);
-    double *work = calloc((size_t)nw + 1, sizeof(double));
+    double *work = calloc((size_t)nw, sizeof(double));          /* exactly nwork: ASan sees an overrun */
     double x1[CV_NX_MAX] = {0}, x2[CV_NX_MAX], dxa[CV_NX_MAX], dxb[CV_NX_MAX], dxc[CV_NX_MAX], dx1[CV_NX_MAX];
     double in[CV_LINKW] = {0}, u[16] = {0}, out[CV_NOUT];
     in[9] = -2e5; in[10] = 3e4;                                 /* the winch's force and reflected mass */
