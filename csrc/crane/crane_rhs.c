@@ -84,6 +84,16 @@ double osom_crane_vessel_wire_length(const double *p, const double *x)
 {
     return p[CV_PHC] != 0.0 ? x[S_L] + x[S_PHC] : x[S_L];
 }
+
+/* v plus the rate of osom_crane_vessel_wire_length, the wire's paid-out speed
+ * below the compensator: v + l' (+ s' with phc = 1), summed in that order.
+ * v = -0.0 gives the rate itself bit for bit (x + -0.0 == x for every x; +0.0
+ * would turn a -0.0 speed into +0.0).                                        */
+static double plus_wire_rate(const double *p, const double *x, double v)
+{
+    v += x[S_LD];
+    return p[CV_PHC] != 0.0 ? v + x[S_PHC + 1] : v;
+}
 /* ---- kinematics shared by init, eval and the checks ---------------------- */
 
 /* tip position and inertial velocity in {n} */
@@ -99,6 +109,46 @@ void osom_crane_vessel_tip(const osom_crane_par *c, const double *eta, const dou
         tip_n[i] = eta[i] + R[3 * i] * rtip_b[0] + R[3 * i + 1] * rtip_b[1] + R[3 * i + 2] * rtip_b[2];
         vtip_n[i] = R[3 * i] * vb[0] + R[3 * i + 1] * vb[1] + R[3 * i + 2] * vb[2];
     }
+}
+
+/* The crane's kinematics at a state: the hull's rotation R, the links' poses
+ * T, the tip in {b} and {n} and its inertial velocity vt in {n}, from the
+ * first 18 states (eta, nu, q, qd).  With winch_drive = 1 the outputs, which
+ * the hydraulic winch reads and which core/rhs.c and core/jacobian.c run
+ * before eval at the same state, need the tip too: they keep these in the
+ * component's scratch (after the ballast's two doubles) with the states they
+ * came from, and cv_rhs takes them from there where its states are the same
+ * bit for bit (the same function of the same numbers: no number changes;
+ * the parameters they read, the crane's geometry and vessel_fixed, are fixed
+ * ones), computing them itself otherwise (winch_drive = 0, or any caller
+ * that evaluates without the outputs first).                                */
+#define CV_KIN_KEY 18                     /* x[S_ETA .. S_QD + 2]: what the kinematics read */
+typedef struct {
+    double valid, key[CV_KIN_KEY];        /* valid = 1 once computed; the states they are of */
+    double R[9], tip_b[3], tip_n[3], vt[3];
+    osom_crane_pose T[3];
+} cv_kin;
+_Static_assert(S_ETA == 0 && S_NU == 6 && S_Q == 12 && S_QD == 15, "the kinematics' key is x[0 .. 17]");
+
+int osom_crane_vessel_nwork_kin(const double *p)
+{
+    return p[CV_WDRIVE] != 0.0 ? (int)((sizeof(cv_kin) + sizeof(double) - 1) / sizeof(double)) : 0;
+}
+
+static void cv_kinematics(const osom_crane_par *c, const double *x, int fixed, cv_kin *k)
+{
+    double v9[9], J[27];
+    for (int i = 0; i < 6; i++) v9[i] = fixed ? 0.0 : x[S_NU + i];
+    for (int i = 0; i < 3; i++) v9[6 + i] = x[S_QD + i];
+    osom_rot_zyx(x + S_ETA + 3, k->R);
+    osom_crane_poses(c, x + S_Q, k->T);
+    osom_crane_vessel_tip(c, x + S_ETA, k->R, k->T, v9, k->tip_b, k->tip_n, k->vt, J);
+}
+
+/* where the scratch keeps them (winch_drive = 1: osom_crane_vessel_nwork_kin) */
+static cv_kin *kin_scratch(const osom_io *io)
+{
+    return (cv_kin *)(void *)(io->work + osom_vessel_type_nwork(io->p) + 2);
 }
 
 /* joint reference of the schedule (linear ramps); before the first
@@ -266,13 +316,12 @@ static double winch_command(const osom_io *io, const osom_winch_par *wi, double 
         mru_measure(p, x, io->t, tip_z, tip_w, dx + S_MRU, &zm, &wm);
         /* with a passive compensator in the wire path (phc = 1) its measured stroke
          * is in the paid-out length: the estimate is z_m + l + s */
-        const int phc = p[CV_PHC] != 0.0;
         double e = x[S_AREF] - (zm + osom_crane_vessel_wire_length(p, x));
         if (io->t >= p[CV_ATON]) {
             dx[S_AREF] = vc;
             vc += -wm + p[CV_AKP] * e;
         } else {
-            dx[S_AREF] = phc ? wm + x[S_LD] + x[S_PHC + 1] : wm + x[S_LD];
+            dx[S_AREF] = plus_wire_rate(p, x, wm);           /* w_m + l' (+ s') */
         }
         dg->mru_z = zm; dg->mru_w = wm; dg->aerr = e;
     } else if (osom_crane_vessel_nstates(p) > S_MRU) {
@@ -300,17 +349,18 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
     osom_crane_vessel_crane_par(p, &c);
     osom_vessel_par v;
     osom_vessel_type_par(io, &v);                    /* bem: A_inf in the vessel's block */
-    double R[9];
-    osom_rot_zyx(eta + 3, R);
+    cv_kin own;                                      /* the outputs' where they are of this state */
+    const cv_kin *K = p[CV_WDRIVE] != 0.0 ? kin_scratch(io) : NULL;
+    if (!K || K->valid != 1.0 || memcmp(K->key, x, sizeof K->key) != 0) {
+        cv_kinematics(&c, x, fixed, &own);
+        K = &own;
+    }
+    const double *R = K->R, *vt = K->vt;
+    const osom_crane_pose *T = K->T;                 /* the links' poses, for all of the below */
+    memcpy(dg->tip_b, K->tip_b, sizeof dg->tip_b);
+    memcpy(dg->tip_n, K->tip_n, sizeof dg->tip_n);
     const double g = p[CV_GRAV];
     double gb[3] = {R[6] * g, R[7] * g, R[8] * g};
-    double v9[9];
-    for (int i = 0; i < 6; i++) v9[i] = nu[i];
-    for (int i = 0; i < 3; i++) v9[6 + i] = qd[i];
-    double vt[3], Jt[27];
-    osom_crane_pose T[3];                            /* the links' poses, for all of the below */
-    osom_crane_poses(&c, q, T);
-    osom_crane_vessel_tip(&c, eta, R, T, v9, dg->tip_b, dg->tip_n, vt, Jt);
 
     /* winch, wire and payload */
     for (int i = 0; i < 9; i++) dg->Qw[i] = 0.0;
@@ -349,8 +399,7 @@ static void cv_rhs(osom_io *io, cv_diag *dg, double *B, double *h, double *Mv)
                            osom_sea_elevation(io->sea, xp[0], xp[1], io->t - dt)) / (2.0 * dt);
         }
         double l = lw > 1e-6 ? lw : 1e-6;                  /* the wire never vanishes */
-        osom_wire_deriv(&w, &pl, &env, l, phc ? x[S_LD] + x[S_PHC + 1] : x[S_LD], dg->tip_n, vt, xn, vn, dxn, dvn,
-                        &dg->wo);
+        osom_wire_deriv(&w, &pl, &env, l, plus_wire_rate(p, x, -0.0), dg->tip_n, vt, xn, vn, dxn, dvn, &dg->wo);
         if (phc) {
             osom_phc_par ph;
             osom_crane_vessel_phc_par(p, &ph);
@@ -592,20 +641,19 @@ void osom_crane_vessel_outputs(osom_io *io)
     io->out[CV_OUT_WL] = x[S_L];
     io->out[CV_OUT_WL + 1] = x[S_LD];
     if (p[CV_WDRIVE] == 0.0) return;
-    /* the command a hydraulic winch follows: the tip's heave and its rate for the AHC */
+    /* the command a hydraulic winch follows: the tip's heave and its rate for the
+     * AHC, from the kinematics kept for cv_rhs (cv_kin)                         */
     osom_crane_par c;
     osom_crane_vessel_crane_par(p, &c);
-    double R[9], v9[9], rt[3], tip[3], vt[3], J[27], dxs[CV_NX_MAX];
-    osom_rot_zyx(x + S_ETA + 3, R);
-    for (int i = 0; i < 6; i++) v9[i] = fixed ? 0.0 : x[S_NU + i];
-    for (int i = 0; i < 3; i++) v9[6 + i] = x[S_QD + i];
-    osom_crane_pose T[3];
-    osom_crane_poses(&c, x + S_Q, T);
-    osom_crane_vessel_tip(&c, x + S_ETA, R, T, v9, rt, tip, vt, J);
+    cv_kin *K = kin_scratch(io);
+    cv_kinematics(&c, x, fixed, K);
+    memcpy(K->key, x, sizeof K->key);
+    K->valid = 1.0;
+    double dxs[CV_NX_MAX];
     osom_winch_par wi;                  /* the winch's limits only: no wire, payload or splash set-up here */
     winch_from_params(p, &wi);
     cv_diag dg;
-    io->out[CV_OUT_WCMD] = winch_command(io, &wi, tip[2], vt[2], dxs, &dg);
+    io->out[CV_OUT_WCMD] = winch_command(io, &wi, K->tip_n[2], K->vt[2], dxs, &dg);
 }
 void osom_crane_vessel_poses(const osom_io *io, double *pose)
 {

@@ -92,15 +92,17 @@ static void w_init(const double *p, double *x)
     for (int i = 1; i < 6; i++) x[i] = 0.0;
 }
 
-/* the drum's speed w, the torques and the drum torque paying out */
-typedef struct { double w, tau_h, th_g, th_b, tg, tb, tau; } w_torques;  /* th_*: the tanh laws */
+/* the drum's speed w, the load pressure dp = p_a - p_b, the torques and the
+ * drum torque paying out: what w_outputs, w_eval and w_jac all read         */
+typedef struct { double w, dp, tau_h, th_g, th_b, tg, tb, tau; } w_torques;  /* th_*: the tanh laws */
 
 static w_torques w_eval_torques(const osom_io *io)
 {
     const double *p = io->p;
     w_torques t;
     t.w = io->in[1] / p[W_R];                /* the wire's speed l' (one link: nin = 3) */
-    t.tau_h = p[W_N] * p[W_D] * (io->pn[0] - io->pn[1]);
+    t.dp = io->pn[0] - io->pn[1];
+    t.tau_h = p[W_N] * p[W_D] * t.dp;
     t.th_g = tanh(t.w / p[W_WS]);
     t.th_b = tanh(t.w / p[W_WB]);
     t.tg = (1.0 - p[W_ETA]) * fabs(t.tau_h) * t.th_g;
@@ -121,14 +123,14 @@ static void w_outputs(osom_io *io)
     io->out[WO_V] = io->in[1];
     io->out[WO_CMD] = !w_estop(io) ? io->in[2] : 0.0;
     io->out[WO_B] = io->x[0];
-    io->out[WO_LP] = fabs(io->pn[0] - io->pn[1]);
+    io->out[WO_LP] = fabs(t.dp);
 }
 
 static void w_eval(osom_io *io)
 {
     const double *p = io->p;
     w_torques t = w_eval_torques(io);
-    double dp = io->pn[0] - io->pn[1], ql = p[W_LEAK] * dp, qm = -p[W_D] * p[W_N] * t.w;
+    double ql = p[W_LEAK] * t.dp, qm = -p[W_D] * p[W_N] * t.w;
     double ld = io->in[1], vc = io->in[2];
     /* engages when the command and the wire are still, and once engaged holds
      * while the command is still (the wire's creep under the brake does not
@@ -144,7 +146,7 @@ static void w_eval(osom_io *io)
     io->dx[2] = t.tau * t.w;
     io->dx[3] = t.tg * t.w;
     io->dx[4] = t.tb * t.w;
-    io->dx[5] = ql * dp;
+    io->dx[5] = ql * t.dp;
     if (io->sig) {
         double *s = io->sig;
         s[0] = io->pn[0]; s[1] = io->pn[1]; s[2] = t.tau_h; s[3] = t.tg; s[4] = t.tb; s[5] = qm;
@@ -162,15 +164,14 @@ static void w_jac(osom_io *io, osom_jac_local *jl)
     const double *p = io->p;
     w_torques t = w_eval_torques(io);
     double nd = p[W_N] * p[W_D], r = p[W_R];
-    double th_g = t.th_g, th_b = t.th_b;
-    double dtau_dp = -nd - (1.0 - p[W_ETA]) * osom_dabs(t.tau_h) * nd * th_g;     /* d tau / d p_a */
-    double dtau_dw = -(1.0 - p[W_ETA]) * fabs(t.tau_h) * (1.0 - th_g * th_g) / p[W_WS] -
-                     io->x[0] * p[W_TB] * (1.0 - th_b * th_b) / p[W_WB];
+    double dtau_dp = -nd - (1.0 - p[W_ETA]) * osom_dabs(t.tau_h) * nd * t.th_g;     /* d tau / d p_a */
+    double dtau_dw = -(1.0 - p[W_ETA]) * fabs(t.tau_h) * (1.0 - t.th_g * t.th_g) / p[W_WS] -
+                     io->x[0] * p[W_TB] * (1.0 - t.th_b * t.th_b) / p[W_WB];
     int rf = OSOM_JR_OUT(jl, WO_F);
     OSOM_J(jl, OSOM_JR_DX(jl, 0), OSOM_JC_X(jl, 0)) = -1.0 / p[W_TAUB];
     OSOM_J(jl, rf, OSOM_JC_P(jl, 0)) = dtau_dp / r;
     OSOM_J(jl, rf, OSOM_JC_P(jl, 1)) = -dtau_dp / r;
-    OSOM_J(jl, rf, OSOM_JC_X(jl, 0)) = -p[W_TB] * th_b / r;
+    OSOM_J(jl, rf, OSOM_JC_X(jl, 0)) = -p[W_TB] * t.th_b / r;
     OSOM_J(jl, OSOM_JR_OUT(jl, WO_B), OSOM_JC_X(jl, 0)) = 1.0;
     osom_jac_leak_load_pressure(io, jl, p[W_LEAK], WO_LP);
     int cv = OSOM_JC_IN(jl, 1);
@@ -213,39 +214,37 @@ static const osom_var_spec wc_states[] = { {"v_ref", "m/s", 1e-1}, {"ie", "m", 1
 static const osom_var_spec wc_signals[] = { {"v_cmd", "m/s", 1e-1}, {"error", "m/s", 1e-1}, {"u", "m^2", 1e-4} };
 static const osom_var_spec wc_outs[] = { {"u", "m^2", 1e-4} };
 
-/* the valve command u = -(1 - b) clip(raw); *raw (if not NULL) the command
- * before the clip and the brake's factor, u_ff v_ref + kp (v_ref - v) + ki ie;
- * *vc the speed command clipped to +-v_max                                  */
-static double wc_command(const osom_io *io, double *vc, int *hold, double *raw)
+/* the controller at a state, what wc_outputs, wc_eval and wc_jac all read:
+ * the speed command clipped to +-v_max (vc), the speed error e = v_ref - v,
+ * the command before the clip and the brake's factor (raw = u_ff v_ref + kp e
+ * + ki ie), the valve command u = -(1 - b) clip(raw), and whether the clip
+ * holds the integral (hold: clipped the way e pushes)                       */
+typedef struct { double vc, e, raw, u; int hold; } wc_cmd;
+
+static wc_cmd wc_command(const osom_io *io)
 {
     const double *p = io->p;
-    double v = io->in[0], b = io->in[2], vr = io->x[0], e = vr - v;
-    *vc = fmax(-p[WC_VMAX], fmin(p[WC_VMAX], io->in[1]));
-    double u = (vr >= 0.0 ? p[WC_UFF] : p[WC_UFFIN]) * vr + p[WC_KP] * e + p[WC_KI] * io->x[1];
-    if (raw) *raw = u;
-    u = osom_clip_command(u, p[WC_UMAX], e, hold);
-    return -(1.0 - b) * u;
+    double v = io->in[0], b = io->in[2], vr = io->x[0];
+    wc_cmd c;
+    c.e = vr - v;
+    c.vc = fmax(-p[WC_VMAX], fmin(p[WC_VMAX], io->in[1]));
+    c.raw = (vr >= 0.0 ? p[WC_UFF] : p[WC_UFFIN]) * vr + p[WC_KP] * c.e + p[WC_KI] * io->x[1];
+    c.u = -(1.0 - b) * osom_clip_command(c.raw, p[WC_UMAX], c.e, &c.hold);
+    return c;
 }
 
-static void wc_outputs(osom_io *io)
-{
-    double vc;
-    int hold;
-    io->out[0] = wc_command(io, &vc, &hold, NULL);
-}
+static void wc_outputs(osom_io *io) { io->out[0] = wc_command(io).u; }
 
 static void wc_eval(osom_io *io)
 {
     const double *p = io->p;
-    double vc;
-    int hold;
-    double u = wc_command(io, &vc, &hold, NULL);
-    io->dx[0] = osom_rate_filter(vc, io->x[0], p[WC_TAU], p[WC_AMAX]);
+    wc_cmd c = wc_command(io);
+    io->dx[0] = osom_rate_filter(c.vc, io->x[0], p[WC_TAU], p[WC_AMAX]);
     /* conditional integration: not while the command is clipped in the error's
      * direction, nor while the brake holds */
-    io->dx[1] = (p[WC_KI] > 0.0 && !hold && io->in[2] < 0.5) ? io->x[0] - io->in[0] : 0.0;
+    io->dx[1] = (p[WC_KI] > 0.0 && !c.hold && io->in[2] < 0.5) ? c.e : 0.0;
     if (io->sig) {
-        io->sig[0] = vc; io->sig[1] = io->x[0] - io->in[0]; io->sig[2] = u;
+        io->sig[0] = c.vc; io->sig[1] = c.e; io->sig[2] = c.u;
     }
 }
 
@@ -256,21 +255,20 @@ static void wc_eval(osom_io *io)
 static void wc_jac(osom_io *io, osom_jac_local *jl)
 {
     const double *p = io->p;
-    double vc, raw, vr = io->x[0], b = io->in[2];
-    int hold;
-    (void)wc_command(io, &vc, &hold, &raw);
-    double uc = fmax(-p[WC_UMAX], fmin(p[WC_UMAX], raw));  /* the clipped command before the brake's factor */
+    double vr = io->x[0], b = io->in[2];
+    wc_cmd c = wc_command(io);
+    double uc = fmax(-p[WC_UMAX], fmin(p[WC_UMAX], c.raw));  /* the clipped command before the brake's factor */
     int ro = OSOM_JR_OUT(jl, 0);
-    if (fabs(raw) < p[WC_UMAX]) {
+    if (fabs(c.raw) < p[WC_UMAX]) {
         OSOM_J(jl, ro, OSOM_JC_X(jl, 0)) = -(1.0 - b) * ((vr >= 0.0 ? p[WC_UFF] : p[WC_UFFIN]) + p[WC_KP]);
         OSOM_J(jl, ro, OSOM_JC_X(jl, 1)) = -(1.0 - b) * p[WC_KI];
         OSOM_J(jl, ro, OSOM_JC_IN(jl, 0)) = (1.0 - b) * p[WC_KP];
     }
     OSOM_J(jl, ro, OSOM_JC_IN(jl, 2)) = uc;
-    double g = osom_rate_filter_d(vc, vr, p[WC_TAU], p[WC_AMAX]);
+    double g = osom_rate_filter_d(c.vc, vr, p[WC_TAU], p[WC_AMAX]);
     OSOM_J(jl, OSOM_JR_DX(jl, 0), OSOM_JC_X(jl, 0)) = -g;
     if (fabs(io->in[1]) < p[WC_VMAX]) OSOM_J(jl, OSOM_JR_DX(jl, 0), OSOM_JC_IN(jl, 1)) = g;
-    if (p[WC_KI] > 0.0 && !hold && b < 0.5) {
+    if (p[WC_KI] > 0.0 && !c.hold && b < 0.5) {
         OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_X(jl, 0)) = 1.0;
         OSOM_J(jl, OSOM_JR_DX(jl, 1), OSOM_JC_IN(jl, 0)) = -1.0;
     }
