@@ -380,7 +380,9 @@ def test_the_section_lid_removes_the_box_barges_irregular_frequencies():
     above its peak falls monotonically: with osom's section lid B33 is positive and strictly
     decreasing at 9 frequencies 1.3-2.25 rad/s through all three.  (Capytaine's grid lid, solve()'s before the
     section lid, at the same depth: B33 -43.9e6 kg/s at 2.0 rad/s, < 0 at 2.1 and 2.25; without a
-    lid B33 < 0 at 2.1-2.25 rad/s and 0.15e6 at 1.53: benchmarks/RESULTS.md, issue 17.)"""
+    lid B33 < 0 at 2.1-2.25 rad/s and 0.15e6 at 1.53: benchmarks/RESULTS.md, issue 17.)  Roll's
+    damping is still negative at 2.17-2.25 rad/s with the section lid on this mesh: solve() warns
+    of it (test_solve_warns_of_negative_damping_and_the_cache_keeps_saying_it)."""
     pytest.importorskip("capytaine")
     nodes, faces = bem.box_mesh(100.0, 20.0, 5.0, 40, 8, 2)
     omega = np.array([1.3, 1.53, 1.75, 1.83, 1.9, 2.0, 2.1, 2.17, 2.25])
@@ -389,3 +391,38 @@ def test_the_section_lid_removes_the_box_barges_irregular_frequencies():
     assert db.attrs["lid_kind"] == "section"
     b33 = db.radiation_damping[:, 2, 2]
     assert np.all(b33 > 0) and np.all(np.diff(b33) < 0), b33
+    assert list(db.attrs["negative_damping"]) == ["Roll"]
+
+
+def test_negative_damping_names_the_modes_and_frequencies():
+    """A passive body has B_ii(w) >= 0: bem.negative_damping reports each mode whose damping
+    falls below -0.1 % of its peak (where and how far), and nothing for the solver's rounding."""
+    omega = np.linspace(0.5, 3.0, 6)
+    B = np.zeros((6, 6, 6))
+    B[:, 2, 2] = [5.0, 4.0, 3.0, -0.5, -1.0, 2.0]          # heave dips to -20 % of its 5.0 peak
+    B[:, 3, 3] = [1.0, 1.0, -0.0009, 1.0, 1.0, 1.0]        # roll -0.09 %: rounding, not reported
+    B[:, 0, 1] = -9.0                                       # a coupling may be negative
+    got = bem.negative_damping(omega, B)
+    assert list(got) == ["Heave"]
+    assert got["Heave"]["omega"] == [2.0, 2.5] and got["Heave"]["min"] == pytest.approx(-0.2)
+    B[:, 2, 2] = np.abs(B[:, 2, 2])
+    assert bem.negative_damping(omega, B) == {}
+
+
+def test_solve_warns_of_negative_damping_and_the_cache_keeps_saying_it(tmp_path, monkeypatch):
+    """The box barge's coarse mesh (2.5 m panels) at 2.8 rad/s, above what it resolves and past
+    irregular frequencies the lid does not remove: heave, roll and pitch damping come out < 0
+    (measured: -100 % of each mode's peak, i.e. its largest value is the negative one).  solve()
+    says so in a UserWarning naming the modes, records it in attrs['negative_damping'], and says it
+    again when the same tables come from its cache; it returned them silently before."""
+    pytest.importorskip("capytaine")
+    nodes, faces = bem.box_mesh(100.0, 20.0, 5.0, 40, 8, 2)
+    args = dict(mass=RHO * 100.0 * 20.0 * 5.0, cog=[0.0, 0.0, 0.0], cache_dir=tmp_path, fit=False)
+    with pytest.warns(UserWarning, match=r"negative radiation damping \(Heave .*Roll .*Pitch"):
+        db = bem.solve(nodes, faces, np.array([2.0, 2.8]), [0.0], **args)
+    neg = db.attrs["negative_damping"]
+    assert set(neg) == {"Heave", "Roll", "Pitch"} and all(v["omega"] == [2.8, 2.8] for v in neg.values())
+    monkeypatch.setattr(bem, "_run_capytaine", lambda *a, **k: pytest.fail("solved again"))
+    with pytest.warns(UserWarning, match="negative radiation damping"):
+        again = bem.solve(nodes, faces, np.array([2.0, 2.8]), [0.0], **args)
+    assert again.attrs["negative_damping"] == neg

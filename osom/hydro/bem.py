@@ -22,11 +22,13 @@ import hashlib
 import json
 import math
 import os
+import warnings
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
-from .database import VesselHydro, from_capytaine
+from .database import DOFS, VesselHydro, from_capytaine
 
 __all__ = ["hull_mesh", "subdivide", "section_lid", "polygon_area", "box_mesh", "read_mesh", "waterplane",
            "hull_hydrostatics", "cog_for_gm", "vessel_mass_properties", "hydrostatic_stiffness", "with_hydrostatics", "solve", "cache_key"]
@@ -525,6 +527,9 @@ def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0
     as one (Capytaine's ``ReflectionSymmetricMesh``: 0.35-0.45 of the CPU time on the shipped
     hull).  ``depth`` m (inf: deep water).
     ``fit``: also fit the radiation memory (:meth:`VesselHydro.with_radiation_fit`).
+    Tables with a negative diagonal damping (:func:`negative_damping`: physically impossible, a
+    BEM error) are returned with a UserWarning naming the modes and frequencies and with
+    ``attrs["negative_damping"]``.
     ``cache_dir`` (default ``$XDG_CACHE_HOME/osom/hydro``; False: no cache): the result is
     stored there as ``<cache_key>.nc`` (written atomically) and read back on the next call
     with the same mesh and settings (mass and CoG are not among them: the hydrostatics are
@@ -566,18 +571,58 @@ def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0
         hit = cache / f"{key}.nc"
         if hit.is_file():
             try:
-                return hydrostatics(VesselHydro.from_netcdf(hit))
+                db = VesselHydro.from_netcdf(hit)
             except Exception:          # a file from another osom version: solve again
-                pass
+                db = None
+            if db is not None:
+                _warn_negative_damping(db.attrs.get("negative_damping"), name)
+                return hydrostatics(db)
     ds, info = _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, depth, lid, name,
                               n_threads, lid_depth=lid_depth, stiffness=C, lid_kind=lid_kind)
     db = from_capytaine(ds, attrs={"mesh": name, "panels": len(faces), "cache_key": key, **info})
+    neg = negative_damping(db.omega, db.radiation_damping)
+    if neg:
+        db = replace(db, attrs={**db.attrs, "negative_damping": neg})
+        _warn_negative_damping(neg, name)
     if fit:
         db = db.with_radiation_fit()
     if cache is not None:
         cache.mkdir(parents=True, exist_ok=True)
         db.to_netcdf(cache / f"{key}.nc")
     return hydrostatics(db)
+
+
+#: a diagonal damping below -NEGATIVE_DAMPING x its mode's peak is reported (a body that radiates
+#: waves cannot gain energy from them: B_ii >= 0; smaller negatives are the solver's rounding)
+NEGATIVE_DAMPING = 1e-3
+
+
+def negative_damping(omega, damping) -> dict:
+    """The modes whose radiation damping B_ii(w) (``damping`` (nw, 6, 6)) falls below
+    -NEGATIVE_DAMPING of its peak: {mode: {"omega": [first, last] rad/s where it does, "min":
+    the lowest B_ii over its peak |B_ii|}}; {} when none does.  A passive body has B_ii >= 0 at
+    every frequency, so a negative one is the BEM's error: an irregular frequency the lid did
+    not remove, or panels too coarse for the frequency."""
+    omega = np.asarray(omega, dtype=float)
+    B = np.diagonal(np.asarray(damping, dtype=float), axis1=1, axis2=2)
+    out = {}
+    for i, dof in enumerate(DOFS):
+        peak = float(np.abs(B[:, i]).max())
+        bad = B[:, i] < -NEGATIVE_DAMPING * peak
+        if peak > 0 and bad.any():
+            out[dof] = {"omega": [float(omega[bad][0]), float(omega[bad][-1])], "min": float(B[:, i].min() / peak)}
+    return out
+
+
+def _warn_negative_damping(neg, name):
+    if not neg:
+        return
+    what = "; ".join(f"{dof} down to {100 * v['min']:.1f} % of its peak at {v['omega'][0]:.3g}-{v['omega'][1]:.3g} rad/s"
+                     for dof, v in neg.items())
+    warnings.warn(f"solve({name!r}): negative radiation damping ({what}): a body cannot gain energy from the "
+                  "waves it radiates, so these tables are wrong there (an irregular frequency the lid did not "
+                  "remove, or panels too coarse for the frequency: finer panels, another lid_depth, or a "
+                  "lower top frequency); attrs['negative_damping'] records it", UserWarning, stacklevel=3)
 
 
 def _with_stiffness(db, C, info, mass, cog):
