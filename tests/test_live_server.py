@@ -634,3 +634,50 @@ def test_a_pump_outliving_the_event_loop_ends_quietly():
     loop.close()
     srv._feed(loop, threading.Event())          # returns, raising nothing
     assert srv.pump_error is None
+
+
+def test_a_second_start_serves_the_new_runs_frames():
+    """``_drained`` (the pump has published every frame of the ended run) belongs to one
+    serving: a server started again (here on a new run of its stand-in, ended with ten
+    frames still to come, as a Live run past t_end whose queue is not yet read) waits for
+    the new pump to publish them before it stops under ``exit_at_end``, and a browser
+    connected to the second serving gets every one of them.  Before, the flag stayed set
+    from the first serving and the second ended at once, its frames never sent."""
+    import threading
+    from websockets.exceptions import ConnectionClosed
+    sim = osom.Simulator(osom.cases.crane_operation(hs=2.5))
+    scene = Scene(sim)
+
+    class Ended(FakeLive):
+        """an ended run whose remaining frames come once ``go`` is set, 20 ms apart"""
+        def new_run(self, t0):
+            self.todo = [t0 + 0.04 * k for k in range(1, 11)]
+            self.go = threading.Event()
+
+        def frames(self, timeout=1.0):
+            if not self.go.wait(timeout):
+                return
+            while self.todo:
+                time.sleep(0.02)
+                yield Frame(self.todo.pop(0), 0.0, self._frame.poses, self._frame.signals)
+
+    live = Ended(sim, scene.signals)
+    live.running = False
+    srv = LiveServer(live, scene, port=0, exit_at_end=True)
+    try:
+        for run, t0 in enumerate((0.0, 10.0)):
+            live.new_run(t0)
+            srv.start()
+            got = []
+            with ws_client.connect(_ws_url(srv)) as ws:
+                assert _recv(ws)["type"] == "hello"
+                live.go.set()
+                with pytest.raises(ConnectionClosed):     # the server's end closes it
+                    while True:
+                        m = _recv(ws, timeout=20.0)
+                        if m["type"] == "frame":
+                            got.append(m["t"])
+            srv.wait()
+            assert got == pytest.approx([t0 + 0.04 * k for k in range(1, 11)], abs=1e-9), (run, got)
+    finally:
+        srv.stop()

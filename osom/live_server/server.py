@@ -151,6 +151,9 @@ class LiveServer:
         @contextlib.asynccontextmanager
         async def lifespan(app):
             loop = self._loop = asyncio.get_running_loop()
+            # a serving of its own (a second start(), or a new run in ``live``): nothing
+            # of the last one's end carries over, its last frame is not this run's
+            self._drained, self.pump_error, self.last = False, None, None
             halt = threading.Event()
             feeder = threading.Thread(target=self._feed, args=(loop, halt), name="osom-live-pump", daemon=True)
             feeder.start()
@@ -361,7 +364,9 @@ class LiveServer:
         return f"http://{host}:{port}/"
 
     def start(self, timeout: float = 30.0) -> "LiveServer":
-        """Serve in a thread of its own; returns once the socket listens."""
+        """Serve in a thread of its own; returns once the socket listens.  Again after the
+        server has stopped (``exit_at_end``): a serving of its own, of ``live`` as it is then
+        (a new run put there, say), which starts from no frame and waits for its own pump."""
         self._server = self._config()
         self._thread = threading.Thread(target=self._server.run, name="osom-live-server", daemon=True)
         self._thread.start()
