@@ -180,6 +180,33 @@ def test_include_arrows_point_down():
     assert not bad, "\n".join(bad)
 
 
+#: the C library's layers (the extension, the FMU and the tests build on it)
+_LIBRARY = ("base", "hydraulics", "marine", "crane", "core", "export")
+
+
+def test_public_headers_declare_no_writable_global():
+    """A public header of the C library (csrc/<layer>/*.h of its layers, but the private
+    ``*_internal.h`` and the tests' ``*_test.h``) declares no writable global: its extern
+    data are const (the name table).  A hook the C tests swap, such as the paced run's
+    records' allocator, lives in a test-only header (``core/live_test.h``)."""
+    bad = []
+    for f in sorted(CSRC.rglob("*.h")):
+        if _folder(f) not in _LIBRARY or f.name.endswith(("_internal.h", "_test.h")):
+            continue
+        text = re.sub(r"/\*.*?\*/|//[^\n]*", " ", f.read_text(), flags=re.S)
+        for decl in re.findall(r"\bextern\s+(?!\"C\")([^;{]*);", text):
+            decl = " ".join(decl.split())
+            if "(" in decl:              # a function pointer: const only as (*const name)
+                const = re.search(r"\(\s*\*\s*const\b", decl) is not None
+            elif "*" in decl:            # a pointer: the pointer itself const
+                const = re.search(r"\*\s*const\s+\w+\s*(\[[^]]*\])?\s*$", decl) is not None
+            else:
+                const = re.match(r"(\w+\s+)*const\b", decl) is not None
+            if not const:
+                bad.append(f"{_rel(f)}: extern {decl};")
+    assert not bad, "writable globals in public headers:\n" + "\n".join(bad)
+
+
 # ---- the call graph of the C core -----------------------------------------------------------
 
 def _includes(f: Path) -> list[Path]:

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "live.h"
+#include "live_test.h"
 #include "sim_internal.h"
 
 struct osom_live {

@@ -108,12 +108,4 @@ const double *osom_live_lags(const osom_live *L, long *n);
 /* stop and free (NULL is fine) */
 void osom_live_free(osom_live *L);
 
-/* The allocator of the run's records (realloc): tests only (test_core.c)
- * set it to inject an out-of-memory.  Called when the records grow (their
- * capacity doubles), never in the right-hand side or per frame.           */
-extern void *(*osom_live_realloc)(void *p, size_t n);
-/* 1 once a stop has been asked (osom_live_stop has set the halt the solver
- * polls), else 0: for tests that need the stop to be under way           */
-int osom_live_stopping(const osom_live *L);
-
 #endif

@@ -9,6 +9,7 @@
 #include "harness.h"
 #include "core/names.h"
 #include "core/live.h"
+#include "core/live_test.h"     /* osom_live_realloc, osom_live_stopping */
 #include <time.h>
 
 /* ---- model building ------------------------------------------------------------------ */
