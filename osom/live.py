@@ -31,7 +31,7 @@ import numpy as np
 from . import _core
 from .results import Results
 
-__all__ = ["Live", "Frame", "LEVERS", "Replay", "replay"]
+__all__ = ["Live", "Frame", "LEVERS", "SEA_RANGES", "check_sea", "Replay", "replay"]
 
 #: the first line (JSON) of a recording's PREFIX.frames names this format
 FRAMES_FORMAT = "osom live frames 1"
@@ -42,6 +42,26 @@ FRAMES_FORMAT = "osom live frames 1"
 #: the lever sets the input itself (the winch speed, m/s).
 LEVERS = {"slew": ("slew_ctrl.ref_offset", "rate"), "boom": ("boom_ctrl.ref_offset", "rate"),
           "jib": ("jib_ctrl.ref_offset", "rate"), "winch": ("vessel.winch_speed", "value")}
+
+
+#: what :meth:`Live.set_sea` (and the page's sea command, osom.live_server.protocol) takes:
+#: name -> (low, high, unit), each checked once, by :func:`check_sea`.  hs 0 is calm (every
+#: amplitude 0); 25 m is beyond the largest significant wave height measured (about 20 m);
+#: tp 1 to 40 s spans wind sea and swell; headings within two turns either way.
+SEA_RANGES = {"hs": (0.0, 25.0, "m"), "tp": (1.0, 40.0, "s"), "heading": (-4 * math.pi, 4 * math.pi, "rad"),
+              "ramp": (0.0, 1e6, "s of simulated time")}
+
+
+def check_sea(name: str, v) -> float:
+    """``v`` as the float :meth:`Live.set_sea` takes for ``name`` (:data:`SEA_RANGES`), or
+    ValueError naming it and its allowed range (the one message of that check)."""
+    lo, hi, unit = SEA_RANGES[name]
+    x = float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else v
+    if not isinstance(x, float) or not lo <= x <= hi:       # NaN fails the comparison
+        def g(b):
+            return f"{b:g}".replace("e+0", "e").replace("e+", "e")
+        raise ValueError(f"{name} = {x!r} is out of range: allowed [{g(lo)}, {g(hi)}] {unit}")
+    return x
 
 
 def _check_pace(speed, fps, what: str) -> None:
@@ -179,9 +199,11 @@ class Live:
     def set_sea(self, hs: float | None = None, tp: float | None = None, heading: float | None = None,
                 ramp: float = 10.0) -> None:
         """Change the sea state while running, ramped over ``ramp`` s of simulated time
-        ([0, 1e6]; 0: at the next frame): ``hs`` (m), ``tp`` (s) of the case's JONSWAP sea and
-        the ``heading`` the waves travel towards (rad from north: the spreading's centre);
-        None keeps the present value.
+        ([0, 1e6]; 0: at the next frame): ``hs`` (m, [0, 25]; 0: calm), ``tp`` (s, [1, 40]) of
+        the case's JONSWAP sea and the ``heading`` the waves travel towards (rad from north,
+        [-4 pi, 4 pi]: the spreading's centre); None keeps the present value.  A value out of
+        its range (:data:`SEA_RANGES`) raises ValueError naming it and the range
+        (:func:`check_sea`, the page's one check too).
 
         Method: the case's components keep their frequencies, phases and wave numbers;
         their amplitudes become a_i sqrt(S_new(w_i) / S_case(w_i)), the new spectrum at the
@@ -204,20 +226,18 @@ class Live:
         if sea0 is None:
             raise ValueError("set_sea: the case has no sea (calm water has no wave components to ramp; a new sea "
                              "would need new components: build the case with hs > 0)")
-        if not isinstance(ramp, (int, float)) or not 0.0 <= ramp <= 1e6:
-            raise ValueError(f"ramp = {ramp!r} is out of range: allowed [0, 1e6] s of simulated time")
-        now = dict(self._sea)
-        new = {"hs": now["hs"] if hs is None else hs, "tp": now["tp"] if tp is None else tp,
-               "heading": now["heading"] if heading is None else heading}
+        asked = {k: check_sea(k, v) for k, v in (("hs", hs), ("tp", tp), ("heading", heading), ("ramp", ramp))
+                 if v is not None}
+        ramp = asked.get("ramp", 10.0)
+        new = {k: asked.get(k, v) for k, v in self._sea.items()}   # the ones not given: as they stand
         c = sea0.components
         w, a0 = np.asarray(c["omega"]), np.asarray(c["amplitude"])
         if (hs is not None or tp is not None) and (sea0.hs is None or sea0.tp is None):
             raise ValueError("set_sea: hs and tp need a JONSWAP sea (this case's sea is built from a table or "
                              "components); heading alone can change")
-        h = waves._number("heading", new["heading"], -math.inf, math.inf, lo_open=True, hi_open=True, unit="rad")
+        h = new["heading"]
         if sea0.hs is not None:
-            hs_n, tp_n, gamma = waves._spectrum_args(new["hs"], new["tp"], sea0.gamma)
-            tp_n = waves._number("tp", tp_n, *waves._PERIODS, unit="s (water waves)")
+            hs_n, tp_n, gamma = new["hs"], new["tp"], sea0.gamma
             if hs_n == 0.0:
                 a = np.zeros_like(a0)
             else:
@@ -228,7 +248,6 @@ class Live:
                     raise ValueError(f"set_sea: the spectrum with hs = {hs_n!r} m, tp = {tp_n!r} s has no energy at "
                                      "the case's wave frequencies (a new sea would need new components)")
                 a *= math.sqrt(waves.spectrum_m0(hs_n, tp_n, gamma, *sea0.band) / m0)
-            new["hs"], new["tp"] = hs_n, tp_n
         else:
             a = a0
         d = np.asarray(c["direction"]) + (h - sea0.heading)

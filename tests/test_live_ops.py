@@ -2,6 +2,7 @@
 DP set-point changed while running (osom/live.py, csrc/core/live.c, valve43's input hold).
 
 Everything runs paused and single-stepped, so nothing here depends on the wall clock."""
+import json
 import math
 import time
 
@@ -174,6 +175,34 @@ def test_set_sea_refuses_what_it_cannot_do(crane):
             live.set_sea(tp=-3.0)
         with pytest.raises(ValueError, match="hs"):
             live.set_sea(hs=math.nan)
+
+
+def test_the_sea_values_have_one_check_and_one_message(crane):
+    """hs, tp, heading and ramp of a running sea are checked once (osom.live.check_sea), by
+    Live.set_sea and by the page's sea command alike: one message, naming the value given
+    and its allowed range (before: set_sea took hs = 30 m, tp = 0.5 s and any heading, which
+    the page refused in its own words, and refused the hs = 0 the page allows).  hs = 0 is
+    calm: after it the run's wave elevation is 0 at every node, exactly (every amplitude 0)."""
+    from osom.live_server import ProtocolError, parse
+    bad = [({"hs": 30}, "hs = 30.0 is out of range: allowed [0, 25] m"),
+           ({"hs": math.nan}, "hs = nan is out of range: allowed [0, 25] m"),
+           ({"hs": -1.0}, "hs = -1.0 is out of range: allowed [0, 25] m"),
+           ({"tp": 0.5}, "tp = 0.5 is out of range: allowed [1, 40] s"),
+           ({"heading": 20.0}, "heading = 20.0 is out of range: allowed [-12.5664, 12.5664] rad"),
+           ({"hs": 3.0, "ramp": -1.0}, "ramp = -1.0 is out of range: allowed [0, 1e6] s of simulated time")]
+    with osom.Simulator(crane).live(paused=True) as live:
+        for kw, msg in bad:
+            with pytest.raises(ValueError) as e:
+                live.set_sea(**kw)
+            assert str(e.value) == msg, kw
+            with pytest.raises(ProtocolError) as e:
+                parse(json.dumps({"cmd": "sea", **kw}))
+            assert str(e.value) == msg, kw
+        assert not live.stats()["sea_ramp"]            # nothing was asked of the run
+        live.set_sea(hs=0.0, ramp=0.0)
+        _step(live, 1)
+        eta = live.sea_elevation(0.04, -50.0, 10.0, 11, -50.0, 10.0, 11)
+        assert eta.shape == (11, 11) and not eta.any()
 
 
 def test_set_dp_moves_the_vessel_to_the_new_set_point():

@@ -488,10 +488,7 @@ int osom_live_set_sea(osom_live *L, const double *amp, const double *dir, double
         return -1;
     }
     if (!(ramp >= 0 && ramp <= 1e6)) { snprintf(err, OSOM_ERRLEN, "ramp = %g is out of range: allowed [0, 1e6] s", ramp); return -1; }
-    for (int i = 0; i < sea->n; i++) {
-        if (!isfinite(amp[i]) || amp[i] < 0) { snprintf(err, OSOM_ERRLEN, "amplitude[%d] = %g is out of range: allowed [0, inf) m", i, amp[i]); return -1; }
-        if (!isfinite(dir[i])) { snprintf(err, OSOM_ERRLEN, "direction[%d] = %g is not finite", i, dir[i]); return -1; }
-    }
+    if (osom_sea_retune_check(sea, amp, dir, err)) return -1;   /* the retune's own check, at the ask */
     pthread_mutex_lock(&L->mu);
     memcpy(L->a1, amp, (size_t)sea->n * sizeof(double));
     memcpy(L->d1, dir, (size_t)sea->n * sizeof(double));

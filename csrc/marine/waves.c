@@ -431,12 +431,18 @@ void osom_sea_free(osom_sea *s)
     free(s);
 }
 
-int osom_sea_retune(osom_sea *s, const double *amplitude, const double *direction, char *err)
+int osom_sea_retune_check(const osom_sea *s, const double *amplitude, const double *direction, char *err)
 {
     for (int i = 0; i < s->n; i++) {
         if (!isfinite(amplitude[i]) || amplitude[i] < 0) return fail(err, "amplitude[%d] = %g is out of range: allowed [0, inf) m", i, amplitude[i]);
         if (!isfinite(direction[i])) return fail(err, "direction[%d] = %g is not finite", i, direction[i]);
     }
+    return 0;
+}
+
+int osom_sea_retune(osom_sea *s, const double *amplitude, const double *direction, char *err)
+{
+    if (osom_sea_retune_check(s, amplitude, direction, err)) return -1;
     s->amp_sum = 0.0;
     for (int i = 0; i < s->n; i++) {
         s->amp[i] = amplitude[i];

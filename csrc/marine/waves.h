@@ -186,6 +186,9 @@ osom_sea *osom_sea_new(int n, const double *omega, const double *amplitude, cons
  * derived again), for a sea state changed while running (core/live.c).
  * Only while no one evaluates the sea.  -1 on bad input (nothing changed). */
 int osom_sea_retune(osom_sea *s, const double *amplitude, const double *direction, char *err);
+/* osom_sea_retune's check of its arguments alone (nothing changed): 0, or -1
+ * with err naming the first bad amplitude or direction                     */
+int osom_sea_retune_check(const osom_sea *s, const double *amplitude, const double *direction, char *err);
 
 /* Free a sea (NULL is fine). */
 void osom_sea_free(osom_sea *s);

@@ -30,7 +30,7 @@ import json
 import math
 import time
 
-from ..live import LEVERS
+from ..live import LEVERS, SEA_RANGES, check_sea
 
 __all__ = ["ProtocolError", "parse", "RateLimit", "dumps", "clean", "MAX_MESSAGE_BYTES", "RATE", "BURST", "COMMANDS",
            "LEVER_UNITS"]
@@ -41,12 +41,11 @@ MAX_MESSAGE_BYTES = 1024
 #: (a gamepad polled at 60 Hz moving four levers sends up to 240 a second while they move)
 RATE, BURST = 300.0, 600
 #: command -> {field: (kind, low, high, unit)}; kind "num" (a finite number in [low, high]),
-#: "bool", "lever" (a lever name)
+#: "bool", "lever" (a lever name), "sea" (osom.live.check_sea's range and message: Live.set_sea's own)
 COMMANDS = {
     "lever": {"name": ("lever", None, None, ""), "value": ("num", -math.inf, math.inf, "")},
     "estop": {"on": ("bool", None, None, "")},
-    "sea": {"hs": ("num", 0.0, 25.0, "m"), "tp": ("num", 1.0, 40.0, "s"), "heading": ("num", -4 * math.pi, 4 * math.pi, "rad"),
-            "ramp": ("num", 0.0, 1e6, "s")},
+    "sea": {k: ("sea", lo, hi, unit) for k, (lo, hi, unit) in SEA_RANGES.items()},
     "dp": {"north": ("num", -1e4, 1e4, "m"), "east": ("num", -1e4, 1e4, "m"),
            "heading": ("num", -4 * math.pi, 4 * math.pi, "rad")},
     "pause": {}, "resume": {}, "step": {},
@@ -92,6 +91,11 @@ def parse(text, levers: dict | None = None) -> dict:
         elif kind == "lever":
             if v not in LEVERS:
                 raise ProtocolError(f"lever name = {v!r} is unknown: allowed {', '.join(map(repr, LEVERS))}")
+        elif kind == "sea":
+            try:
+                v = check_sea(name, v)
+            except ValueError as e:
+                raise ProtocolError(str(e)) from None
         else:
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not lo <= v <= hi:
                 raise ProtocolError(f"{cmd}.{name} = {v!r} is out of range: allowed a number in "
