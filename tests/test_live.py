@@ -281,15 +281,21 @@ def test_a_stop_within_a_sea_ramps_frame_leaves_the_sea_of_the_last_frame(case):
     ramp 0); a stop within that frame drops the frame, and the Simulator keeps the sea as of
     its last frame, the case's (before: the dropped frame's new sea stayed).  The elevation
     the run reports on a grid is the same, bit for bit, before the change and after the
-    stop.  As the test above, the 0.3 s only puts the stop inside the frame (a frame of
-    1000 s: seconds of solver work); a frame not yet started has not touched the sea."""
+    stop.  The stop is made only once the run's own elevation shows the new sea (the frame
+    has begun: its retune is done under the run's lock, before the solver's work), and the
+    frame is of 1000 s (seconds of solver work), so the stop falls within it on any machine;
+    that the frame did not complete is checked (no frame published)."""
     sim = osom.Simulator(case)
     live = sim.live(speed=1.0, fps=0.001, paused=True)
     grid = (5.0, -40.0, 20.0, 5, -30.0, 15.0, 5)
     eta0 = live.sea_elevation(*grid)
     live.set_sea(hs=5.0, heading=1.0, ramp=0.0)
     live.step()
-    time.sleep(0.3)
+    deadline = time.monotonic() + 30.0
+    while np.array_equal(live.sea_elevation(*grid), eta0):     # the frame not yet begun
+        assert time.monotonic() < deadline, "the ramp's frame did not begin within 30 s"
+        time.sleep(0.002)
+    assert live.running and live.stats()["frames"] == 0           # within the ramp's frame
     res = live.stop()
     assert res.data.shape[0] == 1 and live.stats()["frames"] == 0     # stopped within the first frame
     assert sim.t == res.t[-1] == 0.0
