@@ -33,8 +33,13 @@ from .results import Results
 
 __all__ = ["Live", "Frame", "LEVERS", "SEA_RANGES", "check_sea", "Replay", "replay"]
 
-#: the first line (JSON) of a recording's PREFIX.frames names this format
-FRAMES_FORMAT = "osom live frames 1"
+#: the first line (JSON) of a recording's PREFIX.frames names this format; 2 adds the key
+#: "sea" (PREFIX.sea's file name, beside it, or None in calm water); 1 (no sea kept) is read
+FRAMES_FORMAT = "osom live frames 2"
+_FRAMES_FORMATS = ("osom live frames 1", FRAMES_FORMAT)
+#: the first line (JSON) of PREFIX.sea: the sea's fixed part (omega, phase, depth, g) and
+#: the size of its records (csrc/core/live.h's opts.sea: t0, ramp, a0, d0, a1, d1)
+SEA_FORMAT = "osom live sea 1"
 
 #: The operator's levers: lever -> (input, how).  "rate": the lever's value (the input's
 #: unit per second) moves the controller's reference offset at each frame, and the
@@ -119,7 +124,9 @@ class Live:
 
     def _record_args(self, sim, prefix, fps: float) -> dict:
         """The recording's files and heads: PREFIX.csv (the records, Results.to_csv's form),
-        PREFIX.frames (the published frames, for :func:`replay`), PREFIX.vtf (the scene)."""
+        PREFIX.frames (the published frames, for :func:`replay`), PREFIX.vtf (the scene) and,
+        in waves, PREFIX.sea (the sea at the start and each :meth:`set_sea` ramp as the run
+        began it: its time, ramp, start and target amplitudes and directions)."""
         from pathlib import Path
         if not isinstance(prefix, (str, Path)) or not str(prefix):
             raise ValueError(f"record = {prefix!r} must be a path prefix (PREFIX.csv, .frames and .vtf are written)")
@@ -130,8 +137,20 @@ class Live:
                 "signals": list(self._signals), "frame_size": 2 + 12 * len(self._bodies) + len(self._signals)}
         import json
         p = str(prefix)
-        return {"csv": p + ".csv", "csv_head": head, "frames": p + ".frames", "frames_head": json.dumps(meta) + "\n",
-                "vtf": p + ".vtf"}
+        out = {"csv": p + ".csv", "csv_head": head, "frames": p + ".frames", "vtf": p + ".vtf"}
+        sea = self._case.sea
+        meta["sea"] = None if sea is None else Path(p + ".sea").name
+        if sea is not None:
+            from .waves import G
+            c = sea.components
+            n = len(c["omega"])
+            out["sea"] = p + ".sea"
+            out["sea_head"] = json.dumps({"format": SEA_FORMAT, "n": n, "record_size": 2 + 4 * n,
+                                          "omega": [float(v) for v in c["omega"]],
+                                          "phase": [float(v) for v in c["phase"]],
+                                          "depth": None if sea.depth is None else float(sea.depth), "g": G}) + "\n"
+        out["frames_head"] = json.dumps(meta) + "\n"
+        return out
 
     # -- inputs ---------------------------------------------------------------------
     def _input(self, name: str) -> int:
@@ -218,7 +237,8 @@ class Live:
         spreading and band stay; a sea built from components or a table takes only a new
         heading.  The Simulator keeps the sea of its last frame after :meth:`stop` (a frame
         the stop drops leaves the sea as it was); its ``case`` does not say so (the
-        record's ``stats["live_sea"]`` lists the changes asked).  Refused (ValueError) for a
+        record's ``stats["live_sea"]`` lists the changes asked; a recording's PREFIX.sea keeps
+        each ramp as the run began it, for :func:`replay`).  Refused (ValueError) for a
         calm-water case (no components) and with ``hydro='bem'`` (its excitation is
         bound to the amplitudes at the build)."""
         from . import waves
@@ -406,8 +426,9 @@ class Replay:
         with open(self._prefix + ".frames", "rb") as f:
             meta = json.loads(f.readline())
             raw = f.read()
-        if meta.get("format") != FRAMES_FORMAT:
+        if meta.get("format") not in _FRAMES_FORMATS:
             raise ValueError(f"{self._prefix}.frames is not a live recording (format {meta.get('format')!r})")
+        self._sea = _RecordedSea.read(self._prefix, meta.get("sea"))
         n = int(meta["frame_size"])
         whole = len(raw) // (8 * n)                  # a torn last frame is left out
         rows = np.frombuffer(raw[:whole * 8 * n], dtype=float).reshape(whole, n)
@@ -455,6 +476,14 @@ class Replay:
 
     _frame = Live._frame
 
+    def sea_elevation(self, t: float, x0: float, dx: float, nx: int, y0: float, dy: float, ny: int):
+        """The recorded run's wave elevation (m, up) at time ``t`` on :meth:`Live.sea_elevation`'s
+        grid, (ny, nx): the sea the run had over the frame that ends at ``t`` (after each
+        ``set_sea``, its ramp as the run blended it), by the sum the live run's carpet takes;
+        None for a recording without its sea (format 1, or calm water: the page then shows
+        the case's sea)."""
+        return None if self._sea is None else self._sea.grid(t, x0, dx, nx, y0, dy, ny)
+
     @property
     def bodies(self) -> tuple:
         """The recorded bodies' names (the frames' ``poses``)."""
@@ -490,13 +519,16 @@ class Replay:
 
     def stats(self) -> dict:
         """``frames`` (published), ``total`` (in the recording at this rate), ``dropped``,
-        ``t``, ``running``, ``paused``; ``late``, ``lag_min``, ``lag_max``, ``estop`` as Live's
-        (no solver here: 0, NaN and False)."""
+        ``t``, ``running``, ``paused``, ``sea_ramp`` (the latest frame's within a recorded
+        ramp of the sea); ``late``, ``lag_min``, ``lag_max``, ``estop`` as Live's (no solver
+        here: 0, NaN and False)."""
         with self._cv:
             return {"frames": self._k, "total": len(self._rows), "dropped": self._dropped, "late": 0,
                     "lag_min": math.nan, "lag_max": math.nan,
                     "t": float(self._latest[0]) if self._latest is not None else math.nan,
-                    "running": not self._stopped, "paused": self._paused, "estop": False, "sea_ramp": False}
+                    "running": not self._stopped, "paused": self._paused, "estop": False,
+                    "sea_ramp": self._latest is not None and self._sea is not None
+                    and self._sea.ramping(float(self._latest[0]))}
 
     def pause(self) -> None:
         """Stop the playback's clock at the frame it stands at."""
@@ -537,9 +569,66 @@ class Replay:
         return False
 
 
+class _RecordedSea:
+    """A recording's PREFIX.sea: the sea's fixed part and its records (t0, ramp, a0, d0, a1,
+    d1 each; csrc/core/live.h's opts.sea), the sea of a frame ending at t blended from them
+    as the live thread blends it (live.c's sea_frame), so that the grid is the live one's."""
+
+    def __init__(self, head: dict, recs: np.ndarray):
+        self.omega, self.phase = np.asarray(head["omega"], float), np.asarray(head["phase"], float)
+        self.depth = math.inf if head["depth"] is None else float(head["depth"])
+        self.g, self.n, self.recs = float(head["g"]), int(head["n"]), recs
+        self._field = (None, None)      # (key, WaveField) of the last frame asked
+
+    @classmethod
+    def read(cls, prefix: str, name):
+        """None for a recording without its sea (name None: format 1, calm water)."""
+        if name is None:
+            return None
+        import json
+        from pathlib import Path
+        path = Path(prefix + ".frames").with_name(name)
+        if not path.is_file():
+            raise ValueError(f"replay: {path} not found (the recording's sea, written beside {prefix}.frames)")
+        with open(path, "rb") as f:
+            head = json.loads(f.readline())
+            raw = f.read()
+        if head.get("format") != SEA_FORMAT:
+            raise ValueError(f"{path} is not a live recording's sea (format {head.get('format')!r})")
+        m = int(head["record_size"])
+        whole = len(raw) // (8 * m)                  # a torn last record is left out
+        if whole == 0:
+            raise ValueError(f"{path} holds no record of the sea (a recording cut before its start)")
+        return cls(head, np.frombuffer(raw[:whole * 8 * m], dtype=float).reshape(whole, m))
+
+    def _at(self, t: float):
+        """(record index, blend share) of the frame ending at t: the last record begun
+        before t (the first for t at or before the start)."""
+        r = max(int(np.searchsorted(self.recs[:, 0], t, side="left")) - 1, 0)
+        t0, ramp = self.recs[r, 0], self.recs[r, 1]
+        sh = (t - t0) / ramp if ramp > 0 else 1.0
+        return r, min(sh, 1.0)
+
+    def ramping(self, t: float) -> bool:
+        """a ramp under way at the frame ending at t (live.c's sea_ramp after that frame)"""
+        return self._at(t)[1] < 1.0
+
+    def grid(self, t, x0, dx, nx, y0, dy, ny):
+        key = self._at(float(t))
+        if self._field[0] != key:
+            r, sh = key
+            n, rec = self.n, self.recs[key[0]]
+            a0, d0, a1, d1 = (rec[2 + i * n:2 + (i + 1) * n] for i in range(4))
+            amp, dirs = a0 + sh * (a1 - a0), d0 + sh * (d1 - d0)       # as live.c's sea_frame
+            self._field = (key, _core.WaveField(self.omega, amp, self.phase, dirs, self.depth, self.g))
+        return self._field[1].grid(float(t), float(x0), float(dx), int(nx), float(y0), float(dy), int(ny))
+
+
 def replay(path, speed: float = 1.0, fps: float = 25.0, queue: int = 256) -> Replay:
     """Play back a live session recorded with ``Simulator.live(..., record=PREFIX)``: ``path``
-    is that PREFIX (PREFIX.frames, PREFIX.csv).  ``speed`` recorded seconds a wall second
+    is that PREFIX (PREFIX.frames, PREFIX.csv and, in waves, PREFIX.sea: the replay's
+    :meth:`Replay.sea_elevation` is the sea the run had, ``set_sea`` ramps included; a
+    recording of format 1, made before the sea was kept, shows the case's sea).  ``speed`` recorded seconds a wall second
     ((0, 100]), ``fps`` frames a recorded second ((0, 1000]; frames at the recording's own
     rate or below it: the recorded frame at or before each replay time).  Returns a
     :class:`Replay` with Live's frames() / latest() / stats() / pause() / resume() / step() /

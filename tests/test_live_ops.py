@@ -259,6 +259,82 @@ def test_recording_and_its_replay_give_the_live_poses(crane, tmp_path):
     assert span - 0.05 <= wall <= span + 2.0 + 1.0
 
 
+def test_a_replay_shows_the_sea_the_run_had(crane, tmp_path):
+    """A recorded session of the crane operation (Hs 2.5 m) single-stepped through two sea
+    changes, set_sea(hs=4, tp=9, heading=0.6, ramp=0.4 s: ten frames of ramp) after 5
+    frames and set_sea(hs=1, ramp=0) 15 frames later: the replay's wave elevation on the
+    page's carpet grid (Replay.sea_elevation) is the live run's at every frame's time, bit
+    for bit (the recording keeps each ramp's start time, ramp, start and target amplitudes
+    and directions; the replay blends them as the live thread does and sums them as its
+    carpet does), and so are the frame messages' carpets (Scene.frame, 1 mm); stats'
+    sea_ramp as the live run's after each frame.  The sea did change: at the last frame
+    the carpet is far (over 0.3 m) from the case's sea.  A recording of format 1 (no sea
+    kept: the head rewritten so) replays the case's sea, as every replay did before."""
+    import json
+    from osom.live_server import Scene
+    prefix = tmp_path / "sea"
+    sim = osom.Simulator(crane)
+    scene = Scene(sim)
+    grid = scene.carpet_grid
+    live = sim.live(fps=FPS, paused=True, signals=scene.signals, record=prefix)
+    seen = {}
+
+    def frames(n):
+        for _ in range(n):
+            _step(live, 1)
+            f = live.latest()
+            seen[f.t] = (live.sea_elevation(f.t, *grid), scene.frame(f, 0, live)["eta"], live.stats()["sea_ramp"])
+
+    frames(5)
+    live.set_sea(hs=4.0, tp=9.0, heading=0.6, ramp=0.4)
+    frames(15)
+    live.set_sea(hs=1.0, ramp=0.0)
+    frames(5)
+    live.stop()
+    assert sum(r for _, _, r in seen.values()) == 10          # ten frames within the ramp
+    rep = osom.live.replay(prefix, speed=1e-3)                # the first frame at once, the next 40 s later
+    rep.pause()
+    ramps = {}
+    try:
+        for _ in range(len(seen)):
+            n = rep.stats()["frames"]
+            if n < len(seen):
+                rep.step()
+                deadline = time.monotonic() + 10
+                while rep.stats()["frames"] == n:
+                    assert time.monotonic() < deadline
+                    time.sleep(0.002)
+            if n < len(seen):
+                st = rep.stats()
+                ramps[st["t"]] = st["sea_ramp"]
+        got = list(rep.frames(timeout=0.0))
+    finally:
+        rep.stop()
+    assert [f.t for f in got] == list(seen)
+    for f in got:                                             # the page's carpet
+        assert scene.frame(f, 0, rep)["eta"] == seen[f.t][1], f.t
+    for f in got:
+        eta, _, ramp = seen[f.t]
+        np.testing.assert_array_equal(rep.sea_elevation(f.t, *grid), eta)
+        assert ramps.get(f.t, ramp) == ramp, f.t
+    assert len(ramps) >= len(seen) - 1
+    last = got[-1]
+    x, y = scene.carpet_nodes[:, 0], scene.carpet_nodes[:, 1]
+    assert np.abs(np.ravel(seen[last.t][0]) - crane.sea.elevation(x, y, last.t)).max() > 0.3
+    # a recording of format 1: the case's sea
+    path = f"{prefix}.frames"
+    with open(path, "rb") as fh:
+        meta, raw = json.loads(fh.readline()), fh.read()
+    meta["format"] = "osom live frames 1"
+    del meta["sea"]
+    with open(path, "wb") as fh:
+        fh.write((json.dumps(meta) + "\n").encode() + raw)
+    with osom.live.replay(prefix, speed=100.0) as old:
+        f = list(old.frames(timeout=2.0))[-1]
+        assert old.sea_elevation(f.t, *grid) is None
+        np.testing.assert_allclose(scene.frame(f, 0, old)["eta"], crane.sea.elevation(x, y, f.t), rtol=0, atol=5e-4)
+
+
 _KILLED = """
 import sys, time, osom
 live = osom.Simulator(osom.cases.crane_operation(hs=2.5)).live(fps=25.0, record=sys.argv[1])

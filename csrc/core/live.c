@@ -43,10 +43,11 @@ struct osom_live {
     int sea_state;                /* 0 none, 1 asked, 2 ramping               */
     double *a0, *d0, *a1, *d1, *ab, *db, sea_t0, sea_ramp;
     double *ak, *dk;              /* the sea of the last frame, while a frame of a ramp runs */
+    double *srec;                 /* the recording's sea record (2 + 4 n: live.h's opts.sea) */
     osom_live_stats st;
     char err[OSOM_ERRLEN];
     /* the recording (the thread's own while it runs) */
-    int csv_fd, frames_fd;
+    int csv_fd, frames_fd, sea_fd;
     char *line;
     /* the thread's own */
     double *rows, *lags; long nrows, cap;
@@ -112,14 +113,27 @@ static int csv_row(osom_live *L, const double *r)
     return put_all(L->csv_fd, L->line, (size_t)(p - L->line));
 }
 
-/* the recording of one frame: its record row, the frame and the scene; 0 or -1 with err */
-static int record(osom_live *L, const double *row, const double *frame, char *err)
+/* the sea record srec (live.h's opts.sea), in one write(); 0 or -1 with err */
+static int sea_record(osom_live *L, char *err)
+{
+    size_t n = (size_t)L->d->m->sea->n;
+    if (put_all(L->sea_fd, (const char *)L->srec, (2 + 4 * n) * sizeof(double))) {
+        snprintf(err, OSOM_ERRLEN, "recording %s: %s", L->o.sea, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+/* the recording of one frame: its record row, the frame, the sea record when the
+ * frame began a ramp (sea) and the scene; 0 or -1 with err */
+static int record(osom_live *L, const double *row, const double *frame, int sea, char *err)
 {
     if (L->csv_fd >= 0 && csv_row(L, row)) { snprintf(err, OSOM_ERRLEN, "recording %s: %s", L->o.csv, strerror(errno)); return -1; }
     if (L->frames_fd >= 0 && put_all(L->frames_fd, (const char *)frame, (size_t)L->fsize * sizeof(double))) {
         snprintf(err, OSOM_ERRLEN, "recording %s: %s", L->o.frames, strerror(errno));
         return -1;
     }
+    if (sea && L->sea_fd >= 0 && sea_record(L, err)) return -1;
     if (L->o.on_frame && L->o.on_frame(L->o.frame_ctx, L->d, L->d->t, L->d->y, err)) return -1;
     return 0;
 }
@@ -143,6 +157,23 @@ static int record_open(osom_live *L, char *err)
             return -1;
         }
     }
+    if (o->sea) {
+        const osom_sea *sea = L->d->m->sea;
+        if (!sea) { snprintf(err, OSOM_ERRLEN, "record: the run has no sea for %s (calm water)", o->sea); return -1; }
+        /* the first record: the sea as it stands (ramp 0) */
+        size_t n = (size_t)sea->n;
+        L->srec[0] = L->d->t; L->srec[1] = 0.0;
+        for (int k = 0; k < 2; k++) {
+            memcpy(L->srec + 2 + (2 * k) * n, sea->amp, n * sizeof(double));
+            memcpy(L->srec + 2 + (2 * k + 1) * n, sea->dir, n * sizeof(double));
+        }
+        L->sea_fd = open(o->sea, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        if (L->sea_fd < 0 || put_all(L->sea_fd, o->sea_head ? o->sea_head : "", o->sea_head ? strlen(o->sea_head) : 0)
+            || sea_record(L, err)) {
+            snprintf(err, OSOM_ERRLEN, "record: cannot write %s: %s", o->sea, strerror(errno));
+            return -1;
+        }
+    }
     return 0;
 }
 
@@ -153,7 +184,8 @@ static int record_close(osom_live *L, char *err)
     char e[OSOM_ERRLEN] = "";
     if (L->csv_fd >= 0 && close(L->csv_fd) && !rc) { rc = -1; snprintf(e, sizeof e, "closing %s: %s", L->o.csv, strerror(errno)); }
     if (L->frames_fd >= 0 && close(L->frames_fd) && !rc) { rc = -1; snprintf(e, sizeof e, "closing %s: %s", L->o.frames, strerror(errno)); }
-    L->csv_fd = L->frames_fd = -1;
+    if (L->sea_fd >= 0 && close(L->sea_fd) && !rc) { rc = -1; snprintf(e, sizeof e, "closing %s: %s", L->o.sea, strerror(errno)); }
+    L->csv_fd = L->frames_fd = L->sea_fd = -1;
     if (rc && err) snprintf(err, OSOM_ERRLEN, "%s", e);
     return rc;
 }
@@ -252,6 +284,17 @@ static void *live_thread(void *arg)
                 break;
             }
         }
+        /* a frame that begins a ramp: its record for the recording, as asked now
+         * (a set_sea during the frame changes a1, d1 and the ramp for the next)   */
+        int sea_rec = sea_state0 == 1 && L->sea_fd >= 0;
+        if (sea_rec) {
+            size_t n = (size_t)m->sea->n;
+            L->srec[0] = L->sea_t0; L->srec[1] = L->sea_ramp;
+            memcpy(L->srec + 2, L->a0, n * sizeof(double));
+            memcpy(L->srec + 2 + n, L->d0, n * sizeof(double));
+            memcpy(L->srec + 2 + 2 * n, L->a1, n * sizeof(double));
+            memcpy(L->srec + 2 + 3 * n, L->d1, n * sizeof(double));
+        }
         int sea_state1 = L->sea_state;    /* as sea_frame left it: a set_sea during the frame changes it */
         memcpy(L->u_prev, d->u, (size_t)m->ninput * sizeof(double));
         for (int i = 0; i < m->ninput; i++) {
@@ -274,7 +317,7 @@ static void *live_thread(void *arg)
             L->lags[L->nrows - 1] = lag;
             L->nrows++;
             make_frame(L, lag, frame, two + w + 1);
-            rec = record(L, two + w, frame, err);
+            rec = record(L, two + w, frame, sea_rec, err);
         }
         pthread_mutex_lock(&L->mu);
         if (rc || grew || rec) {
@@ -351,11 +394,12 @@ osom_live *osom_live_start(osom_data *d, const osom_live_opts *o, char *err)
     osom_live *L = calloc(1, sizeof *L);
     if (!L) goto oom;
     L->d = d; L->o = *o;
-    L->csv_fd = L->frames_fd = -1;
+    L->csv_fd = L->frames_fd = L->sea_fd = -1;
     /* the paths are the run's own (the heads are written at the start only) */
     L->o.csv = o->csv ? strdup(o->csv) : NULL;
     L->o.frames = o->frames ? strdup(o->frames) : NULL;
-    if ((o->csv && !L->o.csv) || (o->frames && !L->o.frames)) goto oom;
+    L->o.sea = o->sea ? strdup(o->sea) : NULL;
+    if ((o->csv && !L->o.csv) || (o->frames && !L->o.frames) || (o->sea && !L->o.sea)) goto oom;
     L->nbody = osom_model_nbody(m);
     L->fsize = 2 + 12 * L->nbody + o->nsig;
     L->nrow_w = 1 + m->nstate + m->nsignal;
@@ -370,10 +414,10 @@ osom_live *osom_live_start(osom_data *d, const osom_live_opts *o, char *err)
     L->ring = calloc((size_t)o->queue * L->fsize, sizeof(double));
     L->latest = calloc((size_t)L->fsize, sizeof(double));
     int nsea = d->m->sea ? d->m->sea->n : 0;
-    double *sb = calloc(8 * (size_t)nsea + 1, sizeof(double));
+    double *sb = calloc(12 * (size_t)nsea + 2, sizeof(double));
     if (sb) {
         L->a0 = sb; L->d0 = sb + nsea; L->a1 = sb + 2 * nsea; L->d1 = sb + 3 * nsea; L->ab = sb + 4 * nsea; L->db = sb + 5 * nsea;
-        L->ak = sb + 6 * nsea; L->dk = sb + 7 * nsea;
+        L->ak = sb + 6 * nsea; L->dk = sb + 7 * nsea; L->srec = sb + 8 * nsea;
     }
     if (!L->sig || !L->u_new || !L->u_set || !L->rate || !L->u_prev || !L->ring || !L->latest || !sb || grow_rows(L)) goto oom;
     if (o->nsig) memcpy(L->sig, o->sig, (size_t)o->nsig * sizeof(int));   /* sig may be NULL with nsig 0 */
@@ -611,6 +655,6 @@ void osom_live_free(osom_live *L)
     free(L->rows); free(L->lags);
     record_close(L, NULL);
     free(L->hold); free(L->zero); free(L->fol); free(L->a0); free(L->line);
-    free((char *)L->o.csv); free((char *)L->o.frames);
+    free((char *)L->o.csv); free((char *)L->o.frames); free((char *)L->o.sea);
     free(L);
 }

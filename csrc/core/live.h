@@ -39,6 +39,15 @@ typedef struct {
     const char *csv, *csv_head, *frames, *frames_head;
     int (*on_frame)(void *ctx, osom_data *d, double t, const double *y, char *err);
     void *frame_ctx;
+    /* sea (NULL: none; a run with a sea only), the sea's changes after the
+     * text sea_head: records of 2 + 4 n doubles (native order, one write()
+     * each; n = osom_live_sea_size), t0, ramp, a0, d0, a1, d1: from t0 the
+     * sea blends from amplitudes a0 and directions d0 to a1, d1 over ramp
+     * s, the frame ending at t1 > t0 having a0 + s (a1 - a0) with s =
+     * min(1, (t1 - t0) / ramp) (1 when ramp is 0), until the next record.
+     * The first, at the start, is the sea as it stands (ramp 0, a1 = a0);
+     * then one for each frame that began a ramp, with that frame.          */
+    const char *sea, *sea_head;
 } osom_live_opts;
 
 typedef struct {

@@ -25,6 +25,16 @@ PyObject *osom_py_vector(const double *v, npy_intp n)
     return a;
 }
 
+PyArrayObject *osom_py_grid_new(const char *what, int nx, int ny)
+{
+    if (nx < 1 || ny < 1 || nx > 100000 || ny > 100000 || (long)nx * ny > 10000000) {
+        osom_py_value_error("%s: nx = %d, ny = %d out of range: allowed whole numbers >= 1, nx ny <= 1e7", what, nx, ny);
+        return NULL;
+    }
+    npy_intp dims[2] = {ny, nx};
+    return (PyArrayObject *)PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+}
+
 int osom_py_numpy_import(void)
 {
     import_array1(-1);

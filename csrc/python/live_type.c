@@ -26,16 +26,18 @@ static int live_scene_frame(void *ctx, osom_data *d, double t, const double *y, 
 static int Live_init(LiveObject *self, PyObject *args, PyObject *kw)
 {
     static char *kwlist[] = {"sim", "speed", "fps", "signals", "queue", "t_end", "paused", "csv", "csv_head",
-                             "frames", "frames_head", "vtf", NULL};
+                             "frames", "frames_head", "vtf", "sea", "sea_head", NULL};
     PyObject *sim, *sigs;
     double speed, fps, t_end;
     int queue, paused;
-    const char *csv = NULL, *csv_head = "", *frames = NULL, *frames_head = "", *vtf = NULL;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "O!ddOidp|zzzzz", kwlist, &osom_py_sim_type, &sim, &speed, &fps, &sigs,
-                                     &queue, &t_end, &paused, &csv, &csv_head, &frames, &frames_head, &vtf))
+    const char *csv = NULL, *csv_head = "", *frames = NULL, *frames_head = "", *vtf = NULL, *sea = NULL, *sea_head = "";
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "O!ddOidp|zzzzzzz", kwlist, &osom_py_sim_type, &sim, &speed, &fps, &sigs,
+                                     &queue, &t_end, &paused, &csv, &csv_head, &frames, &frames_head, &vtf, &sea,
+                                     &sea_head))
         return -1;
     if (!csv_head) csv_head = "";
     if (!frames_head) frames_head = "";
+    if (!sea_head) sea_head = "";
     if (self->sim) { PyErr_SetString(PyExc_RuntimeError, "Live is already initialised"); return -1; }
     SimObject *s = (SimObject *)sim;
     PyObject *seq = PySequence_Fast(sigs, "signals must be a sequence of signal indices");
@@ -50,7 +52,8 @@ static int Live_init(LiveObject *self, PyObject *args, PyObject *kw)
     }
     Py_DECREF(seq);
     if (!osom_py_sim_claim(s)) { PyMem_Free(idx); return -1; }
-    osom_live_opts o = {speed, fps, t_end, queue, (int)n, idx, paused, csv, csv_head, frames, frames_head, NULL, NULL};
+    osom_live_opts o = {speed, fps, t_end, queue, (int)n, idx, paused, csv, csv_head, frames, frames_head, NULL, NULL,
+                        sea, sea_head};
     char err[OSOM_ERRLEN] = "";
     osom_scene *scene = NULL;
     if (vtf) {
@@ -192,14 +195,9 @@ static PyObject *Live_sea_grid(LiveObject *self, PyObject *args)
     double t, x0, dx, y0, dy;
     int nx, ny;
     if (!live_ok(self) || !PyArg_ParseTuple(args, "dddiddi", &t, &x0, &dx, &nx, &y0, &dy, &ny)) return NULL;
-    if (nx < 1 || ny < 1 || nx > 100000 || ny > 100000 || (long)nx * ny > 10000000) {
-        osom_py_value_error("sea_grid: nx = %d, ny = %d out of range: allowed whole numbers >= 1, nx ny <= 1e7", nx, ny);
-        return NULL;
-    }
-    if (!osom_live_sea_size(self->live)) Py_RETURN_NONE;
-    npy_intp dims[2] = {ny, nx};
-    PyArrayObject *eta = (PyArrayObject *)PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+    PyArrayObject *eta = osom_py_grid_new("sea_grid", nx, ny);
     if (!eta) return NULL;
+    if (!osom_live_sea_size(self->live)) { Py_DECREF(eta); Py_RETURN_NONE; }
     double *e = PyArray_DATA(eta);
     Py_BEGIN_ALLOW_THREADS
     osom_live_sea_grid(self->live, t, x0, dx, nx, y0, dy, ny, e);

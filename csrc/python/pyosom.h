@@ -32,6 +32,9 @@ void osom_py_value_error(const char *fmt, ...)
     ;
 /* a new 1-d float64 array holding a copy of v[0..n) (convert.c) */
 PyObject *osom_py_vector(const double *v, npy_intp n);
+/* a new (ny, nx) float64 array for a wave elevation grid (sea_grid, WaveField.grid),
+ * or NULL with ValueError naming what (nx, ny >= 1, nx ny <= 1e7) (convert.c) */
+PyArrayObject *osom_py_grid_new(const char *what, int nx, int ny);
 /* import NumPy's C API into the module's table: 0, or -1 with ImportError
  * set (convert.c; the module's init calls it first) */
 int osom_py_numpy_import(void);

@@ -421,6 +421,22 @@ static PyObject *Wave_pressure(WaveObject *self, PyObject *args, PyObject *kw)
     return wave_eval(self, o, 4, rho);
 }
 
+/* grid(t, x0, dx, nx, y0, dy, ny) -> eta (ny, nx): osom_sea_elevation_grid, the sum
+ * a live run's carpet takes (sea_grid), bit for bit                                 */
+static PyObject *Wave_grid(WaveObject *self, PyObject *args)
+{
+    double t, x0, dx, y0, dy;
+    int nx, ny;
+    if (!PyArg_ParseTuple(args, "dddiddi", &t, &x0, &dx, &nx, &y0, &dy, &ny) || !wave_ready(self)) return NULL;
+    PyArrayObject *eta = osom_py_grid_new("grid", nx, ny);
+    if (!eta) return NULL;
+    double *e = PyArray_DATA(eta);
+    Py_BEGIN_ALLOW_THREADS
+    osom_sea_elevation_grid(self->sea, t, x0, dx, nx, y0, dy, ny, e);
+    Py_END_ALLOW_THREADS
+    return (PyObject *)eta;
+}
+
 static PyObject *Wave_m0(WaveObject *self, PyObject *noargs)
 {
     (void)noargs;
@@ -445,6 +461,8 @@ static PyMethodDef Wave_methods[] = {
     {"pressure", (PyCFunction)(void (*)(void))Wave_pressure, METH_VARARGS | METH_KEYWORDS,
      "pressure(x, y, z, t, rho=1025) -> linear dynamic pressure (Pa), z down, arrays of one size"},
     {"m0", (PyCFunction)Wave_m0, METH_NOARGS, "sum a^2/2 of the components (m^2)"},
+    {"grid", (PyCFunction)Wave_grid, METH_VARARGS,
+     "grid(t, x0, dx, nx, y0, dy, ny) -> eta (ny, nx): the elevation on x_i = x0 + i dx, y_j = y0 + j dy"},
     {NULL, NULL, 0, NULL},
 };
 

@@ -459,7 +459,8 @@ def open_replay(prefix, *, host: str = "127.0.0.1", port: int = 8765, speed: flo
     panels and the wire as far as the recording's signals carry them).  Pause, resume and
     step work; levers, e-stop, sea and DP are refused (a recording cannot be steered).  The
     server stops serving at the recording's end (``exit_at_end``).  The carpet shows the
-    case's sea (a recording does not keep a ``set_sea``)."""
+    sea the run had (PREFIX.sea: its ``set_sea`` changes, ramps included); a recording of
+    format 1, made before the sea was kept, shows the case's sea."""
     from ..live import replay
     from ..model import Case
     from ..simulator import Simulator
