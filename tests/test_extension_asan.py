@@ -831,3 +831,14 @@ def test_live_estop_sea_and_recording(tmp_path):
     assert osom.vtf.read(f"{prefix}.vtf").frames == len(res)
     with osom.live.replay(prefix, speed=100.0, fps=50.0) as rp:
         assert len(list(rp.frames(timeout=1.0))) == len(res) - 1
+        # the recorded sea (PREFIX.sea: the start and the ramp) on a grid (WaveField.grid)
+        eta = rp.sea_elevation(rp.latest().t, -10.0, 2.0, 7, 5.0, 3.0, 4)
+        assert eta.shape == (4, 7) and np.isfinite(eta).all()
+    with open(f"{prefix}.sea", "r+b") as f:           # a sea record torn by a killed writer
+        f.truncate(os.path.getsize(f"{prefix}.sea") - 5)
+    with osom.live.replay(prefix, speed=100.0, fps=50.0) as rp:
+        assert rp.sea_elevation(0.1, 0.0, 1.0, 2, 0.0, 1.0, 2).shape == (2, 2)
+    field = osom._core.WaveField([0.8], [1.0], [0.0], [0.0])
+    for bad in ((0.0, 0.0, 1.0, 0, 0.0, 1.0, 1), (0.0, 0.0, 1.0, 5000, 0.0, 1.0, 5000)):
+        with pytest.raises(ValueError, match="grid"):
+            field.grid(*bad)
