@@ -269,7 +269,8 @@ def test_a_replay_shows_the_sea_the_run_had(crane, tmp_path):
     carpet does), and so are the frame messages' carpets (Scene.frame, 1 mm); stats'
     sea_ramp as the live run's after each frame.  The sea did change: at the last frame
     the carpet is far (over 0.3 m) from the case's sea.  A recording of format 1 (no sea
-    kept: the head rewritten so) replays the case's sea, as every replay did before."""
+    kept: the head rewritten so) replays the case's sea, as every replay did before (within
+    0.5 mm: the message rounds to 1 mm; the grid and the direct sum agree to 1e-12 m)."""
     import json
     from osom.live_server import Scene
     prefix = tmp_path / "sea"
