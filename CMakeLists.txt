@@ -82,11 +82,13 @@ add_library(osom_core STATIC ${OSOM_CORE_SOURCES})
 # a seed gives the same sea everywhere: no fused multiply-add in the wave code;
 # nor in sunfast.c, whose kernels must round as SUNDIALS' own do; nor in
 # fastmath.c, whose exponential and sine must give the same bits everywhere;
-# nor in vessel_type.c, the wave loads' sums; nor in splu.c.  (Their AVX2
+# nor in vessel_type.c, the wave loads' sums; nor in splu.c; nor in live.c, whose
+# sea blend a replay repeats in NumPy bit for bit.  (Their AVX2
 # clones, csrc/base/simd.h, must round as their baseline versions.)
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(csrc/marine/waves.c csrc/marine/rng.c csrc/core/sunfast.c csrc/base/fastmath.c
-                              csrc/marine/vessel_type.c csrc/core/splu.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+                              csrc/marine/vessel_type.c csrc/core/splu.c csrc/core/live.c
+                              PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 endif()
 target_include_directories(osom_core PUBLIC ${SUNDIALS_INCLUDE_DIR} ${OSOM_SUNDIALS_MPI_INCLUDES} ${OSOM_KLU_INCLUDES} ${CMAKE_CURRENT_SOURCE_DIR}/csrc)
 target_compile_definitions(osom_core PRIVATE ${OSOM_KLU_DEFS})

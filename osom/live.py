@@ -277,10 +277,11 @@ class Live:
 
     def sea_elevation(self, t: float, x0: float, dx: float, nx: int, y0: float, dy: float, ny: int):
         """The run's wave elevation (m, up) at time ``t`` on the regular grid x_i = x0 + i dx
-        (north, m; i < nx), y_j = y0 + j dy (east, m; j < ny), as an (ny, nx) array: the C
-        model's own sea as it stands now, so after :meth:`set_sea` the new sea (mid-ramp:
-        the blend the solver has reached, at most a frame or two ahead of ``t``'s).  None
-        for a calm-water case."""
+        (north, m; i < nx), y_j = y0 + j dy (east, m; j < ny), as an (ny, nx) array: the sea
+        of the frame that ends at ``t``, however late it is asked (each :meth:`set_sea`
+        ramp the run has begun, blended at ``t`` as the solver had it; beyond the last
+        frame, as far as the ramps begun so far take it), the same, bit for bit, as a
+        replay's (:meth:`Replay.sea_elevation`).  None for a calm-water case."""
         return self._live.sea_grid(float(t), float(x0), float(dx), int(nx), float(y0), float(dy), int(ny))
 
     def set_dp(self, north: float | None = None, east: float | None = None, heading: float | None = None) -> None:

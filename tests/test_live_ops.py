@@ -336,6 +336,36 @@ def test_a_replay_shows_the_sea_the_run_had(crane, tmp_path):
         np.testing.assert_allclose(scene.frame(f, 0, old)["eta"], crane.sea.elevation(x, y, f.t), rtol=0, atol=5e-4)
 
 
+def test_the_live_carpet_is_each_frames_sea_when_read_late(crane, tmp_path):
+    """Live.sea_elevation(t) is the sea of the frame that ends at t, however late it is
+    asked: a paced run (8x) through a ramp of the sea (set_sea(hs=5, ramp=0.8 s), twenty
+    frames), its frames read 0.1 s of wall time late, each frame's carpet then taken from
+    the run is the replay's of that frame, bit for bit (both are the frame's sea: the
+    ramp's records blended at the frame's time; before, the run's sea as it stood when
+    asked, by then several frames further into the ramp).  The page's carpet is this
+    grid of the frame's time (Scene.frame), so a pump that lags shows the frame's sea."""
+    from osom.live_server import Scene
+    prefix = tmp_path / "late"
+    sim = osom.Simulator(crane)
+    grid = Scene(sim).carpet_grid
+    live = sim.live(speed=8.0, fps=FPS, queue=1000, record=prefix)
+    live.wait_until(0.2, timeout=30)
+    live.set_sea(hs=5.0, ramp=0.8)
+    late = {}
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and (not late or max(late) < 1.4):
+        time.sleep(0.1)                                  # the pump falls behind by 0.1 s (0.8 s here)
+        for f in live.frames(timeout=0.0):
+            late[f.t] = live.sea_elevation(f.t, *grid)
+    live.stop()
+    with osom.live.replay(prefix, speed=100.0) as rep:
+        got = {f.t: rep.sea_elevation(f.t, *grid) for f in rep.frames(timeout=2.0)}
+    ramp = [t for t in late if 0.2 < t <= 1.1]
+    assert len(ramp) >= 15, sorted(late)
+    for t in late:
+        np.testing.assert_array_equal(late[t], got[t], err_msg=f"t = {t}")
+
+
 _KILLED = """
 import sys, time, osom
 live = osom.Simulator(osom.cases.crane_operation(hs=2.5)).live(fps=25.0, record=sys.argv[1])

@@ -43,7 +43,11 @@ struct osom_live {
     int sea_state;                /* 0 none, 1 asked, 2 ramping               */
     double *a0, *d0, *a1, *d1, *ab, *db, sea_t0, sea_ramp;
     double *ak, *dk;              /* the sea of the last frame, while a frame of a ramp runs */
-    double *srec;                 /* the recording's sea record (2 + 4 n: live.h's opts.sea) */
+    /* the sea's log: its records (live.h's opts.sea: t0, ramp, a0, d0, a1, d1, of
+     * 2 + 4 n doubles), the start's and each ramp's as the thread began it, for
+     * sea_grid (the sea of a frame, blended in sgrid, ga, gd) and the recording */
+    double *slog; long nslog, slog_cap;
+    osom_sea *sgrid; double *ga, *gd;
     osom_live_stats st;
     char err[OSOM_ERRLEN];
     /* the recording (the thread's own while it runs) */
@@ -113,11 +117,28 @@ static int csv_row(osom_live *L, const double *r)
     return put_all(L->csv_fd, L->line, (size_t)(p - L->line));
 }
 
-/* the sea record srec (live.h's opts.sea), in one write(); 0 or -1 with err */
+/* the size of a sea record (doubles) */
+static size_t sea_rec_size(const osom_live *L) { return 2 + 4 * (size_t)L->d->m->sea->n; }
+
+/* room for one more record in the sea's log (its capacity doubles): the record's
+ * place (not yet counted in nslog), or NULL when out of memory               */
+static double *sea_log_room(osom_live *L)
+{
+    if (L->nslog == L->slog_cap) {
+        long cap = L->slog_cap ? 2 * L->slog_cap : 8;
+        double *p = realloc(L->slog, (size_t)cap * sea_rec_size(L) * sizeof(double));
+        if (!p) return NULL;
+        L->slog = p;
+        L->slog_cap = cap;
+    }
+    return L->slog + (size_t)L->nslog * sea_rec_size(L);
+}
+
+/* the sea's last record (live.h's opts.sea), in one write(); 0 or -1 with err */
 static int sea_record(osom_live *L, char *err)
 {
-    size_t n = (size_t)L->d->m->sea->n;
-    if (put_all(L->sea_fd, (const char *)L->srec, (2 + 4 * n) * sizeof(double))) {
+    const double *r = L->slog + (size_t)(L->nslog - 1) * sea_rec_size(L);
+    if (put_all(L->sea_fd, (const char *)r, sea_rec_size(L) * sizeof(double))) {
         snprintf(err, OSOM_ERRLEN, "recording %s: %s", L->o.sea, strerror(errno));
         return -1;
     }
@@ -160,13 +181,7 @@ static int record_open(osom_live *L, char *err)
     if (o->sea) {
         const osom_sea *sea = L->d->m->sea;
         if (!sea) { snprintf(err, OSOM_ERRLEN, "record: the run has no sea for %s (calm water)", o->sea); return -1; }
-        /* the first record: the sea as it stands (ramp 0) */
-        size_t n = (size_t)sea->n;
-        L->srec[0] = L->d->t; L->srec[1] = 0.0;
-        for (int k = 0; k < 2; k++) {
-            memcpy(L->srec + 2 + (2 * k) * n, sea->amp, n * sizeof(double));
-            memcpy(L->srec + 2 + (2 * k + 1) * n, sea->dir, n * sizeof(double));
-        }
+        /* the first record: the log's, the sea as it stands at the start */
         L->sea_fd = open(o->sea, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
         if (L->sea_fd < 0 || put_all(L->sea_fd, o->sea_head ? o->sea_head : "", o->sea_head ? strlen(o->sea_head) : 0)
             || sea_record(L, err)) {
@@ -199,10 +214,25 @@ static void make_frame(osom_live *L, double lag, double *f, double *sigall)
     for (int i = 0; i < L->o.nsig; i++) f[2 + 12 * L->nbody + i] = sigall[L->sig[i]];
 }
 
+/* the blend of a ramp from t0 over ramp s at the frame ending at t1: its share
+ * s = (t1 - t0) / ramp, linear, 1 from the ramp's end on (and for ramp 0);
+ * a = a0 + s (a1 - a0), d likewise (osom.live's replay blends as this does) */
+static double sea_blend(int n, double t0, double ramp, const double *a0, const double *d0, const double *a1,
+                        const double *d1, double t1, double *a, double *d)
+{
+    double sh = ramp > 0 ? (t1 - t0) / ramp : 1.0;
+    if (sh >= 1.0) sh = 1.0;
+    for (int i = 0; i < n; i++) {
+        a[i] = a0[i] + sh * (a1[i] - a0[i]);
+        d[i] = d0[i] + sh * (d1[i] - d0[i]);
+    }
+    return sh;
+}
+
 /* the sea for the frame that ends at t1 (under mu): a new ramp starts from
- * the sea as it stands; the blend's share s = (t1 - t0) / ramp, linear, 1
- * from the ramp's end on.  The solver restarts (the forcing changed).   */
-static int sea_frame(osom_live *L, double t1)
+ * the sea as it stands (and is logged, in the room sea_log_room made: rec);
+ * the blend as sea_blend.  The solver restarts (the forcing changed).     */
+static int sea_frame(osom_live *L, double t1, double *rec)
 {
     osom_sea *sea = L->d->m->sea;
     int n = sea->n;
@@ -211,13 +241,14 @@ static int sea_frame(osom_live *L, double t1)
         memcpy(L->d0, sea->dir, (size_t)n * sizeof(double));
         L->sea_t0 = L->d->t;
         L->sea_state = 2;
+        rec[0] = L->sea_t0; rec[1] = L->sea_ramp;
+        memcpy(rec + 2, L->a0, (size_t)n * sizeof(double));
+        memcpy(rec + 2 + n, L->d0, (size_t)n * sizeof(double));
+        memcpy(rec + 2 + 2 * n, L->a1, (size_t)n * sizeof(double));
+        memcpy(rec + 2 + 3 * n, L->d1, (size_t)n * sizeof(double));
+        L->nslog++;
     }
-    double sh = L->sea_ramp > 0 ? (t1 - L->sea_t0) / L->sea_ramp : 1.0;
-    if (sh >= 1.0) { sh = 1.0; L->sea_state = 0; }
-    for (int i = 0; i < n; i++) {
-        L->ab[i] = L->a0[i] + sh * (L->a1[i] - L->a0[i]);
-        L->db[i] = L->d0[i] + sh * (L->d1[i] - L->d0[i]);
-    }
+    if (sea_blend(n, L->sea_t0, L->sea_ramp, L->a0, L->d0, L->a1, L->d1, t1, L->ab, L->db) >= 1.0) L->sea_state = 0;
     L->d->need_init = 1;
     return osom_sea_retune(sea, L->ab, L->db, L->err);
 }
@@ -277,24 +308,21 @@ static void *live_thread(void *arg)
         int sea_moved = L->sea_state, sea_state0 = L->sea_state;
         double sea_t00 = L->sea_t0;
         if (sea_moved) {
+            double *room = sea_state0 == 1 ? sea_log_room(L) : NULL;   /* a ramp begins: its record */
+            if (sea_state0 == 1 && !room) {
+                L->failed = 1;
+                snprintf(L->err, sizeof L->err, "out of memory for the live run's log of the sea");
+                break;
+            }
             memcpy(L->ak, m->sea->amp, (size_t)m->sea->n * sizeof(double));
             memcpy(L->dk, m->sea->dir, (size_t)m->sea->n * sizeof(double));
-            if (sea_frame(L, t1)) {
+            if (sea_frame(L, t1, room)) {
                 L->failed = 1;
                 break;
             }
         }
-        /* a frame that begins a ramp: its record for the recording, as asked now
-         * (a set_sea during the frame changes a1, d1 and the ramp for the next)   */
-        int sea_rec = sea_state0 == 1 && L->sea_fd >= 0;
-        if (sea_rec) {
-            size_t n = (size_t)m->sea->n;
-            L->srec[0] = L->sea_t0; L->srec[1] = L->sea_ramp;
-            memcpy(L->srec + 2, L->a0, n * sizeof(double));
-            memcpy(L->srec + 2 + n, L->d0, n * sizeof(double));
-            memcpy(L->srec + 2 + 2 * n, L->a1, n * sizeof(double));
-            memcpy(L->srec + 2 + 3 * n, L->d1, n * sizeof(double));
-        }
+        /* a frame that began a ramp: its record (the log's last) to the recording too */
+        int sea_rec = sea_state0 == 1;
         int sea_state1 = L->sea_state;    /* as sea_frame left it: a set_sea during the frame changes it */
         memcpy(L->u_prev, d->u, (size_t)m->ninput * sizeof(double));
         for (int i = 0; i < m->ninput; i++) {
@@ -336,6 +364,7 @@ static void *live_thread(void *arg)
                 if (sea_moved) {
                     char e[OSOM_ERRLEN];
                     osom_sea_retune(m->sea, L->ak, L->dk, e);   /* the sea's own values: valid */
+                    if (sea_rec) L->nslog--;                    /* the ramp's record: not begun */
                     if (L->sea_state == sea_state1) {           /* no new set_sea asked meanwhile */
                         L->sea_state = sea_state0;
                         L->sea_t0 = sea_t00;
@@ -414,12 +443,25 @@ osom_live *osom_live_start(osom_data *d, const osom_live_opts *o, char *err)
     L->ring = calloc((size_t)o->queue * L->fsize, sizeof(double));
     L->latest = calloc((size_t)L->fsize, sizeof(double));
     int nsea = d->m->sea ? d->m->sea->n : 0;
-    double *sb = calloc(12 * (size_t)nsea + 2, sizeof(double));
+    double *sb = calloc(10 * (size_t)nsea + 1, sizeof(double));
     if (sb) {
         L->a0 = sb; L->d0 = sb + nsea; L->a1 = sb + 2 * nsea; L->d1 = sb + 3 * nsea; L->ab = sb + 4 * nsea; L->db = sb + 5 * nsea;
-        L->ak = sb + 6 * nsea; L->dk = sb + 7 * nsea; L->srec = sb + 8 * nsea;
+        L->ak = sb + 6 * nsea; L->dk = sb + 7 * nsea; L->ga = sb + 8 * nsea; L->gd = sb + 9 * nsea;
     }
     if (!L->sig || !L->u_new || !L->u_set || !L->rate || !L->u_prev || !L->ring || !L->latest || !sb || grow_rows(L)) goto oom;
+    if (nsea) {
+        /* the sea's log starts with the sea as it stands (ramp 0); sea_grid's own copy of it */
+        const osom_sea *sea = d->m->sea;
+        double *r = sea_log_room(L);
+        L->sgrid = osom_sea_new(nsea, sea->omega, sea->amp, sea->phase, sea->dir, sea->depth, sea->g, err);
+        if (!r || !L->sgrid) goto oom;
+        r[0] = d->t; r[1] = 0.0;
+        for (int k = 0; k < 2; k++) {
+            memcpy(r + 2 + (2 * k) * (size_t)nsea, sea->amp, (size_t)nsea * sizeof(double));
+            memcpy(r + 2 + (2 * k + 1) * (size_t)nsea, sea->dir, (size_t)nsea * sizeof(double));
+        }
+        L->nslog = 1;
+    }
     if (o->nsig) memcpy(L->sig, o->sig, (size_t)o->nsig * sizeof(int));   /* sig may be NULL with nsig 0 */
     L->o.sig = L->sig;
     /* the first row: where the run starts */
@@ -548,8 +590,17 @@ int osom_live_sea_grid(osom_live *L, double t, double x0, double dx, int nx, dou
 {
     const osom_sea *sea = L->d->m->sea;
     if (!sea) return -1;
-    pthread_mutex_lock(&L->mu);          /* sea_frame retunes the sea under mu */
-    osom_sea_elevation_grid(sea, t, x0, dx, nx, y0, dy, ny, eta);
+    pthread_mutex_lock(&L->mu);          /* the thread logs the ramps under mu */
+    /* the sea of the frame ending at t: the last record begun before t (the start's for
+     * t at or before it), blended at t (sgrid, retuned to it: valid values)         */
+    size_t w = sea_rec_size(L), n = (size_t)sea->n;
+    long r = 0;
+    while (r + 1 < L->nslog && L->slog[(size_t)(r + 1) * w] < t) r++;
+    const double *rec = L->slog + (size_t)r * w;
+    sea_blend(sea->n, rec[0], rec[1], rec + 2, rec + 2 + n, rec + 2 + 2 * n, rec + 2 + 3 * n, t, L->ga, L->gd);
+    char e[OSOM_ERRLEN];
+    osom_sea_retune(L->sgrid, L->ga, L->gd, e);
+    osom_sea_elevation_grid(L->sgrid, t, x0, dx, nx, y0, dy, ny, eta);
     pthread_mutex_unlock(&L->mu);
     return 0;
 }
@@ -654,7 +705,8 @@ void osom_live_free(osom_live *L)
     free(L->sig); free(L->u_new); free(L->u_set); free(L->rate); free(L->u_prev); free(L->ring); free(L->latest);
     free(L->rows); free(L->lags);
     record_close(L, NULL);
-    free(L->hold); free(L->zero); free(L->fol); free(L->a0); free(L->line);
+    free(L->hold); free(L->zero); free(L->fol); free(L->a0); free(L->line); free(L->slog);
+    osom_sea_free(L->sgrid);
     free((char *)L->o.csv); free((char *)L->o.frames); free((char *)L->o.sea);
     free(L);
 }

@@ -91,10 +91,11 @@ int osom_live_estop(osom_live *L, int on, int nhold, const int *hold, int nzero,
 int osom_live_set_sea(osom_live *L, const double *amp, const double *dir, double ramp, char *err);
 int osom_live_sea_size(const osom_live *L);
 /* The run's wave elevation on a regular grid at time t (osom_sea_elevation_grid:
- * x_i = x0 + i dx, y_j = y0 + j dy into eta[j nx + i]), with the sea as the
- * live thread has it now (after set_sea's ramp as far as it has gone), read
- * under the run's lock so that no retune runs meanwhile.  -1 when the run
- * has no sea (eta untouched). */
+ * x_i = x0 + i dx, y_j = y0 + j dy into eta[j nx + i]) with the sea of the
+ * frame ending at t however late it is asked: the ramps the thread has begun
+ * (the records of opts.sea, kept for this) blended at t as the thread blends
+ * them, so a frame's own sea (after its frame, a later t: as far as the
+ * ramps begun so far take it).  -1 when the run has no sea (eta untouched). */
 int osom_live_sea_grid(osom_live *L, double t, double x0, double dx, int nx, double y0, double dy, int ny, double *eta);
 void osom_live_pause(osom_live *L);
 void osom_live_resume(osom_live *L);

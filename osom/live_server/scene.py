@@ -9,8 +9,9 @@ size, centred on the hull's start position).  Per frame the page gets the bodies
 node states ``wire1_N/E/D`` .. ``wire<n-1>_N/E/D``, the payload states ``payload_N/E/D``;
 the hello message's ``wire`` says how many points), the carpet's elevations from the
 run's own wave field (:meth:`osom.live.Live.sea_elevation`, ``osom_sea_elevation_grid`` on
-the carpet's grid: the sea as ``Live.set_sea`` left it; the case's sea,
-:meth:`osom.waves.Sea.elevation`, for a source without one), and the
+the carpet's grid: the frame's own sea, ``Live.set_sea``'s ramps included, and a replay's
+recorded one alike; the case's sea, :meth:`osom.waves.Sea.elevation`, for a source
+without one), and the
 panels' signals with the operability criteria's values
 (:func:`osom.operability.criteria.crane_operation_criteria`, bound to the case).
 """
