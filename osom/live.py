@@ -31,10 +31,15 @@ import numpy as np
 from . import _core
 from .results import Results
 
-__all__ = ["Live", "Frame", "LEVERS", "Replay", "replay"]
+__all__ = ["Live", "Frame", "LEVERS", "SEA_RANGES", "check_sea", "Replay", "replay"]
 
-#: the first line (JSON) of a recording's PREFIX.frames names this format
-FRAMES_FORMAT = "osom live frames 1"
+#: the first line (JSON) of a recording's PREFIX.frames names this format; 2 adds the key
+#: "sea" (PREFIX.sea's file name, beside it, or None in calm water); 1 (no sea kept) is read
+FRAMES_FORMAT = "osom live frames 2"
+_FRAMES_FORMATS = ("osom live frames 1", FRAMES_FORMAT)
+#: the first line (JSON) of PREFIX.sea: the sea's fixed part (omega, phase, depth, g) and
+#: the size of its records (csrc/core/live.h's opts.sea: t0, ramp, a0, d0, a1, d1)
+SEA_FORMAT = "osom live sea 1"
 
 #: The operator's levers: lever -> (input, how).  "rate": the lever's value (the input's
 #: unit per second) moves the controller's reference offset at each frame, and the
@@ -42,6 +47,26 @@ FRAMES_FORMAT = "osom live frames 1"
 #: the lever sets the input itself (the winch speed, m/s).
 LEVERS = {"slew": ("slew_ctrl.ref_offset", "rate"), "boom": ("boom_ctrl.ref_offset", "rate"),
           "jib": ("jib_ctrl.ref_offset", "rate"), "winch": ("vessel.winch_speed", "value")}
+
+
+#: what :meth:`Live.set_sea` (and the page's sea command, osom.live_server.protocol) takes:
+#: name -> (low, high, unit), each checked once, by :func:`check_sea`.  hs 0 is calm (every
+#: amplitude 0); 25 m is beyond the largest significant wave height measured (about 20 m);
+#: tp 1 to 40 s spans wind sea and swell; headings within two turns either way.
+SEA_RANGES = {"hs": (0.0, 25.0, "m"), "tp": (1.0, 40.0, "s"), "heading": (-4 * math.pi, 4 * math.pi, "rad"),
+              "ramp": (0.0, 1e6, "s of simulated time")}
+
+
+def check_sea(name: str, v) -> float:
+    """``v`` as the float :meth:`Live.set_sea` takes for ``name`` (:data:`SEA_RANGES`), or
+    ValueError naming it and its allowed range (the one message of that check)."""
+    lo, hi, unit = SEA_RANGES[name]
+    x = float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else v
+    if not isinstance(x, float) or not lo <= x <= hi:       # NaN fails the comparison
+        def g(b):
+            return f"{b:g}".replace("e+0", "e").replace("e+", "e")
+        raise ValueError(f"{name} = {x!r} is out of range: allowed [{g(lo)}, {g(hi)}] {unit}")
+    return x
 
 
 def _check_pace(speed, fps, what: str) -> None:
@@ -99,7 +124,9 @@ class Live:
 
     def _record_args(self, sim, prefix, fps: float) -> dict:
         """The recording's files and heads: PREFIX.csv (the records, Results.to_csv's form),
-        PREFIX.frames (the published frames, for :func:`replay`), PREFIX.vtf (the scene)."""
+        PREFIX.frames (the published frames, for :func:`replay`), PREFIX.vtf (the scene) and,
+        in waves, PREFIX.sea (the sea at the start and each :meth:`set_sea` ramp as the run
+        began it: its time, ramp, start and target amplitudes and directions)."""
         from pathlib import Path
         if not isinstance(prefix, (str, Path)) or not str(prefix):
             raise ValueError(f"record = {prefix!r} must be a path prefix (PREFIX.csv, .frames and .vtf are written)")
@@ -110,8 +137,20 @@ class Live:
                 "signals": list(self._signals), "frame_size": 2 + 12 * len(self._bodies) + len(self._signals)}
         import json
         p = str(prefix)
-        return {"csv": p + ".csv", "csv_head": head, "frames": p + ".frames", "frames_head": json.dumps(meta) + "\n",
-                "vtf": p + ".vtf"}
+        out = {"csv": p + ".csv", "csv_head": head, "frames": p + ".frames", "vtf": p + ".vtf"}
+        sea = self._case.sea
+        meta["sea"] = None if sea is None else Path(p + ".sea").name
+        if sea is not None:
+            from .waves import G
+            c = sea.components
+            n = len(c["omega"])
+            out["sea"] = p + ".sea"
+            out["sea_head"] = json.dumps({"format": SEA_FORMAT, "n": n, "record_size": 2 + 4 * n,
+                                          "omega": [float(v) for v in c["omega"]],
+                                          "phase": [float(v) for v in c["phase"]],
+                                          "depth": None if sea.depth is None else float(sea.depth), "g": G}) + "\n"
+        out["frames_head"] = json.dumps(meta) + "\n"
+        return out
 
     # -- inputs ---------------------------------------------------------------------
     def _input(self, name: str) -> int:
@@ -179,9 +218,11 @@ class Live:
     def set_sea(self, hs: float | None = None, tp: float | None = None, heading: float | None = None,
                 ramp: float = 10.0) -> None:
         """Change the sea state while running, ramped over ``ramp`` s of simulated time
-        ([0, 1e6]; 0: at the next frame): ``hs`` (m), ``tp`` (s) of the case's JONSWAP sea and
-        the ``heading`` the waves travel towards (rad from north: the spreading's centre);
-        None keeps the present value.
+        ([0, 1e6]; 0: at the next frame): ``hs`` (m, [0, 25]; 0: calm), ``tp`` (s, [1, 40]) of
+        the case's JONSWAP sea and the ``heading`` the waves travel towards (rad from north,
+        [-4 pi, 4 pi]: the spreading's centre); None keeps the present value.  A value out of
+        its range (:data:`SEA_RANGES`) raises ValueError naming it and the range
+        (:func:`check_sea`, the page's one check too).
 
         Method: the case's components keep their frequencies, phases and wave numbers;
         their amplitudes become a_i sqrt(S_new(w_i) / S_case(w_i)), the new spectrum at the
@@ -196,7 +237,8 @@ class Live:
         spreading and band stay; a sea built from components or a table takes only a new
         heading.  The Simulator keeps the sea of its last frame after :meth:`stop` (a frame
         the stop drops leaves the sea as it was); its ``case`` does not say so (the
-        record's ``stats["live_sea"]`` lists the changes asked).  Refused (ValueError) for a
+        record's ``stats["live_sea"]`` lists the changes asked; a recording's PREFIX.sea keeps
+        each ramp as the run began it, for :func:`replay`).  Refused (ValueError) for a
         calm-water case (no components) and with ``hydro='bem'`` (its excitation is
         bound to the amplitudes at the build)."""
         from . import waves
@@ -204,20 +246,18 @@ class Live:
         if sea0 is None:
             raise ValueError("set_sea: the case has no sea (calm water has no wave components to ramp; a new sea "
                              "would need new components: build the case with hs > 0)")
-        if not isinstance(ramp, (int, float)) or not 0.0 <= ramp <= 1e6:
-            raise ValueError(f"ramp = {ramp!r} is out of range: allowed [0, 1e6] s of simulated time")
-        now = dict(self._sea)
-        new = {"hs": now["hs"] if hs is None else hs, "tp": now["tp"] if tp is None else tp,
-               "heading": now["heading"] if heading is None else heading}
+        asked = {k: check_sea(k, v) for k, v in (("hs", hs), ("tp", tp), ("heading", heading), ("ramp", ramp))
+                 if v is not None}
+        ramp = asked.get("ramp", 10.0)
+        new = {k: asked.get(k, v) for k, v in self._sea.items()}   # the ones not given: as they stand
         c = sea0.components
         w, a0 = np.asarray(c["omega"]), np.asarray(c["amplitude"])
         if (hs is not None or tp is not None) and (sea0.hs is None or sea0.tp is None):
             raise ValueError("set_sea: hs and tp need a JONSWAP sea (this case's sea is built from a table or "
                              "components); heading alone can change")
-        h = waves._number("heading", new["heading"], -math.inf, math.inf, lo_open=True, hi_open=True, unit="rad")
+        h = new["heading"]
         if sea0.hs is not None:
-            hs_n, tp_n, gamma = waves._spectrum_args(new["hs"], new["tp"], sea0.gamma)
-            tp_n = waves._number("tp", tp_n, *waves._PERIODS, unit="s (water waves)")
+            hs_n, tp_n, gamma = new["hs"], new["tp"], sea0.gamma
             if hs_n == 0.0:
                 a = np.zeros_like(a0)
             else:
@@ -228,7 +268,6 @@ class Live:
                     raise ValueError(f"set_sea: the spectrum with hs = {hs_n!r} m, tp = {tp_n!r} s has no energy at "
                                      "the case's wave frequencies (a new sea would need new components)")
                 a *= math.sqrt(waves.spectrum_m0(hs_n, tp_n, gamma, *sea0.band) / m0)
-            new["hs"], new["tp"] = hs_n, tp_n
         else:
             a = a0
         d = np.asarray(c["direction"]) + (h - sea0.heading)
@@ -238,10 +277,11 @@ class Live:
 
     def sea_elevation(self, t: float, x0: float, dx: float, nx: int, y0: float, dy: float, ny: int):
         """The run's wave elevation (m, up) at time ``t`` on the regular grid x_i = x0 + i dx
-        (north, m; i < nx), y_j = y0 + j dy (east, m; j < ny), as an (ny, nx) array: the C
-        model's own sea as it stands now, so after :meth:`set_sea` the new sea (mid-ramp:
-        the blend the solver has reached, at most a frame or two ahead of ``t``'s).  None
-        for a calm-water case."""
+        (north, m; i < nx), y_j = y0 + j dy (east, m; j < ny), as an (ny, nx) array: the sea
+        of the frame that ends at ``t``, however late it is asked (each :meth:`set_sea`
+        ramp the run has begun, blended at ``t`` as the solver had it; beyond the last
+        frame, as far as the ramps begun so far take it), the same, bit for bit, as a
+        replay's (:meth:`Replay.sea_elevation`).  None for a calm-water case."""
         return self._live.sea_grid(float(t), float(x0), float(dx), int(nx), float(y0), float(dy), int(ny))
 
     def set_dp(self, north: float | None = None, east: float | None = None, heading: float | None = None) -> None:
@@ -387,8 +427,9 @@ class Replay:
         with open(self._prefix + ".frames", "rb") as f:
             meta = json.loads(f.readline())
             raw = f.read()
-        if meta.get("format") != FRAMES_FORMAT:
+        if meta.get("format") not in _FRAMES_FORMATS:
             raise ValueError(f"{self._prefix}.frames is not a live recording (format {meta.get('format')!r})")
+        self._sea = _RecordedSea.read(self._prefix, meta.get("sea"))
         n = int(meta["frame_size"])
         whole = len(raw) // (8 * n)                  # a torn last frame is left out
         rows = np.frombuffer(raw[:whole * 8 * n], dtype=float).reshape(whole, n)
@@ -436,6 +477,14 @@ class Replay:
 
     _frame = Live._frame
 
+    def sea_elevation(self, t: float, x0: float, dx: float, nx: int, y0: float, dy: float, ny: int):
+        """The recorded run's wave elevation (m, up) at time ``t`` on :meth:`Live.sea_elevation`'s
+        grid, (ny, nx): the sea the run had over the frame that ends at ``t`` (after each
+        ``set_sea``, its ramp as the run blended it), by the sum the live run's carpet takes;
+        None for a recording without its sea (format 1, or calm water: the page then shows
+        the case's sea)."""
+        return None if self._sea is None else self._sea.grid(t, x0, dx, nx, y0, dy, ny)
+
     @property
     def bodies(self) -> tuple:
         """The recorded bodies' names (the frames' ``poses``)."""
@@ -471,13 +520,16 @@ class Replay:
 
     def stats(self) -> dict:
         """``frames`` (published), ``total`` (in the recording at this rate), ``dropped``,
-        ``t``, ``running``, ``paused``; ``late``, ``lag_min``, ``lag_max``, ``estop`` as Live's
-        (no solver here: 0, NaN and False)."""
+        ``t``, ``running``, ``paused``, ``sea_ramp`` (the latest frame's within a recorded
+        ramp of the sea); ``late``, ``lag_min``, ``lag_max``, ``estop`` as Live's (no solver
+        here: 0, NaN and False)."""
         with self._cv:
             return {"frames": self._k, "total": len(self._rows), "dropped": self._dropped, "late": 0,
                     "lag_min": math.nan, "lag_max": math.nan,
                     "t": float(self._latest[0]) if self._latest is not None else math.nan,
-                    "running": not self._stopped, "paused": self._paused, "estop": False, "sea_ramp": False}
+                    "running": not self._stopped, "paused": self._paused, "estop": False,
+                    "sea_ramp": self._latest is not None and self._sea is not None
+                    and self._sea.ramping(float(self._latest[0]))}
 
     def pause(self) -> None:
         """Stop the playback's clock at the frame it stands at."""
@@ -518,9 +570,66 @@ class Replay:
         return False
 
 
+class _RecordedSea:
+    """A recording's PREFIX.sea: the sea's fixed part and its records (t0, ramp, a0, d0, a1,
+    d1 each; csrc/core/live.h's opts.sea), the sea of a frame ending at t blended from them
+    as the live thread blends it (live.c's sea_frame), so that the grid is the live one's."""
+
+    def __init__(self, head: dict, recs: np.ndarray):
+        self.omega, self.phase = np.asarray(head["omega"], float), np.asarray(head["phase"], float)
+        self.depth = math.inf if head["depth"] is None else float(head["depth"])
+        self.g, self.n, self.recs = float(head["g"]), int(head["n"]), recs
+        self._field = (None, None)      # (key, WaveField) of the last frame asked
+
+    @classmethod
+    def read(cls, prefix: str, name):
+        """None for a recording without its sea (name None: format 1, calm water)."""
+        if name is None:
+            return None
+        import json
+        from pathlib import Path
+        path = Path(prefix + ".frames").with_name(name)
+        if not path.is_file():
+            raise ValueError(f"replay: {path} not found (the recording's sea, written beside {prefix}.frames)")
+        with open(path, "rb") as f:
+            head = json.loads(f.readline())
+            raw = f.read()
+        if head.get("format") != SEA_FORMAT:
+            raise ValueError(f"{path} is not a live recording's sea (format {head.get('format')!r})")
+        m = int(head["record_size"])
+        whole = len(raw) // (8 * m)                  # a torn last record is left out
+        if whole == 0:
+            raise ValueError(f"{path} holds no record of the sea (a recording cut before its start)")
+        return cls(head, np.frombuffer(raw[:whole * 8 * m], dtype=float).reshape(whole, m))
+
+    def _at(self, t: float):
+        """(record index, blend share) of the frame ending at t: the last record begun
+        before t (the first for t at or before the start)."""
+        r = max(int(np.searchsorted(self.recs[:, 0], t, side="left")) - 1, 0)
+        t0, ramp = self.recs[r, 0], self.recs[r, 1]
+        sh = (t - t0) / ramp if ramp > 0 else 1.0
+        return r, min(sh, 1.0)
+
+    def ramping(self, t: float) -> bool:
+        """a ramp under way at the frame ending at t (live.c's sea_ramp after that frame)"""
+        return self._at(t)[1] < 1.0
+
+    def grid(self, t, x0, dx, nx, y0, dy, ny):
+        key = self._at(float(t))
+        if self._field[0] != key:
+            r, sh = key
+            n, rec = self.n, self.recs[key[0]]
+            a0, d0, a1, d1 = (rec[2 + i * n:2 + (i + 1) * n] for i in range(4))
+            amp, dirs = a0 + sh * (a1 - a0), d0 + sh * (d1 - d0)       # as live.c's sea_frame
+            self._field = (key, _core.WaveField(self.omega, amp, self.phase, dirs, self.depth, self.g))
+        return self._field[1].grid(float(t), float(x0), float(dx), int(nx), float(y0), float(dy), int(ny))
+
+
 def replay(path, speed: float = 1.0, fps: float = 25.0, queue: int = 256) -> Replay:
     """Play back a live session recorded with ``Simulator.live(..., record=PREFIX)``: ``path``
-    is that PREFIX (PREFIX.frames, PREFIX.csv).  ``speed`` recorded seconds a wall second
+    is that PREFIX (PREFIX.frames, PREFIX.csv and, in waves, PREFIX.sea: the replay's
+    :meth:`Replay.sea_elevation` is the sea the run had, ``set_sea`` ramps included; a
+    recording of format 1, made before the sea was kept, shows the case's sea).  ``speed`` recorded seconds a wall second
     ((0, 100]), ``fps`` frames a recorded second ((0, 1000]; frames at the recording's own
     rate or below it: the recorded frame at or before each replay time).  Returns a
     :class:`Replay` with Live's frames() / latest() / stats() / pause() / resume() / step() /

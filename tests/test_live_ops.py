@@ -2,6 +2,7 @@
 DP set-point changed while running (osom/live.py, csrc/core/live.c, valve43's input hold).
 
 Everything runs paused and single-stepped, so nothing here depends on the wall clock."""
+import json
 import math
 import time
 
@@ -176,6 +177,34 @@ def test_set_sea_refuses_what_it_cannot_do(crane):
             live.set_sea(hs=math.nan)
 
 
+def test_the_sea_values_have_one_check_and_one_message(crane):
+    """hs, tp, heading and ramp of a running sea are checked once (osom.live.check_sea), by
+    Live.set_sea and by the page's sea command alike: one message, naming the value given
+    and its allowed range (before: set_sea took hs = 30 m, tp = 0.5 s and any heading, which
+    the page refused in its own words, and refused the hs = 0 the page allows).  hs = 0 is
+    calm: after it the run's wave elevation is 0 at every node, exactly (every amplitude 0)."""
+    from osom.live_server import ProtocolError, parse
+    bad = [({"hs": 30}, "hs = 30.0 is out of range: allowed [0, 25] m"),
+           ({"hs": math.nan}, "hs = nan is out of range: allowed [0, 25] m"),
+           ({"hs": -1.0}, "hs = -1.0 is out of range: allowed [0, 25] m"),
+           ({"tp": 0.5}, "tp = 0.5 is out of range: allowed [1, 40] s"),
+           ({"heading": 20.0}, "heading = 20.0 is out of range: allowed [-12.5664, 12.5664] rad"),
+           ({"hs": 3.0, "ramp": -1.0}, "ramp = -1.0 is out of range: allowed [0, 1e6] s of simulated time")]
+    with osom.Simulator(crane).live(paused=True) as live:
+        for kw, msg in bad:
+            with pytest.raises(ValueError) as e:
+                live.set_sea(**kw)
+            assert str(e.value) == msg, kw
+            with pytest.raises(ProtocolError) as e:
+                parse(json.dumps({"cmd": "sea", **kw}))
+            assert str(e.value) == msg, kw
+        assert not live.stats()["sea_ramp"]            # nothing was asked of the run
+        live.set_sea(hs=0.0, ramp=0.0)
+        _step(live, 1)
+        eta = live.sea_elevation(0.04, -50.0, 10.0, 11, -50.0, 10.0, 11)
+        assert eta.shape == (11, 11) and not eta.any()
+
+
 def test_set_dp_moves_the_vessel_to_the_new_set_point():
     """osom_vessel on DP in Hs 2.5 m: the set-point moved 10 m north, 5 m west and 0.1 rad
     after 20 s; 300 s later the vessel's mean position over the last 60 s is within 0.3 m
@@ -228,6 +257,113 @@ def test_recording_and_its_replay_give_the_live_poses(crane, tmp_path):
     # paced: the recording's span at 4x, give or take the 2 s the last wait takes to end
     span = (seen[-1].t - seen[0].t) / 4.0
     assert span - 0.05 <= wall <= span + 2.0 + 1.0
+
+
+def test_a_replay_shows_the_sea_the_run_had(crane, tmp_path):
+    """A recorded session of the crane operation (Hs 2.5 m) single-stepped through two sea
+    changes, set_sea(hs=4, tp=9, heading=0.6, ramp=0.4 s: ten frames of ramp) after 5
+    frames and set_sea(hs=1, ramp=0) 15 frames later: the replay's wave elevation on the
+    page's carpet grid (Replay.sea_elevation) is the live run's at every frame's time, bit
+    for bit (the recording keeps each ramp's start time, ramp, start and target amplitudes
+    and directions; the replay blends them as the live thread does and sums them as its
+    carpet does), and so are the frame messages' carpets (Scene.frame, 1 mm); stats'
+    sea_ramp as the live run's after each frame.  The sea did change: at the last frame
+    the carpet is far (over 0.3 m) from the case's sea.  A recording of format 1 (no sea
+    kept: the head rewritten so) replays the case's sea, as every replay did before (within
+    0.5 mm: the message rounds to 1 mm; the grid and the direct sum agree to 1e-12 m)."""
+    import json
+    from osom.live_server import Scene
+    prefix = tmp_path / "sea"
+    sim = osom.Simulator(crane)
+    scene = Scene(sim)
+    grid = scene.carpet_grid
+    live = sim.live(fps=FPS, paused=True, signals=scene.signals, record=prefix)
+    seen = {}
+
+    def frames(n):
+        for _ in range(n):
+            _step(live, 1)
+            f = live.latest()
+            seen[f.t] = (live.sea_elevation(f.t, *grid), scene.frame(f, 0, live)["eta"], live.stats()["sea_ramp"])
+
+    frames(5)
+    live.set_sea(hs=4.0, tp=9.0, heading=0.6, ramp=0.4)
+    frames(15)
+    live.set_sea(hs=1.0, ramp=0.0)
+    frames(5)
+    live.stop()
+    assert sum(r for _, _, r in seen.values()) == 10          # ten frames within the ramp
+    rep = osom.live.replay(prefix, speed=1e-3)                # the first frame at once, the next 40 s later
+    rep.pause()
+    ramps = {}
+    try:
+        for _ in range(len(seen)):
+            n = rep.stats()["frames"]
+            if n < len(seen):
+                rep.step()
+                deadline = time.monotonic() + 10
+                while rep.stats()["frames"] == n:
+                    assert time.monotonic() < deadline
+                    time.sleep(0.002)
+            if n < len(seen):
+                st = rep.stats()
+                ramps[st["t"]] = st["sea_ramp"]
+        got = list(rep.frames(timeout=0.0))
+    finally:
+        rep.stop()
+    assert [f.t for f in got] == list(seen)
+    for f in got:                                             # the page's carpet
+        assert scene.frame(f, 0, rep)["eta"] == seen[f.t][1], f.t
+    for f in got:
+        eta, _, ramp = seen[f.t]
+        np.testing.assert_array_equal(rep.sea_elevation(f.t, *grid), eta)
+        assert ramps.get(f.t, ramp) == ramp, f.t
+    assert len(ramps) >= len(seen) - 1
+    last = got[-1]
+    x, y = scene.carpet_nodes[:, 0], scene.carpet_nodes[:, 1]
+    assert np.abs(np.ravel(seen[last.t][0]) - crane.sea.elevation(x, y, last.t)).max() > 0.3
+    # a recording of format 1: the case's sea
+    path = f"{prefix}.frames"
+    with open(path, "rb") as fh:
+        meta, raw = json.loads(fh.readline()), fh.read()
+    meta["format"] = "osom live frames 1"
+    del meta["sea"]
+    with open(path, "wb") as fh:
+        fh.write((json.dumps(meta) + "\n").encode() + raw)
+    with osom.live.replay(prefix, speed=100.0) as old:
+        f = list(old.frames(timeout=2.0))[-1]
+        assert old.sea_elevation(f.t, *grid) is None
+        np.testing.assert_allclose(scene.frame(f, 0, old)["eta"], crane.sea.elevation(x, y, f.t), rtol=0, atol=5e-4)
+
+
+def test_the_live_carpet_is_each_frames_sea_when_read_late(crane, tmp_path):
+    """Live.sea_elevation(t) is the sea of the frame that ends at t, however late it is
+    asked: a paced run (8x) through a ramp of the sea (set_sea(hs=5, ramp=0.8 s), twenty
+    frames), its frames read 0.1 s of wall time late, each frame's carpet then taken from
+    the run is the replay's of that frame, bit for bit (both are the frame's sea: the
+    ramp's records blended at the frame's time; before, the run's sea as it stood when
+    asked, by then several frames further into the ramp).  The page's carpet is this
+    grid of the frame's time (Scene.frame), so a pump that lags shows the frame's sea."""
+    from osom.live_server import Scene
+    prefix = tmp_path / "late"
+    sim = osom.Simulator(crane)
+    grid = Scene(sim).carpet_grid
+    live = sim.live(speed=8.0, fps=FPS, queue=1000, record=prefix)
+    live.wait_until(0.2, timeout=30)
+    live.set_sea(hs=5.0, ramp=0.8)
+    late = {}
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and (not late or max(late) < 1.4):
+        time.sleep(0.1)                                  # the pump falls behind by 0.1 s (0.8 s here)
+        for f in live.frames(timeout=0.0):
+            late[f.t] = live.sea_elevation(f.t, *grid)
+    live.stop()
+    with osom.live.replay(prefix, speed=100.0) as rep:
+        got = {f.t: rep.sea_elevation(f.t, *grid) for f in rep.frames(timeout=2.0)}
+    ramp = [t for t in late if 0.2 < t <= 1.1]
+    assert len(ramp) >= 15, sorted(late)
+    for t in late:
+        np.testing.assert_array_equal(late[t], got[t], err_msg=f"t = {t}")
 
 
 _KILLED = """

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "live.h"
+#include "live_test.h"
 #include "sim_internal.h"
 
 struct osom_live {
@@ -42,10 +43,15 @@ struct osom_live {
     int sea_state;                /* 0 none, 1 asked, 2 ramping               */
     double *a0, *d0, *a1, *d1, *ab, *db, sea_t0, sea_ramp;
     double *ak, *dk;              /* the sea of the last frame, while a frame of a ramp runs */
+    /* the sea's log: its records (live.h's opts.sea: t0, ramp, a0, d0, a1, d1, of
+     * 2 + 4 n doubles), the start's and each ramp's as the thread began it, for
+     * sea_grid (the sea of a frame, blended in sgrid, ga, gd) and the recording */
+    double *slog; long nslog, slog_cap;
+    osom_sea *sgrid; double *ga, *gd;
     osom_live_stats st;
     char err[OSOM_ERRLEN];
     /* the recording (the thread's own while it runs) */
-    int csv_fd, frames_fd;
+    int csv_fd, frames_fd, sea_fd;
     char *line;
     /* the thread's own */
     double *rows, *lags; long nrows, cap;
@@ -111,14 +117,44 @@ static int csv_row(osom_live *L, const double *r)
     return put_all(L->csv_fd, L->line, (size_t)(p - L->line));
 }
 
-/* the recording of one frame: its record row, the frame and the scene; 0 or -1 with err */
-static int record(osom_live *L, const double *row, const double *frame, char *err)
+/* the size of a sea record (doubles) */
+static size_t sea_rec_size(const osom_live *L) { return 2 + 4 * (size_t)L->d->m->sea->n; }
+
+/* room for one more record in the sea's log (its capacity doubles): the record's
+ * place (not yet counted in nslog), or NULL when out of memory               */
+static double *sea_log_room(osom_live *L)
+{
+    if (L->nslog == L->slog_cap) {
+        long cap = L->slog_cap ? 2 * L->slog_cap : 8;
+        double *p = realloc(L->slog, (size_t)cap * sea_rec_size(L) * sizeof(double));
+        if (!p) return NULL;
+        L->slog = p;
+        L->slog_cap = cap;
+    }
+    return L->slog + (size_t)L->nslog * sea_rec_size(L);
+}
+
+/* the sea's last record (live.h's opts.sea), in one write(); 0 or -1 with err */
+static int sea_record(osom_live *L, char *err)
+{
+    const double *r = L->slog + (size_t)(L->nslog - 1) * sea_rec_size(L);
+    if (put_all(L->sea_fd, (const char *)r, sea_rec_size(L) * sizeof(double))) {
+        snprintf(err, OSOM_ERRLEN, "recording %s: %s", L->o.sea, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+/* the recording of one frame: its record row, the frame, the sea record when the
+ * frame began a ramp (sea) and the scene; 0 or -1 with err */
+static int record(osom_live *L, const double *row, const double *frame, int sea, char *err)
 {
     if (L->csv_fd >= 0 && csv_row(L, row)) { snprintf(err, OSOM_ERRLEN, "recording %s: %s", L->o.csv, strerror(errno)); return -1; }
     if (L->frames_fd >= 0 && put_all(L->frames_fd, (const char *)frame, (size_t)L->fsize * sizeof(double))) {
         snprintf(err, OSOM_ERRLEN, "recording %s: %s", L->o.frames, strerror(errno));
         return -1;
     }
+    if (sea && L->sea_fd >= 0 && sea_record(L, err)) return -1;
     if (L->o.on_frame && L->o.on_frame(L->o.frame_ctx, L->d, L->d->t, L->d->y, err)) return -1;
     return 0;
 }
@@ -142,6 +178,17 @@ static int record_open(osom_live *L, char *err)
             return -1;
         }
     }
+    if (o->sea) {
+        const osom_sea *sea = L->d->m->sea;
+        if (!sea) { snprintf(err, OSOM_ERRLEN, "record: the run has no sea for %s (calm water)", o->sea); return -1; }
+        /* the first record: the log's, the sea as it stands at the start */
+        L->sea_fd = open(o->sea, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        if (L->sea_fd < 0 || put_all(L->sea_fd, o->sea_head ? o->sea_head : "", o->sea_head ? strlen(o->sea_head) : 0)
+            || sea_record(L, err)) {
+            snprintf(err, OSOM_ERRLEN, "record: cannot write %s: %s", o->sea, strerror(errno));
+            return -1;
+        }
+    }
     return 0;
 }
 
@@ -152,7 +199,8 @@ static int record_close(osom_live *L, char *err)
     char e[OSOM_ERRLEN] = "";
     if (L->csv_fd >= 0 && close(L->csv_fd) && !rc) { rc = -1; snprintf(e, sizeof e, "closing %s: %s", L->o.csv, strerror(errno)); }
     if (L->frames_fd >= 0 && close(L->frames_fd) && !rc) { rc = -1; snprintf(e, sizeof e, "closing %s: %s", L->o.frames, strerror(errno)); }
-    L->csv_fd = L->frames_fd = -1;
+    if (L->sea_fd >= 0 && close(L->sea_fd) && !rc) { rc = -1; snprintf(e, sizeof e, "closing %s: %s", L->o.sea, strerror(errno)); }
+    L->csv_fd = L->frames_fd = L->sea_fd = -1;
     if (rc && err) snprintf(err, OSOM_ERRLEN, "%s", e);
     return rc;
 }
@@ -166,10 +214,25 @@ static void make_frame(osom_live *L, double lag, double *f, double *sigall)
     for (int i = 0; i < L->o.nsig; i++) f[2 + 12 * L->nbody + i] = sigall[L->sig[i]];
 }
 
+/* the blend of a ramp from t0 over ramp s at the frame ending at t1: its share
+ * s = (t1 - t0) / ramp, linear, 1 from the ramp's end on (and for ramp 0);
+ * a = a0 + s (a1 - a0), d likewise (osom.live's replay blends as this does) */
+static double sea_blend(int n, double t0, double ramp, const double *a0, const double *d0, const double *a1,
+                        const double *d1, double t1, double *a, double *d)
+{
+    double sh = ramp > 0 ? (t1 - t0) / ramp : 1.0;
+    if (sh >= 1.0) sh = 1.0;
+    for (int i = 0; i < n; i++) {
+        a[i] = a0[i] + sh * (a1[i] - a0[i]);
+        d[i] = d0[i] + sh * (d1[i] - d0[i]);
+    }
+    return sh;
+}
+
 /* the sea for the frame that ends at t1 (under mu): a new ramp starts from
- * the sea as it stands; the blend's share s = (t1 - t0) / ramp, linear, 1
- * from the ramp's end on.  The solver restarts (the forcing changed).   */
-static int sea_frame(osom_live *L, double t1)
+ * the sea as it stands (and is logged, in the room sea_log_room made: rec);
+ * the blend as sea_blend.  The solver restarts (the forcing changed).     */
+static int sea_frame(osom_live *L, double t1, double *rec)
 {
     osom_sea *sea = L->d->m->sea;
     int n = sea->n;
@@ -178,13 +241,14 @@ static int sea_frame(osom_live *L, double t1)
         memcpy(L->d0, sea->dir, (size_t)n * sizeof(double));
         L->sea_t0 = L->d->t;
         L->sea_state = 2;
+        rec[0] = L->sea_t0; rec[1] = L->sea_ramp;
+        memcpy(rec + 2, L->a0, (size_t)n * sizeof(double));
+        memcpy(rec + 2 + n, L->d0, (size_t)n * sizeof(double));
+        memcpy(rec + 2 + 2 * n, L->a1, (size_t)n * sizeof(double));
+        memcpy(rec + 2 + 3 * n, L->d1, (size_t)n * sizeof(double));
+        L->nslog++;
     }
-    double sh = L->sea_ramp > 0 ? (t1 - L->sea_t0) / L->sea_ramp : 1.0;
-    if (sh >= 1.0) { sh = 1.0; L->sea_state = 0; }
-    for (int i = 0; i < n; i++) {
-        L->ab[i] = L->a0[i] + sh * (L->a1[i] - L->a0[i]);
-        L->db[i] = L->d0[i] + sh * (L->d1[i] - L->d0[i]);
-    }
+    if (sea_blend(n, L->sea_t0, L->sea_ramp, L->a0, L->d0, L->a1, L->d1, t1, L->ab, L->db) >= 1.0) L->sea_state = 0;
     L->d->need_init = 1;
     return osom_sea_retune(sea, L->ab, L->db, L->err);
 }
@@ -244,13 +308,21 @@ static void *live_thread(void *arg)
         int sea_moved = L->sea_state, sea_state0 = L->sea_state;
         double sea_t00 = L->sea_t0;
         if (sea_moved) {
+            double *room = sea_state0 == 1 ? sea_log_room(L) : NULL;   /* a ramp begins: its record */
+            if (sea_state0 == 1 && !room) {
+                L->failed = 1;
+                snprintf(L->err, sizeof L->err, "out of memory for the live run's log of the sea");
+                break;
+            }
             memcpy(L->ak, m->sea->amp, (size_t)m->sea->n * sizeof(double));
             memcpy(L->dk, m->sea->dir, (size_t)m->sea->n * sizeof(double));
-            if (sea_frame(L, t1)) {
+            if (sea_frame(L, t1, room)) {
                 L->failed = 1;
                 break;
             }
         }
+        /* a frame that began a ramp: its record (the log's last) to the recording too */
+        int sea_rec = sea_state0 == 1;
         int sea_state1 = L->sea_state;    /* as sea_frame left it: a set_sea during the frame changes it */
         memcpy(L->u_prev, d->u, (size_t)m->ninput * sizeof(double));
         for (int i = 0; i < m->ninput; i++) {
@@ -273,7 +345,7 @@ static void *live_thread(void *arg)
             L->lags[L->nrows - 1] = lag;
             L->nrows++;
             make_frame(L, lag, frame, two + w + 1);
-            rec = record(L, two + w, frame, err);
+            rec = record(L, two + w, frame, sea_rec, err);
         }
         pthread_mutex_lock(&L->mu);
         if (rc || grew || rec) {
@@ -292,6 +364,7 @@ static void *live_thread(void *arg)
                 if (sea_moved) {
                     char e[OSOM_ERRLEN];
                     osom_sea_retune(m->sea, L->ak, L->dk, e);   /* the sea's own values: valid */
+                    if (sea_rec) L->nslog--;                    /* the ramp's record: not begun */
                     if (L->sea_state == sea_state1) {           /* no new set_sea asked meanwhile */
                         L->sea_state = sea_state0;
                         L->sea_t0 = sea_t00;
@@ -350,11 +423,12 @@ osom_live *osom_live_start(osom_data *d, const osom_live_opts *o, char *err)
     osom_live *L = calloc(1, sizeof *L);
     if (!L) goto oom;
     L->d = d; L->o = *o;
-    L->csv_fd = L->frames_fd = -1;
+    L->csv_fd = L->frames_fd = L->sea_fd = -1;
     /* the paths are the run's own (the heads are written at the start only) */
     L->o.csv = o->csv ? strdup(o->csv) : NULL;
     L->o.frames = o->frames ? strdup(o->frames) : NULL;
-    if ((o->csv && !L->o.csv) || (o->frames && !L->o.frames)) goto oom;
+    L->o.sea = o->sea ? strdup(o->sea) : NULL;
+    if ((o->csv && !L->o.csv) || (o->frames && !L->o.frames) || (o->sea && !L->o.sea)) goto oom;
     L->nbody = osom_model_nbody(m);
     L->fsize = 2 + 12 * L->nbody + o->nsig;
     L->nrow_w = 1 + m->nstate + m->nsignal;
@@ -369,12 +443,25 @@ osom_live *osom_live_start(osom_data *d, const osom_live_opts *o, char *err)
     L->ring = calloc((size_t)o->queue * L->fsize, sizeof(double));
     L->latest = calloc((size_t)L->fsize, sizeof(double));
     int nsea = d->m->sea ? d->m->sea->n : 0;
-    double *sb = calloc(8 * (size_t)nsea + 1, sizeof(double));
+    double *sb = calloc(10 * (size_t)nsea + 1, sizeof(double));
     if (sb) {
         L->a0 = sb; L->d0 = sb + nsea; L->a1 = sb + 2 * nsea; L->d1 = sb + 3 * nsea; L->ab = sb + 4 * nsea; L->db = sb + 5 * nsea;
-        L->ak = sb + 6 * nsea; L->dk = sb + 7 * nsea;
+        L->ak = sb + 6 * nsea; L->dk = sb + 7 * nsea; L->ga = sb + 8 * nsea; L->gd = sb + 9 * nsea;
     }
     if (!L->sig || !L->u_new || !L->u_set || !L->rate || !L->u_prev || !L->ring || !L->latest || !sb || grow_rows(L)) goto oom;
+    if (nsea) {
+        /* the sea's log starts with the sea as it stands (ramp 0); sea_grid's own copy of it */
+        const osom_sea *sea = d->m->sea;
+        double *r = sea_log_room(L);
+        L->sgrid = osom_sea_new(nsea, sea->omega, sea->amp, sea->phase, sea->dir, sea->depth, sea->g, err);
+        if (!r || !L->sgrid) goto oom;
+        r[0] = d->t; r[1] = 0.0;
+        for (int k = 0; k < 2; k++) {
+            memcpy(r + 2 + (2 * k) * (size_t)nsea, sea->amp, (size_t)nsea * sizeof(double));
+            memcpy(r + 2 + (2 * k + 1) * (size_t)nsea, sea->dir, (size_t)nsea * sizeof(double));
+        }
+        L->nslog = 1;
+    }
     if (o->nsig) memcpy(L->sig, o->sig, (size_t)o->nsig * sizeof(int));   /* sig may be NULL with nsig 0 */
     L->o.sig = L->sig;
     /* the first row: where the run starts */
@@ -487,10 +574,7 @@ int osom_live_set_sea(osom_live *L, const double *amp, const double *dir, double
         return -1;
     }
     if (!(ramp >= 0 && ramp <= 1e6)) { snprintf(err, OSOM_ERRLEN, "ramp = %g is out of range: allowed [0, 1e6] s", ramp); return -1; }
-    for (int i = 0; i < sea->n; i++) {
-        if (!isfinite(amp[i]) || amp[i] < 0) { snprintf(err, OSOM_ERRLEN, "amplitude[%d] = %g is out of range: allowed [0, inf) m", i, amp[i]); return -1; }
-        if (!isfinite(dir[i])) { snprintf(err, OSOM_ERRLEN, "direction[%d] = %g is not finite", i, dir[i]); return -1; }
-    }
+    if (osom_sea_retune_check(sea, amp, dir, err)) return -1;   /* the retune's own check, at the ask */
     pthread_mutex_lock(&L->mu);
     memcpy(L->a1, amp, (size_t)sea->n * sizeof(double));
     memcpy(L->d1, dir, (size_t)sea->n * sizeof(double));
@@ -506,8 +590,17 @@ int osom_live_sea_grid(osom_live *L, double t, double x0, double dx, int nx, dou
 {
     const osom_sea *sea = L->d->m->sea;
     if (!sea) return -1;
-    pthread_mutex_lock(&L->mu);          /* sea_frame retunes the sea under mu */
-    osom_sea_elevation_grid(sea, t, x0, dx, nx, y0, dy, ny, eta);
+    pthread_mutex_lock(&L->mu);          /* the thread logs the ramps under mu */
+    /* the sea of the frame ending at t: the last record begun before t (the start's for
+     * t at or before it), blended at t (sgrid, retuned to it: valid values)         */
+    size_t w = sea_rec_size(L), n = (size_t)sea->n;
+    long r = 0;
+    while (r + 1 < L->nslog && L->slog[(size_t)(r + 1) * w] < t) r++;
+    const double *rec = L->slog + (size_t)r * w;
+    sea_blend(sea->n, rec[0], rec[1], rec + 2, rec + 2 + n, rec + 2 + 2 * n, rec + 2 + 3 * n, t, L->ga, L->gd);
+    char e[OSOM_ERRLEN];
+    osom_sea_retune(L->sgrid, L->ga, L->gd, e);
+    osom_sea_elevation_grid(L->sgrid, t, x0, dx, nx, y0, dy, ny, eta);
     pthread_mutex_unlock(&L->mu);
     return 0;
 }
@@ -612,7 +705,8 @@ void osom_live_free(osom_live *L)
     free(L->sig); free(L->u_new); free(L->u_set); free(L->rate); free(L->u_prev); free(L->ring); free(L->latest);
     free(L->rows); free(L->lags);
     record_close(L, NULL);
-    free(L->hold); free(L->zero); free(L->fol); free(L->a0); free(L->line);
-    free((char *)L->o.csv); free((char *)L->o.frames);
+    free(L->hold); free(L->zero); free(L->fol); free(L->a0); free(L->line); free(L->slog);
+    osom_sea_free(L->sgrid);
+    free((char *)L->o.csv); free((char *)L->o.frames); free((char *)L->o.sea);
     free(L);
 }

@@ -39,6 +39,15 @@ typedef struct {
     const char *csv, *csv_head, *frames, *frames_head;
     int (*on_frame)(void *ctx, osom_data *d, double t, const double *y, char *err);
     void *frame_ctx;
+    /* sea (NULL: none; a run with a sea only), the sea's changes after the
+     * text sea_head: records of 2 + 4 n doubles (native order, one write()
+     * each; n = osom_live_sea_size), t0, ramp, a0, d0, a1, d1: from t0 the
+     * sea blends from amplitudes a0 and directions d0 to a1, d1 over ramp
+     * s, the frame ending at t1 > t0 having a0 + s (a1 - a0) with s =
+     * min(1, (t1 - t0) / ramp) (1 when ramp is 0), until the next record.
+     * The first, at the start, is the sea as it stands (ramp 0, a1 = a0);
+     * then one for each frame that began a ramp, with that frame.          */
+    const char *sea, *sea_head;
 } osom_live_opts;
 
 typedef struct {
@@ -82,10 +91,11 @@ int osom_live_estop(osom_live *L, int on, int nhold, const int *hold, int nzero,
 int osom_live_set_sea(osom_live *L, const double *amp, const double *dir, double ramp, char *err);
 int osom_live_sea_size(const osom_live *L);
 /* The run's wave elevation on a regular grid at time t (osom_sea_elevation_grid:
- * x_i = x0 + i dx, y_j = y0 + j dy into eta[j nx + i]), with the sea as the
- * live thread has it now (after set_sea's ramp as far as it has gone), read
- * under the run's lock so that no retune runs meanwhile.  -1 when the run
- * has no sea (eta untouched). */
+ * x_i = x0 + i dx, y_j = y0 + j dy into eta[j nx + i]) with the sea of the
+ * frame ending at t however late it is asked: the ramps the thread has begun
+ * (the records of opts.sea, kept for this) blended at t as the thread blends
+ * them, so a frame's own sea (after its frame, a later t: as far as the
+ * ramps begun so far take it).  -1 when the run has no sea (eta untouched). */
 int osom_live_sea_grid(osom_live *L, double t, double x0, double dx, int nx, double y0, double dy, int ny, double *eta);
 void osom_live_pause(osom_live *L);
 void osom_live_resume(osom_live *L);
@@ -107,13 +117,5 @@ const double *osom_live_rows(const osom_live *L, long *nrows);
 const double *osom_live_lags(const osom_live *L, long *n);
 /* stop and free (NULL is fine) */
 void osom_live_free(osom_live *L);
-
-/* The allocator of the run's records (realloc): tests only (test_core.c)
- * set it to inject an out-of-memory.  Called when the records grow (their
- * capacity doubles), never in the right-hand side or per frame.           */
-extern void *(*osom_live_realloc)(void *p, size_t n);
-/* 1 once a stop has been asked (osom_live_stop has set the halt the solver
- * polls), else 0: for tests that need the stop to be under way           */
-int osom_live_stopping(const osom_live *L);
 
 #endif
