@@ -11,6 +11,7 @@ from __future__ import annotations
 import itertools
 import math
 import multiprocessing
+import numbers
 import os
 import pickle
 import signal
@@ -106,6 +107,18 @@ def _frame(labels, rows):
     return df
 
 
+def check_max_workers(max_workers) -> int | None:
+    """``max_workers`` as the number of processes of osom's own pool (None: one per CPU), or
+    ValueError naming it and its range (0 is refused, not taken for the default)."""
+    if max_workers is None:
+        return None
+    if isinstance(max_workers, bool) or not isinstance(max_workers, numbers.Real) \
+            or int(max_workers) != max_workers or max_workers < 1:
+        raise ValueError(f"max_workers = {max_workers!r} is out of range: allowed an integer >= 1 (None: one "
+                         "process per CPU)")
+    return int(max_workers)
+
+
 def run_cases(cases, metrics: Callable | None = None, executor: Executor | None = None,
               t_end: float | None = None, dt_out: float | None = None, progress: bool = False,
               max_workers: int | None = None, desc: str = "cases", on_row: Callable | None = None) -> list:
@@ -146,10 +159,8 @@ def run_cases(cases, metrics: Callable | None = None, executor: Executor | None 
             pass
     try:
         if executor is None:
-            n = min(len(jobs), os.cpu_count() or 1) if max_workers is None else max_workers
-            if isinstance(n, bool) or not isinstance(n, (int, float)) or int(n) != n or n < 1:
-                raise ValueError(f"max_workers = {max_workers!r} is out of range: allowed an integer >= 1")
-            return _own_pool(jobs, metrics, int(n), bar, on_row)
+            n = check_max_workers(max_workers)
+            return _own_pool(jobs, metrics, min(len(jobs), os.cpu_count() or 1) if n is None else n, bar, on_row)
         return _on_executor(executor, jobs, metrics, bar, on_row)
     finally:
         if bar is not None:

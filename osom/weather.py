@@ -243,6 +243,11 @@ def _scatter_from_dataarray(da, period):
 
 # ---- the limiting-Hs table ----------------------------------------------------------------
 
+def _is_number(v) -> bool:
+    """A single limit (a real number, not a bool) rather than a limiting-Hs table."""
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool)
+
+
 def _limit_table(hs_limit):
     """The ``hs_limit`` DataArray (dims tp, heading) of a Dataset or a DataArray, checked."""
     xr = _xr()
@@ -339,12 +344,10 @@ def operability(hs_limit, scatter, gamma: float = 3.3, headings: Sequence[float]
     ``not_covered`` (heading, %: the share of sea states whose limit is unknown).
     """
     xr = _xr()
-    constant = isinstance(hs_limit, (int, float, np.integer, np.floating)) and not isinstance(hs_limit, bool)
+    constant = _is_number(hs_limit)
     if constant:
         # one limit for every Tp and heading (e.g. an operation's design limit OP_LIM)
-        value = float(hs_limit)
-        if not (math.isfinite(value) and value >= 0):
-            raise ValueError(f"hs_limit = {hs_limit!r} is out of range: allowed [0, inf) m")
+        value = _number("hs_limit", hs_limit, 0, math.inf, hi_open=True, unit="m")
         if headings is not None or heading_weights is not None:
             raise ValueError("headings and heading_weights need an hs_limit table per heading: a number "
                              "is the same limit at every heading")
@@ -661,7 +664,7 @@ def weather_windows(series, hs_limit, t_pop, t_c, forecast_level: str = "C", *, 
     qs = [float(_number("percentiles", q, 0, 100)) for q in percentiles]
 
     # OP_LIM per sample
-    if isinstance(hs_limit, (int, float, np.integer, np.floating)) and not isinstance(hs_limit, bool):
+    if _is_number(hs_limit):
         op_lim = np.full(t.size, _number("hs_limit", hs_limit, 0, math.inf, lo_open=True, hi_open=True, unit="m"))
         if heading is not None:
             raise ValueError(f"heading = {heading!r} needs an hs_limit table per heading: a number is the same "

@@ -252,10 +252,8 @@ class Study:
             raise ValueError(f"hs_min = {hs_min!r} is out of range: allowed [0, hs_max = {self.hs_max:g}) m")
         self.screening = bool(screening)
         self.t_pose = None if t_pose is None else float(t_pose)
-        if max_workers is not None and (isinstance(max_workers, bool) or not isinstance(max_workers, (int, np.integer))
-                                        or max_workers < 1):
-            raise ValueError(f"max_workers = {max_workers!r} is out of range: allowed an integer >= 1 (None: one "
-                             "process per CPU)")
+        from ..sweep import check_max_workers
+        max_workers = check_max_workers(max_workers)       # refused before any run
         self.executor, self.max_workers, self.progress = executor, max_workers, bool(progress)
         self.max_levels, self.fd_dt, self.n_omega = int(max_levels), float(fd_dt), int(n_omega)
         from .criteria import moves_end
