@@ -54,11 +54,11 @@ def main(argv=None):
     logging.getLogger("capytaine").setLevel(logging.ERROR)
     nodes, faces = bem.hull_mesh(max_panel=args.panel)
     half = None if args.whole else bem._half_faces(nodes, faces)
-    if args.no_lid:
-        mesh, lid = bem._capytaine_mesh(cpt, nodes, faces, half, "hull"), None
-    else:
-        mesh, half, lid = bem._capytaine_lid(cpt, nodes, faces, half, "hull", -args.lid_depth, args.lid_kind,
-                                             panel=args.lid_panel)
+    mesh, lid = bem._capytaine_mesh(cpt, nodes, faces, half, "hull"), None
+    if not args.no_lid:
+        full = bem._capytaine_mesh(cpt, nodes, faces, None, "hull")
+        mesh, half, lid = bem._capytaine_lid(cpt, mesh, full, nodes, faces, half, "hull", -args.lid_depth,
+                                             args.lid_kind, panel=args.lid_panel)
     section = bem.polygon_area(bem._section_loops(nodes, faces, args.lid_depth))
     cover = "" if lid is None else f" ({args.lid_kind}: {100 * lid.merged().faces_areas.sum() / section:.1f} % of the section)"
     dofs = cpt.rigid_body_dofs(rotation_center=(0.0, 0.0, 0.0))

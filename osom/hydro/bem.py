@@ -34,14 +34,16 @@ __all__ = ["hull_mesh", "subdivide", "section_lid", "polygon_area", "box_mesh", 
            "hull_hydrostatics", "cog_for_gm", "vessel_mass_properties", "hydrostatic_stiffness", "with_hydrostatics", "solve", "cache_key"]
 
 _FLIP = np.array([1.0, -1.0, -1.0])      # osom body frame <-> Capytaine's (a rotation by pi about x)
-#: part of every cache key: bump it whenever the solution procedure changes (lid, conversion)
-_PROCEDURE = ("osom.hydro.bem 6: the section lid (section_lid) at lowest_lid_position(max omega), >= -draft/2, "
-              "or at lid_depth; A_inf without the lid; hydrostatics outside the cache; xOz symmetry when the mesh has it")
-#: the procedure with Capytaine's generate_lid (``lid_kind="grid"``), unchanged since osom.hydro.bem 5: its
-#: cached solutions (the shipped tables') stay valid
-_PROCEDURE_GRID = ("osom.hydro.bem 5: lid at lowest_lid_position(max omega), >= -draft/2, or at lid_depth; A_inf "
-                   "without the lid; hydrostatics outside the cache; xOz symmetry when the mesh has it")
-_LID_KINDS = ("section", "grid")
+#: part of every cache key, per lid kind: bump it whenever the solution procedure changes (lid,
+#: conversion); Capytaine's generate_lid (``lid_kind="grid"``) keeps osom.hydro.bem 5's string, so
+#: its cached solutions (the shipped tables') stay valid
+_PROCEDURE = {
+    "section": ("osom.hydro.bem 6: the section lid (section_lid) at lowest_lid_position(max omega), >= -draft/2, "
+                "or at lid_depth; A_inf without the lid; hydrostatics outside the cache; xOz symmetry when the mesh "
+                "has it"),
+    "grid": ("osom.hydro.bem 5: lid at lowest_lid_position(max omega), >= -draft/2, or at lid_depth; A_inf "
+             "without the lid; hydrostatics outside the cache; xOz symmetry when the mesh has it")}
+_LID_KINDS = tuple(_PROCEDURE)
 
 
 def _capytaine():
@@ -252,9 +254,9 @@ def section_lid(nodes, faces, lid_depth: float, panel: float | None = None):
     def at(e, x):       # the edge e's y at x
         (xa, ya), (xb, yb) = e
         return ya + (x - xa) * (yb - ya) / (xb - xa)
+    lo, hi = np.minimum(edges[:, 0, 0], edges[:, 1, 0]), np.maximum(edges[:, 0, 0], edges[:, 1, 0])
     for x0, x1 in zip(xs[:-1], xs[1:]):
         xm = 0.5 * (x0 + x1)
-        lo, hi = np.minimum(edges[:, 0, 0], edges[:, 1, 0]), np.maximum(edges[:, 0, 0], edges[:, 1, 0])
         span = edges[(lo < xm) & (hi > xm)]
         span = span[np.argsort([at(e, xm) for e in span])]
         nx = max(1, int(math.ceil((x1 - x0) / panel - 1e-9)))
@@ -559,7 +561,7 @@ def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0
         raise ValueError(f"solve: lid_kind = {lid_kind!r}; allowed: {', '.join(map(repr, _LID_KINDS))}")
     settings = {"omega": omega.tolist(), "heading": heading.tolist(), "ref_point": ref_point.tolist(), "rho": float(rho), "g": float(g),
                 "depth": "inf" if math.isinf(depth) else float(depth), "lid": bool(lid), "fit": bool(fit),
-                "procedure": _PROCEDURE if lid_kind == "section" else _PROCEDURE_GRID,
+                "procedure": _PROCEDURE[lid_kind],
                 **({} if lid_depth is None else {"lid_depth": float(lid_depth)})}
     key = cache_key(nodes, faces, settings)
     cache = None if cache_dir is False else Path(cache_dir) if cache_dir is not None else _default_cache()
@@ -626,7 +628,6 @@ def _warn_negative_damping(neg, name):
 
 
 def _with_stiffness(db, C, info, mass, cog):
-    from dataclasses import replace
     return replace(db, hydrostatic_stiffness=C, attrs={**db.attrs, "mass": float(mass),
                                                        "cog": [float(c) for c in cog], **info})
 
@@ -665,21 +666,21 @@ def _capytaine_mesh(cpt, nodes, faces, half, name):
     return cpt.ReflectionSymmetricMesh(cpt.Mesh(nodes * _FLIP, half, name=name), plane="xOz", name=name)
 
 
-def _capytaine_lid(cpt, nodes, faces, half, name, z_lid, lid_kind, panel=None):
-    """(mesh, half, lid mesh or None) for a lid at ``z_lid`` (Capytaine's frame, < 0): ``"section"``,
+def _capytaine_lid(cpt, mesh, full, nodes, faces, half, name, z_lid, lid_kind, panel=None):
+    """(mesh, half, lid mesh or None) for ``mesh`` (:func:`_capytaine_mesh`; ``full``: the whole
+    surface's) with a lid at ``z_lid`` (Capytaine's frame, < 0): ``"section"``,
     :func:`section_lid` (on a symmetric mesh the half's, mirrored: its section closed along y = 0;
     ``panel`` its cells), or ``"grid"``, Capytaine's ``generate_lid`` (on a symmetric mesh its half's
     lid, mirrored: the shipped hull's tables depend on the lid's panels at 3 m, the whole
     waterplane's lid cut at y = 0 instead left heave's Kramers-Kronig residual 16.5 %, this one
     2.0 %; RESULTS.md; a half too coarse for a lid of its own is solved whole)."""
-    mesh = _capytaine_mesh(cpt, nodes, faces, half, name)
     if lid_kind == "section":
         ln, lf = section_lid(nodes, faces if half is None else half, -z_lid, panel=panel)
         lid = None if not lf else _capytaine_mesh(cpt, ln, lf, None if half is None else lf, f"section lid for {name}")
         return mesh, half, lid
     lid = mesh.generate_lid(z=z_lid)
     if half is not None and lid.nb_faces == 0:
-        mesh, half = _capytaine_mesh(cpt, nodes, faces, None, name), None
+        mesh, half = full, None
         lid = mesh.generate_lid(z=z_lid)
     return mesh, half, (lid if lid.nb_faces else None)
 
@@ -694,7 +695,7 @@ def _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, d
     cpt = _capytaine()
     full = cpt.Mesh(nodes * _FLIP, faces, name=name)
     half = _half_faces(nodes, faces)
-    mesh = _capytaine_mesh(cpt, nodes, faces, half, name)
+    mesh = full if half is None else _capytaine_mesh(cpt, nodes, faces, half, name)
     lid_mesh, z_lid = None, None
     if lid:
         if lid_depth is not None:
@@ -707,7 +708,7 @@ def _run_capytaine(nodes, faces, omega, heading, mass, cog, ref_point, rho, g, d
             # draft: on a 100 x 20 x 5 m box a lid 0.1 m down left B33 < 0 at 2 rad/s (the
             # irregular frequencies near 1.5-2.2 rad/s), one at -1.0 m (lowest: -1.44 m) did not
             z_lid = -0.5 * draft if not math.isfinite(lowest) else max(-0.5 * draft, min(lowest, -0.02 * draft))
-        mesh, half, lid_mesh = _capytaine_lid(cpt, nodes, faces, half, name, z_lid, lid_kind)
+        mesh, half, lid_mesh = _capytaine_lid(cpt, mesh, full, nodes, faces, half, name, z_lid, lid_kind)
     body = cpt.FloatingBody(mesh=mesh, lid_mesh=lid_mesh, name=name,
                             dofs=cpt.rigid_body_dofs(rotation_center=ref_point * _FLIP),
                             center_of_mass=cog * _FLIP, mass=float(mass))

@@ -61,7 +61,6 @@ def lever_scales(case) -> dict:
 _CLOCK = ("pause", "resume", "step")
 
 
-
 def _tell(loop, fn, *args) -> bool:
     """``fn(*args)`` in the event loop ``loop`` from another thread; False when the loop has
     closed (a shutdown that stopped waiting for the pump: nothing is left to tell)."""
@@ -70,6 +69,7 @@ def _tell(loop, fn, *args) -> bool:
     except RuntimeError:        # "Event loop is closed"
         return False
     return True
+
 
 class _Client:
     def __init__(self, ws, frames: int, rate: float, burst: int):
