@@ -20,7 +20,7 @@ from concurrent.futures import BrokenExecutor, Executor, as_completed
 from multiprocessing.connection import wait as _wait
 from typing import Any, Callable, Mapping, Sequence
 
-__all__ = ["sweep", "run_cases", "run_table", "INTERRUPTED"]
+__all__ = ["sweep", "run_cases", "run_table", "INTERRUPTED", "check_max_workers"]
 
 INTERRUPTED = "interrupted (KeyboardInterrupt) before it finished"
 _RERUNS = 1                # a case whose worker died is run at most this many more times
