@@ -51,6 +51,8 @@ ASYM_MAX = 1e-2
 #: interpolation over a wider step would blend loads of unrelated headings (a half circle
 #: of 0..pi would be interpolated through the unknown port side)
 GAP_MAX = math.pi / 2
+#: the most radiation-memory states the C model takes (csrc/marine/hydro_db.h OSOM_RAD_MAX)
+RAD_MAX = 160
 
 
 def _get(db, key):
@@ -127,8 +129,8 @@ def check(db) -> dict:
                          f"{math.degrees(GAP_MAX):.4g} deg apart (mirror a half-circle database of a symmetric hull "
                          "first)")
     nr = out["rad_A"].shape[0]
-    if nr > 128:
-        raise ValueError(f"hydro_db.rad_A has {nr} states: allowed at most 128 (csrc/marine/hydro_db.h OSOM_RAD_MAX)")
+    if nr > RAD_MAX:
+        raise ValueError(f"hydro_db.rad_A has {nr} states: allowed at most {RAD_MAX} (csrc/marine/hydro_db.h OSOM_RAD_MAX)")
     if nr:
         ev = np.linalg.eigvals(out["rad_A"])
         if not np.all(ev.real < 0):

@@ -64,6 +64,28 @@ def test_bad_database_names_the_field(name):
         cases.vessel_in_waves(hydro="bem", hydro_db=db, t_end=1.0)
 
 
+def test_the_c_model_takes_rad_max_memory_states_and_python_refuses_one_more():
+    """vessel_hydro.RAD_MAX (160) is the C model's OSOM_RAD_MAX (csrc/marine/hydro_db.h): a
+    database with that many memory states (a stable diagonal rad_A, a weak coupling to the six
+    velocities) runs 1 s in C with every state in the state vector; one more is refused in Python
+    with the field and the limit named (the C model's own guard would say "0 to 160 states")."""
+    n = vessel_hydro.RAD_MAX
+    db = bs.database()
+    rng = np.random.default_rng(0)
+    db["rad_A"] = -np.diag(np.linspace(0.2, 5.0, n))
+    db["rad_B"] = 1e-3 * rng.standard_normal((n, 6))
+    db["rad_C"] = 1e-3 * rng.standard_normal((6, n))
+    sim = Simulator(cases.vessel_in_waves(hydro="bem", hydro_db=db, t_end=1.0))
+    assert sum(s.startswith("vessel_rad.") for s in sim.state_names) == n
+    res = sim.run()
+    assert res.t[-1] == pytest.approx(1.0) and np.all(np.isfinite(res["vessel.D"]))
+    db["rad_A"] = -np.diag(np.linspace(0.2, 5.0, n + 1))
+    db["rad_B"] = 1e-3 * rng.standard_normal((n + 1, 6))
+    db["rad_C"] = 1e-3 * rng.standard_normal((6, n + 1))
+    with pytest.raises(ValueError, match=rf"hydro_db\.rad_A has {n + 1} states: allowed at most {n}"):
+        cases.vessel_in_waves(hydro="bem", hydro_db=db, t_end=1.0)
+
+
 def test_missing_field_and_model_without_database():
     db = bs.database()
     del db["rad_C"]

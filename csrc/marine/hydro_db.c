@@ -12,6 +12,9 @@
 
 #define TWO_PI 6.28318530717958647692
 
+#define RAD_MAX_TEXT_(x) #x
+#define RAD_MAX_TEXT RAD_MAX_TEXT_(OSOM_RAD_MAX)   /* "160": the limit in the error message */
+
 static osom_hydro *bad(char *err, size_t n, const char *what, double v, const char *range)
 {
     if (err && n) snprintf(err, n, "hydro_db.%s = %g is out of range: allowed %s", what, v, range);
@@ -68,7 +71,7 @@ osom_hydro *osom_hydro_new(const osom_hydro_db *db, const osom_sea *sea, char *e
 {
     if (db->nw < 1 || db->nw > 100000) return bad(err, n, "omega (length)", db->nw, "1 to 1e5 frequencies");
     if (db->nb < 1 || db->nb > 100000) return bad(err, n, "heading (length)", db->nb, "1 to 1e5 headings");
-    if (db->nr < 0 || db->nr > OSOM_RAD_MAX) return bad(err, n, "rad_A (order)", db->nr, "0 to 128 states");
+    if (db->nr < 0 || db->nr > OSOM_RAD_MAX) return bad(err, n, "rad_A (order)", db->nr, "0 to " RAD_MAX_TEXT " states");
     for (int i = 0; i < db->nw; i++)
         if (!(isfinite(db->omega[i]) && db->omega[i] > 0 && (i == 0 || db->omega[i] > db->omega[i - 1])))
             return bad(err, n, "omega", db->omega[i], "finite, > 0, strictly increasing (rad/s)");

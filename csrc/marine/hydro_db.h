@@ -25,7 +25,7 @@
 #include <stddef.h>
 #include "waves.h"
 
-#define OSOM_RAD_MAX 128        /* most radiation-memory states (radiation_type.c's table) */
+#define OSOM_RAD_MAX 160        /* most radiation-memory states (radiation_type.c's table) */
 
 /* the database as Python hands it over (all arrays row-major, borrowed) */
 typedef struct osom_hydro_db_s {
