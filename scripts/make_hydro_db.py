@@ -7,7 +7,7 @@ CoG, frequencies, headings, the radiation fit's orders and errors, this command)
 
 * ``supply_vessel.nc``: osom's parametric supply-vessel hull (the VTF export's) at the Table
   3.1 vessel's main dimensions (107 x 22 m, 2350 t: draft m / (rho C_b L B)), its wetted part
-  as the C core meshes it, its faces split to 1.5 m at most (2840 panels; attrs["max_panel"]), with
+  as the C core meshes it, its faces split to 1.2 m at most (3998 panels; attrs["max_panel"]), with
   the vessel's mass;
   its CoG height is the KG that gives the hull the vessel's GM_t = 3 m (osom.hydro.bem.cog_for_gm:
   29.2 m above the waterline; this 1.39 m-draft hull's BM_t is 31.0 m), so C44 = m g GM_t; the
@@ -18,11 +18,11 @@ CoG, frequencies, headings, the radiation fit's orders and errors, this command)
   at the waterline's centre), at 30 frequencies 0.1 .. 1.4 rad/s (below its first irregular
   frequency, 1.53 rad/s).
 
-The hull at 43 frequencies 0.1 .. 3.0 rad/s; both also at omega = inf for A_inf, headings every
+The hull at 46 frequencies 0.1 .. 3.2 rad/s; both also at omega = inf for A_inf, headings every
 30 deg over the full circle, deep water, rho 1025 kg/m^3, g 9.81 m/s^2, a lid against irregular
 frequencies (the hull's 0.3 m below the waterline: HULL_LID_DEPTH; the box's at solve()'s default);
-both xOz-symmetric meshes, solved as such (osom.hydro.bem.solve).  The hull takes about 10 minutes on
-one core (OMP_NUM_THREADS=1; 612 s measured at load ~3), the box under a minute.  ``--only
+both xOz-symmetric meshes, solved as such (osom.hydro.bem.solve).  The hull takes about 20 minutes on
+one core (OMP_NUM_THREADS=1; 1213 s measured beside one other job), the box under a minute.  ``--only
 supply_vessel`` (or ``box_barge``) makes one of them.
 
 ``--hydrostatics-only``: keep the tables of the files already in ``--out`` (A, B, X do not
@@ -41,7 +41,7 @@ import numpy as np
 import osom
 from osom.hydro import VesselHydro, bem
 
-OMEGA = np.linspace(0.1, 3.0, 43)
+OMEGA = np.linspace(0.1, 3.2, 46)
 HEADING = np.radians(np.arange(-180, 180, 30))
 RHO, G = 1025.0, 9.81
 BOX = (100.0, 20.0, 5.0, (40, 8, 2))
@@ -57,18 +57,19 @@ BOX_OMEGA = np.linspace(0.1, 1.4, 30)
 FIT = {"estimate_a_inf": True, "tail": True, "tol": 0.02, "tol_time": 0.02, "max_order": 12,
        "max_order_coupling": 8, "negligible": 0.02, "tail_weight": (0.3, 1.0, 3.0, 10.0), "settle": 0.5}
 BOX_FIT = FIT
-# the hull's orders <= 20 / 12 and, for a pair within 2 % at no order, the lowest within 100 % of its
-# best score: on the 1.5 m tables surge needs order 20 (0.98 / 0.89 %; 3.5 / 1.8 % at <= 12) and
-# heave-pitch 12 (1.78 / 0.65 %; 2.6 / 1.3 % at <= 8), 10 of 12 pairs within 2 % against 8; with 50 %
-# the pairs that miss (surge-heave, yaw) took orders 6 and 8, 134 states, past OSOM_RAD_MAX (128);
-# with 100 % 4 and 4, 126 states (surge-heave's error 16.9 / 9.6 % against 13.9 / 5.6 % at order 6:
-# its table is 25 % of its peak from causal, benchmarks/RESULTS.md, issue 17)
-HULL_FIT = {**FIT, "max_order": 20, "max_order_coupling": 12, "settle": 1.0}
-# m: 4.6 panels per wavelength at 3.0 rad/s (6.8 m), 6.6 at 2.5 rad/s.  The 3 m panels shipped before
-# (1136) left the couplings unconverged (B13 1.8-1.9x the 1.5 m mesh's at 2.0-2.5 rad/s, B35 10-11 %) and
-# surge's damping still peaking at the 2.5 rad/s top: 5 of 12 pairs fitted within 2 %; 8 of 12 on these
-# at the same orders, 10 with HULL_FIT
-MAX_PANEL = 1.5
+# the hull's orders <= 20 (diagonal) / 18 (couplings) and, for a pair within 2 % at no order, the
+# lowest within 100 % of its best score: on these 1.2 m tables every pair is within 2 %, surge-heave
+# at order 18 (1.997 / 1.84 %; with orders <= 12, as shipped with the 1.5 m tables, order 8 at 4.6 /
+# 3.5 %), yaw 18 (1.74 / 0.60 %), 132 states in all (OSOM_RAD_MAX is 160; it was 128);
+# on the 1.5 m tables to 3.0 rad/s 10 of 12 (surge-heave 16.9 / 9.6 %: B13 not converged in the mesh
+# there, 25-57 % of its peak from the 1.2 m mesh's; yaw 2.59 / 2.69 %; benchmarks/RESULTS.md 4f, 4k)
+HULL_FIT = {**FIT, "max_order": 20, "max_order_coupling": 18, "settle": 1.0}
+# m: 5.0 panels per wavelength at 3.2 rad/s (6.0 m), 5.7 at 3.0 rad/s.  Surge-heave's damping rises to
+# the top (18.3e3 kg/s at 3.2 rad/s, its peak at 3.27: benchmarks/RESULTS.md 4h) and its tables are converged here (1.0 m
+# panels move B13 by 2.1 % of its peak, B33 by 0.38 %); the 1.5 m panels shipped before (2840, to 3.0
+# rad/s) left B13 25-57 % of its peak away from these; the 3 m panels before them (1136) the couplings
+# further still (B13 1.8-1.9x the 1.5 m mesh's at 2.0-2.5 rad/s, B35 10-11 %)
+MAX_PANEL = 1.2
 # the hull's lid 0.3 m below the waterline (a fifth of its 1.39 m draft), not solve()'s default half
 # draft: on 3 m panels the half-draft lid, 0.7 m above the bottom, left A33(w) and B33(w) 35 % of
 # the peak away from Kramers-Kronig consistent (A33 falling towards the table's top), 0.3 m down 1.9 %

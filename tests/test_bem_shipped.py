@@ -87,9 +87,10 @@ def test_raos_of_the_shipped_hull_against_the_frequency_domain(raos):
 
 def test_raos_of_the_shipped_hull_against_the_tables(raos):
     """The same against the frequency domain with the database's own A(w), B(w): 2 % (measured
-    on the 1.5 m-panel tables to 3.0 rad/s: heave up to 1.4 %, pitch 1.5 %, roll 1.0 %; the fit's
-    error is the difference; on the 3 m tables to 2.5 rad/s pitch missed by 2.6 % at 0.6 rad/s,
-    and with the lid at half the draft heave by 2.3-6.9 %)."""
+    on the 1.2 m-panel tables to 3.2 rad/s: heave up to 1.15 %, roll 0.97 %, pitch 0.87 %; 1.4 /
+    1.0 / 1.5 % on the 1.5 m tables to 3.0 rad/s; the fit's error is the difference; on the 3 m
+    tables to 2.5 rad/s pitch missed by 2.6 % at 0.6 rad/s, and with the lid at half the draft
+    heave by 2.3-6.9 %)."""
     for (w, b), td in raos.items():
         ref = _rao_reference(w, b, table=True)
         err = np.abs(td - ref) / np.abs(ref)
@@ -157,7 +158,8 @@ def test_free_decay_of_the_shipped_hull_is_the_linear_models(state, i, x0):
 def test_visualisation_case_1_1_beside_the_panel_model():
     """Case 1.1 (Hs 6 m, Tp 8 s, heading 0.2 rad, DP) over 120 s, statistics after 20 s, both
     models (measured: roll std panels 4.29 deg, bem 1.38 deg; heading swing panels 10.9 deg,
-    bem 2.23 deg on the 1.5 m tables, 2.25 on the 3 m ones; 0.7 and 0.5 s of wall time).  The
+    bem 2.23 deg on the 1.2 m tables, as on the 1.5 m ones, 2.25 on the 3 m ones; 0.7 and 0.5 s
+    of wall time).  The
     roll difference is the roll added inertia:
     the BEM's A44 is 2.6-2.8 times the rigid body's roll inertia at 0.4-0.7 rad/s (a wide
     flat hull carries the water beside it; a flat plate's (pi/8) rho (B/2)^4 per metre gives
@@ -184,7 +186,7 @@ def test_visualisation_case_1_1_beside_the_panel_model():
 
 def test_crane_operation_in_waves_runs_on_the_shipped_hull():
     """The hydraulic crane operation in waves (Hs 2.5 m) for 5 s with hydro="bem" on the
-    shipped database (126 radiation states linked to the crane vessel): finite, moving, the
+    shipped database (132 radiation states linked to the crane vessel): finite, moving, the
     memory active."""
     r = Simulator(cases.crane_operation(hydro="bem", hydro_db=DB, t_end=5.0)).run()
     assert np.all(np.isfinite(r["vessel.D"])) and np.ptp(r["vessel.D"]) > 1e-3
