@@ -14,15 +14,16 @@ CoG, frequencies, headings, the radiation fit's orders and errors, this command)
   hull's own GM_l at that KG is 660 m, not the vessel's 400 m (BM_l 650 m), so C55 = m g GM_l
   is set from the vessel's (hydrostatic_stiffness(gm_l=)), the pitch restoring the panel model
   uses; the mesh's own C44, C55 are in attrs;
-* ``box_barge.nc``: a 100 x 20 x 5 m box barge (512 panels), floating freely (mass rho V, CoG
-  at the waterline's centre), at 30 frequencies 0.1 .. 1.4 rad/s (below its first irregular
-  frequency, 1.53 rad/s).
+* ``box_barge.nc``: a 100 x 20 x 5 m box barge (1.25 m panels, 2048), floating freely (mass rho V,
+  CoG at the waterline's centre), at 45 frequencies 0.1 .. 2.08 rad/s (through its first irregular
+  frequencies, 1.53, 1.83 rad/s, which its section lid removes).
 
 The hull at 43 frequencies 0.1 .. 3.0 rad/s; both also at omega = inf for A_inf, headings every
 30 deg over the full circle, deep water, rho 1025 kg/m^3, g 9.81 m/s^2, a lid against irregular
-frequencies (the hull's 0.3 m below the waterline: HULL_LID_DEPTH; the box's at solve()'s default);
+frequencies (the hull's Capytaine's grid 0.3 m below the waterline: LID_KIND, HULL_LID_DEPTH; the
+box's osom's section lid 0.5 m down: BOX_LID_KIND, BOX_LID_DEPTH);
 both xOz-symmetric meshes, solved as such (osom.hydro.bem.solve).  The hull takes about 10 minutes on
-one core (OMP_NUM_THREADS=1; 612 s measured at load ~3), the box under a minute.  ``--only
+one core (OMP_NUM_THREADS=1; 612 s measured at load ~3), the box about 4 minutes (243 s at load ~2).  ``--only
 supply_vessel`` (or ``box_barge``) makes one of them.
 
 ``--hydrostatics-only``: keep the tables of the files already in ``--out`` (A, B, X do not
@@ -44,11 +45,19 @@ from osom.hydro import VesselHydro, bem
 OMEGA = np.linspace(0.1, 3.0, 43)
 HEADING = np.radians(np.arange(-180, 180, 30))
 RHO, G = 1025.0, 9.81
-BOX = (100.0, 20.0, 5.0, (40, 8, 2))
-# the box's first irregular frequencies (interior sloshing modes, w^2 = g k coth(k T), k = pi n / 20 m)
-# are 1.53, 1.83, 2.17 rad/s; the lid did not remove them all (B33 < 0 near 2 rad/s), so the box's
-# table, there for the long-wave Froude-Krylov check, stops below the first
-BOX_OMEGA = np.linspace(0.1, 1.4, 30)
+BOX = (100.0, 20.0, 5.0, (80, 16, 4))
+# the box: 1.25 m panels (2048), 45 frequencies 0.1 .. 2.08 rad/s (11 panels per wavelength at the top),
+# osom's section lid 0.5 m below the waterline.  Its first irregular frequencies (interior sloshing
+# modes, w^2 = g k coth(k T), k = pi n / 20 m) are 1.53, 1.83, 2.17 rad/s: the section lid removes them
+# (B_ii > 0 at every frequency); at solve()'s default depth for this top (2.14 m) heave's and pitch's
+# tables are 12.0 and 11.2 % of the peak from causal (Kramers-Kronig residual), 0.5 m down 1.6 and 1.4 %.
+# Above 2.08 rad/s the fit is not within 2 % in heave and pitch (their damping is below 2 % of its
+# peak there and a vector fit puts a pole between the tail's samples, which the passivity step then
+# ruins: 7 of 8 pairs at 2.035, 6 at 2.125, 3 at 2.485 rad/s on the same tables).  The 512-panel
+# table to 1.4 rad/s with the grid lid shipped before fitted 5 of 8 (benchmarks/RESULTS.md 4i, issue 17)
+BOX_OMEGA = np.linspace(0.1, 2.08, 45)
+BOX_LID_KIND = "section"
+BOX_LID_DEPTH = 0.5
 # the radiation fit (osom.hydro.retardation.fit_radiation): A_inf identified with the memory; B(w)
 # continued above the table by a power-law tail in both the fit and the numerical K(t); per pair the
 # lowest order within 2 % of the peak in frequency and in time (else the lowest within 50 % of the best
@@ -56,7 +65,9 @@ BOX_OMEGA = np.linspace(0.1, 1.4, 30)
 # couplings its two symmetry planes make zero); orders <= 12 (diagonal), <= 8 (couplings)
 FIT = {"estimate_a_inf": True, "tail": True, "tol": 0.02, "tol_time": 0.02, "max_order": 12,
        "max_order_coupling": 8, "negligible": 0.02, "tail_weight": (0.3, 1.0, 3.0, 10.0), "settle": 0.5}
-BOX_FIT = FIT
+# the box's orders <= 16 / 12: 8 of 8 pairs within 2 %, 92 states (at <= 12 / 8 6 of 8, surge-pitch
+# 2.80 % and pitch 14.0 % out; benchmarks/RESULTS.md 4i)
+BOX_FIT = {**FIT, "max_order": 16, "max_order_coupling": 12}
 # the hull's orders <= 20 / 12 and, for a pair within 2 % at no order, the lowest within 100 % of its
 # best score: on the 1.5 m tables surge needs order 20 (0.98 / 0.89 %; 3.5 / 1.8 % at <= 12) and
 # heave-pitch 12 (1.78 / 0.65 %; 2.6 / 1.3 % at <= 8), 10 of 12 pairs within 2 % against 8; with 50 %
@@ -74,12 +85,12 @@ MAX_PANEL = 1.5
 # the peak away from Kramers-Kronig consistent (A33 falling towards the table's top), 0.3 m down 1.9 %
 # (lids 0.2, 0.3, 0.4 m tried: 7.6, 1.9, 2.4 %; benchmarks/RESULTS.md, issue 17)
 HULL_LID_DEPTH = 0.3
-# both tables' lids are Capytaine's generate_lid (solve(lid_kind="grid")), as when they were solved, so
-# this script reproduces them from their solve's cache; osom's section lid (solve()'s default since
+# the hull's lid is Capytaine's generate_lid (solve(lid_kind="grid")), as when it was solved, so this
+# script reproduces its table from its solve's cache; osom's section lid (solve()'s default since
 # osom.hydro.bem 6, bem.section_lid), tried on the hull's 1.2 m mesh, left heave's Kramers-Kronig
 # residual 2.3-2.4 % (0.2 m down), 2.5-2.6 % (0.3 m), 5.4-5.9 % (0.5 m) by the lid scan's proxy, the
 # grid's 2.03 % (benchmarks/RESULTS.md 4g, issue 17), so the hull's table stays on the grid lid;
-# --lid-kind section solves with it
+# --lid-kind section solves with it (the box's is BOX_LID_KIND, above)
 LID_KIND = "grid"
 
 
@@ -94,8 +105,9 @@ def main(argv=None):
                     help=f"the hull's largest panel edge, m (default {MAX_PANEL:g})")
     ap.add_argument("--omega-top", type=float, default=float(OMEGA[-1]),
                     help=f"the hull's highest frequency, rad/s, on OMEGA's spacing from 0.1 (default {OMEGA[-1]:g})")
-    ap.add_argument("--lid-kind", choices=("grid", "section"), default=LID_KIND,
-                    help=f"the lid against irregular frequencies (osom.hydro.bem.solve's lid_kind; default {LID_KIND})")
+    ap.add_argument("--lid-kind", choices=("grid", "section"), default=None,
+                    help="the lid against irregular frequencies (osom.hydro.bem.solve's lid_kind; default "
+                    f"{LID_KIND} for the hull, {BOX_LID_KIND} for the box)")
     ap.add_argument("--only", choices=("supply_vessel", "box_barge"), default=None,
                     help="make only this database (default both)")
     args = ap.parse_args(argv)
@@ -103,10 +115,11 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     cmd = "python -P scripts/make_hydro_db.py " + " ".join(argv if argv is not None else sys.argv[1:])
 
-    def build(path, nodes, faces, omega, mass, cog, name, gm_l=None, lid_depth=None):
+    def build(path, nodes, faces, omega, mass, cog, name, gm_l=None, lid_depth=None, lid_kind=LID_KIND):
         if not args.hydrostatics_only:
             return bem.solve(nodes, faces, omega, HEADING, mass=mass, cog=cog, rho=RHO, g=G, cache_dir=args.cache,
-                             fit=False, name=name, gm_l=gm_l, lid_depth=lid_depth, lid_kind=args.lid_kind)
+                             fit=False, name=name, gm_l=gm_l, lid_depth=lid_depth,
+                             lid_kind=args.lid_kind or lid_kind)
         old = VesselHydro.from_netcdf(path)
         attrs = {k: v for k, v in old.attrs.items() if k not in ("radiation_fit", "netcdf")}
         old = replace(old, rad_A=None, rad_B=None, rad_C=None,
@@ -128,7 +141,7 @@ def hull(args, out, cmd, build):
     cog = bem.cog_for_gm(nodes, faces, mass=mp["mass"], gm_t=mp["gm_t"], rho=RHO)
     db = build(out / "supply_vessel.nc", nodes, faces, omega, mp["mass"], cog,
                "osom supply-vessel hull, Table 3.1 (osom.hydro.bem.hull_mesh)", gm_l=mp["gm_l"],
-               lid_depth=HULL_LID_DEPTH)
+               lid_depth=HULL_LID_DEPTH, lid_kind=LID_KIND)
     db = db.with_radiation_fit(**HULL_FIT)
     # a solution read from the cache carries its path (from_netcdf): record only that it was cached, so
     # solve_seconds (this run's time) is not taken for the BEM solve's
@@ -147,7 +160,8 @@ def box(args, out, cmd, build):
     Lb, Bb, Tb, res = BOX
     nodes, faces = bem.box_mesh(Lb, Bb, Tb, *res)
     db = build(out / "box_barge.nc", nodes, faces, BOX_OMEGA, RHO * Lb * Bb * Tb, [0.0, 0.0, 0.0],
-               f"box barge {Lb:g} x {Bb:g} x {Tb:g} m (osom.hydro.bem.box_mesh{res})")
+               f"box barge {Lb:g} x {Bb:g} x {Tb:g} m (osom.hydro.bem.box_mesh{res})", lid_depth=BOX_LID_DEPTH,
+               lid_kind=BOX_LID_KIND)
     db = db.with_radiation_fit(**BOX_FIT)
     db.attrs.update({"command": cmd, "osom_version": osom.__version__,
                      "box": {"length": Lb, "beam": Bb, "draft": Tb, "panels": list(res)},

@@ -373,7 +373,8 @@ def test_the_section_lid_removes_the_cylinders_irregular_frequency():
 
 
 def test_the_section_lid_removes_the_box_barges_irregular_frequencies():
-    """The shipped box barge's mesh (100 x 20 x 5 m, 512 panels, bem.box_mesh(..., 40, 8, 2)) at
+    """The box barge's 2.5 m-panel mesh (100 x 20 x 5 m, 512 panels, bem.box_mesh(..., 40, 8, 2); the
+    shipped table's until it moved to 1.25 m panels, scripts/make_hydro_db.py) at
     solve()'s default lid depth (Capytaine's lowest_lid_position for the top frequency, 1.80 m
     down): its first irregular frequencies, the interior Dirichlet modes w^2 = g k coth(k T) with
     k = pi n / 20 m, are 1.53, 1.83 and 2.17 rad/s (scripts/make_hydro_db.py).  Heave damping

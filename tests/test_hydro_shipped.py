@@ -28,6 +28,9 @@ def _mesh(name, db):
 
 
 def test_the_files_are_small_and_say_where_they_come_from():
+    """Both files together under 1 MB, each naming its source, command and fit; the mesh each
+    names is the one solved (the hull 2840 panels of 1.5 m, the box barge 2048 of 1.25 m, its lid
+    osom's section lid 0.5 m below the waterline: scripts/make_hydro_db.py's BOX, BOX_LID_*)."""
     files = sorted(DATA.glob("*.nc"))
     assert [f.stem for f in files] == sorted(NAMES)
     assert sum(f.stat().st_size for f in files) < 1_000_000
@@ -38,13 +41,17 @@ def test_the_files_are_small_and_say_where_they_come_from():
         assert a["mass"] > 0 and len(a["cog"]) == 3
     hull = VesselHydro.from_netcdf(DATA / "supply_vessel.nc").attrs       # the mesh it names is the one solved
     assert len(bem.hull_mesh(osom.cases.osom_vessel(), max_panel=hull["max_panel"])[1]) == hull["panels"] == 2840
+    box = VesselHydro.from_netcdf(DATA / "box_barge.nc")                 # 1.25 m panels, osom's section lid 0.5 m down
+    assert len(_mesh("box_barge", box)[1]) == box.attrs["panels"] == 2048
+    assert box.attrs["lid_kind"] == "section" and box.attrs["lid_z"] == pytest.approx(-0.5)
 
 
 def test_tables_cover_the_stated_frequencies_and_headings(shipped):
-    """The hull: 43 frequencies 0.1..3.0 rad/s; the box: 30 on 0.1..1.4 rad/s (below its first
-    irregular frequency, 1.53 rad/s); both: headings every 30 deg over the full circle."""
+    """The hull: 43 frequencies 0.1..3.0 rad/s; the box: 45 on 0.1..2.08 rad/s (through its first
+    irregular frequencies, 1.53 and 1.83 rad/s, which its section lid removes: B_ii >= 0 below);
+    both: headings every 30 deg over the full circle."""
     name, db = shipped
-    top, n = (3.0, 43) if name == "supply_vessel" else (1.4, 30)
+    top, n = (3.0, 43) if name == "supply_vessel" else (2.08, 45)
     assert db.omega[0] == pytest.approx(0.1) and db.omega[-1] == pytest.approx(top) and len(db.omega) == n
     np.testing.assert_allclose(np.degrees(db.heading), np.arange(-180, 180, 30), atol=1e-9)
 
@@ -190,6 +197,20 @@ def test_the_hulls_heave_tables_are_kramers_kronig_consistent():
     assert r < 0.02, r
 
 
+
+def test_the_box_barges_tables_are_kramers_kronig_consistent():
+    """Every fitted pair of the shipped box barge: A_ij(w) and B_ij(w) are one causal kernel's to
+    2 % of the pair's peak (kramers_kronig_residual with the fit's tail exponent; 0.5-1.6 % measured
+    on the 1.25 m panels to 2.08 rad/s with the section lid 0.5 m down).  The lid's depth decides
+    it: at solve()'s default for this top (2.14 m down) heave's and pitch's residuals were 12.0 and
+    11.2 %; the 512-panel table to 1.4 rad/s with Capytaine's grid lid left sway-roll's at 19.1 %
+    (benchmarks/RESULTS.md 4i, issue 17)."""
+    db = VesselHydro.from_netcdf(DATA / "box_barge.nc")
+    for key, v in db.attrs["radiation_fit"]["pairs"].items():
+        i, j = int(key[0]) - 1, int(key[1]) - 1
+        r = kramers_kronig_residual(db.omega, db.added_mass[:, i, j], db.radiation_damping[:, i, j], v["tail_exponent"])
+        assert r < 0.02, (key, r)
+
 def _fit_errors(db):
     """(frequency-domain, time-domain) error per fitted pair, recomputed from rad_A/B/C:
     max |K_fit(jw) - K(jw)| / max |K| over the database's frequencies, and max |K_fit(t) -
@@ -236,9 +257,6 @@ MISSING = {
     ("supply_vessel", "66"): _HULL + "yaw 2.59 / 2.69 %, residual 6.0 % (3.6 / 2.5 % on the 3 m tables); "
                                      "converged in the mesh (1.2 m: 0.3 %), its damping 91 % of its peak at "
                                      "the table's top: to 3.2 rad/s 0.41 / 0.96 %, but heave-pitch then 3.1 %",
-    ("box_barge", "15"): "orders <= 12 / 8: surge-pitch 3.26 / 1.51 %, residual 3.4 %",
-    ("box_barge", "22"): "orders <= 12 / 8: sway 2.65 / 1.28 %, residual 4.7 %",
-    ("box_barge", "24"): "orders <= 12 / 8: sway-roll 2.93 / 9.18 %, residual 19.1 %",
 }
 
 
@@ -262,7 +280,9 @@ def test_the_radiation_fit_matches_the_database_within_two_percent(name, pair):
     errors recomputed from the state-space model, the frequency error equal to the fit's report).
     On the hull's 1.5 m-panel tables to 3.0 rad/s 10 of 12 pairs pass (5 of 12 on the 3 m tables
     to 2.5 rad/s: surge, surge-pitch, sway, heave-pitch and pitch joined; benchmarks/RESULTS.md,
-    issue 17); the box's 5 of 8."""
+    issue 17); the box's 8 of 8 on 1.25 m panels to 2.08 rad/s with the section lid 0.5 m down
+    (5 of 8 on the 2.5 m panels to 1.4 rad/s with Capytaine's grid lid: surge-pitch, sway and
+    sway-roll missed; RESULTS.md 4i)."""
     rep, err = _shipped_fit_errors(name)
     ef, et = err[pair]
     assert ef <= 0.02 and et <= 0.02, f"pair {pair} beyond 2 % (frequency, time): {ef:.4f}, {et:.4f}"
