@@ -1,6 +1,6 @@
 """Writing files so that an interrupted write leaves a valid one: the one helper every
 writer of osom uses (results tables, netCDF datasets, hydrodynamic databases, WAMIT files,
-summaries), and the netCDF engine they share."""
+summaries), the netCDF engine they share, and the one netCDF reader of a user's file."""
 from __future__ import annotations
 
 import errno
@@ -40,3 +40,24 @@ def netcdf_engine() -> str:
         except ImportError:
             pass
     return "scipy"
+
+
+def read_netcdf(path, what: str, engine: str | None = None):
+    """The Dataset of the netCDF file ``path``, loaded and the file closed (``engine``:
+    xarray's, None for its default).  ``what`` names the argument the path came in, for
+    the message: a file that is no netCDF, or one cut short (a copy or a write that
+    stopped), raises ValueError naming ``what``, the path and the reader's own complaint,
+    which alone names neither (SciPy's reader says "cannot mmap an empty file" or speaks
+    of dtype sizes).  A missing or unreadable file keeps its FileNotFoundError or
+    PermissionError."""
+    import xarray as xr
+    kw = {} if engine is None else {"engine": engine}
+    try:
+        with xr.open_dataset(path, **kw) as ds:
+            return ds.load()
+    except (FileNotFoundError, PermissionError):
+        raise
+    except (ValueError, TypeError, OSError, IndexError, KeyError, EOFError) as e:
+        why = " ".join(str(e).split())
+        raise ValueError(f"{what} = {os.fspath(path)!r} is not a readable netCDF file (empty, cut short or "
+                         f"another format): {type(e).__name__}: {why}") from None

@@ -34,6 +34,8 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from ._files import read_netcdf
+
 __all__ = ["of_run", "parameters", "platform_info", "to_case", "load", "plain"]
 
 
@@ -144,11 +146,12 @@ def load(source) -> dict:
         path = Path(source)
         suffix = path.suffix.lower()
         if suffix == ".json":
-            prov = json.loads(path.read_text())
+            try:
+                prov = json.loads(path.read_text())
+            except ValueError as e:
+                raise ValueError(f"{path}: not an osom summary (JSON): {e}") from None
         elif suffix == ".nc":
-            import xarray as xr
-            with xr.open_dataset(path) as ds:
-                prov = json.loads(ds.attrs["provenance"])
+            prov = json.loads(read_netcdf(path, "source").attrs.get("provenance", "{}"))
         elif suffix == ".csv":
             from .results import Results
             prov = Results.from_csv(path).provenance

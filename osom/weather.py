@@ -61,6 +61,7 @@ from typing import TYPE_CHECKING, Any, Sequence
 import numpy as np
 import pandas as pd
 
+from ._files import read_netcdf
 from .waves import _number
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -465,8 +466,8 @@ def _read_series(series):
         if not path.is_file():
             raise ValueError(f"series = {str(series)!r}: no such file")
         if path.suffix.lower() in (".nc", ".nc4", ".cdf", ".netcdf"):
-            with _xr().open_dataset(path) as ds:
-                series = ds.load()
+            _xr()
+            series = read_netcdf(path, "series")
         else:
             df = pd.read_csv(path, comment="#")
             series = df.set_index(df.columns[0])

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._files import atomic_write, netcdf_engine as _engine   # netCDF4, h5netcdf or SciPy's netCDF 3
+from .._files import atomic_write, netcdf_engine as _engine, read_netcdf   # netCDF4, h5netcdf or SciPy's netCDF 3
 
 __all__ = ["VesselHydro", "DOFS", "capytaine_to_osom", "wrap_heading", "from_capytaine"]
 
@@ -228,6 +228,11 @@ class VesselHydro:
         if ds.attrs.get("convention") != _CONVENTION:
             raise ValueError("VesselHydro.from_xarray: the dataset is not in osom's convention "
                              "(no attrs['convention']); a Capytaine dataset goes through from_capytaine")
+        missing = [k for k in _REQUIRED if k not in ds] + [f"attrs[{k!r}]" for k in ("rho", "g") if k not in ds.attrs]
+        if missing:
+            raise ValueError(f"VesselHydro.from_xarray: the dataset has no {', '.join(missing)} (a dataset "
+                             "VesselHydro.to_xarray wrote has them all)")
+
         def get(name, *dims):
             return ds[name].transpose(*dims).values if name in ds else None
         exc = get("excitation_force", "heading", "omega", "influenced_dof", "complex")
@@ -255,11 +260,14 @@ class VesselHydro:
     def from_netcdf(cls, path) -> "VesselHydro":
         """Read a file written by :meth:`to_netcdf`; ``attrs["netcdf"]`` records the path.  A
         Capytaine netCDF dataset goes through :func:`from_capytaine` instead."""
-        import xarray as xr
-        with xr.open_dataset(path, engine=_engine()) as ds:
-            out = cls.from_xarray(ds.load())
+        out = cls.from_xarray(read_netcdf(path, "VesselHydro.from_netcdf's path", _engine()))
         out.attrs["netcdf"] = str(path)
         return out
+
+
+#: the variables every dataset of osom's convention holds (VesselHydro.to_xarray writes them)
+_REQUIRED = ("omega", "heading", "excitation_force", "added_mass", "radiation_damping", "added_mass_inf",
+             "hydrostatic_stiffness", "ref_point")
 
 
 def _json_default(o):
@@ -305,8 +313,7 @@ def from_capytaine(ds, *, added_mass_inf=None, symmetrise=True, attrs=None) -> V
     src = None
     if not isinstance(ds, xr.Dataset):
         src = str(ds)
-        with xr.open_dataset(ds, engine=_engine()) as f:
-            ds = f.load()
+        ds = read_netcdf(ds, "from_capytaine's ds", _engine())
     if "complex" in ds.dims:
         from capytaine.io.xarray import merge_complex_values   # only needed for Capytaine's own files
         ds = merge_complex_values(ds)

@@ -1,0 +1,99 @@
+"""Reliability of the public surface against bad input (task fix9): each test says what it
+checks and, where it was seen failing before its fix, what it raised then; a test without
+that note guards what a fix must keep (it passed before as after)."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+import osom
+
+xr = pytest.importorskip("xarray")
+
+SHIPPED_DB = "box_barge.nc"
+
+
+def _shipped_db():
+    from importlib.resources import files
+    return files("osom") / "data" / "hydro" / SHIPPED_DB
+
+
+def _cut(src, dst, n):
+    """``dst``: the first ``n`` bytes of ``src`` (a copy or a write that stopped)."""
+    data = src.read_bytes()
+    dst.write_bytes(data[:n] if n >= 0 else data[:len(data) // 2])
+    return dst
+
+
+# -- netCDF inputs: a file cut short or empty names the argument and the path ---------------
+
+@pytest.mark.parametrize("n", [0, 10, -1], ids=["empty", "10_bytes", "half"])
+def test_a_cut_or_empty_hydro_database_names_its_path(tmp_path, n):
+    """VesselHydro.from_netcdf (and a case's hydro_db path) on an empty, a 10-byte and a
+    half-written database: a ValueError naming the path.  Seen failing: "cannot mmap an
+    empty file", "Unexpected header." and "When changing to a larger dtype, its size must
+    be a divisor ..." (SciPy's reader), none naming the file."""
+    from osom.hydro import VesselHydro
+    bad = _cut(_shipped_db(), tmp_path / "db.nc", n)
+    with pytest.raises(ValueError, match=r"db\.nc.*not a readable netCDF file"):
+        VesselHydro.from_netcdf(bad)
+    with pytest.raises(ValueError, match=r"db\.nc.*not a readable netCDF file"):
+        osom.Simulator(osom.cases.crane_operation(hydro="bem", hydro_db=str(bad)))
+
+
+def test_a_missing_hydro_database_is_still_file_not_found(tmp_path):
+    """The wrapper leaves a missing file a FileNotFoundError (no ValueError in its place)."""
+    from osom.hydro import VesselHydro
+    with pytest.raises(FileNotFoundError):
+        VesselHydro.from_netcdf(tmp_path / "nosuch.nc")
+
+
+@pytest.mark.parametrize("drop", ["var", "attr"])
+def test_a_database_without_a_variable_or_attribute_names_it(tmp_path, drop):
+    """A netCDF database in osom's convention without ``excitation_force`` or without its
+    ``rho`` attribute: ValueError naming what is missing.  Seen failing: TypeError "'NoneType'
+    object is not subscriptable" and KeyError 'rho'."""
+    from osom.hydro import VesselHydro
+    with xr.open_dataset(_shipped_db()) as f:
+        ds = f.load()
+    if drop == "var":
+        ds, what = ds.drop_vars("excitation_force"), "excitation_force"
+    else:
+        del ds.attrs["rho"]
+        what = "attrs\\['rho'\\]"
+    with pytest.raises(ValueError, match=f"has no {what}"):
+        VesselHydro.from_xarray(ds)
+    ds.to_netcdf(tmp_path / "db.nc")
+    with pytest.raises(ValueError, match=f"has no {what}"):
+        VesselHydro.from_netcdf(tmp_path / "db.nc")
+
+
+def test_a_cut_netcdf_series_names_series_and_its_path(tmp_path):
+    """weather_windows on a netCDF hindcast cut short: ValueError naming ``series`` and the
+    path.  Seen failing: "buffer size must be a multiple of element size"."""
+    from osom import weather
+    t = np.arange("2020-01-01", "2020-01-03", np.timedelta64(3, "h"), dtype="datetime64[ns]")
+    ds = xr.Dataset({"hs": ("time", np.full(t.size, 1.0)), "tp": ("time", np.full(t.size, 8.0))},
+                    coords={"time": t})
+    ds.to_netcdf(tmp_path / "ok.nc")
+    assert len(weather.weather_windows(tmp_path / "ok.nc", 2.0, 3600, 3600).windows) == 1
+    bad = _cut(tmp_path / "ok.nc", tmp_path / "cut.nc", -1)
+    with pytest.raises(ValueError, match=r"series = .*cut\.nc.*not a readable netCDF file"):
+        weather.weather_windows(bad, 2.0, 3600, 3600)
+
+
+def test_a_cut_provenance_file_names_its_path(tmp_path):
+    """Case.from_provenance on a cut .nc and a cut .json: ValueError naming the file.  Seen
+    failing: IndexError "index 0 is out of bounds for axis 0 with size 0" and a
+    JSONDecodeError naming no file."""
+    res = osom.Simulator(osom.cases.single_cylinder()).run(0.02, 0.01)
+    res.to_netcdf(tmp_path / "r.nc")
+    assert osom.Case.from_provenance(tmp_path / "r.nc").name == "single_cylinder"
+    _cut(tmp_path / "r.nc", tmp_path / "cut.nc", 200)
+    with pytest.raises(ValueError, match=r"cut\.nc.*not a readable netCDF file"):
+        osom.Case.from_provenance(tmp_path / "cut.nc")
+    text = json.dumps({"provenance": res.provenance})
+    (tmp_path / "cut.json").write_text(text[:len(text) // 2])
+    with pytest.raises(ValueError, match=r"cut\.json: not an osom summary"):
+        osom.Case.from_provenance(tmp_path / "cut.json")
