@@ -81,6 +81,9 @@ _GAMMA_RANGE = (1.0, 7.0)    # the Tz/Tp fit's range, 1 <= gamma < 7
 _PERIODS = ("tz", "tp")
 _HOUR = 3600.0
 _NS = 1_000_000_000
+#: s: the longest contingency time t_c and gap max_gap (158 years): the window search counts in
+#: 64-bit nanoseconds, which end at 9.2e9 s (beyond, Python's int overflowed in NumPy's compare)
+_SPAN_MAX = 5e9
 
 
 def _xr():
@@ -644,13 +647,14 @@ def weather_windows(series, hs_limit, t_pop, t_c, forecast_level: str = "C", *, 
                     column (rad) gives a time-varying wave heading.
     hs_limit        OP_LIM: a number (m), or the limiting-Hs Dataset/DataArray (tp, heading),
                     interpolated at each sample's Tp (linear, NaN outside the computed range).
-    t_pop, t_c      planned operation period and contingency time (s, or timedelta); T_POP <= 72 h.
+    t_pop, t_c      planned operation period and contingency time (s, or timedelta); T_POP <= 72 h,
+                    T_C <= 5e9 s.
     forecast_level  DNV alpha table: 'A', 'B', 'C', 'monitored' or 'A-monitored' (see
                     ``data/dnv_alpha_waves.csv``); ignored when ``alpha`` is given.
     heading         wave heading (rad) of the limiting-Hs table, or the name of a series column;
                     may be omitted when the table has one heading.
     alpha           a fixed alpha factor in (0, 1] instead of DNV's table.
-    max_gap         a step longer than this (s) is a gap (default 1.5 x the median step).
+    max_gap         a step longer than this (s, <= 5e9) is a gap (default 1.5 x the median step).
     percentiles     waiting-time percentiles reported per month.
 
     A sample is workable when Hs <= OP_WF = alpha(T_POP, OP_LIM) x OP_LIM.  A window is a run of
@@ -660,7 +664,7 @@ def weather_windows(series, hs_limit, t_pop, t_c, forecast_level: str = "C", *, 
     """
     t, hs, tp, hd_col = _read_series(series)
     tpop_s = _seconds("t_pop", t_pop, 0.0, T_POP_MAX, lo_open=True)
-    tc_s = _seconds("t_c", t_c, 0.0, math.inf, lo_open=False)
+    tc_s = _seconds("t_c", t_c, 0.0, _SPAN_MAX, lo_open=False)
     tr_ns = int(round((tpop_s + tc_s) * _NS))
     qs = [float(_number("percentiles", q, 0, 100)) for q in percentiles]
 
@@ -711,7 +715,7 @@ def weather_windows(series, hs_limit, t_pop, t_c, forecast_level: str = "C", *, 
     # coverage of each sample and the gaps
     dt = np.diff(t)
     step = int(np.median(dt))
-    gap_ns = (int(round(_seconds("max_gap", max_gap, 0.0, math.inf, lo_open=True) * _NS))
+    gap_ns = (int(round(_seconds("max_gap", max_gap, 0.0, _SPAN_MAX, lo_open=True) * _NS))
               if max_gap is not None else int(1.5 * step))
     hold = np.append(np.where(dt <= gap_ns, dt, min(step, gap_ns)), min(step, gap_ns))
     known = np.isfinite(hs) & (np.isfinite(tp) if needs_tp else True)

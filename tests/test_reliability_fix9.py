@@ -97,3 +97,26 @@ def test_a_cut_provenance_file_names_its_path(tmp_path):
     (tmp_path / "cut.json").write_text(text[:len(text) // 2])
     with pytest.raises(ValueError, match=r"cut\.json: not an osom summary"):
         osom.Case.from_provenance(tmp_path / "cut.json")
+
+
+# -- weather windows: spans beyond the 64-bit nanosecond clock ------------------------------
+
+def _hindcast():
+    import pandas as pd
+    t = pd.date_range("2020-01-01", periods=8, freq="3h")
+    return pd.DataFrame({"hs": [1.0, 1.5, 3.0, 1.0, 1.0, 1.0, 3.0, 1.0], "tp": 8.0}, index=t)
+
+
+@pytest.mark.parametrize("arg", ["t_c", "max_gap"])
+def test_a_contingency_or_gap_beyond_the_clock_is_refused_naming_it(arg):
+    """weather_windows with t_c or max_gap = 1e30 s: ValueError naming the argument and its
+    range.  Seen failing: OverflowError "Python int too large to convert to C long" (t_c from
+    9.3e9 s on).  5e9 s, the bound, still runs and gives what a day would."""
+    from osom import weather
+
+    def windows(value):
+        kw = {"t_c": value} if arg == "t_c" else {"t_c": 3600.0, "max_gap": value}
+        return weather.weather_windows(_hindcast(), 2.0, 3600, **kw).windows
+    with pytest.raises(ValueError, match=rf"{arg} = 1e\+30 is out of range: allowed .*5e\+09\] s"):
+        windows(1e30)
+    assert len(windows(5e9)) == len(windows(86400.0 * 365 if arg == "t_c" else 86400.0))
