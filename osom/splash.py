@@ -23,6 +23,8 @@ import math
 
 import numpy as np
 
+from .waves import _number
+
 DEG = math.pi / 180
 
 __all__ = ["slack_intervals", "snap_events", "snap_peaks_forced", "simplified_method", "harmonic_amplitude", "phc_params", "ahc_kp_limit", "ahc_kp_with_phc", "regular_wave_hold", "compensation_over_tp",
@@ -141,9 +143,16 @@ def harmonic_amplitude(t, y, omega: float, t_from: float = 0.0) -> float:
     a least-squares fit of sin, cos, a constant and a linear trend (so a start transient
     cut off by t_from and a slow drift do not count)."""
     t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    omega = _number("omega", omega, 0.0, math.inf, lo_open=True, hi_open=True, unit="rad/s")
+    if t.ndim != 1 or t.shape != y.shape:
+        raise ValueError(f"harmonic_amplitude: t and y must be 1-d series of one length, got shapes {t.shape} "
+                         f"and {y.shape}")
     m = t >= t_from
     if m.sum() < 8:
         raise ValueError(f"harmonic_amplitude needs at least 8 samples from t_from = {t_from} s, got {m.sum()}")
+    if not (np.all(np.isfinite(t[m])) and np.all(np.isfinite(y[m]))):
+        raise ValueError(f"harmonic_amplitude: t and y must be finite from t_from = {t_from} s (a NaN or inf "
+                         "sample leaves the fit undefined)")
     tt = t[m]
     A = np.c_[np.sin(omega * tt), np.cos(omega * tt), np.ones_like(tt), tt]
     c = np.linalg.lstsq(A, y[m], rcond=None)[0]
@@ -158,7 +167,15 @@ def phc_params(payload_mass: float, payload_volume: float, period: float = 16.0,
     `stroke` under the submerged weight (payload_mass - rho V) g, its volume so that the
     payload with its added mass (ca rho V) swings at `period` (s) on the gas spring,
     k_gas = n p A^2 / V = (m + ca rho V) (2 pi / period)^2, its damping the fraction `zeta` of
-    critical, 2 zeta sqrt(k_gas (m + ca rho V))."""
+    critical, 2 zeta sqrt(k_gas (m + ca rho V)).  Every argument is checked (ValueError naming
+    it): the masses, ``period``, ``stroke``, ``area``, ``n``, ``rho`` and ``g`` finite and
+    > 0, ``payload_volume``, ``zeta`` and ``ca`` finite and >= 0."""
+    for name, v, unit in (("payload_mass", payload_mass, "kg"), ("period", period, "s"), ("stroke", stroke, "m"),
+                          ("area", area, "m^2"), ("n", n, ""), ("rod_mass", rod_mass, "kg"),
+                          ("rho", rho, "kg/m^3"), ("g", g, "m/s^2")):
+        _number(name, v, 0.0, math.inf, lo_open=True, hi_open=True, unit=unit)
+    for name, v, unit in (("payload_volume", payload_volume, "m^3"), ("zeta", zeta, ""), ("ca", ca, "")):
+        _number(name, v, 0.0, math.inf, hi_open=True, unit=unit)
     w = 2 * math.pi / period
     tension = (payload_mass - rho * payload_volume) * g
     if tension <= 0:
@@ -206,6 +223,7 @@ def regular_wave_hold(period: float = 8.0, amplitude: float = 1.0, ahc: bool = T
     :func:`ahc_kp_limit`).  Extra keyword arguments are crane_vessel parameters."""
     from .model import Case, Component, Fluid, SolverSettings
     from .waves import Sea
+    period = _number("period", period, 0.0, math.inf, lo_open=True, hi_open=True, unit="s")
     sea = Sea.from_components([2 * math.pi / period], [amplitude], [0.0], 0.0)
     p = dict(q1_init=90 * DEG, q2_init=30 * DEG, q3_init=-30 * DEG, payload_mass=payload_mass,
              payload_volume=payload_mass / 7850, wire_length=depth + 13.0, ahc=1 if ahc else 0, current_speed=0.0,

@@ -120,3 +120,49 @@ def test_a_contingency_or_gap_beyond_the_clock_is_refused_naming_it(arg):
     with pytest.raises(ValueError, match=rf"{arg} = 1e\+30 is out of range: allowed .*5e\+09\] s"):
         windows(1e30)
     assert len(windows(5e9)) == len(windows(86400.0 * 365 if arg == "t_c" else 86400.0))
+
+
+# -- splash zone helpers: Python's own arguments ---------------------------------------------
+
+@pytest.mark.parametrize("kw, name", [({"period": 0.0}, "period"), ({"area": 0.0}, "area"),
+                                      ({"period": math.nan}, "period"), ({"payload_mass": math.nan}, "payload_mass"),
+                                      ({"zeta": -0.1}, "zeta"), ({"rho": math.inf}, "rho")])
+def test_phc_params_refuses_a_bad_argument_naming_it(kw, name):
+    """splash.phc_params with period or area 0, a NaN period or mass, a negative zeta, an
+    infinite rho: ValueError naming the argument and its range.  Seen failing:
+    ZeroDivisionError "float division by zero" for 0, and for NaN a dict of NaN parameters
+    (phc_gas_volume, phc_p0, phc_damping) returned as if fine."""
+    from osom import splash
+    args = {"payload_mass": 20e3, "payload_volume": 2.5, **kw}
+    with pytest.raises(ValueError, match=rf"^{name} = .* is out of range: allowed [\[(]0, inf\)"):
+        splash.phc_params(**args)
+    assert splash.phc_params(20e3, 2.5)["phc_gas_volume"] > 0
+
+
+def test_a_regular_wave_of_period_zero_names_period():
+    """splash.regular_wave_hold(period=0) and compensation_over_tp([0]): ValueError naming
+    ``period``.  Seen failing: ZeroDivisionError "float division by zero"."""
+    from osom import splash
+    with pytest.raises(ValueError, match=r"^period = 0.0 is out of range: allowed \(0, inf\) s"):
+        splash.regular_wave_hold(period=0.0)
+    with pytest.raises(ValueError, match=r"^period = 0.0 is out of range"):
+        splash.compensation_over_tp([0.0], t_end=1.0)
+
+
+def test_harmonic_amplitude_refuses_nan_omega_mismatched_and_nan_series():
+    """splash.harmonic_amplitude with omega NaN, y shorter than t, and a NaN sample:
+    ValueError saying which.  Seen failing: numpy's LinAlgError "SVD did not converge in
+    Linear Least Squares" (with LAPACK's "DLASCL parameter number 4" on stderr) and an
+    IndexError "boolean index did not match"."""
+    from osom import splash
+    t = np.linspace(0.0, 10.0, 101)
+    y = 0.5 * np.sin(2.0 * t)
+    assert splash.harmonic_amplitude(t, y, 2.0) == pytest.approx(0.5, rel=1e-9)
+    with pytest.raises(ValueError, match=r"^omega = nan is out of range: allowed \(0, inf\) rad/s"):
+        splash.harmonic_amplitude(t, y, math.nan)
+    with pytest.raises(ValueError, match="one length"):
+        splash.harmonic_amplitude(t, y[:50], 2.0)
+    y[60] = math.nan
+    with pytest.raises(ValueError, match="must be finite"):
+        splash.harmonic_amplitude(t, y, 2.0)
+    assert splash.harmonic_amplitude(t, y, 2.0, t_from=6.5) == pytest.approx(0.5, rel=1e-9)
