@@ -166,3 +166,49 @@ def test_harmonic_amplitude_refuses_nan_omega_mismatched_and_nan_series():
     with pytest.raises(ValueError, match="must be finite"):
         splash.harmonic_amplitude(t, y, 2.0)
     assert splash.harmonic_amplitude(t, y, 2.0, t_from=6.5) == pytest.approx(0.5, rel=1e-9)
+
+
+# -- operability criteria: a limit that would fail or pass every run -------------------------
+
+def _one_value(res):
+    return 1.0
+
+
+@pytest.mark.parametrize("limit", [None, math.inf, "abc"], ids=["no_limit", "inf", "text"])
+def test_a_custom_criterion_needs_a_finite_number_as_its_limit(limit):
+    """Custom without a limit, with limit inf or "abc": ValueError naming ``limit``.  Seen
+    failing: no limit (NaN) passed bind_all, so every run failed the criterion (1 <= nan is
+    False) and the study's limiting Hs came out as if the operation were never possible;
+    inf passed every run; "abc" raised float()'s "could not convert string to float"."""
+    from osom.operability import Custom
+    kw = {} if limit is None else {"limit": limit}
+    with pytest.raises(ValueError, match=r"^limit (= (nan|inf) is out of range: allowed a finite number|must be)"):
+        Custom("x", fn=_one_value, **kw)
+
+
+def test_a_custom_criterion_keeps_its_limit_as_a_number():
+    """Custom(limit="3"): the limit is the number 3.0.  Seen failing: it was kept as the text
+    "3", and ``holds`` raised TypeError "'<=' not supported between instances of 'float' and
+    'str'"."""
+    from osom.operability import Custom
+    c = Custom("x", fn=_one_value, limit="3")
+    assert c.limit == 3.0 and c.holds(c.value(None)) and not c.holds(4.0)
+
+
+def test_thruster_and_end_stop_criteria_refuse_a_limit_that_means_nothing():
+    """ThrusterUtilisation(limit=-1) (every run fails) and "a" (TypeError "must be real
+    number, not str" when bound) and EndStops(margin=inf) ("has no limit: give limit=",
+    naming the wrong argument) and margin "a" ("could not convert string to float"): a
+    ValueError naming limit or margin.  Seen failing as quoted; limit=-1 was taken."""
+    from osom import operability as op
+    case = osom.cases.crane_operation(t_end=60.0)
+    with pytest.raises(ValueError, match=r"^limit = -1.0 is out of range: allowed \(0, inf\)"):
+        op.bind_all([op.ThrusterUtilisation(limit=-1)], case)
+    with pytest.raises(ValueError, match=r"^limit must be a number, not str"):
+        op.bind_all([op.ThrusterUtilisation(limit="a")], case)
+    with pytest.raises(ValueError, match=r"^margin = inf is out of range: allowed a finite number rad"):
+        op.bind_all([op.EndStops(margin=math.inf)], case)
+    with pytest.raises(ValueError, match=r"^margin must be a number, not str"):
+        op.bind_all([op.EndStops(margin="a")], case)
+    ok = op.bind_all([op.ThrusterUtilisation(), op.EndStops(margin=-0.01)], case)
+    assert [c.limit for c in ok] == [1.0, -0.01]

@@ -40,12 +40,19 @@ _STATS = ("max", "min", "absmax", "dev")
 _SENSES = ("max", "min")
 
 
-def _positive(name: str, v, allow_zero: bool = False) -> float:
+def _finite(name: str, v, unit: str = "") -> float:
     try:
         x = float(v)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a number, not {type(v).__name__}") from None
-    if not math.isfinite(x) or x < 0 or (x == 0 and not allow_zero):
+    if not math.isfinite(x):
+        raise ValueError(f"{name} = {x!r} is out of range: allowed a finite number{' ' + unit if unit else ''}")
+    return x
+
+
+def _positive(name: str, v, allow_zero: bool = False) -> float:
+    x = _finite(name, v)
+    if x < 0 or (x == 0 and not allow_zero):
         raise ValueError(f"{name} = {x!r} is out of range: allowed {'[0' if allow_zero else '(0'}, inf)")
     return x
 
@@ -239,8 +246,9 @@ def _param(case, comp, name):
 
 @dataclass(frozen=True)
 class Custom(Criterion):
-    """Any picklable callable ``fn(results) -> float`` against ``limit`` (a module-level
-    function on process pools and Dask; a lambda only with threads).  No screening
+    """Any picklable callable ``fn(results) -> float`` against ``limit`` (a finite number,
+    required; a module-level function on process pools and Dask; a lambda only with
+    threads).  No screening
     estimate: the search brackets it in the time domain alone."""
 
     fn: Callable | None = None
@@ -250,7 +258,7 @@ class Custom(Criterion):
         super().__post_init__()
         if not callable(self.fn):
             raise ValueError(f"Custom criterion {self.name!r}: fn must be a callable results -> float")
-        _ = float(self.limit)
+        object.__setattr__(self, "limit", _finite("limit", self.limit, "in the unit of fn's value"))
 
     @property
     def bound(self) -> bool:
@@ -412,7 +420,7 @@ class EndStops(Criterion):
                 ch.append(Channel(f"q{j}_max-q{j}", ((q, -1.0),), 1.0, -hi))
         if not ch:
             raise ValueError(f"case {case.name!r}: the crane has no end stops to check")
-        return replace(self, limit=float(self.margin), channels=tuple(ch))
+        return replace(self, limit=_finite("margin", self.margin, "rad"), channels=tuple(ch))
 
 
 def _circuits(case) -> dict:
@@ -554,6 +562,7 @@ class ThrusterUtilisation(Criterion):
 
     def bind(self, case):
         d = _dp(case)
+        _positive("limit", self.limit)
         p = case.params()
         az, tu = p[f"{d.name}.thrust_azimuth"], p[f"{d.name}.thrust_tunnel"]
         return replace(self, channels=(_one(f"{d.name}.thrust1", "thrust1", az), _one(f"{d.name}.thrust2", "thrust2", az),
