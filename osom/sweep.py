@@ -56,8 +56,9 @@ def sweep(case, grid: Mapping[str, Sequence[Any]], metrics: Callable | None = No
     progress: a tqdm progress bar.
 
     Returns a pandas DataFrame: the grid's columns, the metrics, ``wall_time`` and ``error``.
-    ValueError for a bad name or value in ``grid`` (as ``case.with_params`` raises it) or an
-    unknown ``mode``, before any run.
+    ValueError for a bad name or value in ``grid`` (as ``case.with_params`` raises it), a
+    grid value that is not a sequence, a bad ``t_end`` or ``dt_out`` or an unknown ``mode``,
+    before any run.
 
     All cases are built and checked before any run starts.  A case that fails keeps its
     row, with the message in the ``error`` column (dtype object: None for the rows that
@@ -68,19 +69,29 @@ def sweep(case, grid: Mapping[str, Sequence[Any]], metrics: Callable | None = No
     own pool's workers at once and raises ``KeyboardInterrupt`` whose ``.results`` is this
     table so far: the finished rows, the others with ``error`` = "interrupted
     (KeyboardInterrupt) before it finished"."""
+    if not isinstance(grid, Mapping):
+        raise ValueError(f"grid must be a mapping of parameter name -> values, not {type(grid).__name__}")
     keys = list(grid)
+    values = [_grid_values(k, grid[k]) for k in keys]       # each once: an iterator is read once
     if mode == "product":
-        points = list(itertools.product(*(list(grid[k]) for k in keys)))
+        points = list(itertools.product(*values))
     elif mode == "zip":
-        lens = {len(list(grid[k])) for k in keys}
+        lens = {len(v) for v in values}
         if len(lens) > 1:
             raise ValueError(f"mode='zip' needs equally long value lists, got lengths {sorted(lens)}")
-        points = list(zip(*(list(grid[k]) for k in keys)))
+        points = list(zip(*values))
     else:
         raise ValueError(f"mode = {mode!r} is unknown: allowed 'product', 'zip'")
     cases = [case.with_params(dict(zip(keys, p))) for p in points]   # raises before any run
     return run_table(cases, [dict(zip(keys, p)) for p in points], metrics, executor=executor, t_end=t_end,
                      dt_out=dt_out, progress=progress, max_workers=max_workers, desc=f"sweep {case.name}")
+
+
+def _grid_values(key, values) -> list:
+    """The values of grid[key] as a list; ValueError for a single value (a number, a text)."""
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+        raise ValueError(f"grid[{key!r}] = {values!r}: allowed a sequence of values, e.g. [{values!r}]")
+    return list(values)
 
 
 def run_table(cases, labels: Sequence[Mapping], metrics: Callable | None = None, **kw):
@@ -146,6 +157,9 @@ def run_cases(cases, metrics: Callable | None = None, executor: Executor | None 
     terminal sends it to the whole process group) and are terminated and reaped before
     the exception propagates; on another executor the cases already running finish there
     (``executor.shutdown(cancel_futures=True)`` or the cluster's own tools stop them)."""
+    from .model import CASE_SETTINGS
+    t_end = None if t_end is None else CASE_SETTINGS["t_end"].check(t_end)     # before any run
+    dt_out = None if dt_out is None else CASE_SETTINGS["dt_out"].check(dt_out)
     cases = list(cases)
     if not cases:
         return []

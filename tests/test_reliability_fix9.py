@@ -212,3 +212,43 @@ def test_thruster_and_end_stop_criteria_refuse_a_limit_that_means_nothing():
         op.bind_all([op.EndStops(margin="a")], case)
     ok = op.bind_all([op.ThrusterUtilisation(), op.EndStops(margin=-0.01)], case)
     assert [c.limit for c in ok] == [1.0, -0.01]
+
+
+# -- sweep: the grid and the run settings, before any run -------------------------------------
+
+def test_a_zip_sweep_over_generators_runs_every_point():
+    """sweep(mode="zip") with generators as the grid's values runs both points.  Seen
+    failing: the length check read the generators, so the sweep ran nothing and returned an
+    empty table as if fine."""
+    from concurrent.futures import ThreadPoolExecutor
+    case = osom.cases.single_cylinder(t_end=0.02)
+    with ThreadPoolExecutor(1) as ex:
+        df = osom.sweep(case, {"load": (x for x in [10e3, 20e3]), "kp": iter([0.01, 0.02])}, mode="zip",
+                        executor=ex, progress=False)
+    assert df["load"].tolist() == [10e3, 20e3] and df["kp"].tolist() == [0.01, 0.02]
+    assert df["error"].isna().all()
+
+
+@pytest.mark.parametrize("grid, what", [({"load": 10e3}, r"grid\['load'\] = 10000.0: allowed a sequence"),
+                                        ({"load": "10e3"}, r"grid\['load'\] = '10e3': allowed a sequence"),
+                                        ([("load", [10e3])], "grid must be a mapping")])
+def test_a_sweep_grid_that_is_not_name_to_values_is_refused(grid, what):
+    """A single number or a text as a grid's values, or a list of pairs as the grid:
+    ValueError saying what a grid is.  Seen failing: TypeError "'float' object is not
+    iterable", a sweep over the characters '1', '0', 'e', '3' (refused only by with_params as
+    a str load), and TypeError "list indices must be integers or slices, not tuple"."""
+    with pytest.raises(ValueError, match=what):
+        osom.sweep(osom.cases.single_cylinder(t_end=0.02), grid, progress=False)
+
+
+@pytest.mark.parametrize("kw, what", [({"t_end": math.nan}, r"^t_end = nan is not a finite number"),
+                                      ({"t_end": -1.0}, r"^t_end = -1 s is out of range"),
+                                      ({"t_end": "abc"}, r"^t_end = 'abc' \(str\) has the wrong type"),
+                                      ({"dt_out": 0.0}, r"^dt_out = 0 s is out of range")])
+def test_a_sweeps_t_end_and_dt_out_are_checked_before_any_run(kw, what):
+    """sweep(t_end=nan / -1 / "abc", dt_out=0): ValueError naming the setting and its range,
+    raised before any run.  Seen failing: the sweep started its workers and every row ended
+    with the error in its error column ("could not convert string to float: 'abc'" for the
+    text), a table returned as if the sweep had run."""
+    with pytest.raises(ValueError, match=what):
+        osom.sweep(osom.cases.single_cylinder(t_end=0.02), {"load": [10e3]}, progress=False, **kw)
