@@ -204,6 +204,9 @@ def _cmd_run(args) -> int:
     _check_table_format(args.format)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    plots_dir = Path(args.plots) if args.plots else out / "plots"
+    if not args.no_plots:
+        plots_dir.mkdir(parents=True, exist_ok=True)    # before the run: a bad folder costs no run
     failed = None
     dt_out = case.dt_out if args.dt_out is None else args.dt_out
     export = {}
@@ -225,7 +228,7 @@ def _cmd_run(args) -> int:
             plotter.close()
         raise
     if plotter:
-        plotter.start(case, res, Path(args.plots) if args.plots else out / "plots")   # it draws while the table is written
+        plotter.start(case, res, plots_dir)   # it draws while the table is written
     res.provenance["command"] = "osom " + shlex.join(getattr(args, "argv", None) or sys.argv[1:])
     table = write_table(res, out / case.name, args.format)
     summary = _summary(case, res)

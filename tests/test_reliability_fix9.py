@@ -252,3 +252,44 @@ def test_a_sweeps_t_end_and_dt_out_are_checked_before_any_run(kw, what):
     text), a table returned as if the sweep had run."""
     with pytest.raises(ValueError, match=what):
         osom.sweep(osom.cases.single_cylinder(t_end=0.02), {"load": [10e3]}, progress=False, **kw)
+
+
+# -- the command line: an output or input that cannot work is refused before the computation --
+
+def _no_study(self):
+    raise AssertionError("the study ran before the bad argument was refused")
+
+
+@pytest.mark.parametrize("bad", ["scatter_missing", "scatter_cut", "out_is_a_file"])
+def test_osom_operability_refuses_a_bad_scatter_or_out_before_the_study(tmp_path, monkeypatch, capsys, bad):
+    """``osom operability`` with a missing or cut --scatter table, or --out an existing
+    file: exit 2 with the reason, before the study runs.  Seen failing: the study ran (15 s
+    for one cell here, hours for a real table) and only then the command ended with "scatter
+    = 'nosuch.csv': no such file", or with "[Errno 17] File exists" and the study's table
+    unwritten, its runs lost."""
+    from osom.cli import main
+    from osom.operability.study import Study
+    monkeypatch.setattr(Study, "run", _no_study)
+    (tmp_path / "afile").write_text("")
+    (tmp_path / "cut.csv").write_text("hs/tz,4-5\n")
+    argv = ["operability", "crane_operation", "--tp", "8", "--heading", "0", "--seeds", "1", "--workers", "1",
+            "--no-progress", "--out", str(tmp_path / ("afile" if bad == "out_is_a_file" else "out"))]
+    if bad != "out_is_a_file":
+        argv += ["--scatter", str(tmp_path / ("nosuch.csv" if bad == "scatter_missing" else "cut.csv"))]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert {"scatter_missing": "no such file", "scatter_cut": "scatter hs", "out_is_a_file": "afile"}[bad] in err
+
+
+def test_osom_run_refuses_a_plots_folder_that_is_a_file_before_the_run(tmp_path, monkeypatch, capsys):
+    """``osom run --plots FILE``: exit 2 before the run.  Seen failing: the case ran, the
+    plot worker failed with a traceback excerpt, the summary JSON was not written."""
+    from osom.cli import main
+
+    def no_run(*a, **k):
+        raise AssertionError("the case ran before the bad --plots was refused")
+    monkeypatch.setattr(osom.Simulator, "run", no_run)
+    (tmp_path / "afile").write_text("")
+    assert main(["run", "single_cylinder", "--t-end", "0.02", "--out", str(tmp_path / "out"),
+                 "--plots", str(tmp_path / "afile")]) == 2
+    assert "File exists" in capsys.readouterr().err

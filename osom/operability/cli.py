@@ -83,6 +83,18 @@ def run(args) -> int:
             raise ValueError(f"case {args.name!r} has no crane: the command line has criteria for the crane "
                              "operation only; build others in Python (osom.operability)")
         crit = crane_operation_criteria(case)
+        # the outputs' folder and the scatter table before the study, which may take hours
+        out = Path(args.out)
+        plots = out / "plots"
+        plots.mkdir(parents=True, exist_ok=True)
+        weather, scatter = None, None
+        if args.scatter:
+            try:
+                from .. import weather
+            except ImportError:
+                pass
+            else:
+                scatter = weather.load_scatter(args.scatter)
         if args.workers is not None and args.workers < 1:
             raise ValueError(f"--workers = {args.workers} is out of range: allowed >= 1")
         if args.threads is not None:
@@ -108,10 +120,7 @@ def run(args) -> int:
             pool.shutdown()
         if client is not None:
             client.close()
-    out = Path(args.out)
     nc = to_netcdf(ds, out / f"operability_{case.name}.nc")
-    plots = out / "plots"
-    plots.mkdir(parents=True, exist_ok=True)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -138,12 +147,10 @@ def run(args) -> int:
     print(f"  runs: {study.runs} simulated ({study.sim_seconds:.0f} s simulated), {study.cached} from the cache; "
           f"wall {study.wall.get('total', float('nan')):.1f} s")
     if args.scatter:
-        try:
-            from .. import weather
-        except ImportError:
+        if weather is None:
             print("  osom.weather is not available in this installation: no scatter-table operability")
         else:
-            res = weather.operability(ds, args.scatter)
+            res = weather.operability(ds, scatter)
             for h, v in zip(res.heading.values, res["operability"].values):
                 print(f"  operability heading {np.degrees(h):.0f} deg: {float(v):.1f} %")
             print(f"  operability overall: {float(res['operability_total']):.1f} %")
