@@ -201,12 +201,17 @@ class Results:
         # recording streams its rows): the whole rows before it are the file
         if body and not body.endswith("\n"):
             body = body[:body.rfind("\n") + 1]
-        data = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2, dtype=float)
-        if data.size == 0:
-            data = np.empty((0, len(names)))
+        try:
+            data = (np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2, dtype=float) if body.strip()
+                    else np.empty((0, len(names))))
+        except ValueError as e:                 # a row of other length, a word among the numbers
+            raise ValueError(f"{path}: {e}") from None
         if data.shape[1] != len(names):
             raise ValueError(f"{path}: {data.shape[1]} values in a row but {len(names)} names")
-        ns = int(meta.get("states", 0))
+        ns = meta.get("states", 0)
+        if isinstance(ns, bool) or not isinstance(ns, int) or not 0 <= ns < len(names):
+            raise ValueError(f"{path}: '# states: {json.dumps(ns)}' is out of range: allowed a whole number in "
+                             f"[0, {len(names) - 1}], how many of the columns after t are states")
         names, units = names[1:], units[1:]
         if params:
             prov["parameters"] = params

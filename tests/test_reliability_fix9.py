@@ -293,3 +293,42 @@ def test_osom_run_refuses_a_plots_folder_that_is_a_file_before_the_run(tmp_path,
     assert main(["run", "single_cylinder", "--t-end", "0.02", "--out", str(tmp_path / "out"),
                  "--plots", str(tmp_path / "afile")]) == 2
     assert "File exists" in capsys.readouterr().err
+
+
+# -- Results.from_csv: an edited or damaged table ---------------------------------------------
+
+@pytest.fixture(scope="module")
+def csv_text(tmp_path_factory):
+    path = tmp_path_factory.mktemp("csv") / "r.csv"
+    osom.Simulator(osom.cases.single_cylinder()).run(0.05, 0.01).to_csv(path)
+    return path.read_text()
+
+
+@pytest.mark.parametrize("states", ["-3", "400", "2.5", "true"])
+def test_from_csv_refuses_a_states_count_that_does_not_fit_the_columns(tmp_path, csv_text, states):
+    """A CSV whose ``# states:`` line was edited to -3, 400, 2.5 or true: ValueError naming
+    the line and the allowed range.  Seen failing: -3 read 82 of the 85 columns as states,
+    400 all of them (the signals taken for states, no error); 2.5 became 2."""
+    assert "# states: 40\n" in csv_text
+    path = tmp_path / "r.csv"
+    path.write_text(csv_text.replace("# states: 40\n", f"# states: {states}\n"))
+    with pytest.raises(ValueError, match=r"r\.csv: '# states: .*' is out of range: allowed a whole number in \[0, 85\]"):
+        osom.Results.from_csv(path)
+
+
+def test_from_csv_names_the_file_of_a_bad_row_and_reads_a_table_without_rows_quietly(tmp_path, csv_text):
+    """A row cut short but ended by a newline: ValueError naming the file.  Seen failing:
+    numpy's "the number of columns changed from 86 to 3 at row 3; use `usecols` ..." alone.
+    A table of no rows reads back as 0 rows without numpy's UserWarning "input contained no
+    data" (seen before)."""
+    import warnings
+    lines = csv_text.splitlines(True)
+    head = next(i for i, line in enumerate(lines) if line.startswith("t,")) + 2
+    (tmp_path / "cut.csv").write_text("".join(lines[:head + 2]) + lines[head + 2][:40] + "\n")
+    with pytest.raises(ValueError, match=r"cut\.csv: the number of columns changed"):
+        osom.Results.from_csv(tmp_path / "cut.csv")
+    (tmp_path / "none.csv").write_text("".join(lines[:head]))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r = osom.Results.from_csv(tmp_path / "none.csv")
+    assert len(r) == 0 and len(r.state_names) == 40 and r.data.shape == (0, 86)
