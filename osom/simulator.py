@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 import os
 import time as _time
 
@@ -9,7 +10,7 @@ import numpy as np
 
 from . import _core
 from . import provenance as _provenance
-from .model import Case
+from .model import Case, _real
 from .results import Results
 
 __all__ = ["Simulator", "SolverError"]
@@ -203,6 +204,12 @@ class Simulator:
         -Re lambda / |lambda|; negative for a growing mode), ``eigenvalue``, and ``states``: up
         to `top` states that carry it, with their share of the eigenvector measured in the
         states' typical magnitudes (1 for the largest; states with no share left out)."""
+        f_min, f_max = _real("f_min", f_min), _real("f_max", f_max)
+        if not (0.0 <= f_min < f_max):
+            raise ValueError(f"f_min = {f_min!r}, f_max = {f_max!r} Hz are out of range: allowed 0 <= f_min < f_max "
+                             "(f_max may be inf)")
+        if isinstance(top, bool) or not isinstance(top, numbers.Integral) or top < 1:
+            raise ValueError(f"top = {top!r} is out of range: allowed a whole number >= 1 (states shown per mode)")
         idx = np.asarray(self._core.jacobian_pattern()["states"])
         names = self.state_names
         scale = self._core.state_scale()[idx]
@@ -282,8 +289,8 @@ class Simulator:
         Simulator is then at the last completed solver step (time and state together, just
         after the last row), and a following ``run`` continues from there."""
         core, case = self._core, self.case     # the ones this run uses, whatever happens to self
-        t_end = case.t_end if t_end is None else float(t_end)
-        dt_out = case.dt_out if dt_out is None else float(dt_out)
+        t_end = case.t_end if t_end is None else _real("t_end", t_end)      # a number: not "1", not True
+        dt_out = case.dt_out if dt_out is None else _real("dt_out", dt_out)
         kw = {}
         if vtf is not None or vtk is not None:
             kw = dict(vtf=None if vtf is None else os.fspath(vtf), vtk=None if vtk is None else os.fspath(vtk),
@@ -350,8 +357,11 @@ class Simulator:
 
         Interrupted (Ctrl-C: ``KeyboardInterrupt``) or failed (:class:`SolverError`), it leaves
         the Simulator at the last completed solver step, as :meth:`run` does."""
+        dt = _real("dt", dt)
+        if not 0.0 < dt < math.inf:
+            raise ValueError(f"dt = {dt!r} is out of range: allowed (0, inf) s")
         try:
-            err, t_fail = self._core.run(self.t + float(dt), float(dt))[1:3]
+            err, t_fail = self._core.run(self.t + dt, dt)[1:3]
         except BaseException as e:
             e.__dict__.pop("_osom_records", None)
             raise

@@ -332,3 +332,43 @@ def test_from_csv_names_the_file_of_a_bad_row_and_reads_a_table_without_rows_qui
         warnings.simplefilter("error")
         r = osom.Results.from_csv(tmp_path / "none.csv")
     assert len(r) == 0 and len(r.state_names) == 40 and r.data.shape == (0, 86)
+
+
+# -- Simulator: the run's own arguments -------------------------------------------------------
+
+@pytest.mark.parametrize("kw", [{"t_end": True}, {"t_end": "1"}, {"t_end": 0.02, "dt_out": "0.01"}],
+                         ids=["t_end_bool", "t_end_text", "dt_out_text"])
+def test_run_takes_numbers_not_bools_or_text_as_its_times(kw):
+    """Simulator.run(True), run("1"), run(0.02, dt_out="0.01"): ParamTypeError (a TypeError
+    and a ValueError) naming the argument.  Seen failing: True ran to t = 1 s and "1" to 1 s,
+    as if numbers (the Python contract: bools are bools, numbers are numbers); a NumPy
+    float is still a number."""
+    from osom.params import ParamTypeError
+    sim = osom.Simulator(osom.cases.single_cylinder())
+    name = next(iter(k for k, v in kw.items() if not isinstance(v, float)))
+    with pytest.raises(ParamTypeError, match=rf"^{name} = .* has the wrong type: allowed a number"):
+        sim.run(**kw)
+    assert sim.t == 0.0 and len(sim.run(np.float64(0.02), np.float64(0.01))) == 3
+
+
+@pytest.mark.parametrize("dt", [-1.0, 0.0, math.nan, "0.1"])
+def test_step_names_dt(dt):
+    """Simulator.step(-1 / 0 / nan / "0.1"): an error naming ``dt``.  Seen failing: step(-1)
+    and step(nan) said "t_end = ... is out of range: allowed [0, inf) s (the current time
+    onwards)", step(0) "dt_out = 0 is out of range", and "0.1" stepped 0.1 s."""
+    sim = osom.Simulator(osom.cases.single_cylinder())
+    with pytest.raises(ValueError, match=r"^dt = "):
+        sim.step(dt)
+    assert sim.t == 0.0
+
+
+@pytest.mark.parametrize("kw", [{"f_min": math.nan}, {"f_min": 10.0, "f_max": 1.0}, {"f_max": -1.0},
+                                {"top": 0}], ids=["f_min_nan", "f_min_above_f_max", "f_max_negative", "top_0"])
+def test_modes_refuses_a_band_that_holds_nothing(kw):
+    """Simulator.modes(f_min=nan), (f_min=10, f_max=1), (f_max=-1), (top=0): ValueError
+    naming the arguments.  Seen failing: an empty list of modes, as if the system had no
+    oscillatory mode in the band (top=0: modes without the states that carry them)."""
+    sim = osom.Simulator(osom.cases.single_cylinder())
+    with pytest.raises(ValueError, match=r"^(f_min = .*f_max = .* Hz are out of range|top = 0 is out of range)"):
+        sim.modes(**kw)
+    assert sim.modes(f_max=1e4)
