@@ -78,6 +78,24 @@ def _check_pace(speed, fps, what: str) -> None:
             raise ValueError(f"{name} = {v!r} is out of range: allowed (0, {hi}] {unit}")
 
 
+def _recording(path, what: str) -> tuple:
+    """(header, the bytes after it) of a recording's file ``path`` (PREFIX.frames, its sea):
+    ValueError naming the file when its first line is not a whole JSON header (an empty
+    file, or one a session killed at its start cut inside the header)."""
+    import json
+    with open(path, "rb") as f:
+        line = f.readline()
+        raw = f.read()
+    try:
+        head = json.loads(line) if line.endswith(b"\n") else None
+    except ValueError:
+        head = None
+    if not isinstance(head, dict):
+        raise ValueError(f"{path} is not a live recording's {what}: its first line is no whole JSON header "
+                         f"({len(line)} bytes: empty, or cut before the header ended)")
+    return head, raw
+
+
 @dataclass(frozen=True)
 class Frame:
     """One published frame: simulated time ``t`` (s), ``lag`` (s of simulated time: the
@@ -419,14 +437,11 @@ class Replay:
     ``stop()`` returns the recorded :class:`osom.Results` (PREFIX.csv)."""
 
     def __init__(self, prefix, speed: float = 1.0, fps: float = 25.0, queue: int = 256):
-        import json
         import threading
         from collections import deque
         _check_pace(speed, fps, "recorded")
         self._prefix = str(prefix)
-        with open(self._prefix + ".frames", "rb") as f:
-            meta = json.loads(f.readline())
-            raw = f.read()
+        meta, raw = _recording(self._prefix + ".frames", "frames")
         if meta.get("format") not in _FRAMES_FORMATS:
             raise ValueError(f"{self._prefix}.frames is not a live recording (format {meta.get('format')!r})")
         self._sea = _RecordedSea.read(self._prefix, meta.get("sea"))
@@ -586,14 +601,11 @@ class _RecordedSea:
         """None for a recording without its sea (name None: format 1, calm water)."""
         if name is None:
             return None
-        import json
         from pathlib import Path
         path = Path(prefix + ".frames").with_name(name)
         if not path.is_file():
             raise ValueError(f"replay: {path} not found (the recording's sea, written beside {prefix}.frames)")
-        with open(path, "rb") as f:
-            head = json.loads(f.readline())
-            raw = f.read()
+        head, raw = _recording(path, "sea")
         if head.get("format") != SEA_FORMAT:
             raise ValueError(f"{path} is not a live recording's sea (format {head.get('format')!r})")
         m = int(head["record_size"])

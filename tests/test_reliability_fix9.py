@@ -372,3 +372,24 @@ def test_modes_refuses_a_band_that_holds_nothing(kw):
     with pytest.raises(ValueError, match=r"^(f_min = .*f_max = .* Hz are out of range|top = 0 is out of range)"):
         sim.modes(**kw)
     assert sim.modes(f_max=1e4)
+
+
+# -- a live recording cut at its start --------------------------------------------------------
+
+@pytest.mark.parametrize("keep", [0, 10], ids=["empty", "cut_header"])
+def test_a_replay_of_a_recording_cut_in_its_header_names_the_file(tmp_path, keep):
+    """osom.live.replay of a recording whose PREFIX.frames is empty or cut inside its JSON
+    header (a session killed at its start): ValueError naming the file.  Seen failing:
+    json's "Expecting value: line 1 column 1 (char 0)", naming no file.  The whole
+    recording replays."""
+    from osom import live
+    prefix = tmp_path / "rec"
+    import time
+    session = osom.Simulator(osom.cases.single_cylinder()).live(speed=100.0, t_end=0.2, record=str(prefix))
+    time.sleep(0.2)                                  # 2 ms of wall time at 100x: the session has ended
+    session.stop()
+    whole = prefix.with_suffix(".frames").read_bytes()
+    assert len(live.replay(prefix, speed=100.0).stop()) > 0
+    prefix.with_suffix(".frames").write_bytes(whole[:keep])
+    with pytest.raises(ValueError, match=r"rec\.frames is not a live recording's frames: its first line is no whole"):
+        live.replay(prefix)
