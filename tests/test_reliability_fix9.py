@@ -393,3 +393,46 @@ def test_a_replay_of_a_recording_cut_in_its_header_names_the_file(tmp_path, keep
     prefix.with_suffix(".frames").write_bytes(whole[:keep])
     with pytest.raises(ValueError, match=r"rec\.frames is not a live recording's frames: its first line is no whole"):
         live.replay(prefix)
+
+
+# -- operability Study: its own arguments ------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def study_case():
+    from osom.operability import crane_operation_criteria
+    case = osom.cases.crane_operation(t_end=60.0, hs=1.0)
+    return case, crane_operation_criteria(case)
+
+
+@pytest.mark.parametrize("kw, what", [
+    ({"seeds": [1.5]}, r"^seeds = \[1.5\]: give a number of seeds >= 1 or a list"),
+    ({"seeds": 1.5}, r"^seeds = 1.5: give a number of seeds >= 1 or a list"),
+    ({"heading": [0.0, 2 * math.pi]}, r"^heading has two values of one direction"),
+    ({"fd_dt": 0.0}, r"^fd_dt = 0.0 is out of range: allowed \(0, inf\)"),
+    ({"fd_dt": math.nan}, r"^fd_dt = nan is out of range"),
+    ({"n_omega": 0}, r"^n_omega = 0 is out of range: allowed a whole number >= 2"),
+    ({"max_levels": 0}, r"^max_levels = 0 is out of range: allowed a whole number >= 1"),
+    ({"fd_start": math.nan}, r"^fd_start = nan is out of range")],
+    ids=["seeds_list_1.5", "seeds_1.5", "heading_0_and_2pi", "fd_dt_0", "fd_dt_nan", "n_omega_0", "max_levels_0",
+         "fd_start_nan"])
+def test_a_study_refuses_arguments_that_would_mislead_it(study_case, kw, what):
+    """Study with seeds [1.5] or 1.5, headings 0 and 2 pi, fd_dt 0 or NaN, n_omega 0,
+    max_levels 0, fd_start NaN: ValueError naming the argument, at construction.  Seen
+    failing: seeds [1.5] ran seed 1 (truncated), 1.5 raised TypeError "'float' object is not
+    iterable", 0 and 2 pi became two cells of one direction (weather.operability then
+    counts that direction twice), screen() raised ZeroDivisionError (fd_dt 0) or NumPy's
+    "arange: cannot compute length" (NaN), n_omega 0 screened over no frequency and
+    max_levels 0 and fd_start NaN were taken as given."""
+    from osom.operability import Study
+    case, crit = study_case
+    args = {"tp": [8.0], "heading": [0.0], "progress": False, **kw}
+    with pytest.raises(ValueError, match=what):
+        Study(case, crit, **args)
+
+
+def test_a_study_still_takes_whole_float_and_numpy_seeds(study_case):
+    """Seeds 2.0 and NumPy integers stay seeds (the check refuses only what is not whole)."""
+    from osom.operability import Study
+    case, crit = study_case
+    st = Study(case, crit, [8.0], [0.0, math.pi], seeds=[np.int64(3), 2.0], progress=False)
+    assert st.seeds == [3, 2] and all(type(s) is int for s in st.seeds)

@@ -113,6 +113,13 @@ def _number_list(name, v, lo=0.0, lo_open=True, unit=""):
     return [float(x) for x in vals]
 
 
+def _whole(name, v, lo: int) -> int:
+    """v as an int if it is a whole number >= lo (not a bool), else ValueError naming it."""
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
+        raise ValueError(f"{name} = {v!r} is out of range: allowed a whole number >= {lo}")
+    return int(v)
+
+
 def _jsonable(v):
     if isinstance(v, (np.floating, np.integer)):
         return v.item()
@@ -232,14 +239,21 @@ class Study:
         self.base = case
         self.tp = _number_list("tp", tp, unit="s")
         self.heading = _number_list("heading", heading, lo=-math.inf, unit="rad")
+        way = np.round(np.mod(self.heading, 2 * math.pi), 12) % round(2 * math.pi, 12)
+        if len(set(way.tolist())) != way.size:
+            raise ValueError(f"heading has two values of one direction (rad, modulo 2 pi): {self.heading}")
         if isinstance(seeds, (int, np.integer)) and not isinstance(seeds, bool):
             if seeds < 1:
                 raise ValueError(f"seeds = {seeds!r} is out of range: allowed an integer >= 1 or a list of seeds")
             self.seeds = list(range(int(seeds)))
         else:
-            self.seeds = [int(s) for s in seeds]
-            if not self.seeds or len(set(self.seeds)) != len(self.seeds) or min(self.seeds) < 0:
-                raise ValueError(f"seeds = {seeds!r}: give distinct non-negative integers")
+            given = list(seeds) if isinstance(seeds, (list, tuple, range, np.ndarray)) else None
+            if (not given or any(isinstance(s, bool) or not isinstance(s, (int, float, np.integer, np.floating))
+                                 or not float(s).is_integer() for s in given)
+                    or len(set(map(int, given))) != len(given) or min(given) < 0):
+                raise ValueError(f"seeds = {seeds!r}: give a number of seeds >= 1 or a list of distinct "
+                                 "non-negative integers")
+            self.seeds = [int(s) for s in given]
         self.estimator = check_estimator(estimator)
         self.tol = float(tol)
         if not (self.tol > 0 and math.isfinite(self.tol)):
@@ -255,9 +269,10 @@ class Study:
         from ..sweep import check_max_workers
         max_workers = check_max_workers(max_workers)       # refused before any run
         self.executor, self.max_workers, self.progress = executor, max_workers, bool(progress)
-        self.max_levels, self.fd_dt, self.n_omega = int(max_levels), float(fd_dt), int(n_omega)
-        from .criteria import moves_end
-        self.fd_start = moves_end(case) if fd_start is None else float(fd_start)
+        from .criteria import _positive, moves_end
+        self.max_levels, self.n_omega = _whole("max_levels", max_levels, 1), _whole("n_omega", n_omega, 2)
+        self.fd_dt = _positive("fd_dt", fd_dt)
+        self.fd_start = moves_end(case) if fd_start is None else _positive("fd_start", fd_start, allow_zero=True)
         self.cache = None if cache is None else _Cache(cache)
         self._use_args = all(k in case.args for k in ("hs", "tp")) and case.factory
         if vessel_heading is None:
