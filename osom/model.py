@@ -437,9 +437,9 @@ class Case:
             direct.update({k: v for k, v in changes.items() if k not in self.args})
             if direct:
                 # a direct setting that the factory would now set differently would mask the change
-                before, after = make(**self.args).params(), new.params()
+                before, after = _settings(make(**self.args)), _settings(new)
                 for key, value in direct.items():
-                    if key in before and _differ(before[key], after[key]):
+                    if key in before and _differ(before[key], after.get(key, _ABSENT)):
                         raise ValueError(
                             f"{', '.join(repr(k) for k in arg_changes)} changes {key!r}, which is set "
                             f"directly to {value!r}; set it through one of the two only")
@@ -626,6 +626,23 @@ def _user_stacklevel() -> int:
                              or (f.f_code.co_filename == "<string>" and f.f_code.co_name == "__init__")):
         f, level = f.f_back, level + 1
     return level
+
+
+_ABSENT = object()
+
+
+def _settings(case: Case) -> dict:
+    """What a direct setting may set, as the case has it: :meth:`Case.params` and the
+    solver's, the sea's and the components' initial states (``sea.hs``, which a factory's
+    ``hs`` sets, is not among the params)."""
+    out = case.params()
+    out.update({f"solver.{f.name}": getattr(case.solver, f.name) for f in fields(SolverSettings)})
+    if case.sea is not None:
+        out.update({f"sea.{f.name}": getattr(case.sea, f.name) for f in fields(case.sea)
+                    if not f.name.startswith("_")})
+    for c in case.components:
+        out.update({f"{c.name}.init.{k}": v for k, v in c.init.items()})
+    return out
 
 
 def _differ(a, b) -> bool:

@@ -436,3 +436,23 @@ def test_a_study_still_takes_whole_float_and_numpy_seeds(study_case):
     case, crit = study_case
     st = Study(case, crit, [8.0], [0.0, math.pi], seeds=[np.int64(3), 2.0], progress=False)
     assert st.seeds == [3, 2] and all(type(s) is int for s in st.seeds)
+
+
+# -- a factory argument masked by a direct setting of the sea ---------------------------------
+
+def test_a_direct_sea_setting_masking_a_factory_argument_is_refused():
+    """crane_operation with sea.hs set directly, then hs changed (or both at once): ValueError
+    naming sea.hs, as for a component's parameter (tests/test_review_fixes.py).  Seen
+    failing: accepted, the run in Hs 1 m while the case's arguments and provenance said
+    hs = 3 (the check compared Case.params(), which holds no sea.* key); an operability
+    Study, which sets hs through the factory, would have run every level in the same sea.
+    A direct sea setting that the argument does not change (sea.heading) still combines."""
+    case = osom.cases.crane_operation()
+    with pytest.raises(ValueError, match=r"'hs' changes 'sea.hs', which is set directly to 1.0"):
+        case.with_params({"sea.hs": 1.0}).with_params({"hs": 3.0})
+    with pytest.raises(ValueError, match=r"'hs' changes 'sea.hs'"):
+        case.with_params({"sea.hs": 1.0, "hs": 2.0})
+    with pytest.raises(ValueError, match=r"'seed' changes 'sea.seed'"):
+        case.with_params({"sea.seed": 7}).with_params({"seed": 3})
+    c = case.with_params({"sea.heading": 1.0}).with_params({"hs": 3.0})
+    assert (c.sea.hs, c.sea.heading, c.args["hs"]) == (3.0, 1.0, 3.0)
