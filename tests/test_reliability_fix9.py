@@ -456,3 +456,22 @@ def test_a_direct_sea_setting_masking_a_factory_argument_is_refused():
         case.with_params({"sea.seed": 7}).with_params({"seed": 3})
     c = case.with_params({"sea.heading": 1.0}).with_params({"hs": 3.0})
     assert (c.sea.hs, c.sea.heading, c.args["hs"]) == (3.0, 1.0, 3.0)
+
+
+# -- a fixed step that blows the state up without overflowing it -------------------------------
+
+@pytest.mark.parametrize("method", ["euler", "rk4"])
+def test_a_fixed_step_blow_up_that_stays_finite_is_a_divergence(method):
+    """Euler (and RK4) at solver.h = 1 s on the single cylinder, 3 s: a SolverError naming
+    the state that ran away, keeping the rows before it and a state within 1e15 of its
+    scale.  Seen failing (Euler): the run returned as if fine with states of 4.6e77 (a
+    pressure of 1e77 Pa) after 5 s, finite, so the divergence check let them pass; RK4
+    stopped at inf (4.5 s) but kept as its "last finite state" one beyond 1e15 times its
+    scale.  A step the model can take still runs."""
+    case = osom.cases.single_cylinder().with_params({"solver.method": method, "solver.h": 1.0})
+    sim = osom.Simulator(case)
+    with pytest.raises(osom.SolverError, match=rf"fixed-step {'Euler' if method == 'euler' else 'RK4'} diverged at") as e:
+        sim.run(3.0 if method == "euler" else 5.0, 0.5)
+    scale = sim._core.state_scale()
+    assert np.all(np.abs(sim.state) <= 1e15 * scale) and np.all(np.abs(e.value.results.states) <= 1e15 * scale)
+    assert len(osom.Simulator(case.with_params({"solver.h": 1e-7})).run(1e-4, 5e-5)) == 3

@@ -1,13 +1,28 @@
 /* integrate_fixed.c - the fixed-step explicit methods, Euler and RK4, from d->t
  * to an output time: steps of solver.h shortened to land on outputs and
  * breakpoints, the watch, max_steps, and the last finite state kept when a
- * step diverges.                                                           */
+ * step diverges (a state not finite, or beyond OSOM_RUNAWAY of its scale). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "sim.h"
 #include "sim_internal.h"
+
+/* A state this many times its typical magnitude (state_scale) is a step's blow-up, not a
+ * state of the model: Euler at solver.h = 1 s on the single cylinder reached 4.6e77 Pa in
+ * 5 s and stayed finite.  No run comes near it: the energy bookkeeping, the fastest
+ * growing states, reach 1e4 scales in 20 s of the crane operation, so 1e9 in the 1e6 s a
+ * run may last.                                                                         */
+#define OSOM_RUNAWAY 1e15
+
+/* The first state beyond OSOM_RUNAWAY times its scale, -1 if none. */
+static int runaway(const osom_model *m, const double *y)
+{
+    for (int i = 0; i < m->nstate; i++)
+        if (m->state_scale[i] > 0 && fabs(y[i]) > OSOM_RUNAWAY * m->state_scale[i]) return i;
+    return -1;
+}
 
 /* The fixed-step loop from d->t to tout.  It stops with an error when the
  * watch says so (the poll), after opts.max_steps steps since the last stop
@@ -67,14 +82,22 @@ int osom_fixed_advance(osom_data *d, double tout, double *t_fail, char *err)
         d->stats[0] += 1;
         d->stats[1] += 1;
         d->t = (h == tb - t) ? tb : t + h;
-        if (!osom_finite(y, n)) {
+        int ra = osom_finite(y, n) ? runaway(d->m, y) : -2;
+        if (ra != -1) {
             /* keep the last finite state and its time; report where it diverged */
+            double v = ra >= 0 ? y[ra] : 0.0;
             memcpy(y, d->yprev, (size_t)n * sizeof(double));
             *t_fail = d->t;
             d->t = t;
-            if (err) snprintf(err, OSOM_ERRLEN,
-                              "fixed-step %s diverged at t = %.9g s (solver.h = %g s is too large for this model)",
-                              name, *t_fail, h0);
+            if (err && ra >= 0)
+                snprintf(err, OSOM_ERRLEN, "fixed-step %s diverged at t = %.9g s: %s = %.3g %s, beyond %g times its "
+                         "typical magnitude %g %s (solver.h = %g s is too large for this model)", name, *t_fail,
+                         d->m->state_name[ra], v, d->m->state_unit[ra], OSOM_RUNAWAY, d->m->state_scale[ra],
+                         d->m->state_unit[ra], h0);
+            else if (err)
+                snprintf(err, OSOM_ERRLEN,
+                         "fixed-step %s diverged at t = %.9g s (solver.h = %g s is too large for this model)",
+                         name, *t_fail, h0);
             return -1;
         }
         int k = osom_limit_find(d->m, y);
