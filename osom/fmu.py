@@ -198,6 +198,8 @@ def _variables(case: Case, outputs=None, built=None):
     states, signals, inputs = sim.state_names, sim.signal_names, sim.input_names
     units = dict(zip(states, sim.state_units))
     units.update(zip(signals, sim._core.signal_units))
+    if isinstance(outputs, str):
+        raise ValueError(f"outputs = {outputs!r}: allowed a list of state or signal names, e.g. [{outputs!r}]")
     want = None if outputs is None else set(outputs)
     if want is not None and want - set(units):
         raise ValueError(f"outputs: {', '.join(map(repr, sorted(want - set(units))))} are no state or signal of "

@@ -475,3 +475,13 @@ def test_a_fixed_step_blow_up_that_stays_finite_is_a_divergence(method):
     scale = sim._core.state_scale()
     assert np.all(np.abs(sim.state) <= 1e15 * scale) and np.all(np.abs(e.value.results.states) <= 1e15 * scale)
     assert len(osom.Simulator(case.with_params({"solver.h": 1e-7})).run(1e-4, 5e-5)) == 3
+
+
+def test_fmu_outputs_given_as_one_name_says_a_list_is_wanted(tmp_path):
+    """osom.fmu.export(outputs="cylinder.x"): ValueError saying a list is wanted, and no
+    file.  Seen failing: "outputs: '.', 'c', 'd', 'e', 'i', 'l', 'n', 'r', 'x', 'y' are no
+    state or signal", the text taken letter by letter."""
+    from osom import fmu
+    with pytest.raises(ValueError, match=r"^outputs = 'cylinder.x': allowed a list of state or signal names"):
+        fmu.export(osom.cases.single_cylinder(), tmp_path / "a.fmu", outputs="cylinder.x")
+    assert not (tmp_path / "a.fmu").exists()
