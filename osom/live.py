@@ -230,6 +230,9 @@ class Live:
         references stand (within the reference's lag behind the schedule, a few
         hundredths of a radian at the 0.1 rad/s speed limit); released, the references
         go on towards the schedules at their speed limits."""
+        from .params import ParamTypeError, _is_bool
+        if not _is_bool(on):                      # estop("false") would have engaged it
+            raise ParamTypeError(f"on = {on!r} ({type(on).__name__}) has the wrong type: allowed True or False")
         hold, zero, follow = self._estop_lists
         self._live.estop(bool(on), hold, zero, follow)
 
@@ -307,16 +310,22 @@ class Live:
         ``heading`` (rad) in the earth frame (None keeps one); the DP component's inputs
         ``n_ref``, ``e_ref``, ``psi_ref`` become these minus its parameters n_set, e_set,
         psi_set, and its own reference filter moves the vessel there.  ValueError for a case
-        without a DP."""
+        without a DP, or a value outside the range of n_set, e_set or psi_set."""
+        from .model import component_types
         dp = next((c for c in self._case.components if c.type == "dp"), None)
         if dp is None:
             raise ValueError("set_dp: the case has no DP (no component of type 'dp')")
+        spec = {p["name"]: p for p in component_types()["dp"]["params"]}
         for name, v, inp, par in (("north", north, "n_ref", "n_set"), ("east", east, "e_ref", "e_set"),
                                   ("heading", heading, "psi_ref", "psi_set")):
             if v is None:
                 continue
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 raise ValueError(f"{name} = {v!r} is not a finite number")
+            lo, hi, unit = spec[par]["lo"], spec[par]["hi"], spec[par]["unit"]
+            if not lo <= v <= hi:                 # the set-point's range: the C table's for dp.<par>
+                raise ValueError(f"{name} = {v!r} {unit} is out of range: allowed [{lo:g}, {hi:g}] {unit} (the "
+                                 f"range of {dp.name}.{par}, the set-point the case starts from)")
             self.set_input(f"{dp.name}.{inp}", float(v) - float(dp.params.get(par, 0.0)))
 
     # -- the clock ------------------------------------------------------------------

@@ -485,3 +485,26 @@ def test_fmu_outputs_given_as_one_name_says_a_list_is_wanted(tmp_path):
     with pytest.raises(ValueError, match=r"^outputs = 'cylinder.x': allowed a list of state or signal names"):
         fmu.export(osom.cases.single_cylinder(), tmp_path / "a.fmu", outputs="cylinder.x")
     assert not (tmp_path / "a.fmu").exists()
+
+
+# -- a live session's set-point and e-stop ------------------------------------------------------
+
+def test_live_set_dp_and_estop_refuse_what_the_case_would_refuse():
+    """Live.set_dp(north=1e9) and Live.estop("false"): a ValueError naming the argument and
+    the range of dp.n_set, a ParamTypeError for the text.  Seen failing: both accepted, the
+    DP sent 1e9 m north (the case's own dp.n_set allows +-1e7 m) and estop("false")
+    engaged the e-stop (a non-empty text is true).  A set-point in range still moves it."""
+    from osom.params import ParamTypeError
+    session = osom.Simulator(osom.cases.crane_operation()).live(speed=1.0, paused=True)
+    try:
+        with pytest.raises(ValueError, match=r"^north = 1000000000.0 m is out of range: allowed \[-1e\+07, 1e\+07\] m "
+                                             r"\(the range of dp.n_set"):
+            session.set_dp(north=1e9)
+        with pytest.raises(ParamTypeError, match=r"^on = 'false' \(str\) has the wrong type: allowed True or False"):
+            session.estop("false")
+        assert not session.stats()["estop"]
+        session.set_dp(north=5.0, heading=0.1)
+        session.estop(np.bool_(True))
+        assert session.stats()["estop"]
+    finally:
+        session.stop()
