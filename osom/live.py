@@ -78,6 +78,24 @@ def _check_pace(speed, fps, what: str) -> None:
             raise ValueError(f"{name} = {v!r} is out of range: allowed (0, {hi}] {unit}")
 
 
+def _recording(path, what: str) -> tuple:
+    """(header, the bytes after it) of a recording's file ``path`` (PREFIX.frames, its sea):
+    ValueError naming the file when its first line is not a whole JSON header (an empty
+    file, or one a session killed at its start cut inside the header)."""
+    import json
+    with open(path, "rb") as f:
+        line = f.readline()
+        raw = f.read()
+    try:
+        head = json.loads(line) if line.endswith(b"\n") else None
+    except ValueError:
+        head = None
+    if not isinstance(head, dict):
+        raise ValueError(f"{path} is not a live recording's {what}: its first line is no whole JSON header "
+                         f"({len(line)} bytes: empty, or cut before the header ended)")
+    return head, raw
+
+
 @dataclass(frozen=True)
 class Frame:
     """One published frame: simulated time ``t`` (s), ``lag`` (s of simulated time: the
@@ -212,6 +230,9 @@ class Live:
         references stand (within the reference's lag behind the schedule, a few
         hundredths of a radian at the 0.1 rad/s speed limit); released, the references
         go on towards the schedules at their speed limits."""
+        from .params import ParamTypeError, _is_bool
+        if not _is_bool(on):                      # estop("false") would have engaged it
+            raise ParamTypeError(f"on = {on!r} ({type(on).__name__}) has the wrong type: allowed True or False")
         hold, zero, follow = self._estop_lists
         self._live.estop(bool(on), hold, zero, follow)
 
@@ -289,16 +310,22 @@ class Live:
         ``heading`` (rad) in the earth frame (None keeps one); the DP component's inputs
         ``n_ref``, ``e_ref``, ``psi_ref`` become these minus its parameters n_set, e_set,
         psi_set, and its own reference filter moves the vessel there.  ValueError for a case
-        without a DP."""
+        without a DP, or a value outside the range of n_set, e_set or psi_set."""
+        from .model import component_types
         dp = next((c for c in self._case.components if c.type == "dp"), None)
         if dp is None:
             raise ValueError("set_dp: the case has no DP (no component of type 'dp')")
+        spec = {p["name"]: p for p in component_types()["dp"]["params"]}
         for name, v, inp, par in (("north", north, "n_ref", "n_set"), ("east", east, "e_ref", "e_set"),
                                   ("heading", heading, "psi_ref", "psi_set")):
             if v is None:
                 continue
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 raise ValueError(f"{name} = {v!r} is not a finite number")
+            lo, hi, unit = spec[par]["lo"], spec[par]["hi"], spec[par]["unit"]
+            if not lo <= v <= hi:                 # the set-point's range: the C table's for dp.<par>
+                raise ValueError(f"{name} = {v!r} {unit} is out of range: allowed [{lo:g}, {hi:g}] {unit} (the "
+                                 f"range of {dp.name}.{par}, the set-point the case starts from)")
             self.set_input(f"{dp.name}.{inp}", float(v) - float(dp.params.get(par, 0.0)))
 
     # -- the clock ------------------------------------------------------------------
@@ -419,14 +446,11 @@ class Replay:
     ``stop()`` returns the recorded :class:`osom.Results` (PREFIX.csv)."""
 
     def __init__(self, prefix, speed: float = 1.0, fps: float = 25.0, queue: int = 256):
-        import json
         import threading
         from collections import deque
         _check_pace(speed, fps, "recorded")
         self._prefix = str(prefix)
-        with open(self._prefix + ".frames", "rb") as f:
-            meta = json.loads(f.readline())
-            raw = f.read()
+        meta, raw = _recording(self._prefix + ".frames", "frames")
         if meta.get("format") not in _FRAMES_FORMATS:
             raise ValueError(f"{self._prefix}.frames is not a live recording (format {meta.get('format')!r})")
         self._sea = _RecordedSea.read(self._prefix, meta.get("sea"))
@@ -586,14 +610,11 @@ class _RecordedSea:
         """None for a recording without its sea (name None: format 1, calm water)."""
         if name is None:
             return None
-        import json
         from pathlib import Path
         path = Path(prefix + ".frames").with_name(name)
         if not path.is_file():
             raise ValueError(f"replay: {path} not found (the recording's sea, written beside {prefix}.frames)")
-        with open(path, "rb") as f:
-            head = json.loads(f.readline())
-            raw = f.read()
+        head, raw = _recording(path, "sea")
         if head.get("format") != SEA_FORMAT:
             raise ValueError(f"{path} is not a live recording's sea (format {head.get('format')!r})")
         m = int(head["record_size"])
