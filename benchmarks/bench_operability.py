@@ -44,6 +44,7 @@ import numpy as np
 
 import osom
 from osom import operability as op
+from osom._files import atomic_write
 
 sys.path.append(os.path.dirname(os.path.abspath(__file__)))     # _common, also under python -P
 from _common import load_average as _load  # noqa: E402
@@ -113,10 +114,14 @@ def part_table(args):
     return out
 
 
+def _brute_cells(args):
+    """The brute force's Tp and headings (its own, else the table's)."""
+    return args.brute_tp or args.tp, args.brute_headings or args.headings
+
+
 def part_brute(args):
     load0 = _load()
-    tp = args.brute_tp or args.tp
-    hd = args.brute_headings or args.headings
+    tp, hd = _brute_cells(args)
     st = _study(tp, hd, progress=False)
     t, cpu = time.perf_counter(), _cpu()
     bf = st.brute_force(GRID)
@@ -193,7 +198,7 @@ def part_bias(args):
     to close a bracket in one round the factor must be known to about tol / (2 limit).
     Needs the brute force's runs: with ``--cache`` holding them nothing is simulated (else
     this runs the whole brute force)."""
-    st = _study(args.tp, args.headings, progress=False)
+    st = _study(*_brute_cells(args), progress=False)
     bf = st.brute_force(GRID)
     fd = st.screen()
     est = bf.estimate.values
@@ -312,9 +317,7 @@ def main(argv=None):
 
 def _write(path, res):
     """The results file, replaced whole (an interrupted write leaves the old file)."""
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(res, indent=1))
-    os.replace(tmp, path)
+    atomic_write(path, lambda tmp: tmp.write_text(json.dumps(res, indent=1)))
 
 
 if __name__ == "__main__":

@@ -147,7 +147,7 @@ class Live:
         began it: its time, ramp, start and target amplitudes and directions)."""
         from pathlib import Path
         if not isinstance(prefix, (str, Path)) or not str(prefix):
-            raise ValueError(f"record = {prefix!r} must be a path prefix (PREFIX.csv, .frames and .vtf are written)")
+            raise ValueError(f"record = {prefix!r} must be a path prefix (PREFIX.csv, .frames and .vtf are written, and .sea in waves)")
         core = sim._core
         empty = np.empty((0, 1 + len(core.state_names) + len(core.signal_names)))
         head = sim._results(core, self._case, empty, math.nan, {}, None, self._t_start, math.inf, self._dt)._csv_head()
@@ -639,7 +639,7 @@ class _RecordedSea:
         key = self._at(float(t))
         if self._field[0] != key:
             r, sh = key
-            n, rec = self.n, self.recs[key[0]]
+            n, rec = self.n, self.recs[r]
             a0, d0, a1, d1 = (rec[2 + i * n:2 + (i + 1) * n] for i in range(4))
             amp, dirs = a0 + sh * (a1 - a0), d0 + sh * (d1 - d0)       # as live.c's sea_frame
             self._field = (key, _core.WaveField(self.omega, amp, self.phase, dirs, self.depth, self.g))

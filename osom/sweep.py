@@ -124,7 +124,7 @@ def check_max_workers(max_workers) -> int | None:
     if max_workers is None:
         return None
     if isinstance(max_workers, bool) or not isinstance(max_workers, numbers.Real) \
-            or int(max_workers) != max_workers or max_workers < 1:
+            or not float(max_workers).is_integer() or max_workers < 1:
         raise ValueError(f"max_workers = {max_workers!r} is out of range: allowed an integer >= 1 (None: one "
                          "process per CPU)")
     return int(max_workers)

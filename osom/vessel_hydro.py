@@ -27,6 +27,8 @@ import math
 
 import numpy as np
 
+from . import _core
+
 __all__ = ["FIELDS", "check", "load", "radiation_states", "scale_realisation", "summary", "to_core", "wave_number"]
 
 #: field -> (shape with names, dtype kind); shapes use nw, nb, nr
@@ -51,8 +53,9 @@ ASYM_MAX = 1e-2
 #: interpolation over a wider step would blend loads of unrelated headings (a half circle
 #: of 0..pi would be interpolated through the unknown port side)
 GAP_MAX = math.pi / 2
-#: the most radiation-memory states the C model takes (csrc/marine/hydro_db.h OSOM_RAD_MAX)
-RAD_MAX = 160
+#: the most radiation-memory states the C model takes (csrc/marine/hydro_db.h OSOM_RAD_MAX), read from
+#: the C name table: the radiation component's range of its parameter ``states``
+RAD_MAX = int(next(p["hi"] for p in _core.component_types()["radiation"]["params"] if p["name"] == "states"))
 
 
 def _get(db, key):

@@ -272,7 +272,7 @@ def _limit_table(hs_limit):
     if not np.all(np.isfinite(hd)):
         raise ValueError("hs_limit's heading values must be finite (rad)")
     v = np.asarray(lim.values, dtype=float)
-    if np.any(v[np.isfinite(v)] < 0) or np.any(np.isinf(v)):
+    if np.any((v < 0) | np.isinf(v)):                  # NaN (a failed cell) compares False
         raise ValueError("hs_limit values must be non-negative metres (NaN where a cell failed)")
     return tp, hd, v
 
@@ -515,10 +515,10 @@ def _read_series(series):
         dup = pd.Timestamp(int(t[1:][np.diff(t) == 0][0]))
         raise ValueError(f"series has two samples at {dup}: times must be distinct")
     hs = hs[order]
-    if np.any(hs[np.isfinite(hs)] < 0) or np.any(np.isinf(hs)):
+    if np.any((hs < 0) | np.isinf(hs)):                # NaN (unknown) compares False
         raise ValueError("series hs must be non-negative metres (NaN where unknown)")
     tp = tp[order] if tp is not None else None
-    if tp is not None and (np.any(tp[np.isfinite(tp)] <= 0) or np.any(np.isinf(tp))):
+    if tp is not None and np.any((tp <= 0) | np.isinf(tp)):
         raise ValueError("series tp must be positive seconds (NaN where unknown)")
     hd = hd[order] if hd is not None else None
     if hd is not None and np.any(np.isinf(hd)):

@@ -107,7 +107,7 @@ def main(argv=None):
                     help=f"the hull's largest panel edge, m (default {MAX_PANEL:g})")
     ap.add_argument("--omega-top", type=float, default=float(OMEGA[-1]),
                     help=f"the hull's highest frequency, rad/s, on OMEGA's spacing from 0.1 (default {OMEGA[-1]:g})")
-    ap.add_argument("--lid-kind", choices=("grid", "section"), default=None,
+    ap.add_argument("--lid-kind", choices=bem._LID_KINDS, default=None,
                     help="the lid against irregular frequencies (osom.hydro.bem.solve's lid_kind; default "
                     f"{LID_KIND} for the hull, {BOX_LID_KIND} for the box)")
     ap.add_argument("--only", choices=("supply_vessel", "box_barge"), default=None,
@@ -117,7 +117,7 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     cmd = "python -P scripts/make_hydro_db.py " + " ".join(argv if argv is not None else sys.argv[1:])
 
-    def build(path, nodes, faces, omega, mass, cog, name, gm_l=None, lid_depth=None, lid_kind=LID_KIND):
+    def build(path, nodes, faces, omega, mass, cog, name, *, lid_kind, gm_l=None, lid_depth=None):
         if not args.hydrostatics_only:
             return bem.solve(nodes, faces, omega, HEADING, mass=mass, cog=cog, rho=RHO, g=G, cache_dir=args.cache,
                              fit=False, name=name, gm_l=gm_l, lid_depth=lid_depth,

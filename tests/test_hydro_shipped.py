@@ -14,6 +14,8 @@ from osom.vessel_hydro import RAD_MAX
 
 DATA = Path(osom.__file__).parent / "data" / "hydro"
 NAMES = ["supply_vessel", "box_barge"]
+#: the tail exponents over which the heave tables' causality is judged
+HEAVE_TAIL_P = (2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0)
 
 
 @pytest.fixture(scope="module", params=NAMES)
@@ -30,7 +32,7 @@ def _mesh(name, db):
 
 def test_the_files_are_small_and_say_where_they_come_from():
     """Both files together under 1 MB, each naming its source, command and fit; the mesh each
-    names is the one solved (the hull 2840 panels of 1.5 m, the box barge 2048 of 1.25 m, its lid
+    names is the one solved (the hull 3998 panels of 1.2 m, the box barge 2048 of 1.25 m, its lid
     osom's section lid 0.5 m below the waterline: scripts/make_hydro_db.py's BOX, BOX_LID_*)."""
     files = sorted(DATA.glob("*.nc"))
     assert [f.stem for f in files] == sorted(NAMES)
@@ -206,9 +208,6 @@ def test_the_hulls_heave_tables_are_kramers_kronig_consistent():
     assert min(kramers_kronig_residual(w, bump, B, p) for p in HEAVE_TAIL_P) > 0.02
 
 
-#: the tail exponents over which the heave tables' causality is judged
-HEAVE_TAIL_P = (2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0)
-
 
 
 def test_the_box_barges_tables_are_kramers_kronig_consistent():
@@ -223,6 +222,7 @@ def test_the_box_barges_tables_are_kramers_kronig_consistent():
         i, j = int(key[0]) - 1, int(key[1]) - 1
         r = kramers_kronig_residual(db.omega, db.added_mass[:, i, j], db.radiation_damping[:, i, j], v["tail_exponent"])
         assert r < 0.02, (key, r)
+
 
 def _fit_errors(db):
     """(frequency-domain, time-domain) error per fitted pair, recomputed from rad_A/B/C:

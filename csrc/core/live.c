@@ -126,7 +126,7 @@ static double *sea_log_room(osom_live *L)
 {
     if (L->nslog == L->slog_cap) {
         long cap = L->slog_cap ? 2 * L->slog_cap : 8;
-        double *p = realloc(L->slog, (size_t)cap * sea_rec_size(L) * sizeof(double));
+        double *p = osom_live_realloc(L->slog, (size_t)cap * sea_rec_size(L) * sizeof(double));
         if (!p) return NULL;
         L->slog = p;
         L->slog_cap = cap;

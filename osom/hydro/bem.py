@@ -666,16 +666,16 @@ def _capytaine_mesh(cpt, nodes, faces, half, name):
     return cpt.ReflectionSymmetricMesh(cpt.Mesh(nodes * _FLIP, half, name=name), plane="xOz", name=name)
 
 
-def _capytaine_lid(cpt, mesh, full, nodes, faces, half, name, z_lid, lid_kind, panel=None):
+def _capytaine_lid(cpt, mesh, full, nodes, faces, half, name, z_lid, lid_kind):
     """(mesh, half, lid mesh or None) for ``mesh`` (:func:`_capytaine_mesh`; ``full``: the whole
     surface's) with a lid at ``z_lid`` (Capytaine's frame, < 0): ``"section"``,
-    :func:`section_lid` (on a symmetric mesh the half's, mirrored: its section closed along y = 0;
-    ``panel`` its cells), or ``"grid"``, Capytaine's ``generate_lid`` (on a symmetric mesh its half's
+    :func:`section_lid` (on a symmetric mesh the half's, mirrored: its section closed along y = 0),
+    or ``"grid"``, Capytaine's ``generate_lid`` (on a symmetric mesh its half's
     lid, mirrored: the shipped hull's tables depend on the lid's panels at 3 m, the whole
     waterplane's lid cut at y = 0 instead left heave's Kramers-Kronig residual 16.5 %, this one
     2.0 %; RESULTS.md; a half too coarse for a lid of its own is solved whole)."""
     if lid_kind == "section":
-        ln, lf = section_lid(nodes, faces if half is None else half, -z_lid, panel=panel)
+        ln, lf = section_lid(nodes, faces if half is None else half, -z_lid)
         lid = None if not lf else _capytaine_mesh(cpt, ln, lf, None if half is None else lf, f"section lid for {name}")
         return mesh, half, lid
     lid = mesh.generate_lid(z=z_lid)

@@ -167,7 +167,7 @@ class Scene:
     def frame(self, f, seq: int, live=None) -> dict:
         """The frame message of Live frame ``f`` (number ``seq`` of this server); the carpet's
         elevations from ``live``'s own wave field (:meth:`osom.live.Live.sea_elevation`: the
-        sea after any ``set_sea``) when it has one, else from the case's sea."""
+        frame's own sea, recorded or live) when it has one, else from the case's sea."""
         poses = []
         for b in self.bodies:
             R, r = f.poses[b]

@@ -351,8 +351,8 @@ class PayloadSwing(Criterion):
 
     def bind(self, case):
         v = _vessel(case).name
-        _positive("limit", self.limit)
-        return replace(self, channels=(_diff(f"{v}.payload_N", f"{v}.tip_N", "swing_N"),
+        lim = _positive("limit", self.limit)
+        return replace(self, limit=lim, channels=(_diff(f"{v}.payload_N", f"{v}.tip_N", "swing_N"),
                                        _diff(f"{v}.payload_E", f"{v}.tip_E", "swing_E")))
 
 
@@ -368,8 +368,8 @@ class PayloadVelocity(Criterion):
 
     def bind(self, case):
         v = _vessel(case).name
-        _positive("limit", self.limit)
-        return replace(self, channels=(_one(f"{v}.payload_vD", "payload_vD"),))
+        lim = _positive("limit", self.limit)
+        return replace(self, limit=lim, channels=(_one(f"{v}.payload_vD", "payload_vD"),))
 
 
 @dataclass(frozen=True)
@@ -386,12 +386,12 @@ class CraneTipMotion(Criterion):
 
     def bind(self, case):
         v = _vessel(case).name
-        _positive("limit", self.limit)
+        lim = _positive("limit", self.limit)
         axes = {"vertical": ("D",), "horizontal": ("N", "E"), "total": ("N", "E", "D")}.get(self.direction)
         if axes is None:
             raise ValueError(f"direction = {self.direction!r} is unknown: allowed 'vertical', 'horizontal', 'total'")
         ch = tuple(_one(f"{v}.tip_{a}", f"tip_{a}") for a in axes)
-        return replace(self, channels=ch, combine="norm" if len(ch) > 1 else "each")
+        return replace(self, limit=lim, channels=ch, combine="norm" if len(ch) > 1 else "each")
 
 
 @dataclass(frozen=True)
@@ -527,8 +527,8 @@ class DPPosition(Criterion):
     def bind(self, case):
         v, d = _vessel(case).name, _dp(case)
         p = case.params()
-        _positive("limit", self.limit)
-        return replace(self, channels=(Channel("N", ((f"{v}.N", 1.0),), 1.0, p[f"{d.name}.n_set"]),
+        lim = _positive("limit", self.limit)
+        return replace(self, limit=lim, channels=(Channel("N", ((f"{v}.N", 1.0),), 1.0, p[f"{d.name}.n_set"]),
                                        Channel("E", ((f"{v}.E", 1.0),), 1.0, p[f"{d.name}.e_set"])))
 
 
@@ -543,8 +543,8 @@ class DPHeading(Criterion):
 
     def bind(self, case):
         v, d = _vessel(case).name, _dp(case)
-        _positive("limit", self.limit)
-        return replace(self, channels=(Channel("psi", ((f"{v}.psi", 1.0),), 1.0,
+        lim = _positive("limit", self.limit)
+        return replace(self, limit=lim, channels=(Channel("psi", ((f"{v}.psi", 1.0),), 1.0,
                                                case.params()[f"{d.name}.psi_set"]),))
 
 
@@ -562,10 +562,10 @@ class ThrusterUtilisation(Criterion):
 
     def bind(self, case):
         d = _dp(case)
-        _positive("limit", self.limit)
+        lim = _positive("limit", self.limit)
         p = case.params()
         az, tu = p[f"{d.name}.thrust_azimuth"], p[f"{d.name}.thrust_tunnel"]
-        return replace(self, channels=(_one(f"{d.name}.thrust1", "thrust1", az), _one(f"{d.name}.thrust2", "thrust2", az),
+        return replace(self, limit=lim, channels=(_one(f"{d.name}.thrust1", "thrust1", az), _one(f"{d.name}.thrust2", "thrust2", az),
                                        _one(f"{d.name}.thrust3", "thrust3", tu)))
 
 
