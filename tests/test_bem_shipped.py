@@ -186,7 +186,7 @@ def test_visualisation_case_1_1_beside_the_panel_model():
 
 def test_crane_operation_in_waves_runs_on_the_shipped_hull():
     """The hydraulic crane operation in waves (Hs 2.5 m) for 5 s with hydro="bem" on the
-    shipped database (132 radiation states linked to the crane vessel): finite, moving, the
+    shipped database (128 radiation states linked to the crane vessel): finite, moving, the
     memory active."""
     r = Simulator(cases.crane_operation(hydro="bem", hydro_db=DB, t_end=5.0)).run()
     assert np.all(np.isfinite(r["vessel.D"])) and np.ptp(r["vessel.D"]) > 1e-3

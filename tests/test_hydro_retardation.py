@@ -109,6 +109,73 @@ def test_passivity_is_enforced_by_residue_perturbation():
     assert np.abs(fixed(1j * W) - f).max() <= 0.01 * np.abs(f).max()
 
 
+def _re_basis(fit, w):
+    from osom.hydro.retardation import _basis
+    return np.stack([p for p, _ in _basis(fit.poles, 1j * np.asarray(w, float))], axis=1).real
+
+
+def test_the_passivity_step_is_the_least_squares_optimum_under_re_k_nonnegative():
+    """The passive residues solve min |Phi c - f|^2 subject to Re K(jw) >= 0: every constraint
+    holds; the Karush-Kuhn-Tucker conditions, which for this convex programme certify the
+    optimum, hold to the solver's precision (the gradient 2 R^T (R c - r) a non-negative
+    combination of the active constraints' rows, by NNLS, within 1e-4 of |2 R^T r|: measured
+    6e-6); and an independent solver (SciPy's SLSQP on the same constraints, started from the
+    unconstrained fit) reaches the same least squares within 1e-5 (measured 1.2e-7).  The data: a passive one-mode kernel with a dip of 10 % of
+    its peak taken out of its real part at 2.2 rad/s, where Re K is 4 % of the peak (data no
+    passive function matches, as a table with a non-causal wiggle near its top), fitted with
+    three pairs: the unconstrained fit follows the dip below zero."""
+    from scipy.optimize import nnls
+    from osom.hydro.retardation import _basis, _pole_points
+    K, _ = _kernel([1.0], [0.2], [1.0])
+    f = K(1j * W)
+    f = f - 0.1 * np.abs(f).max() * np.exp(-(((W - 2.2) / 0.15) ** 2))
+    fit = vector_fit(W, f, 3)
+    grid = np.linspace(0.0, 25.0, 2001)[1:]
+    fixed, passive = make_passive(fit, W, f, grid)
+    assert passive
+    Phi = np.stack([p for p, _ in _basis(fit.poles, 1j * W)], axis=1)
+    R, r = np.vstack([Phi.real, Phi.imag]), np.concatenate([f.real, f.imag])
+    g = 2 * R.T @ (R @ fixed.c - r)
+    pts = np.unique(np.concatenate([grid, _pole_points(fit.poles, 25.0)]))
+    re = _re_basis(fixed, pts) @ fixed.c
+    assert re.min() >= -1e-9 * np.abs(f).max()
+    active = re <= 1e-7 * np.abs(f).max()
+    assert active.any() and (_re_basis(fit, pts) @ fit.c).min() < 0   # the optimum touches Re K = 0
+    G = _re_basis(fixed, pts[active])
+    lam, res = nnls(G.T, g)
+    assert res <= 1e-4 * np.linalg.norm(2 * R.T @ r)
+    from scipy.optimize import minimize
+    nrm = np.linalg.norm(R, axis=0)
+    Rs, Gs, scale = R / nrm, _re_basis(fit, pts) / nrm, np.abs(f).max()
+    ref = minimize(lambda x: np.sum((Rs @ x - r) ** 2), fit.c * nrm, jac=lambda x: 2 * Rs.T @ (Rs @ x - r),
+                   constraints=[{"type": "ineq", "fun": lambda x: Gs @ x / scale, "jac": lambda x: Gs / scale}],
+                   method="SLSQP", options={"maxiter": 1000, "ftol": 1e-14})
+    assert ref.success and (Gs @ ref.x).min() >= -1e-9 * scale
+    assert np.sum((R @ fixed.c - r) ** 2) == pytest.approx(ref.fun, rel=1e-5)
+
+
+def test_a_nearly_undamped_pole_does_not_collapse_the_passive_fit():
+    """A fit of a passive one-mode kernel that also carries a nearly undamped pair above the
+    band (damping ratio 2e-4 at 3 rad/s, as a vector fit put on the box barge's pitch between its
+    tail samples) with a dispersive residue, so Re K(jw) < 0 beside it: the constrained optimum
+    drops that pair's residues and keeps the fit to the data within 1e-4 of its peak.  The pole's
+    lobe is 1.2e-3 rad/s wide, under the grid's 0.0125 rad/s step: the previous step, which
+    checked the grid alone, called this fit passive with Re K at -16 % of the peak beside it."""
+    K, _ = _kernel([1.0], [0.2], [1.0])
+    f = K(1j * W)
+    base = vector_fit(W, f, 1)
+    from osom.hydro.retardation import RationalFit, _blocks
+    poles = np.concatenate([base.poles, [complex(-6e-4, 3.0)]])
+    A, b = _blocks(poles)
+    fit = RationalFit(A=A, b=b, c=np.concatenate([base.c, [0.0, 1e-3]]), poles=poles)
+    grid = np.linspace(0.0, 25.0, 2001)[1:]
+    fine = np.linspace(2.9, 3.1, 4001)
+    assert (_re_basis(fit, fine) @ fit.c).min() < -0.1 * np.abs(f).max()
+    fixed, passive = make_passive(fit, W, f, grid)
+    assert passive and (_re_basis(fixed, fine) @ fixed.c).min() >= -1e-9 * np.abs(f).max()
+    assert np.abs(fixed(1j * W) - f).max() <= 1e-4 * np.abs(f).max()
+
+
 def _database(pairs):
     """A, B, A_inf with K_ij = the given kernels (symmetric), others zero."""
     nw = len(W)

@@ -302,3 +302,32 @@ def test_the_fits_reported_errors_are_the_state_space_models(name):
     rep, err = _shipped_fit_errors(name)
     for pair in FITTED[name]:
         assert err[pair][0] == pytest.approx(rep[pair]["error_freq"], rel=1e-6, abs=1e-9), pair
+
+
+def _refit_below(db, top):
+    """The database cut at ``top`` (rad/s) and fitted again with the settings its file states."""
+    from dataclasses import replace
+    n = int(np.sum(db.omega <= top + 1e-9))
+    cut = replace(db, omega=db.omega[:n], added_mass=db.added_mass[:n], radiation_damping=db.radiation_damping[:n],
+                  excitation=db.excitation[:, :n], rad_A=None, rad_B=None, rad_C=None)
+    keys = ("tol", "max_order", "negligible", "tail", "tol_time", "settle", "tail_weight", "estimate_a_inf",
+            "max_order_coupling")
+    rep = db.attrs["radiation_fit"]
+    return cut.with_radiation_fit(**{k: rep[k] for k in keys})
+
+
+@pytest.mark.parametrize("top", [1.99, 2.035])
+def test_the_box_barges_fit_holds_on_its_table_cut_below_the_top(top):
+    """The 2 % fit is no accident of the table's last frequency: the box's tables cut one and two
+    frequencies below 2.08 rad/s and fitted again with the file's settings keep all 8 pairs within
+    2 % in frequency and time (with the passivity step before the quadratic programme 7 of 8 at
+    both: pitch 2.16 / 0.87 % and 9.64 / 6.51 %; on the 2.8 rad/s tables the box was solved to,
+    8 of 8 at every top from 1.99 to 2.26 rad/s, benchmarks/RESULTS.md 4l)."""
+    db = VesselHydro.from_netcdf(DATA / "box_barge.nc")
+    fit = _refit_below(db, top)
+    assert fit.omega[-1] == pytest.approx(top, abs=1e-3)
+    err = _fit_errors(fit)
+    assert sorted(err) == FITTED["box_barge"]
+    bad = {k: (round(100 * ef, 2), round(100 * et, 2)) for k, (ef, et) in err.items() if ef > 0.02 or et > 0.02}
+    assert not bad, f"pairs beyond 2 % (frequency, time %) at top {top}: {bad}"
+    assert fit.attrs["radiation_fit"]["passivity"]["min_re_diag_rel"] >= -1e-9

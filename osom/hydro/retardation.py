@@ -12,7 +12,7 @@ K(jw) = B(w) + jw (A(w) - A_inf).
   14(3): iterated pole relocation with a fixed denominator basis, then residues by least
   squares).  Unstable poles are reflected into the left half-plane at every relocation
   (stable by construction); on the diagonal Re K_ii(jw) >= 0 is enforced on a dense grid by
-  residue perturbation (:func:`make_passive`); the passivity of the whole matrix (the
+  refitting the residues as a quadratic programme (:func:`make_passive`); the passivity of the whole matrix (the
   Hermitian part of the fitted K(jw) positive semi-definite) is checked there and reported.  The pairs' models
   are stacked block-diagonally: x' = rad_A x + rad_B nu, mu = rad_C x.
 """
@@ -263,33 +263,96 @@ def vector_fit(omega, f, n_pairs: int, *, iterations: int = 30, weight=None, s_t
     return RationalFit(A=A, b=b, c=c[:Phi.shape[1]], poles=poles, e=float(c[Phi.shape[1]]) if s_term else 0.0)
 
 
-def make_passive(fit: RationalFit, omega, f, grid, *, iterations: int = 20, real_only=None) -> tuple:
-    """Enforce Re fit(jw) >= 0 on ``grid`` by residue perturbation (Gustavsen & Semlyen 2001,
-    "Enforcing passivity for admittance matrices approximated by rational functions", IEEE
-    Trans. Power Systems 16(1)): the poles stay (so does stability); the residues are refitted
-    to the samples ``f`` at j``omega`` by least squares subject to Re fit(jw_v) = eps at the
-    grid's local minima w_v where it is negative (eps = 1e-6 max |f|), those points gathered
-    over the iterations (``real_only`` as in :func:`vector_fit`).  Returns (fit, passive)."""
-    s, sg = 1j * np.asarray(omega, float), 1j * np.asarray(grid, float)
+def _pole_points(poles, grid_top: float):
+    """Frequencies around each complex pole's resonance, beta + sigma (0, +-1/4, +-1/2, +-1, +-2,
+    +-4), in (0, ``grid_top``]: a lightly damped pole's lobe in Re K(jw) is a few sigma wide and
+    falls between the points of a uniform grid coarser than that."""
+    k = np.array([-4.0, -2.0, -1.0, -0.5, -0.25, 0.0, 0.25, 0.5, 1.0, 2.0, 4.0])
+    pts = [a.imag + max(-a.real, 0.0) * k for a in poles if a.imag > 0]
+    pts = np.concatenate(pts) if pts else np.zeros(0)
+    return pts[(pts > 0) & (pts <= grid_top)]
+
+
+def _ldp(E, h):
+    """min |y| subject to E y >= h, exactly, by non-negative least squares (Lawson & Hanson 1974,
+    "Solving Least Squares Problems", ch. 23, the LDP algorithm: u >= 0 minimising |[E^T; h^T] u -
+    e_{n+1}|, then y = -r[:n] / r[n] from its residual r).  The problem is homogeneous in h, so h
+    is scaled to max |h| = 1 first and y scaled back (a residual r[n] of round-off size when a
+    large |y| is needed is no infeasibility).  Returns y, or None when infeasible."""
+    from scipy.optimize import nnls
+    hs = float(np.abs(h).max())
+    if hs == 0.0:
+        return np.zeros(E.shape[1])
+    F = np.vstack([E.T, (h / hs)[None, :]])
+    d = np.zeros(F.shape[0])
+    d[-1] = 1.0
+    u, _ = nnls(F, d, maxiter=50 * F.shape[1])
+    r = F @ u - d
+    if abs(r[-1]) < 1e-12:
+        return None
+    return -hs * r[:-1] / r[-1]
+
+
+def make_passive(fit: RationalFit, omega, f, grid, *, iterations: int = 5, real_only=None) -> tuple:
+    """Enforce Re fit(jw) >= 0 by refitting the residues (Gustavsen & Semlyen 2001, "Enforcing
+    passivity for admittance matrices approximated by rational functions", IEEE Trans. Power
+    Systems 16(1): the poles stay, so does stability; the residues solve a quadratic programme).
+    Here Re fit(jw) is linear in the residues c, so the programme is exact, not linearised: c
+    minimises the least squares of the fit's last step, |Phi c - f| over the samples ``f`` at
+    j``omega`` (``real_only`` as in :func:`vector_fit`), subject to Re fit(jw) >= 0 at every
+    frequency of ``grid`` and at points around each complex pole's resonance
+    (:func:`_pole_points`), solved as a least-distance programme (:func:`_ldp`) after a
+    singular-value decomposition of the column-scaled least squares.  ``iterations`` times the
+    result is checked on the midpoints between those frequencies and the local minima found
+    negative there join the constraints.  Returns (fit, passive): the input fit when it is
+    already passive there; passive False when the constraints cannot all hold (the input fit
+    returned).
+
+    Why a programme and not equality constraints at the negative minima: a vector fit may put a
+    nearly undamped pole between a table's tail samples (seen on the box barge's heave and
+    pitch: damping ratio 2e-4 at 2.53 rad/s); pinning Re K to a small value at the minima found
+    one iteration after another then over-constrains the residues, which collapse (the fit off
+    by 30-100 % of its peak), where the programme's optimum keeps it within 1.5-3 %."""
+    s = 1j * np.asarray(omega, float)
+    grid = np.asarray(grid, float)
+    fmax = float(np.abs(f).max())
+    floor = -1e-9 * fmax
+    pts = np.unique(np.concatenate([grid, _pole_points(fit.poles, float(grid.max()))]))
+
+    def re_basis(w):
+        return np.stack([p for p, _ in _basis(fit.poles, 1j * w)], axis=1).real
+    mid = 0.5 * (pts[1:] + pts[:-1])
+    check = np.sort(np.concatenate([pts, mid]))
+    Pc = re_basis(check)
+    if (Pc @ fit.c).min() >= floor:
+        return fit, True
     f = np.asarray(f, complex) - fit.e * s          # the s term (if any) stays
     Phi = np.stack([p for p, _ in _basis(fit.poles, s)], axis=1)
     R, r = _stack(Phi, f, real_only)
-    Pg = np.stack([p for p, _ in _basis(fit.poles, sg)], axis=1).real
-    eps = 1e-6 * float(np.abs(f).max())
-    c, rows = fit.c.copy(), []
-    for _ in range(iterations):
-        re = Pg @ c
-        if re.min() >= -1e-9 * float(np.abs(f).max()):
-            return RationalFit(A=fit.A, b=fit.b, c=c, poles=fit.poles, e=fit.e), True
-        neg = np.flatnonzero((re < 0) & (re <= np.roll(re, 1)) & (re <= np.roll(re, -1)))
-        rows = sorted(set(rows) | set(neg.tolist()) | {int(np.argmin(re))})
-        G = Pg[rows]
-        n, m = R.shape[1], len(rows)
-        KKT = np.block([[2 * R.T @ R, G.T], [G, np.zeros((m, m))]])
-        rhs = np.concatenate([2 * R.T @ r, np.full(m, eps)])
-        c = np.linalg.lstsq(KKT, rhs, rcond=None)[0][:n]
-    re = Pg @ c
-    return RationalFit(A=fit.A, b=fit.b, c=c, poles=fit.poles, e=fit.e), bool(re.min() >= -1e-9 * float(np.abs(f).max()))
+    nrm = np.linalg.norm(R, axis=0)
+    nrm[nrm == 0] = 1.0
+    U, sv, Vt = np.linalg.svd(R / nrm, full_matrices=False)
+    keep = sv > 1e-12 * sv[0]                       # directions the samples do not see stay at 0
+    U, sv, Vt = U[:, keep], sv[keep], Vt[keep]
+    ur = U.T @ r
+    # x = V S^-1 (y + U^T r) in the scaled unknowns x = nrm c: |R c - r|^2 = |y|^2 + const
+    T = (Vt.T / sv) / nrm[:, None]                  # c = T (y + U^T r)
+    cons = pts
+    for _ in range(max(int(iterations), 1)):
+        E = re_basis(cons) @ T                      # Re fit(jw) = E (y + U^T r) >= 0
+        h = -E @ ur
+        rn = np.linalg.norm(E, axis=1)
+        rn[rn == 0] = 1.0
+        y = _ldp(E / rn[:, None], h / rn)
+        if y is None:
+            return fit, False
+        c = T @ (y + ur)
+        re = Pc @ c
+        if re.min() >= floor:
+            break
+        neg = np.flatnonzero((re < floor) & (re <= np.roll(re, 1)) & (re <= np.roll(re, -1)))
+        cons = np.unique(np.concatenate([cons, check[neg]]))
+    return RationalFit(A=fit.A, b=fit.b, c=c, poles=fit.poles, e=fit.e), bool(re.min() >= floor)
 
 
 @dataclass
@@ -333,7 +396,7 @@ class RadiationFit:
         """A JSON-able summary: method, tolerance, per pair (i, j) its order and errors,
         skipped pairs, passivity, the number of states."""
         return {"method": "vector fitting (Gustavsen & Semlyen 1999), unstable poles reflected, diagonal "
-                          "passivity by residue perturbation; K(jw) = B(w) + jw (A(w) - A_inf) per coupled "
+                          "passivity by the residues refitted under Re K >= 0 (a quadratic programme); K(jw) = B(w) + jw (A(w) - A_inf) per coupled "
                           "mode pair" + (", B(w) continued above the table's last frequency w_N by the power "
                                          "law B_N (w_N/w)^p (p per pair, pairs[..]['tail_exponent']) up to "
                                          "20 w_N, then w^-2, in both the fit and the numerical K(t)"
