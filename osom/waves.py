@@ -62,6 +62,14 @@ def _number(name: str, v: Any, lo: float = -math.inf, hi: float = math.inf, lo_o
     return x
 
 
+def _distinct_directions(name: str, rad) -> None:
+    """Refuse two values of ``rad`` (angles, rad) that are one direction modulo 2 pi (0 and 2 pi,
+    -pi and pi): a table or a study with both counts that direction twice."""
+    way = np.round(np.mod(np.asarray(rad, dtype=float).ravel(), 2 * math.pi), 12) % round(2 * math.pi, 12)
+    if len(set(way.tolist())) != way.size:
+        raise ValueError(f"{name} has two values of one direction (rad, modulo 2 pi): {np.asarray(rad).tolist()}")
+
+
 def _integer(name: str, v: Any, lo: int, hi: int) -> int:
     if isinstance(v, bool):
         raise ValueError(f"{name} must be an integer, not bool")

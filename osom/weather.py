@@ -62,7 +62,7 @@ import numpy as np
 import pandas as pd
 
 from ._files import read_netcdf
-from .waves import _number
+from .waves import _distinct_directions, _number
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray as xr
@@ -271,6 +271,7 @@ def _limit_table(hs_limit):
         raise ValueError(f"hs_limit's tp must be positive, finite and distinct, got {tp.tolist()}")
     if not np.all(np.isfinite(hd)):
         raise ValueError("hs_limit's heading values must be finite (rad)")
+    _distinct_directions("hs_limit's heading", hd)
     v = np.asarray(lim.values, dtype=float)
     if np.any((v < 0) | np.isinf(v)):                  # NaN (a failed cell) compares False
         raise ValueError("hs_limit values must be non-negative metres (NaN where a cell failed)")

@@ -193,6 +193,21 @@ def test_operability_headings_weights_and_coverage():
     assert np.allclose(res["not_covered"].values, 100.0 - covered, rtol=0, atol=1e-12)
 
 
+def test_a_limit_table_with_one_direction_twice_is_refused():
+    """Headings 0 and 2 pi (or -pi and pi) are one direction: a table holding both would count it
+    twice in the heading distribution (uniform weights: 2 of 4 columns for one way), so
+    operability and weather_windows refuse it, naming the headings, as Study does."""
+    sc = ow.load_scatter(ow.EXAMPLE_SCATTER)
+    for hd in ([0.0, np.pi / 2, np.pi, 2 * np.pi], [-np.pi, 0.0, np.pi]):
+        lim = limit_table(2.0, headings=hd)
+        with pytest.raises(ValueError, match="heading has two values of one direction"):
+            ow.operability(lim, sc)
+    ok = ow.operability(limit_table(2.0, headings=[-np.pi / 2, 0.0, np.pi / 2, np.pi]), sc)
+    assert ok["heading"].size == 4
+    with pytest.raises(ValueError, match="heading has two values of one direction"):
+        ow.weather_windows(square_wave(), limit_table(2.0, headings=[0.0, 2 * np.pi]), t_pop=4 * H, t_c=2 * H)
+
+
 def test_operability_interpolates_the_limit_linearly_in_tp():
     sc = ow.load_scatter(ow.EXAMPLE_SCATTER)
     tp = (4.0, 8.0, 12.0, 20.0)

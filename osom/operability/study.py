@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from .._files import atomic_write, netcdf_engine
+from ..waves import _distinct_directions
 
 from .criteria import bind_all
 from .search import MODEL_RANGE, CellSearch
@@ -239,9 +240,7 @@ class Study:
         self.base = case
         self.tp = _number_list("tp", tp, unit="s")
         self.heading = _number_list("heading", heading, lo=-math.inf, unit="rad")
-        way = np.round(np.mod(self.heading, 2 * math.pi), 12) % round(2 * math.pi, 12)
-        if len(set(way.tolist())) != way.size:
-            raise ValueError(f"heading has two values of one direction (rad, modulo 2 pi): {self.heading}")
+        _distinct_directions("heading", self.heading)
         if isinstance(seeds, (int, np.integer)) and not isinstance(seeds, bool):
             if seeds < 1:
                 raise ValueError(f"seeds = {seeds!r} is out of range: allowed an integer >= 1 or a list of seeds")
