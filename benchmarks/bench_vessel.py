@@ -24,8 +24,8 @@ Measures, in one run and on one core:
    waves, wall time, real-time factor, steps, evaluations, sim.rhs per call (at
    the start state, two times in turn, so the loads are computed each call), and
    the radiation memory's states and the database's bytes in C.  The database
-   is the shipped hull's (osom/data/hydro/supply_vessel.nc: 43 frequencies, 12
-   headings, 126 memory states; ``--bem-db synthetic``: tests/bem_synthetic.py's,
+   is the shipped hull's (osom/data/hydro/supply_vessel.nc: 46 frequencies, 12
+   headings, 128 memory states; ``--bem-db synthetic``: tests/bem_synthetic.py's,
    6 memory states): the cost depends on its sizes (components x headings,
    states), not its values.
 
@@ -474,7 +474,7 @@ def markdown(R) -> str:
 # 4. the bem model beside the panel model
 # ---------------------------------------------------------------------------
 def bem_database(which="shipped"):
-    """The shipped hull database (osom/data/hydro/supply_vessel.nc, 126 memory states) or
+    """The shipped hull database (osom/data/hydro/supply_vessel.nc, 128 memory states) or
     tests/bem_synthetic.py's (6 memory states, drift)."""
     if which == "shipped":
         import osom.hydro

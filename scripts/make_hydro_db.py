@@ -52,8 +52,8 @@ BOX = (100.0, 20.0, 5.0, (80, 16, 4))
 # modes, w^2 = g k coth(k T), k = pi n / 20 m) are 1.53, 1.83, 2.17 rad/s: the section lid removes them
 # (B_ii > 0 at every frequency); at solve()'s default depth for this top (2.14 m) heave's and pitch's
 # tables are 12.0 and 11.2 % of the peak from causal (Kramers-Kronig residual), 0.5 m down 1.6 and 1.4 %.
-# The fit is within 2 % in all 8 pairs at every top from 1.99 to 2.26 rad/s on the same tables (solved
-# to 2.8 rad/s; 7 of 8 at 2.35, roll 2.9 %): since the passivity step is a quadratic programme (a
+# The fit is within 2 % in all 8 pairs at every top from 1.99 to 2.35 rad/s on the same tables (solved
+# to 2.8 rad/s; 6 of 8 at 2.485, roll and sway-roll): since the passivity step is a quadratic programme (a
 # vector fit may put a nearly undamped pole between the tail's samples; the equality-constrained step
 # before it collapsed heave's or pitch's residues there: 7 of 8 at 1.99 and 2.035, 6 at 2.125).  The
 # 512-panel table to 1.4 rad/s with the grid lid shipped before fitted 5 of 8 (benchmarks/RESULTS.md
@@ -74,7 +74,7 @@ BOX_FIT = {**FIT, "max_order": 16, "max_order_coupling": 12}
 # the hull's orders <= 20 (diagonal) / 18 (couplings) and, for a pair within 2 % at no order, the
 # lowest within 100 % of its best score: on these 1.2 m tables every pair is within 2 %, surge-heave
 # at order 18 (1.997 / 1.84 %; with orders <= 12, as shipped with the 1.5 m tables, order 8 at 4.6 /
-# 3.5 %), yaw 14 (0.71 / 1.80 %), 128 states in all (OSOM_RAD_MAX is 160; it was 128; 132 states, yaw
+# 3.5 %), yaw 14 (0.57 / 1.78 %), 128 states in all (OSOM_RAD_MAX is 160; it was 128; 132 states, yaw
 # at order 18, with the passivity step before the quadratic programme, RESULTS.md 4l);
 # on the 1.5 m tables to 3.0 rad/s 10 of 12 (surge-heave 16.9 / 9.6 %: B13 not converged in the mesh
 # there, 25-57 % of its peak from the 1.2 m mesh's; yaw 2.59 / 2.69 %; benchmarks/RESULTS.md 4f, 4k)

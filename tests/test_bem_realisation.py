@@ -95,8 +95,8 @@ def test_the_vessel_moves_as_with_the_old_realisation(old_run, new_run, referenc
     within the solver's tolerance, rtol max|y| + atol (rtol 1e-6, atol the state's absolute
     tolerance), of the same run at rtol 1e-9, and their heave radiation forces within rtol
     max|mu| of each other.  Measured on the 128-state fit of the 1.2 m tables, of that bound:
-    the yaw rate r 0.61 (scaled) and 0.64 (old), the surge velocity u 0.40 and 0.41; the two
-    runs' difference (4418 against 4507 steps) 1.23 of it on r (on the 132-state fit 0.41, on the
+    the yaw rate r 0.75 (scaled) and 0.14 (old), the surge velocity u 0.48 and 0.09; the two
+    runs' difference (4617 against 4106 steps) 0.80 of it on r (on the 132-state fit 0.41, on the
     1.5 m tables' 126-state fit 1.29), so the runs are compared with the reference, not
     with each other.  Each memory state's tolerance scales with the state
     (radiation_type.c: that of the force it makes), so CVODE's error test is the same test."""

@@ -87,7 +87,7 @@ def test_raos_of_the_shipped_hull_against_the_frequency_domain(raos):
 
 def test_raos_of_the_shipped_hull_against_the_tables(raos):
     """The same against the frequency domain with the database's own A(w), B(w): 2 % (measured
-    on the 1.2 m-panel tables to 3.2 rad/s: heave up to 1.15 %, roll 0.97 %, pitch 0.87 %; 1.4 /
+    on the 1.2 m-panel tables to 3.2 rad/s: heave up to 1.15 %, roll 0.94 %, pitch 0.87 %; 1.4 /
     1.0 / 1.5 % on the 1.5 m tables to 3.0 rad/s; the fit's error is the difference; on the 3 m
     tables to 2.5 rad/s pitch missed by 2.6 % at 0.6 rad/s, and with the lid at half the draft
     heave by 2.3-6.9 %)."""

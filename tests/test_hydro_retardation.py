@@ -94,7 +94,7 @@ def test_unstable_poles_are_reflected():
     assert np.all(fit.poles.real < 0)
 
 
-def test_passivity_is_enforced_by_residue_perturbation():
+def test_passivity_is_restored_by_refitting_the_residues():
     """A fit of a passive kernel made non-passive by a residue error: make_passive restores
     Re K(jw) >= 0 on the grid, keeps the poles, and stays within 1 % of the data."""
     K, _ = _kernel([1.0], [0.2], [1.0])
@@ -119,13 +119,13 @@ def test_the_passivity_step_is_the_least_squares_optimum_under_re_k_nonnegative(
     holds; the Karush-Kuhn-Tucker conditions, which for this convex programme certify the
     optimum, hold to the solver's precision (the gradient 2 R^T (R c - r) a non-negative
     combination of the active constraints' rows, by NNLS, within 1e-4 of |2 R^T r|: measured
-    6e-6); and an independent solver (SciPy's SLSQP on the same constraints, started from the
-    unconstrained fit) reaches the same least squares within 1e-5 (measured 1.2e-7).  The data: a passive one-mode kernel with a dip of 10 % of
-    its peak taken out of its real part at 2.2 rad/s, where Re K is 4 % of the peak (data no
+    4e-7); and an independent solver (SciPy's SLSQP on the same constraints, started from the
+    unconstrained fit) reaches the same least squares within 1e-5 (measured 1.5e-8).  The data: a passive one-mode kernel with a dip of 10 % of
+    its peak taken out of its real part at 2.2 rad/s, where Re K is 5 % of the peak (data no
     passive function matches, as a table with a non-causal wiggle near its top), fitted with
     three pairs: the unconstrained fit follows the dip below zero."""
     from scipy.optimize import nnls
-    from osom.hydro.retardation import _basis, _pole_points
+    from osom.hydro.retardation import _BEYOND, _basis, _pole_points
     K, _ = _kernel([1.0], [0.2], [1.0])
     f = K(1j * W)
     f = f - 0.1 * np.abs(f).max() * np.exp(-(((W - 2.2) / 0.15) ** 2))
@@ -136,7 +136,7 @@ def test_the_passivity_step_is_the_least_squares_optimum_under_re_k_nonnegative(
     Phi = np.stack([p for p, _ in _basis(fit.poles, 1j * W)], axis=1)
     R, r = np.vstack([Phi.real, Phi.imag]), np.concatenate([f.real, f.imag])
     g = 2 * R.T @ (R @ fixed.c - r)
-    pts = np.unique(np.concatenate([grid, _pole_points(fit.poles, 25.0)]))
+    pts = np.unique(np.concatenate([[0.0], grid, _pole_points(fit.poles, 25.0), 25.0 * _BEYOND]))
     re = _re_basis(fixed, pts) @ fixed.c
     assert re.min() >= -1e-9 * np.abs(f).max()
     active = re <= 1e-7 * np.abs(f).max()
@@ -174,6 +174,7 @@ def test_a_nearly_undamped_pole_does_not_collapse_the_passive_fit():
     fixed, passive = make_passive(fit, W, f, grid)
     assert passive and (_re_basis(fixed, fine) @ fixed.c).min() >= -1e-9 * np.abs(f).max()
     assert np.abs(fixed(1j * W) - f).max() <= 1e-4 * np.abs(f).max()
+    assert np.abs(fixed.c[2:]).max() <= 1e-6 * np.abs(fixed.c[:2]).max()     # the pair's residues dropped
 
 
 def _database(pairs):
@@ -218,7 +219,9 @@ def test_the_power_law_tail_continues_a_truncated_table():
     last value misses the closed form by 35 % of its peak (measured), the power law with the
     exponent fitted to the last 4 frequencies (tail_exponent: 3.40, the mode's fall-off) by
     3.1 %; asserted 5 % and 30 %.  fit_radiation(tail=True) fits to the same continuation:
-    its K(t) within 2 % of that transform (tol_time) and within 3 % of the closed form."""
+    its K(t) within 2 % of that transform (tol_time) and, like the transform, within 5 % of the
+    closed form (measured 3.7 %, order 14; 2.8 % at order 16 before Re K >= 0 was imposed at w = 0
+    and above the passivity grid, where that fit was not passive: Re K(0) -5e-5 of the peak)."""
     from osom.hydro.retardation import tail_exponent
     K, Kt = _kernel([1.0, 0.6], [0.25, 0.2], [1.2, 2.2])
     t = np.linspace(0.0, 2 * math.pi / W[0], 400)
@@ -235,4 +238,4 @@ def test_the_power_law_tail_continues_a_truncated_table():
     fit = fit_radiation(W, A, Bm, np.zeros((6, 6)), tail=True, tol=0.02, tol_time=0.02)
     pair = fit.pairs[(0, 0)]
     assert pair["tail_exponent"] == pytest.approx(p) and pair["error_time"] <= 0.02
-    assert np.abs(pair["fit"].impulse(t) - Kt(t)).max() < 0.03 * exact
+    assert np.abs(pair["fit"].impulse(t) - Kt(t)).max() < 0.05 * exact

@@ -322,7 +322,7 @@ def test_the_box_barges_fit_holds_on_its_table_cut_below_the_top(top):
     frequencies below 2.08 rad/s and fitted again with the file's settings keep all 8 pairs within
     2 % in frequency and time (with the passivity step before the quadratic programme 7 of 8 at
     both: pitch 2.16 / 0.87 % and 9.64 / 6.51 %; on the 2.8 rad/s tables the box was solved to,
-    8 of 8 at every top from 1.99 to 2.26 rad/s, benchmarks/RESULTS.md 4l)."""
+    8 of 8 at every top from 1.99 to 2.35 rad/s, benchmarks/RESULTS.md 4l)."""
     db = VesselHydro.from_netcdf(DATA / "box_barge.nc")
     fit = _refit_below(db, top)
     assert fit.omega[-1] == pytest.approx(top, abs=1e-3)

@@ -278,7 +278,8 @@ def _ldp(E, h):
     "Solving Least Squares Problems", ch. 23, the LDP algorithm: u >= 0 minimising |[E^T; h^T] u -
     e_{n+1}|, then y = -r[:n] / r[n] from its residual r).  The problem is homogeneous in h, so h
     is scaled to max |h| = 1 first and y scaled back (a residual r[n] of round-off size when a
-    large |y| is needed is no infeasibility).  Returns y, or None when infeasible."""
+    large |y| is needed is no infeasibility).  Returns y, or None when it reads as infeasible (or
+    NNLS stops at its iteration limit)."""
     from scipy.optimize import nnls
     hs = float(np.abs(h).max())
     if hs == 0.0:
@@ -286,27 +287,39 @@ def _ldp(E, h):
     F = np.vstack([E.T, (h / hs)[None, :]])
     d = np.zeros(F.shape[0])
     d[-1] = 1.0
-    u, _ = nnls(F, d, maxiter=50 * F.shape[1])
+    try:
+        u, _ = nnls(F, d, maxiter=50 * F.shape[1])
+    except RuntimeError:                            # SciPy >= 1.12 raises at its iteration limit
+        return None
     r = F @ u - d
     if abs(r[-1]) < 1e-12:
         return None
     return -hs * r[:-1] / r[-1]
 
 
-def make_passive(fit: RationalFit, omega, f, grid, *, iterations: int = 5, real_only=None) -> tuple:
+#: frequencies above a passivity grid's top, as multiples of it, where Re K >= 0 is also imposed
+#: (Re K ~ w^-2 there: 1e3 x the top reads the asymptote's sign)
+_BEYOND = np.geomspace(1.05, 1e3, 40)
+
+
+def make_passive(fit: RationalFit, omega, f, grid, *, iterations: int = 5, real_only=None,
+                 weight=None) -> tuple:
     """Enforce Re fit(jw) >= 0 by refitting the residues (Gustavsen & Semlyen 2001, "Enforcing
     passivity for admittance matrices approximated by rational functions", IEEE Trans. Power
     Systems 16(1): the poles stay, so does stability; the residues solve a quadratic programme).
     Here Re fit(jw) is linear in the residues c, so the programme is exact, not linearised: c
-    minimises the least squares of the fit's last step, |Phi c - f| over the samples ``f`` at
-    j``omega`` (``real_only`` as in :func:`vector_fit`), subject to Re fit(jw) >= 0 at every
-    frequency of ``grid`` and at points around each complex pole's resonance
-    (:func:`_pole_points`), solved as a least-distance programme (:func:`_ldp`) after a
-    singular-value decomposition of the column-scaled least squares.  ``iterations`` times the
-    result is checked on the midpoints between those frequencies and the local minima found
-    negative there join the constraints.  Returns (fit, passive): the input fit when it is
-    already passive there; passive False when the constraints cannot all hold (the input fit
-    returned).
+    minimises the weighted least squares of the fit's last step, |W (Phi c - f)| over the samples
+    ``f`` at j``omega`` (``weight`` W per sample, default 1, and ``real_only`` as in
+    :func:`vector_fit`; the s term ``fit.e``, which has no real part, is kept), subject to
+    Re fit(jw) >= 0 at w = 0, at every frequency of ``grid``, at points around each complex pole's
+    resonance (:func:`_pole_points`) and at 40 frequencies from 1.05 to 1000 times the grid's top,
+    solved as a least-distance programme (:func:`_ldp`) after a singular-value decomposition of
+    the column-scaled least squares.  Up to ``iterations`` times the result is checked on those
+    frequencies and their midpoints, and the local minima found negative join the constraints.
+    Returns (fit, passive): the input fit and True when it already passes that check; else the
+    refitted fit and whether it passes it (Re >= -1e-9 max |f| at the check frequencies: between
+    them the sampling guarantees nothing finer); the input fit and False if the least-distance
+    step fails numerically (the programme itself is always feasible: c = 0 satisfies it).
 
     Why a programme and not equality constraints at the negative minima: a vector fit may put a
     nearly undamped pole between a table's tail samples (seen on the box barge's heave and
@@ -317,7 +330,8 @@ def make_passive(fit: RationalFit, omega, f, grid, *, iterations: int = 5, real_
     grid = np.asarray(grid, float)
     fmax = float(np.abs(f).max())
     floor = -1e-9 * fmax
-    pts = np.unique(np.concatenate([grid, _pole_points(fit.poles, float(grid.max()))]))
+    top = float(grid.max())
+    pts = np.unique(np.concatenate([[0.0], grid, _pole_points(fit.poles, top), top * _BEYOND]))
 
     def re_basis(w):
         return np.stack([p for p, _ in _basis(fit.poles, 1j * w)], axis=1).real
@@ -326,8 +340,9 @@ def make_passive(fit: RationalFit, omega, f, grid, *, iterations: int = 5, real_
     Pc = re_basis(check)
     if (Pc @ fit.c).min() >= floor:
         return fit, True
-    f = np.asarray(f, complex) - fit.e * s          # the s term (if any) stays
-    Phi = np.stack([p for p, _ in _basis(fit.poles, s)], axis=1)
+    wt = np.ones(len(s)) if weight is None else np.asarray(weight, float)
+    f = (np.asarray(f, complex) - fit.e * s) * wt   # the s term (if any) stays
+    Phi = np.stack([p for p, _ in _basis(fit.poles, s)], axis=1) * wt[:, None]
     R, r = _stack(Phi, f, real_only)
     nrm = np.linalg.norm(R, axis=0)
     nrm[nrm == 0] = 1.0
@@ -443,7 +458,7 @@ def fit_radiation(omega, added_mass, radiation_damping, added_mass_inf, *, tol: 
     K_ij and K_ji share the fit (A and B symmetric); each gets its own states, so nr = sum of
     orders over the pairs, counted twice off the diagonal.  Also evaluates the time-domain
     error against :func:`retardation_numerical` on 0 .. ``t_max`` (default 2 pi / min(omega))
-    and the passivity on 2000 frequencies up to 10 max(omega)."""
+    and the passivity on w = 0 and 2000 frequencies up to 10 max(omega)."""
     w = np.asarray(omega, float)
     Bt = np.asarray(radiation_damping, float)
     K = kernel_frequency(w, added_mass, radiation_damping, added_mass_inf)
@@ -476,7 +491,7 @@ def fit_radiation(omega, added_mass, radiation_damping, added_mass_inf, *, tol: 
                     fit = vector_fit(wf, ff, order // 2, s_term=estimate_a_inf, real_only=ro, weight=wt)
                     passive = True
                     if i == j:
-                        fit, passive = make_passive(fit, wf, ff, wd, real_only=ro)
+                        fit, passive = make_passive(fit, wf, ff, wd, real_only=ro, weight=wt)
                     g = f - 1j * w * fit.e                         # the kernel with A_inf + dA
                     err = float(np.abs(fit(1j * w) - g).max() / np.abs(g).max())
                     et = float(np.abs(fit.impulse(t) - Knum[:, i, j]).max() / scale_t) if scale_t > 0 else float("nan")
@@ -518,7 +533,7 @@ def fit_radiation(omega, added_mass, radiation_damping, added_mass_inf, *, tol: 
                                  "t_max": t_max, "tail": bool(tail), "tol_time": tol_time, "settle": settle, "tail_weight": np.atleast_1d(np.asarray(tail_weight, float)).tolist(), "estimate_a_inf": bool(estimate_a_inf),
                                  "max_order_coupling": max_order if max_order_coupling is None
                                  else int(max_order_coupling)})
-    Kd = out.kernel(1j * wd)
+    Kd = out.kernel(1j * np.concatenate([[0.0], wd]))       # w = 0 too: w = 0 is a frequency like any other
     H = 0.5 * (Kd + np.conj(Kd.transpose(0, 2, 1)))
     ev = np.linalg.eigvalsh(H)
     top = float(np.abs(ev).max()) or 1.0
