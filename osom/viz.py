@@ -715,8 +715,13 @@ def plot_wave_elevation(sea, x: float = 0.0, y: float = 0.0, t=None, title: str 
 
 # -- output -----------------------------------------------------------------------------------
 def save(fig: "Figure", path: str | os.PathLike, dpi: int = 150, **kw: Any) -> Path:
-    """Write the figure (format from the suffix), creating missing folders; returns the path."""
+    """Write the figure (format from the suffix unless ``format`` is given), creating missing
+    folders; returns the path.  Written beside ``path`` and renamed over it
+    (:func:`osom._files.atomic_write`), so a save that fails or is interrupted leaves the
+    previous file (or none), never a torn figure."""
+    from ._files import atomic_write
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi, **kw)
-    return path
+    import matplotlib
+    fmt = kw.pop("format", None) or path.suffix[1:].lower() or matplotlib.rcParams["savefig.format"]
+    return atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt, **kw))
