@@ -138,12 +138,14 @@ def load(source) -> dict:
     """The provenance in ``source``: a dict (a provenance, or an ``osom run`` summary that
     holds one), an :class:`osom.Results`, or the path of a file osom wrote (the summary
     ``.json``, a ``.nc`` from ``Results.to_netcdf``, a ``.csv`` from ``Results.to_csv``)."""
+    where = "the provenance"
     if hasattr(source, "provenance") and hasattr(source, "names"):
         prov = source.provenance
     elif isinstance(source, Mapping):
         prov = source
     else:
         path = Path(source)
+        where = str(path)
         suffix = path.suffix.lower()
         if suffix == ".json":
             try:
@@ -151,18 +153,38 @@ def load(source) -> dict:
             except ValueError as e:
                 raise ValueError(f"{path}: not an osom summary (JSON): {e}") from None
         elif suffix == ".nc":
-            prov = json.loads(read_netcdf(path, "source").attrs.get("provenance", "{}"))
+            text = read_netcdf(path, "source").attrs.get("provenance", "{}")
+            try:
+                prov = json.loads(text)
+            except (TypeError, ValueError) as e:    # not JSON text (an attribute edited or cut)
+                raise ValueError(f"{path}: its attribute 'provenance' is not the JSON osom wrote: {e}") from None
         elif suffix == ".csv":
             from .results import Results
             prov = Results.from_csv(path).provenance
         else:
             raise ValueError(f"{path}: a provenance comes from a .json summary, a .nc or a .csv file osom "
                              f"wrote, not a {suffix or 'suffix-less'} file")
-    if "provenance" in prov and "parameters" not in prov:       # an osom run summary
+    if isinstance(prov, Mapping) and "provenance" in prov and "parameters" not in prov:   # an osom run summary
         prov = prov["provenance"]
-    if not prov or "parameters" not in prov:
-        raise ValueError("no osom provenance found (it has no 'parameters')")
+    if not isinstance(prov, Mapping) or not prov or "parameters" not in prov:
+        raise ValueError(f"{where}: no osom provenance found (it has no 'parameters')")
+    for key, kinds, what in _SHAPES:
+        if not isinstance(prov.get(key), kinds):
+            raise ValueError(f"{where}: its {key!r} is {_shown(prov.get(key))}, not {what} as osom records it")
     return dict(prov)
+
+
+#: the items :func:`to_case` reads, what each must be, and how a message says it
+_SHAPES = (("parameters", Mapping, "a mapping of dotted name -> value"),
+           ("factory", (str, type(None)), "a factory's name or None"),
+           ("arguments", (Mapping, type(None)), "a mapping of argument -> value"),
+           ("overrides", (Mapping, type(None)), "a mapping of dotted name -> value"),
+           ("run", (Mapping, type(None)), "a mapping with t_start, t_end and dt_out"))
+
+
+def _shown(v) -> str:
+    text = repr(v)
+    return f"{text[:57]}... ({type(v).__name__})" if len(text) > 60 else f"{text} ({type(v).__name__})"
 
 
 def to_case(source):
