@@ -7,6 +7,7 @@ are gauge (above the 1 bar tank), in bar, as the thesis reports them.
 from __future__ import annotations
 
 import math
+import numbers
 
 import numpy as np
 
@@ -43,8 +44,14 @@ def lag(t, ref, x, levels=np.linspace(0.1, 0.9, 9), t0: float = 0.0, t1: float =
     levels given as fractions of the reference's range in [t0, t1] (rising phase).
 
     t, ref, x: arrays of one run (time in s, reference and response in the same unit).
-    Returns 0 for a constant reference and inf if x never reaches a level in the window."""
+    Returns 0 for a constant reference and inf if x never reaches a level in the window;
+    ValueError for a window [t0, t1] that holds none of the run's times."""
+    t, ref, x = np.asarray(t), np.asarray(ref), np.asarray(x)
     m = (t >= t0) & (t <= t1)
+    if not m.any():
+        span = f"[{t.min():g}, {t.max():g}] s" if t.size else "no time (no rows)"
+        raise ValueError(f"lag: the window t0 = {t0!r} s to t1 = {t1!r} s holds none of the run's times "
+                         f"(the run spans {span}): allowed a window t0 <= t1 that overlaps the run")
     t, ref, x = t[m], ref[m], x[m]
     lo, hi = ref.min(), ref.max()
     if hi - lo <= 0:
@@ -66,7 +73,8 @@ def tracking_metrics(res, target: float, t_lift: float = 10.0, t_lower: float = 
     """Metrics of one single-cylinder run (``Results`` of :func:`osom.cases.single_cylinder`):
     target (m) is the lift's end position, t_lift and t_lower (s) the reference's steps.
 
-    Returns a dict: ``peak_speed_lift``, ``peak_speed_lower`` (m/s), ``lag_s`` (:func:`lag`),
+    Returns a dict: ``peak_speed_lift``, ``peak_speed_lower`` (m/s), ``lag_s`` (:func:`lag`;
+    NaN for a run without a row in the lift, as the other means of the lift),
     ``t95_s`` (s from t_lift to 95 % of target; inf if not reached before t_lower), ``x_max``
     (m), and in gauge bar ``p_a_peak_bar``, ``p_a_hold_bar`` (mean of the 2 s before t_lower),
     ``p_acc_mean_bar`` (accumulator, during the lift), ``p_acc_peak_bar`` and ``p_osc_bar``
@@ -78,14 +86,14 @@ def tracking_metrics(res, target: float, t_lift: float = 10.0, t_lower: float = 
     pa = res["cylinder.p_a"]
     hold = (t >= t_lower - 2.0) & (t < t_lower)
     # pressure oscillation: std of p_a about its 0.5 s moving mean during the lift
-    win = max(1, int(round(0.5 / max(t[1] - t[0], 1e-9))))
+    win = max(1, int(round(0.5 / max(t[1] - t[0], 1e-9)))) if t.size > 1 else 1
     kern = np.ones(win) / win
     pa_l = pa[lift]
     osc = float(np.std(pa_l - np.convolve(pa_l, kern, mode="same"))[()] / 1e5) if pa_l.size > 2 * win else 0.0
     return {
         "peak_speed_lift": float(v[lift].max()) if lift.any() else 0.0,
         "peak_speed_lower": float(-v[lower].min()) if lower.any() else 0.0,
-        "lag_s": lag(t, res["controller.ref_f"], x, t0=t_lift, t1=t_lower),
+        "lag_s": lag(t, res["controller.ref_f"], x, t0=t_lift, t1=t_lower) if lift.any() else float("nan"),
         "t95_s": float(t[reached[0]] - t_lift) if reached.size else math.inf,
         "x_max": float(x.max()),
         "p_a_peak_bar": float(gauge_bar(pa.max())),
@@ -302,12 +310,23 @@ def max_load(lo=100e3, hi=None, tol=2e3, **kw) -> float:
     lo: a liftable lower bracket (kg; ValueError if it is not liftable); hi: the upper
     bracket, by default the heaviest load single_cylinder accepts, what its relief valve
     holds on the piston (182.8 t on the 0.4 m piston), returned if it is liftable; tol: the
-    bracket's final width (kg).  ``kw`` go to :func:`liftable`."""
+    bracket's final width (kg).  ``kw`` go to :func:`liftable`.  ValueError, before any run,
+    for a tol that is not a positive width (the bisection would never end) or a bracket
+    whose lo is not below hi."""
+    for name, v in (("lo", lo), ("hi", hi), ("tol", tol)):
+        if v is not None and (isinstance(v, bool) or not isinstance(v, numbers.Real)):
+            raise ValueError(f"max_load: {name} = {v!r} ({type(v).__name__}) is not a number of kg")
+    if not (math.isfinite(tol) and tol > 0):
+        raise ValueError(f"max_load: tol = {tol!r} kg is out of range: allowed (0, inf) kg, the bracket's "
+                         "final width (at 0 or below the bisection never ends)")
     if hi is None:
         table = cases.arguments("single_cylinder")
         args = {name: arg.default for name, arg in table.items()}
         args.update(kw, load=lo)
         hi = table["load"].bounds(args)[1]
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise ValueError(f"max_load: the bracket lo = {lo!r} kg, hi = {hi!r} kg is out of range: allowed finite "
+                         "loads with lo < hi")
     if not liftable(lo, **kw):
         raise ValueError(f"lo = {lo} kg is not liftable; choose a lower bracket")
     if liftable(hi, **kw):

@@ -105,3 +105,79 @@ def test_a_whole_summary_still_rebuilds_its_case(tmp_path, short_run):
     (tmp_path / "s.json").write_text(json.dumps({"provenance": short_run.provenance}))
     for src in (tmp_path / "s.json", short_run.provenance, short_run):
         assert osom.Case.from_provenance(src).name == "single_cylinder"
+
+
+# -- studies: a bisection that cannot end, a window that holds no time ----------------------
+
+def _fake_liftable(monkeypatch, heaviest=150e3):
+    """studies.liftable replaced by a rule (lifts up to ``heaviest`` kg) that counts its calls
+    and stops a bisection that would not end after 200 of them (no simulation runs)."""
+    from osom import studies
+    calls = []
+
+    def liftable(load, **kw):
+        calls.append(load)
+        if len(calls) > 200:
+            raise RuntimeError("the bisection does not end")
+        return load <= heaviest
+    monkeypatch.setattr(studies, "liftable", liftable)
+    return calls
+
+
+@pytest.mark.parametrize("kw, what", [
+    (dict(tol=0.0), r"tol = 0.0 kg is out of range: allowed \(0, inf\) kg"),
+    (dict(tol=-1.0), r"tol = -1.0 kg is out of range"),
+    (dict(tol=math.nan), r"tol = nan kg is out of range"),
+    (dict(tol="2e3"), r"tol = '2e3' \(str\) is not a number"),
+    (dict(lo=100e3, hi=50e3), r"lo = 100000.0 kg, hi = 50000.0 kg is out of range: allowed finite loads with lo < hi"),
+    (dict(hi=math.inf), r"hi = inf kg is out of range"),
+], ids=["tol_0", "tol_negative", "tol_nan", "tol_text", "lo_above_hi", "hi_inf"])
+def test_max_load_refuses_a_tol_or_bracket_that_means_nothing_before_any_run(monkeypatch, kw, what):
+    """studies.max_load with tol <= 0 or NaN, a text tol, or a bracket with lo >= hi:
+    ValueError naming it, before any run.  Seen failing: tol = 0 and tol < 0 bisected without
+    end (a 20 s simulation each step, once the bracket was two adjacent floats), tol = NaN
+    returned lo untested, lo > hi returned hi (50 t, below the liftable lo)."""
+    from osom import studies
+    calls = _fake_liftable(monkeypatch)
+    with pytest.raises(ValueError, match=what):
+        studies.max_load(**kw)
+    assert calls == []
+
+
+def test_max_load_still_bisects_to_tol(monkeypatch):
+    """The checks leave a good bracket's bisection alone: within tol below the heaviest load."""
+    from osom import studies
+    calls = _fake_liftable(monkeypatch, heaviest=150e3)
+    m = studies.max_load(lo=100e3, hi=180e3, tol=1e3)
+    assert 149e3 <= m <= 150e3 and len(calls) < 20
+
+
+def test_lag_in_a_window_without_samples_names_the_window_and_the_run():
+    """studies.lag over a window the run does not reach (or t0 > t1): ValueError naming
+    t0, t1 and the run's span.  Seen failing: "zero-size array to reduction operation
+    minimum which has no identity"."""
+    from osom import studies
+    t = np.linspace(0.0, 5.0, 51)
+    with pytest.raises(ValueError, match=r"t0 = 10 s to t1 = 20 s holds none of the run's times "
+                                         r"\(the run spans \[0, 5\] s\)"):
+        studies.lag(t, t, t, t0=10, t1=20)
+    with pytest.raises(ValueError, match="t0 = 3 s to t1 = 1 s holds none"):
+        studies.lag(t, t, t, t0=3, t1=1)
+    assert studies.lag(t, np.minimum(t, 2.0), np.minimum(t - 0.5, 2.0)) == pytest.approx(0.5)
+
+
+def test_tracking_metrics_of_a_run_that_ends_before_the_lift(short_run):
+    """tracking_metrics (and sensitivity_metrics) of a run shorter than t_lift (a short
+    probe, a run a SolverError cut): the lift's metrics NaN or 0 as documented, not an
+    error.  Seen failing: "zero-size array to reduction operation minimum which has no
+    identity" from lag."""
+    from osom import studies
+    m = studies.tracking_metrics(short_run, target=2.0)
+    assert math.isnan(m["lag_s"]) and math.isnan(m["p_acc_mean_bar"]) and m["peak_speed_lift"] == 0.0
+    assert math.isfinite(m["x_max"])
+    s = studies.sensitivity_metrics(short_run)
+    assert math.isnan(s["tracking_rms_m"])
+    one = osom.Results(short_run.data[:1], short_run.state_names, [short_run.units[n] for n in short_run.state_names],
+                       short_run.names[len(short_run.state_names):],
+                       [short_run.units[n] for n in short_run.names[len(short_run.state_names):]])
+    assert math.isnan(studies.tracking_metrics(one, target=2.0)["lag_s"])
