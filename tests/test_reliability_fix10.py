@@ -181,3 +181,25 @@ def test_tracking_metrics_of_a_run_that_ends_before_the_lift(short_run):
                        short_run.names[len(short_run.state_names):],
                        [short_run.units[n] for n in short_run.names[len(short_run.state_names):]])
     assert math.isnan(studies.tracking_metrics(one, target=2.0)["lag_s"])
+
+
+# -- initial states the C core's range does not allow ----------------------------------------
+
+@pytest.mark.parametrize("x", [-5.0, -1e-3, 2.6, 1e9])
+def test_a_cylinder_started_outside_its_stroke_is_refused_naming_init_x_and_the_stroke(x):
+    """cylinder.init.x (the state, set directly) outside [0, stroke]: ValueError naming
+    init.x, its unit and the stroke, when the case is set, as x_init (the parameter) is.
+    Seen failing: accepted; the run then stopped with "CVODE made no progress ... Likely
+    cause: the time's rounding at this t ..." (a negative chamber volume), naming neither."""
+    base = osom.cases.single_cylinder()
+    with pytest.raises(ValueError, match=r"cylinder 'cylinder': init\.x = \S+ m is out of range: "
+                                         r"allowed \[0, stroke = 2\.5 m\].*cylinder\.init\.x"):
+        base.with_params({"cylinder.init.x": x})
+
+
+def test_a_cylinder_started_within_its_stroke_starts_there():
+    """init.x inside the stroke (its ends too) is taken: the run's first row holds it."""
+    base = osom.cases.single_cylinder()
+    for x in (0.0, 1.25, 2.5):
+        res = osom.Simulator(base.with_params({"cylinder.init.x": x})).run(0.01, 0.01)
+        assert res["cylinder.x"][0] == x

@@ -73,6 +73,19 @@ static void cyl_init(const double *p, double *x)
     x[4] = x[5] = x[6] = 0.0;
 }
 
+/* the initial state as the user set it (init.x): the piston within its stroke, as
+ * x_init (outside it a chamber's volume V0 + A x goes negative or the bumper starts
+ * compressed by metres; the solver then fails without saying why)                 */
+static int cyl_settle(const double *p, double *x, const unsigned char *set, char *err, size_t n)
+{
+    if (set[0] && (x[0] < 0.0 || x[0] > p[Y_S])) {
+        snprintf(err, n, "init.x = %g m is out of range: allowed [0, stroke = %g m], the piston within its stroke",
+                 x[0], p[Y_S]);
+        return -1;
+    }
+    return 0;
+}
+
 static void cyl_outputs(osom_io *io)
 {
     io->out[0] = io->x[0];
@@ -146,6 +159,6 @@ const osom_comp_type osom_type_cylinder = {
     .nsig = 8, .signals = cyl_signals,
     .nout = 3, .outs = cyl_outs,
     .nu = 1, .inputs = cyl_inputs,
-    .check = cyl_check, .init = cyl_init,
+    .check = cyl_check, .init = cyl_init, .settle = cyl_settle,
     .outputs = cyl_outputs, .eval = cyl_eval, .jac = cyl_jac,
 };
