@@ -3,6 +3,7 @@ checks and, where it was seen failing before its fix, what it raised or did then
 without that note guards what a fix must keep (it passed before as after)."""
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -203,3 +204,53 @@ def test_a_cylinder_started_within_its_stroke_starts_there():
     for x in (0.0, 1.25, 2.5):
         res = osom.Simulator(base.with_params({"cylinder.init.x": x})).run(0.01, 0.01)
         assert res["cylinder.x"][0] == x
+
+
+# -- WAMIT files: a line of nan/inf, a binary file ------------------------------------------
+
+_PER = f"{2 * math.pi:.15f}"
+_WAMIT = {".1": f"0.0 3 3 1.5\n{_PER} 3 3 2.0 0.5\n",
+          ".3": f"{_PER} 90.0 3 0.5 180.0 -0.5 0.0\n",
+          ".hst": "3 3 0.25\n"}
+
+
+def _wamit(tmp_path, ext=None, text=None):
+    for e, t in _WAMIT.items():
+        data = text if e == ext else t
+        (tmp_path / f"hand{e}").write_bytes(data if isinstance(data, bytes) else data.encode())
+    return tmp_path / "hand"
+
+
+@pytest.mark.parametrize("ext, line, shown", [
+    (".1", f"{_PER} inf 3 2.0 0.5", "inf"),
+    (".1", f"{_PER} 3 nan 2.0 0.5", "nan"),
+    (".1", f"{_PER} 3 3 nan 0.5", "nan"),
+    (".1", f"nan 3 3 2.0 0.5", "nan"),
+    (".3", f"{_PER} 90.0 3 0.5 180.0 inf 0.0", "inf"),
+    (".hst", "3 nan 0.25", "nan"),
+    (".hst", "3 3 -inf", "-inf"),
+], ids=["1_mode_inf", "1_mode_nan", "1_value_nan", "1_period_nan", "3_value_inf", "hst_mode_nan", "hst_value_inf"])
+def test_a_wamit_line_with_nan_or_inf_names_the_file_and_the_line(tmp_path, ext, line, shown):
+    """read_wamit on a file whose line (the second for .1, the first otherwise) holds nan or
+    inf, as a mode index or a value: ValueError naming the file and the line.  Seen failing:
+    OverflowError "cannot convert float infinity to integer", ValueError "cannot convert
+    float NaN to integer" and "VesselHydro.added_mass: non-finite values", none naming the
+    file or the line."""
+    from osom.hydro.wamit import read_wamit
+    assert read_wamit(_wamit(tmp_path)).omega.tolist() == [pytest.approx(1.0)]
+    lines = _WAMIT[ext].splitlines()
+    k = 1 if ext == ".1" else 0
+    lines[k] = line
+    base = _wamit(tmp_path, ext, "\n".join(lines) + "\n")
+    with pytest.raises(ValueError, match=rf"read_wamit: .*hand{re.escape(ext)}:{k + 1}: .*holds nan or inf"):
+        read_wamit(base)
+
+
+def test_a_binary_file_given_as_wamit_output_names_the_file(tmp_path):
+    """read_wamit where base.3 is not text (another program's binary output under that name):
+    ValueError naming the file.  Seen failing: a bare UnicodeDecodeError ("'utf-8' codec can't
+    decode byte 0xff ...") naming no file."""
+    from osom.hydro.wamit import read_wamit
+    base = _wamit(tmp_path, ".3", b"\xff\xfe\x00\x01binary")
+    with pytest.raises(ValueError, match=r"read_wamit: .*hand\.3: not a WAMIT \.3 file of text"):
+        read_wamit(base)

@@ -42,18 +42,27 @@ def length_power(i: int, j: int | None = None, kind: str = "radiation") -> int:
 
 
 def _rows(path, ncol_min, name):
+    """The rows of numbers of a WAMIT output file: ValueError naming the file and the line for
+    a line that is not (at least ``ncol_min``) finite numbers, and for a file that is not text."""
     rows = []
     with open(path) as f:
-        for n, line in enumerate(f, 1):
-            s = line.split()
-            if not s:
-                continue
-            try:
-                rows.append([float(x) for x in s])
-            except ValueError:
-                raise ValueError(f"read_wamit: {path}:{n}: not a {name} line of numbers: {line.strip()!r}") from None
-            if len(rows[-1]) < ncol_min:
-                raise ValueError(f"read_wamit: {path}:{n}: {len(rows[-1])} columns, a {name} line has >= {ncol_min}")
+        try:
+            lines = list(f)
+        except UnicodeDecodeError as e:
+            raise ValueError(f"read_wamit: {path}: not a WAMIT {name} file of text ({e})") from None
+    for n, line in enumerate(lines, 1):
+        s = line.split()
+        if not s:
+            continue
+        try:
+            rows.append([float(x) for x in s])
+        except ValueError:
+            raise ValueError(f"read_wamit: {path}:{n}: not a {name} line of numbers: {line.strip()!r}") from None
+        if len(rows[-1]) < ncol_min:
+            raise ValueError(f"read_wamit: {path}:{n}: {len(rows[-1])} columns, a {name} line has >= {ncol_min}")
+        if not all(math.isfinite(x) for x in rows[-1]):
+            raise ValueError(f"read_wamit: {path}:{n}: a {name} line of finite numbers holds nan or inf: "
+                             f"{line.strip()!r}")
     if not rows:
         raise ValueError(f"read_wamit: {path} has no data")
     return rows
