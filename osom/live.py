@@ -23,6 +23,7 @@ under way) releases it and returns the :class:`osom.Results` of every frame comp
 from __future__ import annotations
 
 import math
+import os
 import time as _time
 from dataclasses import dataclass
 
@@ -148,6 +149,9 @@ class Live:
         from pathlib import Path
         if not isinstance(prefix, (str, Path)) or not str(prefix):
             raise ValueError(f"record = {prefix!r} must be a path prefix (PREFIX.csv, .frames and .vtf are written, and .sea in waves)")
+        if os.path.basename(str(prefix)) in ("", ".", ".."):     # 'out/', 'out/.': PREFIX.csv would be out/.csv
+            raise ValueError(f"record = {str(prefix)!r} names a folder, not a path prefix: the files are PREFIX.csv, "
+                             f".frames, .vtf (and .sea in waves), e.g. {os.path.join(str(prefix), 'session')!r}")
         core = sim._core
         empty = np.empty((0, 1 + len(core.state_names) + len(core.signal_names)))
         head = sim._results(core, self._case, empty, math.nan, {}, None, self._t_start, math.inf, self._dt)._csv_head()

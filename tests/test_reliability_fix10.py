@@ -254,3 +254,20 @@ def test_a_binary_file_given_as_wamit_output_names_the_file(tmp_path):
     base = _wamit(tmp_path, ".3", b"\xff\xfe\x00\x01binary")
     with pytest.raises(ValueError, match=r"read_wamit: .*hand\.3: not a WAMIT \.3 file of text"):
         read_wamit(base)
+
+
+# -- a live recording's prefix that names a folder -------------------------------------------
+
+@pytest.mark.parametrize("prefix", ["{d}/", "{d}/.", "{d}/.."], ids=["slash", "dot", "dotdot"])
+def test_a_recording_prefix_naming_a_folder_is_refused_and_writes_nothing(tmp_path, prefix):
+    """Simulator.live(record=...) with a prefix that names a folder ('out/', 'out/.'):
+    ValueError naming record and saying a prefix inside it is wanted; no file written, the
+    Simulator not left claimed.  Seen failing: accepted; the session wrote the hidden files
+    out/.csv, .frames, .vtf (and '..csv' beside the folder for 'out/.')."""
+    d = tmp_path / "out"
+    d.mkdir()
+    sim = osom.Simulator(osom.cases.single_cylinder())
+    with pytest.raises(ValueError, match=r"record = .* names a folder, not a path prefix.*e\.g\. .*session"):
+        sim.live(speed=100.0, t_end=0.05, record=prefix.format(d=d))
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["out"]
+    assert sim.t == 0.0 and len(sim.run(0.01, 0.01)) == 2
