@@ -20,7 +20,9 @@ int for ``seed=3``, a choice for ``name=1.2`` or ``solver.method=mri``, ``true``
 An unknown name gets a suggestion and a bad value the parameter's allowed range; both
 exit with code 2 before anything runs.  The run prints a summary, and writes the results
 table, the summary (JSON) and the plots; every file is written to a temporary name and
-then renamed, so an interrupted run never leaves half a file.
+then renamed, so an interrupted run never leaves half a file.  A run that the solver stops
+(exit code 1) or Ctrl-C stops (130; no plots then) writes the table and summary of the rows
+it computed, the summary's ``error`` saying why it ended.
 """
 from __future__ import annotations
 
@@ -44,6 +46,7 @@ __all__ = ["main", "parse_sets", "write_table", "TABLE_FORMATS"]
 #: --format of ``osom run``: the results table's file suffix, and what writes it
 TABLE_FORMATS = {"csv": ".csv", "netcdf": ".nc", "parquet": ".parquet", "none": None}
 _EXIT_BAD_INPUT = 2
+_EXIT_INTERRUPTED = 130                 # the shell's code of a command ended by Ctrl-C (128 + SIGINT)
 
 
 class _Usage(Exception):
@@ -207,7 +210,7 @@ def _cmd_run(args) -> int:
     plots_dir = Path(args.plots) if args.plots else out / "plots"
     if not args.no_plots:
         plots_dir.mkdir(parents=True, exist_ok=True)    # before the run: a bad folder costs no run
-    failed = None
+    failed = interrupted = None
     dt_out = case.dt_out if args.dt_out is None else args.dt_out
     export = {}
     if args.vtf or args.vtk:
@@ -223,6 +226,13 @@ def _cmd_run(args) -> int:
                 plotter.close()
             raise _Usage(str(e)) from None
         res, failed = e.results, str(e)
+    except KeyboardInterrupt as e:      # Ctrl-C: keep the rows so far (table and summary; no plots)
+        if plotter:
+            plotter.close()
+        if getattr(e, "results", None) is None:
+            raise
+        res, plotter = e.results, None
+        failed = interrupted = f"interrupted (Ctrl-C) at t = {res.t[-1]:g} s" if len(res) else "interrupted (Ctrl-C)"
     except BaseException:
         if plotter:
             plotter.close()
@@ -259,6 +269,9 @@ def _cmd_run(args) -> int:
             continue
         print(f"  {k:<{width}}  {v:.6g}" if isinstance(v, float) else f"  {k:<{width}}  {v}")
     print("  wrote: " + ", ".join(summary["files"] + [str(summary_path)]))
+    if interrupted:
+        print(f"osom: run {interrupted}: the rows so far are written", file=sys.stderr)
+        return _EXIT_INTERRUPTED
     if failed:
         print(f"osom: solver failed: {failed}", file=sys.stderr)
         return 1
@@ -394,7 +407,8 @@ def _help_case(argv) -> str | None:
 
 
 def main(argv=None) -> int:
-    """The ``osom`` command; returns its exit code (0 ok, 1 the solver failed, 2 bad input)."""
+    """The ``osom`` command; returns its exit code (0 ok, 1 the solver failed, 2 bad input, 130
+    a run stopped by Ctrl-C: its rows so far written as the table and the summary)."""
     argv = sys.argv[1:] if argv is None else list(argv)
     p = _parser(_run_epilog(_help_case(argv)))
     try:

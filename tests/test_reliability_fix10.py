@@ -271,3 +271,32 @@ def test_a_recording_prefix_naming_a_folder_is_refused_and_writes_nothing(tmp_pa
         sim.live(speed=100.0, t_end=0.05, record=prefix.format(d=d))
     assert sorted(p.name for p in tmp_path.rglob("*")) == ["out"]
     assert sim.t == 0.0 and len(sim.run(0.01, 0.01)) == 2
+
+
+# -- osom run stopped by Ctrl-C keeps its rows -----------------------------------------------
+
+def test_osom_run_stopped_by_ctrl_c_writes_the_rows_so_far(tmp_path, capsys):
+    """SIGINT 0.5 s into `osom run crane_operation --t-end 150`: exit code 130, the table and
+    the summary of the rows computed written (the summary's error says it was interrupted),
+    no plots.  Seen failing: the KeyboardInterrupt (with its .results) went out of main as a
+    traceback and nothing was written: the rows were lost."""
+    import signal
+    import threading
+    from osom import cli
+    if threading.current_thread() is not threading.main_thread():
+        pytest.skip("SIGINT reaches the main thread only")
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    timer = threading.Timer(0.5, lambda: __import__("os").kill(__import__("os").getpid(), signal.SIGINT))
+    try:
+        timer.start()
+        rc = cli.main(["run", "crane_operation", "--t-end", "150", "--dt-out", "0.1", "--out", str(tmp_path)])
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGINT, old)
+    err = capsys.readouterr().err
+    assert rc == 130 and "interrupted (Ctrl-C) at t = " in err
+    res = osom.Results.from_csv(tmp_path / "crane_operation.csv")
+    assert 0.0 < res.t[-1] < 150.0 and len(res) > 1
+    summary = json.loads((tmp_path / "crane_operation_summary.json").read_text())
+    assert summary["error"].startswith("interrupted (Ctrl-C) at t = ") and summary["rows"] == len(res)
+    assert not list(tmp_path.glob("plots/*.png"))
