@@ -50,10 +50,14 @@ class WaveWarning(UserWarning):
 
 def _number(name: str, v: Any, lo: float = -math.inf, hi: float = math.inf, lo_open: bool = False,
             hi_open: bool = False, unit: str = "") -> float:
+    if isinstance(v, (bool, np.bool_, str, bytes)):        # float() takes them: True as 1 m, "2" as 2
+        raise ValueError(f"{name} must be a number, not {type(v).__name__} ({v!r})")
     try:
         x = float(v)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a number, not {type(v).__name__}") from None
+    except OverflowError:                                  # an int beyond the floats
+        x = math.inf if v > 0 else -math.inf
     ok = not math.isnan(x) and (x > lo if lo_open else x >= lo) and (x < hi if hi_open else x <= hi)
     if not ok:
         lb, rb = ("(" if lo_open else "["), (")" if hi_open else "]")

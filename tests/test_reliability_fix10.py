@@ -300,3 +300,18 @@ def test_osom_run_stopped_by_ctrl_c_writes_the_rows_so_far(tmp_path, capsys):
     summary = json.loads((tmp_path / "crane_operation_summary.json").read_text())
     assert summary["error"].startswith("interrupted (Ctrl-C) at t = ") and summary["rows"] == len(res)
     assert not list(tmp_path.glob("plots/*.png"))
+
+
+# -- values Python converts but osom should not take: a bool or text wave height, 10**400 ----
+
+@pytest.mark.parametrize("value", [True, "2", b"2"], ids=["bool", "str", "bytes"])
+def test_a_sea_field_set_to_a_bool_or_text_is_refused_naming_it(value):
+    """Case.with_params({"sea.hs": True}) (and "2"): ValueError naming sea.hs, as the factory's
+    hs and every other parameter refuse a bool or a string.  Seen failing: accepted, the sea
+    kept hs = True (a 1 m sea) or the string '2' (in the case, its listing and provenance)."""
+    case = osom.cases.crane_operation()
+    with pytest.raises(ValueError, match=r"sea\.hs must be a number, not"):
+        case.with_params({"sea.hs": value})
+    with pytest.raises(ValueError, match=r"hs must be a number, not"):
+        osom.waves.Sea(hs=value, tp=8.0)
+    assert case.with_params({"sea.hs": np.float64(2.0)}).sea.hs == 2.0
