@@ -669,10 +669,19 @@ def _real(name: str, v, finite: bool = False) -> float:
     if _is_bool(v) or not isinstance(v, numbers.Real):
         shown = repr(v) if len(repr(v)) <= 60 else repr(v)[:57] + "..."
         raise ParamTypeError(f"{name} = {shown} ({type(v).__name__}) has the wrong type: allowed a number")
-    x = float(v)
+    try:
+        x = float(v)
+    except OverflowError:                       # an int beyond the floats (10**400)
+        raise ValueError(f"{name} = {_huge(v)} is out of range: beyond the largest float (1.8e308)") from None
     if finite and not math.isfinite(x):
         raise ValueError(f"{name} = {x!r} is not a finite number")
     return x
+
+
+def _huge(v: int) -> str:
+    """An int too large for a float, shown by its order of magnitude."""
+    digits = str(abs(int(v)))
+    return f"{'-' if v < 0 else ''}{digits[0]}e+{len(digits) - 1}"
 
 
 @lru_cache(maxsize=None)

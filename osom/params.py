@@ -77,7 +77,8 @@ def _fmt(x) -> str:
             return "inf" if x > 0 else "-inf"
         return f"{x:.6g}"
     if isinstance(x, int) and abs(x) >= 10**20:
-        return f"{float(x):.6g}"
+        digits = str(abs(x))
+        return f"{float(x):.6g}" if len(digits) < 300 else f"{'-' if x < 0 else ''}{digits[0]}e+{len(digits) - 1}"
     return repr(x)
 
 
@@ -180,7 +181,10 @@ class Arg:
             raise self._type_error(value, "an integer" if t is int else "a number")
         if t is int and isinstance(value, numbers.Integral):
             return int(value)
-        return float(value)
+        try:
+            return float(value)
+        except OverflowError:                   # an int beyond the floats (10**400): out of any range
+            return math.inf if value > 0 else -math.inf
 
     def check(self, value: Any, args: Mapping[str, Any] | None = None) -> Any:
         """Convert ``value`` and check its range (the dependent bounds too when ``args``,

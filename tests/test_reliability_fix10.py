@@ -315,3 +315,36 @@ def test_a_sea_field_set_to_a_bool_or_text_is_refused_naming_it(value):
     with pytest.raises(ValueError, match=r"hs must be a number, not"):
         osom.waves.Sea(hs=value, tp=8.0)
     assert case.with_params({"sea.hs": np.float64(2.0)}).sea.hs == 2.0
+
+
+@pytest.mark.parametrize("where", ["factory_float", "factory_int", "t_end", "solver", "component", "node", "init",
+                                   "fluid", "sea", "run"])
+def test_an_integer_beyond_the_floats_is_refused_naming_the_parameter(where):
+    """10**400 (a Python int no float holds) for a factory argument, a case setting, a
+    component, node, fluid or sea parameter, an initial state, and Simulator.run's t_end:
+    ValueError naming the parameter.  Seen failing: OverflowError "int too large to convert
+    to float", naming nothing (and, from osom run --set, a traceback)."""
+    big = 10**400
+    case = osom.cases.single_cylinder()
+    call, name = {
+        "factory_float": (lambda: osom.cases.single_cylinder(load=big), "load"),
+        "factory_int": (lambda: osom.cases.crane_operation(seed=big), "seed"),
+        "t_end": (lambda: case.with_params(t_end=big), "t_end"),
+        "solver": (lambda: case.with_params({"solver.rtol": big}), "solver.rtol"),
+        "component": (lambda: case.with_params({"cylinder.load": big}), "cylinder.load"),
+        "node": (lambda: case.with_params({"cyl_a.volume": big}), "cyl_a.volume"),
+        "init": (lambda: case.with_params({"cylinder.init.v": big}), "cylinder.init.v"),
+        "fluid": (lambda: case.with_params({"fluid.beta": big}), "fluid.beta"),
+        "sea": (lambda: osom.cases.crane_operation().with_params({"sea.hs": big}), "sea.hs"),
+        "run": (lambda: osom.Simulator(case).run(big), "t_end"),
+    }[where]
+    with pytest.raises(ValueError, match=rf"(?<![\w.]){re.escape(name)} = "):
+        call()
+
+
+def test_cli_set_of_an_integer_beyond_the_floats_is_a_usage_error(capsys):
+    """`osom run single_cylinder --set seed...`: an int argument of 400 digits exits with
+    code 2 and the parameter's range, not a traceback."""
+    from osom import cli
+    rc = cli.main(["params", "crane_operation", "--set", "seed=1" + "0" * 400])
+    assert rc == 2 and "seed = 1e+400 is out of range" in capsys.readouterr().err
