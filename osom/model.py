@@ -697,7 +697,8 @@ def _param_spec(ctype: str, pname: str):
 def _param_value(name: str, ctype: str, pname: str, v):
     """Type check of a component parameter (the C table checks length and range): a real
     number, or for a list parameter (len > 1) a flat sequence of them; bool only for a
-    0/1 switch.  Returns v unchanged."""
+    0/1 switch.  Returns v unchanged, but an iterator (a generator) as the list it gave:
+    the check has consumed it."""
     spec = _param_spec(ctype, pname)
     if spec is None:
         return v                          # unknown name: the C layer names it with a suggestion
@@ -712,7 +713,7 @@ def _param_value(name: str, ctype: str, pname: str, v):
         if items is not None:
             for i, x in enumerate(items):
                 _real(f"{name}[{i}]", x)
-            return v
+            return items if iter(v) is v else v
     _real(name, v)
     return v
 

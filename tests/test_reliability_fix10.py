@@ -348,3 +348,16 @@ def test_cli_set_of_an_integer_beyond_the_floats_is_a_usage_error(capsys):
     from osom import cli
     rc = cli.main(["params", "crane_operation", "--set", "seed=1" + "0" * 400])
     assert rc == 2 and "seed = 1e+400 is out of range" in capsys.readouterr().err
+
+
+def test_a_list_parameter_given_as_a_generator_keeps_its_values():
+    """with_params({"controller.schedule_x": (x for x in ...)}): the values the generator
+    gives, as a list would.  Seen failing: the type check consumed the generator and the
+    case got none of them: "schedule_t has 2 entries but schedule_x has 0"."""
+    case = osom.cases.single_cylinder()
+    want = list(case.params()["controller.schedule_x"])
+    assert len(want) > 1
+    got = case.with_params({"controller.schedule_x": (x for x in want)})
+    assert list(got.params()["controller.schedule_x"]) == want
+    assert got.params()["controller.schedule_x"] == case.with_params({"controller.schedule_x": want}).params()[
+        "controller.schedule_x"]
