@@ -174,6 +174,13 @@ class Results:
         recording): the records bit for bit, names, units, which columns are states, and the
         provenance.  A last row without its newline (torn by a killed writer) is left out."""
         path = Path(path)
+        try:
+            return cls._from_csv(path)
+        except UnicodeDecodeError as e:
+            raise ValueError(f"{path}: not a CSV of text written by osom.Results.to_csv ({e})") from None
+
+    @classmethod
+    def _from_csv(cls, path: Path) -> "Results":
         meta, prov, params = {}, {}, {}
         with open(path, newline="") as f:
             line = f.readline()
@@ -208,6 +215,15 @@ class Results:
             raise ValueError(f"{path}: {e}") from None
         if data.shape[1] != len(names):
             raise ValueError(f"{path}: {data.shape[1]} values in a row but {len(names)} names")
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:
+            raise ValueError(f"{path}: the columns {', '.join(map(repr, twice))} are named twice (res[name] would "
+                             "pick one of them)")
+        t = data[:, 0]
+        bad = np.flatnonzero(~np.isfinite(t) | np.r_[False, t[1:] < t[:-1]]) if t.size else ()
+        if len(bad):
+            raise ValueError(f"{path}: the time column t must be finite and not decrease (a run's rows in their "
+                             f"order), but row {bad[0] + 1} after the units has t = {float(t[bad[0]])!r}")
         ns = meta.get("states", 0)
         if isinstance(ns, bool) or not isinstance(ns, int) or not 0 <= ns < len(names):
             raise ValueError(f"{path}: '# states: {json.dumps(ns)}' is out of range: allowed a whole number in "
@@ -215,8 +231,11 @@ class Results:
         names, units = names[1:], units[1:]
         if params:
             prov["parameters"] = params
+        wall = meta.get("wall_time", float("nan"))
+        if isinstance(wall, bool) or not isinstance(wall, (int, float)):
+            raise ValueError(f"{path}: '# wall_time: {json.dumps(wall)}' is not a number of seconds")
         return cls(data, names[:ns], units[:ns], names[ns:], units[ns:], case=meta.get("case", ""),
-                   wall_time=float(meta.get("wall_time", float("nan"))), provenance=prov)
+                   wall_time=float(wall), provenance=prov)
 
     def __repr__(self) -> str:
         if len(self) == 0:

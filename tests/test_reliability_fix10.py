@@ -361,3 +361,62 @@ def test_a_list_parameter_given_as_a_generator_keeps_its_values():
     assert list(got.params()["controller.schedule_x"]) == want
     assert got.params()["controller.schedule_x"] == case.with_params({"controller.schedule_x": want}).params()[
         "controller.schedule_x"]
+
+
+# -- Results.from_csv on a table edited by hand ----------------------------------------------
+
+def _edited_csv(tmp_path, run, edit):
+    run.to_csv(tmp_path / "r.csv")
+    lines = (tmp_path / "r.csv").read_text().split("\n")
+    k = next(i for i, s in enumerate(lines) if s.startswith("t,"))     # the row of names
+    edit(lines, k)
+    (tmp_path / "e.csv").write_text("\n".join(lines))
+    return tmp_path / "e.csv"
+
+
+def _set_wall(value):
+    def edit(lines, k):
+        i = next(i for i, s in enumerate(lines) if s.startswith("# wall_time: "))
+        lines[i] = f"# wall_time: {value}"
+    return edit
+
+
+def _rename(lines, k):
+    lines[k] = lines[k].replace(",cylinder.x,", ",cylinder.v,", 1)
+
+
+def _swap(lines, k):
+    lines[k + 2], lines[k + 3] = lines[k + 3], lines[k + 2]
+
+
+def _nan_t(lines, k):
+    lines[k + 3] = "nan" + lines[k + 3][lines[k + 3].index(","):]
+
+
+@pytest.mark.parametrize("edit, what", [
+    (_set_wall("null"), r"'# wall_time: null' is not a number of seconds"),
+    (_set_wall('"1 s"'), r"'# wall_time: \"1 s\"' is not a number of seconds"),
+    (_rename, r"the columns 'cylinder.v' are named twice"),
+    (_swap, r"the time column t must be finite and not decrease .* row 2 after the units has t = 0.0"),
+    (_nan_t, r"the time column t must be finite .* row 2 after the units has t = nan"),
+], ids=["wall_null", "wall_text", "name_twice", "rows_swapped", "t_nan"])
+def test_from_csv_refuses_an_edited_table_naming_the_file(tmp_path, short_run, edit, what):
+    """Results.from_csv on a table edited by hand: a wall_time that is no number, a column
+    named twice, rows out of time order, a NaN time: ValueError naming the file.  Seen
+    failing: TypeError "float() argument must be a string or a real number, not 'NoneType'"
+    and "could not convert string to float: '1 s'" naming no file; the column named twice,
+    the swapped rows and the NaN time were read without a word (res['cylinder.v'] the later
+    column, res.at() interpolating over times out of order)."""
+    with pytest.raises(ValueError, match=r"e\.csv: " + what):
+        osom.Results.from_csv(_edited_csv(tmp_path, short_run, edit))
+
+
+def test_from_csv_of_a_binary_file_names_the_file(tmp_path, short_run):
+    """Results.from_csv of a file that is not UTF-8 text: ValueError naming it.  Seen failing:
+    a bare UnicodeDecodeError."""
+    short_run.to_csv(tmp_path / "r.csv")
+    (tmp_path / "b.csv").write_bytes(b"\xff\xfe" + (tmp_path / "r.csv").read_bytes())
+    with pytest.raises(ValueError, match=r"b\.csv: not a CSV of text written by osom"):
+        osom.Results.from_csv(tmp_path / "b.csv")
+    back = osom.Results.from_csv(tmp_path / "r.csv")
+    assert np.array_equal(back.data, short_run.data) and back.wall_time == short_run.wall_time
