@@ -420,3 +420,56 @@ def test_from_csv_of_a_binary_file_names_the_file(tmp_path, short_run):
         osom.Results.from_csv(tmp_path / "b.csv")
     back = osom.Results.from_csv(tmp_path / "r.csv")
     assert np.array_equal(back.data, short_run.data) and back.wall_time == short_run.wall_time
+
+
+# -- a hydrodynamic database edited or assembled by hand -------------------------------------
+
+@pytest.fixture(scope="module")
+def shipped_ds():
+    xr = pytest.importorskip("xarray")
+    from importlib.resources import files
+    with xr.open_dataset(files("osom") / "data" / "hydro" / "box_barge.nc") as f:
+        return f.load()
+
+
+def _index_edit(name, value):
+    def edit(ds):
+        a = ds[name].values.copy()
+        a[0] = value
+        return ds.assign({name: ds[name].copy(data=a)})
+    return edit
+
+
+@pytest.mark.parametrize("edit, what", [
+    (_index_edit("rad_A_row", -5), r"rad_A_row and rad_A_col must be whole indices in \[0, 78\)"),
+    (_index_edit("rad_A_col", 10**6), r"rad_A_row and rad_A_col must be whole indices in \[0, 78\)"),
+    (lambda ds: ds.isel(rad_state=slice(0, 70)),
+     r"rad_A_row and rad_A_col must be whole indices in \[0, 70\) \(rad_state has 70"),
+    (lambda ds: ds.isel(complex=[0]), r"complex dimension must hold the real and imaginary parts \(2\), not 1"),
+    (lambda ds: ds.assign_attrs(rho="heavy"), r"attrs\['rho'\] = 'heavy' is not a number"),
+    (lambda ds: ds.assign_attrs(osom_attrs="{cut"), r"attrs\['osom_attrs'\] is not the JSON osom wrote"),
+    (lambda ds: ds.isel(radiating_dof=slice(0, 5)), r"radiating_dof must be the six rigid-body dofs"),
+], ids=["row_negative", "col_beyond", "fewer_states", "complex_1", "rho_text", "attrs_json", "five_dofs"])
+def test_a_database_edited_out_of_shape_is_refused_naming_what(shipped_ds, edit, what):
+    """VesselHydro.from_xarray on osom's database edited by hand: a radiation-fit index below
+    0 or beyond the states, fewer fit states than the indices use, a complex dimension of one,
+    a text rho, attrs that are not JSON, five dofs: ValueError naming it.  Seen failing: the
+    negative index was taken (NumPy counts it from the end: another matrix, silently);
+    IndexError "index 1000000 is out of bounds ...", "could not convert string to float",
+    JSONDecodeError; the five dofs a shape error of added_mass, not naming the dofs."""
+    from osom.hydro import VesselHydro
+    with pytest.raises(ValueError, match=r"VesselHydro\.(from_xarray: the dataset's )?" + what):
+        VesselHydro.from_xarray(edit(shipped_ds.copy(deep=True)))
+
+
+def test_a_database_with_its_dofs_in_another_order_reads_by_their_names(shipped_ds):
+    """A dataset whose dof coordinates come in another order (an xarray selection, a
+    database assembled by hand) is read by the dofs' names: the same database.  Seen
+    failing: read by position, sway's rows taken for surge's."""
+    from osom.hydro import VesselHydro
+    want = VesselHydro.from_xarray(shipped_ds)
+    order = [1, 0, 2, 5, 4, 3]
+    got = VesselHydro.from_xarray(shipped_ds.isel(radiating_dof=order, influenced_dof=order[::-1]))
+    for name in ("added_mass", "radiation_damping", "excitation", "added_mass_inf", "hydrostatic_stiffness",
+                 "rad_B", "rad_C"):
+        assert np.array_equal(getattr(got, name), getattr(want, name)), name

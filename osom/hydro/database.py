@@ -233,14 +233,39 @@ class VesselHydro:
             raise ValueError(f"VesselHydro.from_xarray: the dataset has no {', '.join(missing)} (a dataset "
                              "VesselHydro.to_xarray wrote has them all)")
 
+        where = "VesselHydro.from_xarray: the dataset's"
+        for dim in ("influenced_dof", "radiating_dof"):     # by their names: a dataset reordered keeps its meaning
+            if dim in ds.coords and sorted(ds[dim].values.tolist()) != sorted(DOFS):
+                raise ValueError(f"{where} {dim} must be the six rigid-body dofs {DOFS}, not "
+                                 f"{ds[dim].values.tolist()}")
+        ds = ds.sel({d: list(DOFS) for d in ("influenced_dof", "radiating_dof") if d in ds.coords})
+        if ds.sizes.get("complex") != 2:
+            raise ValueError(f"{where} complex dimension must hold the real and imaginary parts (2), not "
+                             f"{ds.sizes.get('complex')}")
+        numbers = {}
+        for key in ("rho", "g"):
+            v = ds.attrs[key]
+            try:
+                numbers[key] = float(v)
+            except (TypeError, ValueError):
+                raise ValueError(f"{where} attrs[{key!r}] = {v!r} is not a number") from None
+        try:
+            attrs = json.loads(ds.attrs.get("osom_attrs", "{}"))
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"{where} attrs['osom_attrs'] is not the JSON osom wrote: {e}") from None
+
         def get(name, *dims):
             return ds[name].transpose(*dims).values if name in ds else None
         exc = get("excitation_force", "heading", "omega", "influenced_dof", "complex")
         rad_A = None
         if "rad_A_val" in ds:
             nr = ds.sizes["rad_state"]
+            ij = [ds[k].values for k in ("rad_A_row", "rad_A_col")]
+            if any(a.dtype.kind not in "iu" or a.size and (a.min() < 0 or a.max() >= nr) for a in ij):
+                raise ValueError(f"{where} rad_A_row and rad_A_col must be whole indices in [0, {nr}) "
+                                 f"(rad_state has {nr} states)")
             rad_A = np.zeros((nr, nr))
-            rad_A[ds["rad_A_row"].values, ds["rad_A_col"].values] = ds["rad_A_val"].values
+            rad_A[ij[0], ij[1]] = ds["rad_A_val"].values
         fit = {"rad_A": rad_A,
                "rad_B": get("rad_B", "rad_state", "radiating_dof"),
                "rad_C": get("rad_C", "influenced_dof", "rad_state")}
@@ -252,9 +277,8 @@ class VesselHydro:
                    radiation_damping=get("radiation_damping", "omega", *mat),
                    added_mass_inf=get("added_mass_inf", *mat), hydrostatic_stiffness=get("hydrostatic_stiffness", *mat),
                    drift=get("drift_force", "heading", "omega", "influenced_dof"),
-                   ref_point=ds["ref_point"].values, rho=float(ds.attrs["rho"]), g=float(ds.attrs["g"]),
-                   depth=math.inf if depth == "inf" else float(depth),
-                   attrs=json.loads(ds.attrs.get("osom_attrs", "{}")), **fit)
+                   ref_point=ds["ref_point"].values, rho=numbers["rho"], g=numbers["g"],
+                   depth=math.inf if depth == "inf" else float(depth), attrs=attrs, **fit)
 
     @classmethod
     def from_netcdf(cls, path) -> "VesselHydro":
