@@ -512,6 +512,10 @@ class Case:
                 _param_value(f"{c.name}.{k}", c.type, k, v)
             for k, v in c.init.items():
                 _real(f"{c.name}.init.{k}", v, finite=True)
+            for what in ("ports", "links"):     # a string is a sequence too: of one-letter names
+                if isinstance(getattr(c, what), str):
+                    raise ParamTypeError(f"component {c.name!r}: {what} = {getattr(c, what)!r} is a string, not a "
+                                         f"sequence of names: e.g. ({getattr(c, what)!r},)")
             try:
                 ports = [index[p] for p in c.ports]
             except KeyError as e:

@@ -289,8 +289,8 @@ class Simulator:
         Simulator is then at the last completed solver step (time and state together, just
         after the last row), and a following ``run`` continues from there."""
         core, case = self._core, self.case     # the ones this run uses, whatever happens to self
-        t_end = case.t_end if t_end is None else _real("t_end", t_end)      # a number: not "1", not True
-        dt_out = case.dt_out if dt_out is None else _real("dt_out", dt_out)
+        t_end = _real("t_end", case.t_end if t_end is None else t_end)      # a number: not "1", not True
+        dt_out = _real("dt_out", case.dt_out if dt_out is None else dt_out)  # (the case's too: a field set by hand)
         kw = {}
         if vtf is not None or vtk is not None:
             kw = dict(vtf=None if vtf is None else os.fspath(vtf), vtk=None if vtk is None else os.fspath(vtk),

@@ -473,3 +473,34 @@ def test_a_database_with_its_dofs_in_another_order_reads_by_their_names(shipped_
     for name in ("added_mass", "radiation_damping", "excitation", "added_mass_inf", "hydrostatic_stiffness",
                  "rad_B", "rad_C"):
         assert np.array_equal(getattr(got, name), getattr(want, name)), name
+
+
+# -- a case built by hand from its fields ------------------------------------------------------
+
+@pytest.mark.parametrize("what", ["ports", "links"])
+def test_a_components_ports_or_links_given_as_one_string_are_refused_naming_them(what):
+    """Component(..., ports="supply") (a string where a sequence of node names belongs):
+    ParamTypeError naming the component and the field, with the tuple meant.  Seen failing:
+    the string was taken letter by letter: "port node 's' is not a node of the case" (links:
+    "linked component 'c' is not in the case")."""
+    from dataclasses import replace
+    base = osom.cases.single_cylinder()
+    i = next(k for k, c in enumerate(base.components) if len(getattr(c, what)) == 1)
+    comps = list(base.components)
+    value = getattr(comps[i], what)[0]
+    comps[i] = replace(comps[i], **{what: value})
+    case = osom.Case("hand", base.nodes, comps)
+    with pytest.raises(osom.params.ParamTypeError,
+                       match=rf"component {comps[i].name!r}: {what} = {value!r} is a string, not a sequence"):
+        osom.Simulator(case)
+
+
+@pytest.mark.parametrize("field, value", [("t_end", "5"), ("dt_out", True)])
+def test_a_case_field_set_by_hand_to_a_non_number_is_refused_by_run_naming_it(field, value):
+    """Case(..., t_end="5") (a field set directly, not through with_params) run with the
+    case's own t_end/dt_out: ParamTypeError naming the field.  Seen failing: TypeError "must
+    be real number, not str" naming nothing, and dt_out = True run as 1 s."""
+    from dataclasses import replace
+    case = replace(osom.cases.single_cylinder(), **{field: value})
+    with pytest.raises(osom.params.ParamTypeError, match=rf"{field} = {value!r} \(\w+\) has the wrong type"):
+        osom.Simulator(case).run(**({"t_end": 0.02} if field == "dt_out" else {"dt_out": 0.01}))
