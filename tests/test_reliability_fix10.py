@@ -504,3 +504,24 @@ def test_a_case_field_set_by_hand_to_a_non_number_is_refused_by_run_naming_it(fi
     case = replace(osom.cases.single_cylinder(), **{field: value})
     with pytest.raises(osom.params.ParamTypeError, match=rf"{field} = {value!r} \(\w+\) has the wrong type"):
         osom.Simulator(case).run(**({"t_end": 0.02} if field == "dt_out" else {"dt_out": 0.01}))
+
+
+# -- Simulator.live's arguments: as strict as run's ---------------------------------------------
+
+@pytest.mark.parametrize("kw, err, what", [
+    (dict(paused="no"), osom.params.ParamTypeError, r"paused = 'no' \(str\) has the wrong type: allowed True or False"),
+    (dict(t_end=True), osom.params.ParamTypeError, r"t_end = True \(bool\) has the wrong type"),
+    (dict(t_end="10"), osom.params.ParamTypeError, r"t_end = '10' \(str\) has the wrong type"),
+    (dict(signals="cylinder.x"), ValueError, r"signals = 'cylinder.x': allowed a list of state or signal names, "
+                                             r"e\.g\. \['cylinder.x'\]"),
+], ids=["paused_text", "t_end_bool", "t_end_text", "signals_one_string"])
+def test_live_refuses_a_bool_text_or_one_string_where_run_would(kw, err, what):
+    """Simulator.live(paused="no"), (t_end=True), (t_end="10"), (signals="cylinder.x"): an
+    error naming the argument, and the Simulator not claimed.  Seen failing: paused="no"
+    started the session paused (bool of a non-empty string), t_end=True ran to 1 s, "10"
+    gave "could not convert string to float" naming nothing, and the one string was taken
+    letter by letter ("unknown signal 'c'")."""
+    sim = osom.Simulator(osom.cases.single_cylinder())
+    with pytest.raises(err, match=what):
+        sim.live(speed=100.0, **kw)
+    assert sim.t == 0.0 and len(sim.run(0.01, 0.01)) == 2
