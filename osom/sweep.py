@@ -132,7 +132,8 @@ def check_max_workers(max_workers) -> int | None:
 
 def run_cases(cases, metrics: Callable | None = None, executor: Executor | None = None,
               t_end: float | None = None, dt_out: float | None = None, progress: bool = False,
-              max_workers: int | None = None, desc: str = "cases", on_row: Callable | None = None) -> list:
+              max_workers: int | None = None, desc: str = "cases", on_row: Callable | None = None,
+              runner: Callable | None = None) -> list:
     """Run a list of cases (already built and checked) and return one dict of metrics per
     case, in order; a case that fails keeps its row with an ``error`` entry (None when it
     succeeded).  Each case runs to its own t_end and dt_out unless these fix them for all.
@@ -144,6 +145,11 @@ def run_cases(cases, metrics: Callable | None = None, executor: Executor | None 
     A worker process that dies (a signal such as SIGKILL from the OOM killer, or an exit)
     fails no other case: its case is rerun once in a fresh worker, and if that one dies
     too the row's error says so, with the signal or exit code.
+
+    ``runner(case, t_end, dt_out, metrics) -> row``, if given (picklable, as ``metrics``), runs
+    each job in place of the default (one Simulator run, then ``metrics`` on its Results):
+    e.g. several seeds of one sea state in lock step (:mod:`osom.operability.study`), the
+    "case" then being whatever it takes, with ``t_end`` and ``dt_out`` attributes.
 
     Any other ``concurrent.futures.Executor`` runs the cases as it does: a Dask executor
     resubmits the tasks of a lost worker itself (up to its
@@ -164,6 +170,7 @@ def run_cases(cases, metrics: Callable | None = None, executor: Executor | None 
     if not cases:
         return []
     jobs = [(c, c.t_end if t_end is None else t_end, c.dt_out if dt_out is None else dt_out) for c in cases]
+    runner = _run_one if runner is None else runner
     bar = None
     if progress:
         try:
@@ -174,15 +181,16 @@ def run_cases(cases, metrics: Callable | None = None, executor: Executor | None 
     try:
         if executor is None:
             n = check_max_workers(max_workers)
-            return _own_pool(jobs, metrics, min(len(jobs), os.cpu_count() or 1) if n is None else n, bar, on_row)
-        return _on_executor(executor, jobs, metrics, bar, on_row)
+            return _own_pool(jobs, metrics, min(len(jobs), os.cpu_count() or 1) if n is None else n, bar, on_row,
+                             runner)
+        return _on_executor(executor, jobs, metrics, bar, on_row, runner)
     finally:
         if bar is not None:
             bar.close()
 
 
-def _on_executor(executor, jobs, metrics, bar, on_row=None):
-    futures = [executor.submit(_run_one, c, te, dt, metrics) for c, te, dt in jobs]
+def _on_executor(executor, jobs, metrics, bar, on_row=None, runner=_run_one):
+    futures = [executor.submit(runner, c, te, dt, metrics) for c, te, dt in jobs]
     index = {id(f): i for i, f in enumerate(futures)}
     rows = [None] * len(jobs)
 
@@ -227,9 +235,9 @@ def _worker(conn, metrics_blob: bytes) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _sigint_blocked(False)           # blocked by the parent around the start
     try:
-        metrics, bad = pickle.loads(metrics_blob), None
+        (metrics, runner), bad = pickle.loads(metrics_blob), None
     except Exception as e:           # e.g. its module cannot be imported here
-        metrics, bad = None, f"the metrics function cannot be loaded in the worker: {_describe(e)}"
+        metrics, runner, bad = None, None, f"the metrics function cannot be loaded in the worker: {_describe(e)}"
     parent = os.getppid()
     while True:
         if not conn.poll(1.0):
@@ -244,7 +252,7 @@ def _worker(conn, metrics_blob: bytes) -> None:
             return
         i, blob = msg
         try:
-            row = {"error": bad} if bad else dict(_run_one(*pickle.loads(blob), metrics))
+            row = {"error": bad} if bad else dict(runner(*pickle.loads(blob), metrics))
         except Exception as e:
             row = {"error": _describe(e)}
         try:
@@ -276,9 +284,9 @@ class _Slot:
         self.task = None
 
 
-def _own_pool(jobs, metrics, nworkers, bar, on_row=None):
+def _own_pool(jobs, metrics, nworkers, bar, on_row=None, runner=_run_one):
     try:
-        metrics_blob = pickle.dumps(metrics)
+        metrics_blob = pickle.dumps((metrics, runner))
     except Exception as e:
         raise TypeError(f"metrics must be picklable to run on a process pool (a module-level function, not a "
                         f"lambda or a nested function), got {metrics!r}: {_describe(e)}") from e
