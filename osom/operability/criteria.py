@@ -185,6 +185,30 @@ class Criterion:
         vals = [self._reduce(p) for p in x]
         return max(vals) if self.stat != "min" else min(vals)
 
+    def extreme_so_far(self, res) -> float | None:
+        """From the records of a run so far (``res`` up to some time t): a value the whole
+        run's extreme (:meth:`value`) is certain to reach or pass in the failing direction
+        (at least it for sense 'max', at most it for 'min'), or None when the records give
+        none (before the window; a statistic not monotone in time in the failing direction,
+        such as stat 'min' for sense 'max'; a :class:`Custom` criterion).  Stats 'max',
+        'absmax' (and their norm) only grow and 'min' only falls as the run goes on, so their
+        extreme so far is such a value; for 'dev' (the largest distance from the window's
+        mean, not known before the window ends) it is half the largest range of a channel so
+        far, since no mean is nearer than that to both ends of the range."""
+        if type(self).series is not Criterion.series or not self.channels:
+            return None
+        if not ((self.sense == "max" and self.stat in ("max", "absmax", "dev"))
+                or (self.sense == "min" and self.stat == "min")):
+            return None
+        t = res.t
+        m = np.ones(t.size, dtype=bool) if self.window is None else (t >= self.window[0]) & (t <= self.window[1])
+        if not m.any():
+            return None
+        x = np.vstack([c.series(res, m) for c in self.channels])
+        if self.stat == "dev":
+            return float(np.max(0.5 * (x.max(axis=1) - x.min(axis=1))))
+        return self.reduce(x)
+
     def holds(self, value: float) -> bool:
         """Whether a value of this criterion is within its limit (<= for 'max', >= for 'min')."""
         return value <= self.limit if self.sense == "max" else value >= self.limit

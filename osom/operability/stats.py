@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-__all__ = ["estimate", "estimator_name", "check_estimator"]
+__all__ = ["estimate", "estimator_name", "check_estimator", "monotone"]
 
 EULER_GAMMA = 0.5772156649015329
 GUMBEL_SKEW = 1.1395470994046487        # 12 sqrt(6) zeta(3) / pi^3
@@ -56,6 +56,18 @@ def _coefficient(est) -> float:
         return -EULER_GAMMA * beta
     q = est[1]
     return beta * (-math.log(-math.log(q)) - EULER_GAMMA)
+
+
+def monotone(est, n: int) -> bool:
+    """Whether the estimator over ``n`` seeds never falls when one seed's extreme grows
+    (so an estimate over lower bounds of the extremes is a lower bound of the estimate):
+    'mean' and 'max' always; mean + c s when |c| <= 1/sqrt(n), since d/dx_i = 1/n +
+    c (x_i - m) / ((n - 1) s) and |x_i - m| / s <= (n - 1)/sqrt(n): 'mpm' (c = -0.450) for
+    n <= 4, not for n >= 5; ('quantile', 0.9) (c = 1.30) for no n >= 2."""
+    est = check_estimator(est)
+    if est in ("mean", "max") or n <= 1:
+        return True
+    return abs(_coefficient(est)) <= 1.0 / math.sqrt(n) + 1e-12
 
 
 def estimate(values, est="mpm", sense: str = "max") -> tuple[float, float]:
