@@ -91,22 +91,25 @@ def _study(tp, headings_deg, tol=0.1, **kw):
 def part_table(args):
     load0 = _load()
     st = _study(args.tp, args.headings, tol=args.tol, progress=not args.quiet, hs_min=args.hs_min,
-                predict=not args.no_predict)
+                predict=not args.no_predict, neighbours=not args.no_neighbours, early_stop=not args.no_early_stop)
     t, cpu = time.perf_counter(), _cpu()
     ds = st.run()
     wall, cpu = time.perf_counter() - t, _cpu() - cpu
     out_json = Path(args.out)
     op.to_netcdf(ds, out_json.with_name(out_json.stem + "_table.nc"))   # beside --out
     out = {"tp": args.tp, "headings_deg": args.headings, "seeds": 3, "tol": args.tol, "hs_max": 4.0,
-           "hs_min": args.hs_min, "predict": not args.no_predict, "git": _git(),
+           "hs_min": args.hs_min, "predict": not args.no_predict, "neighbours": not args.no_neighbours,
+           "early_stop": not args.no_early_stop, "git": _git(),
            "runs": st.runs, "simulated_s": st.sim_seconds, "wall_s": wall, "cpu_s": cpu, "screening_wall_s": st.wall["screening"],
            "load_before": load0, "load_after": _load(),
            "hs_limit": ds.hs_limit.values.tolist(), "hs_fail": ds.hs_fail.values.tolist(),
            "governing": ds.governing.values.tolist(), "status": ds.status.values.tolist(),
            "n_levels": ds.n_levels.values.tolist(), "levels": ds.levels.values.tolist(),
            "passed": ds.passed.values.tolist(), "prediction_error_m": ds.prediction_error.values.tolist(),
-           "fd_min": np.nanmin(ds.fd_limit.values, axis=-1).tolist()}
-    print(f"table: {st.runs} runs, {st.sim_seconds:.0f} simulated s, wall {wall:.0f} s "
+           "fd_min": np.nanmin(ds.fd_limit.values, axis=-1).tolist(), "wave": ds.wave.values.tolist(), "n_stopped": ds.n_stopped.values.tolist(),
+           "start": ds.start.values.tolist()}
+    print(f"table: {st.runs} runs, {st.sim_seconds:.0f} simulated s, {int(ds.n_levels.sum())} levels "
+          f"({int(ds.n_stopped.sum())} stopped early), wall {wall:.0f} s, CPU {cpu:.0f} s "
           f"(screening {st.wall['screening']:.0f} s), load {load0} -> {out['load_after']}")
     for i, tp in enumerate(args.tp):
         print(f"  Tp {tp:5.1f}: " + "  ".join(f"{ds.hs_limit.values[i, j]:4.2f}/{ds.governing.values[i, j][:8]:<8}"
@@ -283,6 +286,11 @@ def main(argv=None):
     p.add_argument("--workers", type=int, default=None, help="processes of osom's pool (default one per CPU)")
     p.add_argument("--no-predict", action="store_true",
                    help="the table's search without the series predictor (the margins' fit alone: the baseline)")
+    p.add_argument("--no-neighbours", action="store_true",
+                   help="every cell started from the screening (no waves, no neighbours' starts: the fourth round's "
+                        "search)")
+    p.add_argument("--no-early-stop", action="store_true",
+                   help="every level's runs to the end (no seeds in lock step stopped once a criterion certainly fails)")
     p.add_argument("--tol", type=float, default=0.1,
                    help="the table's bracket width (m; default 0.1, the issue's; the brute force resolves its grid "
                         "step, 0.25 m, so --tol 0.25 compares the two at equal resolution); compare checks each "

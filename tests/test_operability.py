@@ -282,7 +282,9 @@ def test_study_same_table_on_pool_threads_dask_and_resumes_from_its_cache(tmp_pa
     with pytest.raises(KeyboardInterrupt):
         first.run()
     stored = len(list((tmp_path / "cache").glob("*.json")))
-    assert stored == first.runs - 1 == 4                              # every finished wave run, not the calm one
+    # every finished wave run, not the calm one (at least the 4 whose metrics ran before the
+    # interrupt; with early stopping a stopped run calls no metrics, so more may have run)
+    assert stored == first.runs - 1 >= 4
     _INTERRUPT.update(after=None, calls=0)
     second = with_custom()
     d2 = second.run()

@@ -43,6 +43,10 @@ def add_parser(subparsers):
     p.add_argument("--no-screening", action="store_true", help="no frequency-domain start estimate")
     p.add_argument("--no-predict", action="store_true",
                    help="no series predictor: the search fits the levels' margins alone (the runs store no series)")
+    p.add_argument("--no-neighbours", action="store_true",
+                   help="every cell from the screening's start (no waves started from the finished neighbours)")
+    p.add_argument("--no-early-stop", action="store_true",
+                   help="every level's runs to the end (no lock-step seeds stopped once a criterion certainly fails)")
     p.add_argument("--scatter", default=None, metavar="CSV", help="scatter table for the operability percentage")
     p.add_argument("--out", default="out", help="output folder (default out/)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -109,7 +113,8 @@ def run(args) -> int:
         study = Study(case, crit, args.tp, np.radians(args.heading), seeds=args.seeds,
                       estimator=_estimator(args.estimator), tol=args.tol, hs_max=args.hs_max,
                       hs_min=args.hs_min, screening=not args.no_screening, executor=executor, max_workers=args.workers,
-                      cache=args.cache, progress=not args.no_progress, predict=not args.no_predict)
+                      cache=args.cache, progress=not args.no_progress, predict=not args.no_predict,
+                      neighbours=not args.no_neighbours, early_stop=not args.no_early_stop)
     except (ValueError, ImportError, OSError) as e:
         print(f"osom: error: {e}", file=sys.stderr)
         return 2

@@ -36,6 +36,19 @@ state is certainly not operable, so its level fails, with :data:`MODEL_RANGE` as
 criterion that failed there (the governing one when it is the lowest fail) and the run's
 message kept (:attr:`CellSearch.model_range`).
 
+A start from outside (``start``: the :class:`~osom.operability.Study` gives a cell the limits
+of its finished neighbours) replaces the first round: the one level ``start``, then one
+level tol beyond it on the side its outcome says (start + tol after a pass, start - tol,
+not below hs_min, after a fail), so a limit within tol of the start closes in two levels;
+the rounds after these two are the ones above, and the start's misses are no surprise.
+
+A level stopped early (``record(..., stopped=)``: its seeds run in lock step were stopped
+once a criterion's estimate over their extremes so far failed, which the finished runs'
+estimate would too) fails with the criteria known to fail by then; only those criteria's
+estimates (over the extremes so far: bounds, the finished runs' margins being at least as
+negative) enter the fits, so the governing criterion of such a level is the lowest crossing
+among the criteria that had failed when it stopped.
+
 Bisection assumes that a level above a failing one fails too.  A pass above a fail (the
 two levels of a pair, or any later level) is reported, not hidden: the status becomes
 "non-monotone: pass at X m above a fail at Y m", the bracket is narrowed below the lowest
@@ -109,7 +122,8 @@ class CellSearch:
     when none)}."""
 
     def __init__(self, criteria, calm: dict, fd: dict | None, tol: float = 0.1, hs_max: float = 4.0,
-                 estimator="mpm", max_levels: int = 12, hs_min: float = 0.0, calm_series: dict | None = None):
+                 estimator="mpm", max_levels: int = 12, hs_min: float = 0.0, calm_series: dict | None = None,
+                 start: float | None = None):
         self.criteria = list(criteria)
         self._criterion = {c.name: c for c in self.criteria}
         if len(self._criterion) < len(self.criteria):
@@ -127,6 +141,9 @@ class CellSearch:
             raise ValueError(f"hs_min = {hs_min!r} is out of range: allowed [0, hs_max = {self.hs_max:g}) m")
         self.fd = dict(fd or {})
         self.hs_floor = max(self.tol / 2, HS_FLOOR, self.hs_min)
+        if start is not None and not (math.isfinite(float(start)) and float(start) >= 0):
+            raise ValueError(f"start = {start!r} is out of range: allowed [0, inf) m or None")
+        self.start = None if start is None else _r(min(max(float(start), self.hs_floor), self.hs_max))
         self.levels: dict[float, dict] = {}
         self.order: list[float] = []          # levels in the order they were evaluated
         self.brackets: list[tuple] = []       # (lo, hi) after each round: nested
@@ -142,9 +159,17 @@ class CellSearch:
             self.status = "fails in calm water"
 
     # -- bookkeeping -------------------------------------------------------------------
-    def _add(self, h: float, extremes: dict, out_of_range: str | None = None) -> None:
+    def _add(self, h: float, extremes: dict, out_of_range: str | None = None, stopped: list | None = None) -> None:
         est, failing = {}, []
-        if out_of_range is not None:
+        if stopped:
+            # stopped early: the failing criteria's estimates over the seeds' extremes so
+            # far (bounds: the finished runs' margins would be at least as negative), the
+            # others unknown
+            for name in stopped:
+                c = self._criterion[name]
+                est[name] = estimate(extremes[name], self.estimator, c.sense)
+            failing = list(stopped)
+        elif out_of_range is not None:
             # the level fails; its finished seeds' extremes are kept but not estimated over:
             # an estimate without the seed that left the range is not comparable with the
             # other levels' (the margins' fit and the predictor leave this level out)
@@ -157,7 +182,7 @@ class CellSearch:
                 if not c.holds(v):
                     failing.append(c.name)
         self.levels[h] = {"extremes": {k: list(map(float, v)) for k, v in extremes.items()}, "estimate": est,
-                          "failing": failing, "passed": not failing}
+                          "failing": failing, "passed": not failing, "stopped": bool(stopped)}
         self.order.append(h)
         self._memo.clear()
 
@@ -399,8 +424,19 @@ class CellSearch:
             self.status = "below hs_min"                 # the range's first level failed
             return []
         top = self.hs_max if hi is None else hi
-        p = self.prediction()
         first = len(self.levels) == 1
+        if self.start is not None and len(self.levels) <= 2:
+            # a start from outside (the limits of the cell's neighbours, Study): one level
+            # there, then one tol beyond it on the side its outcome says, so a limit within
+            # tol of the start closes in two levels; the start's misses are no surprise
+            if first:
+                cand = [self.start]
+            elif hi is None:
+                cand = [lo + tol]
+            else:
+                cand = [max(hi - tol, self.hs_min)]
+            return self._levels(cand, lo, hi, top, count=False)
+        p = self.prediction()
         fallback = not math.isfinite(p) or self._surprises >= 3
         if first and self.hs_min > 0 and (not math.isfinite(p) or p - tol / 2 <= self.hs_min):
             cand = [self.hs_min]            # the range's first level: it fails where the estimate says
@@ -437,6 +473,12 @@ class CellSearch:
                 # at least a fifth of the bracket goes
                 h = min(max(h, lo + 0.2 * w), hi - 0.2 * w)
             cand = [h]
+        return self._levels(cand, lo, hi, top, count=not first, p=p)
+
+    def _levels(self, cand, lo, hi, top, count: bool, p: float = math.nan) -> list[float]:
+        """The candidate levels ``cand`` kept inside the bracket (lo, hi) and the range,
+        rounded, new; with ``count`` each one's expected outcome (a pass below the
+        prediction ``p``) is recorded against the time-domain predictor."""
         out = []
         for h in cand:
             h = max(h, self.hs_floor)
@@ -446,19 +488,27 @@ class CellSearch:
         if not out:                          # nothing strictly inside the bracket is left
             self.status = self.status or "ok"
             return []
-        if not first:                        # the time-domain predictor's record (the screening's
+        if count:                            # the time-domain predictor's record (the screening's
             for h in out:                    # estimate is only a start: its misses do not count)
                 self._expect[h] = h < p
         return out
 
-    def record(self, results: dict, series: dict | None = None, out_of_range: dict | None = None) -> None:
+    def record(self, results: dict, series: dict | None = None, out_of_range: dict | None = None,
+               stopped: dict | None = None) -> None:
         """Feed one round's outcomes: {h: {criterion: [extreme per seed]}}, and optionally
         the runs' records {h: {criterion: [records per seed]}} (:meth:`Criterion.series`)
         for the series predictor, and {h: message} for the levels at which a run stopped at
         the model's range (those fail; their other seeds' extremes are kept, their records
-        are not used: a seed is missing)."""
+        are not used: a seed is missing), and {h: [criteria]} for the levels stopped early
+        because those criteria certainly fail (their extremes so far are bounds)."""
         out_of_range = out_of_range or {}
+        stopped = stopped or {}
         for h in sorted(results):
+            if h in stopped and h not in out_of_range:
+                self._add(h, results[h], stopped=stopped[h])
+                if self._expect.pop(h, False):       # a pass was expected
+                    self._surprises += 1
+                continue
             if h in out_of_range:
                 self._add(h, results[h], out_of_range[h])
                 if self._expect.pop(h, False):       # a pass was expected

@@ -1,7 +1,28 @@
 """The limiting-Hs study: every (Tp, heading) cell searched on Hs (:mod:`.search`), started
-from the frequency-domain screening (:mod:`.linear`), its runs on osom's own process pool,
-threads or a Dask cluster (:func:`osom.sweep.run_cases`), cached on disk, and the table as
-an xarray Dataset.
+from the frequency-domain screening (:mod:`.linear`) or from its finished neighbours, its
+runs on osom's own process pool, threads or a Dask cluster (:func:`osom.sweep.run_cases`),
+cached on disk, and the table as an xarray Dataset.
+
+Two savings of simulated seconds, both on by default (``neighbours``, ``early_stop``):
+
+* Waves (:meth:`Study.waves`): wave 0 is every other Tp and every other heading (by value),
+  searched from the screening; each later wave's cells open once their neighbours of earlier
+  waves (next Tp, next heading) are done, and start at the largest middle of those
+  neighbours' brackets when every one of them has a limit above zero (a neighbour below
+  hs_min or failing in calm water: the screening's start, hs_min in a brute-force range), so
+  a limit within tol of its neighbours' closes in two levels (:class:`.search.CellSearch`'s
+  ``start``).  The cells of a wave wait for the earlier ones: fewer runs at a time than
+  searching every cell at once.
+* Early stopping (:func:`_run_level`): one job a level, its seeds run in lock step in pieces
+  of :data:`PIECE` s; once a criterion's estimator over the seeds' extremes so far
+  (:meth:`~.criteria.Criterion.extreme_so_far`) fails, the finished runs' estimate would fail
+  too, so the level stops there with the same verdict.  Exact for an estimator that never
+  falls when a seed's extreme grows (:func:`.stats.monotone`: 'mean', 'max', 'mpm' up to 4
+  seeds; Study turns it off for the others).  A stopped run counts the seconds it
+  simulated; the cache keeps it under its own key (:data:`STOPPED`), never taken for a
+  finished run.  A run in pieces takes the solver's same steps; its records are at the
+  pieces' starts plus multiples of dt_out, one run's times to rounding (its extremes agree
+  to about 1e-14 relative).
 
 Headings: ``heading`` is the direction the waves travel towards, relative to the vessel's
 bow, positive towards starboard (rad): the convention of ``osom.waves.Sea.heading`` for a
@@ -30,7 +51,7 @@ from .._files import atomic_write, netcdf_engine
 
 from .criteria import bind_all
 from .search import MODEL_RANGE, CellSearch
-from .stats import check_estimator, estimator_name
+from .stats import check_estimator, estimate, estimator_name, monotone
 
 __all__ = ["Study", "limiting_hs", "CASE_SEA_KEYS"]
 
@@ -69,6 +90,108 @@ class _Extremes:
             if self.series and x is not None:
                 out[f"s.{c.name}"] = x
         return out
+
+
+#: early stopping: the seeds of a level run in lock step in pieces of this many simulated seconds
+PIECE = 2.0
+#: the suffix of a stopped run's cache key (its extremes so far: bounds, not a finished run's values)
+STOPPED = ".stopped"
+
+
+def _certain_fail(rows, criteria, estimator) -> list:
+    """The criteria that certainly fail at a level whose seeds' rows are ``rows`` (each a
+    finished run's extremes or a stopped run's extremes so far, 'x.<name>'): those whose
+    estimator over the seeds' values fails (a monotone estimator, :func:`.stats.monotone`:
+    the finished runs' estimate can only be further out); [] when none is certain."""
+    out = []
+    for c in criteria:
+        vals = [r.get(f"x.{c.name}") for r in rows]
+        if all(v is not None and math.isfinite(v) for v in vals) and not c.holds(estimate(vals, estimator, c.sense)[0]):
+            out.append(c.name)
+    return out
+
+
+class _Level:
+    """The runs of one level (one cell's sea state, every seed) for a worker: the seeds'
+    cases (None where a finished run is known, ``known``), the criteria and the estimator
+    that may stop it early (picklable)."""
+
+    def __init__(self, cases, known, criteria, estimator):
+        self.cases, self.known, self.criteria, self.estimator = list(cases), list(known), list(criteria), estimator
+        first = next(c for c in self.cases if c is not None)
+        self.t_end, self.dt_out = float(first.t_end), float(first.dt_out)
+
+
+def _joined(parts):
+    """One Results of a run's pieces (each piece's first row is the last one's end)."""
+    from ..results import Results
+    p0 = parts[0]
+    rec = np.vstack([p0.data] + [p.data[1:] for p in parts[1:]])
+    sn = p0.state_names
+    sig = p0.names[len(sn):]
+    return Results(rec, sn, [p0.units[n] for n in sn], sig, [p0.units[n] for n in sig], case=p0.case,
+                   wall_time=sum(p.wall_time for p in parts), stats=parts[-1].stats, provenance=parts[0].provenance)
+
+
+def _run_level(level, t_end, dt_out, metrics):
+    """Every seed of ``level`` run in lock step, :data:`PIECE` simulated seconds at a time
+    (a run in pieces takes the solver's same steps; only its record times are those of the
+    pieces' starts plus multiples of dt_out, equal to one run's to rounding).  After each
+    piece the criteria's extremes so far (:meth:`Criterion.extreme_so_far`) over the running
+    seeds, with the known seeds' extremes, are estimated: once a criterion's estimate fails,
+    the finished runs' would too (a monotone estimator), so the level stops there: each
+    running seed's row is its extremes so far with ``stopped`` (s, its simulated time) and
+    ``failing``.  A seed whose run fails (the model's range, or a solver failure) stops the
+    level as well: the level fails, or its cell does.  Returns {"seeds": [row per seed]}."""
+    from ..simulator import Simulator, SolverError
+    n = len(level.cases)
+    rows = [None if c is not None else dict(r) for c, r in zip(level.cases, level.known)]
+    sims = {k: Simulator(c) for k, c in enumerate(level.cases) if c is not None}
+    parts = {k: [] for k in sims}
+    t = 0.0
+    while sims:
+        t = min(t_end, t + PIECE)
+        if t_end - t < 1e-9 * t_end:
+            t = t_end
+        failed = False
+        for k in list(sims):
+            try:
+                parts[k].append(sims[k].run(t, dt_out))
+            except SolverError as e:
+                rows[k] = {"error": str(e)}
+                del sims[k]
+                failed = True
+        if t >= t_end and not failed:
+            for k in list(sims):
+                res = _joined(parts[k])
+                row = dict(metrics(res)) if metrics else {}
+                row.setdefault("wall_time", res.wall_time)
+                row.setdefault("error", None)
+                rows[k] = row
+            break
+        sofar = {k: _joined(parts[k]) for k in sims if parts[k]}
+        if failed:
+            failing = []
+        else:
+            vals = []
+            for k in range(n):
+                if k in sofar:
+                    vals.append({f"x.{c.name}": c.extreme_so_far(sofar[k]) for c in level.criteria})
+                else:
+                    vals.append(rows[k])
+            failing = _certain_fail(vals, level.criteria, level.estimator)
+            if not failing:
+                continue
+        for k in list(sims):             # the level's verdict is known: the other seeds stop here
+            row = {"stopped": float(sims[k].t), "failing": failing, "error": None}
+            if k in sofar:
+                for c in level.criteria:
+                    v = c.extreme_so_far(sofar[k])
+                    if v is not None:
+                        row[f"x.{c.name}"] = v
+            rows[k] = row
+            del sims[k]
+    return {"seeds": rows, "error": None}
 
 
 #: the cache's row format: 1 (no "format" entry): the extremes "x.<name>" alone; 2: also
@@ -229,13 +352,22 @@ class Study:
                 calm water and two levels once there are two), its error against each new
                 level measured and used as the bracket's margin (:mod:`.search`); False:
                 the margins' fit over the levels alone.
+    neighbours  (default True) search the cells in waves, each later cell started from its
+                finished neighbours (module docstring; the Dataset's ``wave`` and
+                ``start``); False: every cell at once from the screening's start.
+    early_stop  (default True) each level's seeds in lock step, stopped once a criterion
+                certainly fails (module docstring; ``n_stopped``); off by itself for an
+                estimator that is not monotone in the seeds' extremes.  A stopped level
+                gives the search fewer estimates than a finished one, so the levels that
+                follow it may differ from early_stop=False's.
     """
 
     def __init__(self, case, criteria, tp, heading, *, seeds=3, estimator="mpm", tol: float = 0.1,
                  hs_max: float = 4.0, hs_min: float = 0.0, screening: bool = True, t_pose: float | None = None,
                  vessel_heading: float | None = None, executor=None, max_workers: int | None = None,
                  cache=None, progress: bool = True, max_levels: int = 12, fd_dt: float = 0.25,
-                 n_omega: int = 120, fd_start: float | None = None, predict: bool = True):
+                 n_omega: int = 120, fd_start: float | None = None, predict: bool = True, neighbours: bool = True,
+                 early_stop: bool = True):
         self.base = case
         self.tp = _number_list("tp", tp, unit="s")
         self.heading = _number_list("heading", heading, lo=-math.inf, unit="rad")
@@ -295,6 +427,9 @@ class Study:
         if not self.criteria:
             raise ValueError("criteria must hold at least one criterion")
         self.predict = bool(predict)
+        self.neighbours = bool(neighbours)
+        # early stopping needs an estimator that never falls when a seed's extreme grows
+        self.early_stop = bool(early_stop) and monotone(self.estimator, len(self.seeds))
         self.metrics = _Extremes(self.criteria, series=self.predict)
 
     # -- cases -------------------------------------------------------------------------
@@ -360,6 +495,72 @@ class Study:
             for k, row in zip(todo, got):
                 rows[k] = row
         return rows
+
+    def _evaluate_levels(self, levels, bar=None) -> list:
+        """Per level (hs, tp, heading): the rows of its seeds, in the seeds' order.  Without
+        early stopping, one job a run (:meth:`_evaluate`).  With it, one job a level: its
+        seeds in lock step (:func:`_run_level`), stopped once a criterion certainly fails;
+        the cache holds each finished run under its key and each stopped one under the key
+        + :data:`STOPPED` (its extremes so far, which no other reader takes for a run's), and
+        a level is taken from it when every seed's run finished there, or when the stopped
+        ones with the finished ones certainly fail (the same verdict)."""
+        n = len(self.seeds)
+        if not self.early_stop:
+            rows = self._evaluate([(h, tp, hd, s) for h, tp, hd in levels for s in self.seeds], bar)
+            return [rows[i * n:(i + 1) * n] for i in range(len(levels))]
+        from ..sweep import run_cases
+        out = [None] * len(levels)
+        bundles, todo = [], []
+        for i, (h, tp, hd) in enumerate(levels):
+            try:
+                cases = [self.case_for(h, tp, hd, s) for s in self.seeds]
+            except ValueError as e:
+                out[i] = [{"error": f"the case cannot be built: {e}"}] * n
+                continue
+            keys = [run_key(c, self.criteria) for c in cases]
+            full = [self.cache.get(k) if self.cache else None for k in keys]
+            rows = [f if f is not None else (self.cache.get(k + STOPPED) if self.cache else None)
+                    for f, k in zip(full, keys)]
+            done = all(f is not None for f in full) or (
+                all(r is not None for r in rows) and _certain_fail(rows, self.criteria, self.estimator))
+            if done:
+                out[i] = rows
+                self.cached += n
+                if bar is not None:
+                    bar.update(n)
+                continue
+            known = [None if f is None else {k: v for k, v in f.items() if k.startswith("x.")} for f in full]
+            bundles.append(_Level([None if f is not None else c for f, c in zip(full, cases)], known, self.criteria,
+                                  self.estimator))
+            todo.append((i, keys, cases, full))
+
+        def store(j, got):
+            i, keys, cases, full = todo[j]
+            seeds = got.get("seeds") or [{"error": got.get("error") or "the level's runs returned nothing"}] * n
+            for row, key, case, known in zip(seeds, keys, cases, full):
+                if known is not None:
+                    continue
+                if bar is not None:
+                    bar.update()
+                stop = range_stop(row.get("error"))
+                if row.get("stopped") is not None:
+                    self.runs += 1
+                    self.sim_seconds += float(row["stopped"])
+                    if self.cache:
+                        self.cache.put(key + STOPPED, row)
+                elif row.get("error") is None or stop is not None:
+                    self.runs += 1
+                    self.sim_seconds += float(case.t_end) if stop is None else stop
+                    if self.cache:
+                        self.cache.put(key, row)
+
+        if bundles:
+            got = run_cases(bundles, self.metrics, executor=self.executor, max_workers=self.max_workers,
+                            progress=False, on_row=store, runner=_run_level)
+            for (i, _, _, full), g in zip(todo, got):
+                seeds = g.get("seeds") or [{"error": g.get("error") or "the level's runs returned nothing"}] * n
+                out[i] = [f if f is not None else r for f, r in zip(full, seeds)]
+        return out
 
     def calm(self):
         """The calm-water run (the same case without waves): its Results."""
@@ -439,6 +640,68 @@ class Study:
         self.wall["screening"] = time.perf_counter() - t
         return out
 
+    # -- the neighbours' starts -----------------------------------------------------------
+    def _cells(self) -> list:
+        return [(tp, hd) for tp in self.tp for hd in self.heading]
+
+    def _adjacent(self) -> dict:
+        """{cell: its neighbours}: the next Tp above and below (by value) at the same heading,
+        and the next heading either way at the same Tp (round the circle when the headings
+        go round it: the gap from the last to the first no wider than the widest step)."""
+        tps = sorted(self.tp)
+        way = sorted(self.heading, key=lambda h: h % (2 * math.pi))
+        ang = [h % (2 * math.pi) for h in way]
+        steps = [b - a for a, b in zip(ang, ang[1:])]
+        ring = len(way) > 2 and (2 * math.pi - ang[-1] + ang[0]) <= max(steps) + 1e-9
+        out = {}
+        for i, tp in enumerate(tps):
+            for j, hd in enumerate(way):
+                nb = [(tps[k], hd) for k in (i - 1, i + 1) if 0 <= k < len(tps)]
+                for k in (j - 1, j + 1):
+                    if 0 <= k < len(way):
+                        nb.append((tp, way[k]))
+                    elif ring:
+                        nb.append((tp, way[k % len(way)]))
+                out[(tp, hd)] = list(dict.fromkeys(n for n in nb if n != (tp, hd)))
+        return out
+
+    def waves(self) -> tuple[dict, dict]:
+        """({cell: wave}, {cell: its neighbours of earlier waves}).  Wave 0: every other Tp and
+        every other heading (by value; the first of each), searched from the screening; wave
+        k + 1: the cells next to a cell of wave k, each started from its neighbours of earlier
+        waves once those are done (:meth:`_neighbours_start`)."""
+        adj = self._adjacent()
+        tps = sorted(self.tp)
+        way = sorted(self.heading, key=lambda h: h % (2 * math.pi))
+        wave = {(tp, hd): 0 for i, tp in enumerate(tps) for j, hd in enumerate(way) if i % 2 == 0 and j % 2 == 0}
+        k = 0
+        while len(wave) < len(adj):
+            nxt = [c for c in self._cells() if c not in wave and any(wave.get(n) == k for n in adj[c])]
+            k += 1
+            for c in nxt:
+                wave[c] = k
+        before = {c: [n for n in adj[c] if wave[n] < wave[c]] for c in adj}
+        return wave, before
+
+    def _neighbours_start(self, cell, earlier) -> float | None:
+        """The first level of a cell from its finished neighbours of earlier waves: the
+        largest of the middles of their brackets [hs_limit, hs_fail) (hs_max for one above
+        hs_max), or None (the screening's start, hs_min here) when there is none or any of
+        them has limit 0 (below hs_min or failing in calm water: this cell may be too, and a
+        level at hs_min is the cheapest check) or failed."""
+        mids = []
+        for n in earlier:
+            s = self.searches[n]
+            if s.status is None or s.status.startswith("failed") or s.status == "not converged":
+                return None
+            if s.hi is None:
+                mids.append(s.lo)                      # above hs_max
+            elif s.lo <= 0.0:
+                return None
+            else:
+                mids.append(0.5 * (s.lo + s.hi))
+        return max(mids) if mids else None
+
     def run(self):
         """Search every cell; returns the Dataset (see :meth:`dataset`)."""
         t_start = time.perf_counter()
@@ -447,10 +710,18 @@ class Study:
         calm_values = {c.name: m[f"x.{c.name}"] for c in self.criteria}
         calm_series = {c.name: m.get(f"s.{c.name}") for c in self.criteria} if self.predict else None
         fd = self.screen() if self.screening else {}
-        self.searches = {(tp, hd): CellSearch(self.criteria, calm_values, fd.get((tp, hd)), self.tol, self.hs_max,
-                                              self.estimator, self.max_levels, self.hs_min, calm_series)
-                         for tp in self.tp for hd in self.heading}
         self.fd = fd
+        wave, before = self.waves() if self.neighbours else ({cell: 0 for cell in self._cells()}, {})
+        self.wave = wave
+        self.start = {}
+
+        def open_cell(cell):
+            start = self._neighbours_start(cell, before.get(cell, ()))
+            self.start[cell] = start
+            return CellSearch(self.criteria, calm_values, fd.get(cell), self.tol, self.hs_max, self.estimator,
+                              self.max_levels, self.hs_min, calm_series, start=start)
+
+        self.searches = {}
         bar = None
         if self.progress:
             try:
@@ -461,6 +732,15 @@ class Study:
         try:
             while True:
                 plan = {cell: s.propose() for cell, s in self.searches.items() if not s.done}
+                opened = True
+                while opened:                    # a cell opens once its earlier waves' neighbours are done
+                    opened = False
+                    for cell in self._cells():
+                        if cell not in self.searches and all(n in self.searches and self.searches[n].done
+                                                             for n in before.get(cell, ())):
+                            self.searches[cell] = open_cell(cell)
+                            plan[cell] = self.searches[cell].propose()
+                            opened = True
                 plan = {cell: hs for cell, hs in plan.items() if hs}
                 if not plan:
                     break
@@ -468,16 +748,21 @@ class Study:
                 if bar is not None:
                     bar.total += len(jobs)
                     bar.refresh()
-                rows = self._evaluate(jobs, bar)
-                k = 0
+                levels = [(h, tp, hd) for (tp, hd), hs in plan.items() for h in hs]
+                per_level = iter(self._evaluate_levels(levels, bar))
                 for cell, hs in plan.items():
-                    got, series, reason, out = {}, {}, None, {}
+                    got, series, reason, out, stopped = {}, {}, None, {}, {}
                     for h in hs:
                         ext = {c.name: [] for c in self.criteria}
                         ser = {c.name: [] for c in self.criteria}
-                        for _ in self.seeds:
-                            row = rows[k]
-                            k += 1
+                        for row in next(per_level):
+                            if row.get("stopped") is not None:          # stopped early: the level fails
+                                if row.get("failing"):
+                                    stopped[h] = list(row["failing"])
+                                for c in self.criteria:
+                                    ext[c.name].append(row.get(f"x.{c.name}", math.nan))
+                                    ser[c.name].append(None)
+                                continue
                             if range_stop(row.get("error")) is not None:
                                 out.setdefault(h, row["error"])     # the level fails: not operable
                                 continue
@@ -491,7 +776,8 @@ class Study:
                     if reason:
                         self.searches[cell].fail(reason)
                     else:
-                        self.searches[cell].record(got, series if self.predict else None, out)
+                        self.searches[cell].record(got, series if self.predict else None, out,
+                                                   {h: f for h, f in stopped.items() if h not in out})
         finally:
             if bar is not None:
                 bar.close()
@@ -520,6 +806,9 @@ class Study:
         passed = np.full((nt, nh, nl), -1, dtype=np.int8)
         nlev = np.zeros((nt, nh), dtype=np.int32)
         perr = np.full((nt, nh), np.nan)
+        start = np.full((nt, nh), np.nan)
+        wave = np.zeros((nt, nh), dtype=np.int32)
+        nstop = np.zeros((nt, nh), dtype=np.int32)
         mrange = np.full((nt, nh), "", dtype=object)
         for i, tp in enumerate(self.tp):
             for j, hd in enumerate(self.heading):
@@ -532,6 +821,9 @@ class Study:
                     h0 = min(s.model_range)
                     mrange[i, j] = f"Hs {h0:g} m: {s.model_range[h0]}"
                 nlev[i, j] = len(s.order) - 1
+                start[i, j] = np.nan if s.start is None else s.start
+                nstop[i, j] = sum(1 for lv in s.levels.values() if lv.get("stopped"))
+                wave[i, j] = getattr(self, "wave", {}).get((tp, hd), 0)
                 errs = [e["error_hs"] for e in s.errors if e.get("governing")]
                 perr[i, j] = max(errs) if errs else np.nan
                 for k, h in enumerate(s.order):
@@ -564,6 +856,13 @@ class Study:
                                                                                   f"'{MODEL_RANGE}'), with its message; "
                                                                                   "'' when none did"}),
              "n_levels": (dims2, nlev, {"units": "", "description": "wave levels evaluated (each with every seed)"}),
+             "start": (dims2, start, {"units": "m", "description": "the first wave level taken from the cell's "
+                                                                "finished neighbours (the largest middle of their "
+                                                                "brackets); NaN: the screening's start"}),
+             "wave": (dims2, wave, {"units": "", "description": "the wave in which the cell was searched (0: from "
+                                                               "the screening; k: after its neighbours of waves < k)"}),
+             "n_stopped": (dims2, nstop, {"units": "", "description": "wave levels stopped early (their seeds in lock "
+                                                                   "step, once a criterion certainly failed)"}),
              "prediction_error": (dims2, perr, {"units": "m", "description": "the series predictor's largest error "
                                                                             "against a level it predicted, as Hs (of "
                                                                             "the criterion predicted to govern); NaN: "
@@ -608,6 +907,7 @@ class Study:
             "t_end": float(self.base.t_end), "estimator": estimator_name(self.estimator), "tol": self.tol,
             "hs_max": self.hs_max, "hs_min": self.hs_min, "seeds": json.dumps(self.seeds), "heading_convention": HEADING_CONVENTION,
             "vessel_heading": self.vessel_heading, "screening": int(self.screening),
+            "neighbours": int(self.neighbours),
             "t_pose": float(self.t_pose if self.t_pose is not None else self.base.t_end),
             "criteria": json.dumps([c.describe() for c in self.criteria]),
             "runs": self.runs, "runs_cached": self.cached, "simulated_seconds": self.sim_seconds,

@@ -1,0 +1,158 @@
+"""The limiting-Hs study's two savings of simulated seconds (issue 16, seventh round):
+cells started from their finished neighbours (waves), and failing levels stopped early
+with their seeds in lock step, exactly (the same verdict as the finished runs)."""
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+import osom
+from osom.operability import CellSearch, Study, estimate
+from osom.operability.stats import monotone
+from osom.operability.study import STOPPED, _Extremes, _Level, _run_level
+from test_operability import _drive, _short_study
+from test_operability_search import HS_MAX, TOL, _criterion, _limit_for
+
+
+@pytest.fixture(scope="module")
+def osc():
+    from test_operability import Oscillator
+    return Oscillator()
+
+
+def _started(osc, exact, start, hs_min=0.0):
+    crit = _criterion(_limit_for(osc, exact, 0.0))
+    s = CellSearch([crit], {"heave": 0.0}, {"heave": 0.3 * exact}, tol=TOL, hs_max=HS_MAX, hs_min=hs_min,
+                   start=start)
+    _drive(s, lambda h: {"heave": [h * u for u in osc.unit_max]})
+    return s
+
+
+@pytest.mark.parametrize("exact", [0.8, 1.7, 2.6])
+@pytest.mark.parametrize("offset", [-0.99, -0.5, 0.0, 0.5, 0.99])
+def test_a_start_within_tol_of_the_limit_closes_in_two_levels(osc, exact, offset):
+    """A neighbours' start h0 with the limit in [h0 - tol, h0 + tol): h0, then h0 + tol after a
+    pass or h0 - tol after a fail, and the bracket is closed: two wave levels."""
+    s = _started(osc, exact, exact - offset * TOL)
+    assert s.final_status == "ok" and s.lo <= exact < s.hi and s.hi - s.lo <= TOL + 1e-9
+    assert len(s.order) - 1 == 2
+    assert s.order[1] == pytest.approx(exact - offset * TOL, abs=1e-3)
+
+
+@pytest.mark.parametrize("start", [0.2, 3.5])
+def test_a_wrong_start_still_finds_the_limit(osc, start):
+    s = _started(osc, 1.7, start)
+    assert s.final_status == "ok" and s.lo <= 1.7 < s.hi and s.hi - s.lo <= TOL + 1e-9
+    for (lo0, hi0), (lo1, hi1) in zip(s.brackets, s.brackets[1:]):      # nested brackets
+        assert lo1 >= lo0 and (hi0 is None or (hi1 is not None and hi1 <= hi0))
+    assert len(s.order) - 1 <= 7
+
+
+def test_a_start_below_hs_min_is_the_one_level_hs_min(osc):
+    s = _started(osc, 0.3, 0.4, hs_min=0.5)
+    assert s.order == [0.0, 0.5] and s.final_status == "below hs_min"
+    with pytest.raises(ValueError, match="start"):
+        CellSearch([_criterion(1.0)], {"heave": 0.0}, None, start=-1.0)
+
+
+def test_waves_cover_the_table_and_start_each_cell_from_earlier_neighbours():
+    case = osom.cases.crane_operation(hs=1.0, tp=8.0, t_end=6.0)
+    from osom.operability import PayloadSwing
+    tp, hd = [6.0, 8.0, 10.0, 12.0], np.radians([0.0, 60.0, 120.0, 180.0, 240.0, 300.0])
+    st = Study(case, [PayloadSwing(limit=0.05, window=(2.0, 6.0))], tp=tp, heading=hd, progress=False,
+               screening=False)
+    wave, before = st.waves()
+    assert set(wave) == {(t, h) for t in tp for h in hd}
+    assert {c for c, w in wave.items() if w == 0} == {(t, h) for t in (6.0, 10.0) for h in hd[::2]}
+    for c, w in wave.items():
+        assert all(wave[n] < w for n in before[c]) and (w == 0) == (not before[c])
+    # the headings go round the circle: 300 deg is next to 0 deg
+    assert (8.0, hd[5]) in st._adjacent()[(8.0, hd[0])]
+    assert max(wave.values()) == 2
+
+
+@pytest.fixture(scope="module")
+def plain():
+    """The short crane operation's study as before this round: no waves, no early stop."""
+    off = _short_study(executor=ThreadPoolExecutor(2), early_stop=False, neighbours=False)
+    return off, off.run()
+
+
+def test_a_neighbour_started_study_needs_fewer_levels_and_turns_off(plain):
+    """The short crane operation's two cells (following and head seas, limits 0.3-0.5 m):
+    the head-sea cell starts from the following sea's bracket and closes in two levels;
+    neighbours=False searches both from the screening's start, as before."""
+    on = _short_study(executor=ThreadPoolExecutor(2), early_stop=False)
+    ds = on.run()
+    off, do = plain
+    assert list(ds.wave.values.ravel()) == [0, 1] and list(do.wave.values.ravel()) == [0, 0]
+    assert np.isnan(ds.start.values[0, 0]) and ds.start.values[0, 1] == pytest.approx(
+        0.5 * (ds.hs_limit.values[0, 0] + ds.hs_fail.values[0, 0]), abs=1e-3)
+    assert ds.n_levels.values[0, 1] == 2 < do.n_levels.values[0, 1]
+    assert on.sim_seconds < off.sim_seconds
+    lo, hi = ds.hs_limit.values, ds.hs_fail.values
+    assert np.all((do.hs_limit.values < hi) & (lo < do.hs_fail.values))      # the brackets overlap
+
+
+def test_the_estimators_that_may_stop_a_level():
+    assert [monotone("mpm", n) for n in range(1, 7)] == [True] * 4 + [False] * 2
+    assert monotone("mean", 9) and monotone("max", 9) and not monotone(("quantile", 0.9), 3)
+    case = osom.cases.crane_operation(hs=1.0, tp=8.0, t_end=6.0)
+    from osom.operability import PayloadSwing
+    st = Study(case, [PayloadSwing(limit=0.05)], tp=[8.0], heading=[0.0], seeds=5, progress=False)
+    assert not st.early_stop                               # the MPM over 5 seeds is not monotone
+
+
+def _level(st, h, stop=True):
+    cases = [st.case_for(h, 8.0, 0.0, s) for s in st.seeds]
+    crit = st.criteria if stop else []
+    return _Level(cases, [None] * len(cases), crit, st.estimator)
+
+
+def test_a_stopped_level_fails_as_the_finished_runs_do_in_fewer_seconds():
+    """The short crane operation's following sea at Hs 1.5 m (the swing fails): its seeds in
+    lock step stop at the first piece whose extremes so far fail, with the verdict of the
+    whole runs and each extreme so far within the whole run's; at 0.25 m (every criterion
+    holds) the level runs to the end and its extremes are one run's, to rounding."""
+    st = _short_study()
+    m = _Extremes(st.criteria)
+    full = _run_level(_level(st, 1.5, stop=False), 6.0, 0.05, m)["seeds"]
+    assert all(r.get("stopped") is None and r["error"] is None for r in full)
+    ests = {c.name: estimate([r[f"x.{c.name}"] for r in full], st.estimator, c.sense)[0] for c in st.criteria}
+    fails = {c.name for c in st.criteria if not c.holds(ests[c.name])}
+    stopped = _run_level(_level(st, 1.5), 6.0, 0.05, m)["seeds"]
+    t = [r["stopped"] for r in stopped]
+    assert all(0 < x < 6.0 for x in t) and len(set(t)) == 1
+    assert set(stopped[0]["failing"]) <= fails and stopped[0]["failing"]
+    for r, f in zip(stopped, full):
+        for c in st.criteria:
+            v = r.get(f"x.{c.name}")
+            if v is not None:                         # a bound: the whole run is at or beyond it
+                assert (v <= f[f"x.{c.name}"] + 1e-12) if c.sense == "max" else (v >= f[f"x.{c.name}"] - 1e-12)
+    calm = _run_level(_level(st, 0.25), 6.0, 0.05, m)["seeds"]
+    one = [osom.Simulator(st.case_for(0.25, 8.0, 0.0, s)).run() for s in st.seeds]
+    for r, res in zip(calm, one):
+        assert r.get("stopped") is None
+        for c in st.criteria:
+            assert r[f"x.{c.name}"] == pytest.approx(c.value(res), rel=1e-9, abs=1e-12)
+
+
+def test_early_stopping_counts_its_seconds_caches_apart_and_resumes(plain, tmp_path):
+    """A study with early stopping simulates fewer seconds than without it, its brackets
+    overlapping; its stopped runs are cached under their own keys (no reader of finished
+    runs, such as the brute force, takes them), and the study run again takes every level
+    from the cache."""
+    off, do = plain
+    on = _short_study(executor=ThreadPoolExecutor(2), neighbours=False, cache=tmp_path)
+    ds = on.run()
+    assert on.sim_seconds < off.sim_seconds
+    stopped = list(tmp_path.glob(f"*{STOPPED}.json"))
+    assert stopped and not [p for p in stopped if (tmp_path / p.name.replace(STOPPED, "")).exists()]
+    assert np.all((do.hs_limit.values < ds.hs_fail.values) & (ds.hs_limit.values < do.hs_fail.values))
+    again = _short_study(executor=ThreadPoolExecutor(2), neighbours=False, cache=tmp_path)
+    d2 = again.run()
+    assert again.runs == 1 and again.cached == int(d2.n_levels.sum()) * 2      # the calm-water run alone
+    np.testing.assert_array_equal(d2.levels.values, ds.levels.values)
+    np.testing.assert_array_equal(d2.passed.values, ds.passed.values)
