@@ -3,6 +3,7 @@ cells started from their finished neighbours (waves), and failing levels stopped
 with their seeds in lock step, exactly (the same verdict as the finished runs)."""
 from __future__ import annotations
 
+import math
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -156,3 +157,39 @@ def test_early_stopping_counts_its_seconds_caches_apart_and_resumes(plain, tmp_p
     assert again.runs == 1 and again.cached == int(d2.n_levels.sum()) * 2      # the calm-water run alone
     np.testing.assert_array_equal(d2.levels.values, ds.levels.values)
     np.testing.assert_array_equal(d2.passed.values, ds.passed.values)
+
+
+def test_cli_turns_both_off():
+    import argparse
+    from osom.operability import cli
+    p = argparse.ArgumentParser()
+    cli.add_parser(p.add_subparsers())
+    args = p.parse_args(["operability", "crane_operation"])
+    assert not args.no_neighbours and not args.no_early_stop
+    args = p.parse_args(["operability", "crane_operation", "--no-neighbours", "--no-early-stop"])
+    assert args.no_neighbours and args.no_early_stop
+
+
+def test_levels_stopped_by_one_criterion_do_not_bring_back_the_screening(osc):
+    """A start far above the limit whose two levels are stopped by the heave criterion: the
+    other criterion, never estimated at a wave level, has only its screening estimate (0.05
+    m here, as the crane operation's 0.04-0.25 m); it is not taken for a prediction, so the
+    search goes on below the stopped levels (on today's main it fell back to hs_min and
+    climbed again: Tp 10 s / 180 deg at tol 0.1, 10 levels)."""
+    from osom.operability import Channel, Criterion
+    exact = 1.7
+    heave = _criterion(_limit_for(osc, exact, 0.0))
+    other = Criterion("other", limit=1e9, unit="m", stat="absmax", channels=(Channel("y", (("y", 1.0),)),))
+    s = CellSearch([heave, other], {"heave": 0.0, "other": 0.0}, {"heave": 0.5, "other": 0.05}, tol=TOL,
+                   hs_max=HS_MAX, hs_min=0.5, start=2.5)
+    while True:
+        levels = s.propose()
+        if not levels:
+            break
+        got = {h: {"heave": [h * u for u in osc.unit_max], "other": [0.0] * 3} for h in levels}
+        stop = {h: ["heave"] for h in levels if not heave.holds(estimate(got[h]["heave"], "mpm")[0])}
+        for h in stop:
+            got[h]["other"] = [math.nan] * 3          # unknown: the level stopped before its window
+        s.record(got, stopped=stop)
+    assert s.final_status == "ok" and s.lo <= exact < s.hi and s.hi - s.lo <= TOL + 1e-9
+    assert min(s.order[1:]) > 1.0 and len(s.order) - 1 <= 5

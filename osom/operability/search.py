@@ -394,6 +394,11 @@ class CellSearch:
                 r = _parabola_root((h0, m0), (h1, m1), third, h0, h1)
                 return (lin if r is None else r), True
         if len(pts) == 1:
+            if len(self.levels) > 1:
+                # wave levels were run but none estimated this criterion (stopped early by
+                # another, or past the model's range): nothing is known of it, and the
+                # screening's estimate, only a start, is not brought back
+                return math.inf, False
             v = self.fd.get(name, math.nan)
             return (v if v is not None and not math.isnan(v) else math.inf), False
         (h0, m0), (h1, m1) = pts[-2], pts[-1]

@@ -22,7 +22,7 @@ Two savings of simulated seconds, both on by default (``neighbours``, ``early_st
   simulated; the cache keeps it under its own key (:data:`STOPPED`), never taken for a
   finished run.  A run in pieces takes the solver's same steps; its records are at the
   pieces' starts plus multiples of dt_out, one run's times to rounding (its extremes agree
-  to about 1e-14 relative).
+  to 1.4e-12 relative, measured on the crane operation's 60 s runs).
 
 Headings: ``heading`` is the direction the waves travel towards, relative to the vessel's
 bow, positive towards starboard (rad): the convention of ``osom.waves.Sea.heading`` for a
