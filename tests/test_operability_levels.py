@@ -174,8 +174,8 @@ def test_levels_stopped_by_one_criterion_do_not_bring_back_the_screening(osc):
     """A start far above the limit whose two levels are stopped by the heave criterion: the
     other criterion, never estimated at a wave level, has only its screening estimate (0.05
     m here, as the crane operation's 0.04-0.25 m); it is not taken for a prediction, so the
-    search goes on below the stopped levels (on today's main it fell back to hs_min and
-    climbed again: Tp 10 s / 180 deg at tol 0.1, 10 levels)."""
+    search goes on below the stopped levels (before this was fixed it fell back to hs_min
+    and climbed again: the crane operation's Tp 10 s / 180 deg at tol 0.1, 10 levels)."""
     from osom.operability import Channel, Criterion
     exact = 1.7
     heave = _criterion(_limit_for(osc, exact, 0.0))
@@ -193,3 +193,15 @@ def test_levels_stopped_by_one_criterion_do_not_bring_back_the_screening(osc):
         s.record(got, stopped=stop)
     assert s.final_status == "ok" and s.lo <= exact < s.hi and s.hi - s.lo <= TOL + 1e-9
     assert min(s.order[1:]) > 1.0 and len(s.order) - 1 <= 5
+
+
+def test_a_level_past_the_model_range_resumes_from_the_cache(tmp_path):
+    """A level with a run stopped at the model's range (its other seeds stopped with it) is
+    taken whole from the cache again: the study run again simulates only calm water."""
+    first = _short_study({"vessel.angle_limit": 0.0812}, executor=ThreadPoolExecutor(2), cache=tmp_path)
+    ds = first.run()
+    assert set(ds.governing.values.ravel()) == {"model range"}
+    again = _short_study({"vessel.angle_limit": 0.0812}, executor=ThreadPoolExecutor(2), cache=tmp_path)
+    d2 = again.run()
+    assert again.runs == 1
+    np.testing.assert_array_equal(d2.hs_limit.values, ds.hs_limit.values)

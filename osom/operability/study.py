@@ -521,8 +521,10 @@ class Study:
             full = [self.cache.get(k) if self.cache else None for k in keys]
             rows = [f if f is not None else (self.cache.get(k + STOPPED) if self.cache else None)
                     for f, k in zip(full, keys)]
-            done = all(f is not None for f in full) or (
-                all(r is not None for r in rows) and _certain_fail(rows, self.criteria, self.estimator))
+            # a run past the model's range (an error row: only those are cached) decides the
+            # level whatever its other seeds do
+            done = all(f is not None for f in full) or (all(r is not None for r in rows) and (
+                any(r.get("error") is not None for r in rows) or _certain_fail(rows, self.criteria, self.estimator)))
             if done:
                 out[i] = rows
                 self.cached += n
