@@ -16,7 +16,9 @@ The first command runs everything on a quiet machine (the full brute force is 42
   resolution), Hs from
   ``--hs-min`` (default 0.5 m, the brute-force grid's first level: the search's range is
   the brute force's, a cell below it reports "below hs_min" with limit 0 as the brute force
-  does) up to 4 m, screening on; records runs, simulated seconds, wall and CPU time.
+  does) up to 4 m, screening on, the cells in waves from their neighbours and failing
+  levels stopped early (``--no-neighbours``, ``--no-early-stop``: the fourth round's search);
+  records runs, simulated seconds, levels (stopped ones), wall and CPU time.
 * ``brute``: the same cells at every Hs from 0.5 to 4 m in 0.25 m steps, all in the time
   domain (15 levels x 3 seeds a cell), and the check that the search's limit lies within
   one tolerance (the table's) of the brute-force bracket [largest passing grid level, next level).
