@@ -205,3 +205,37 @@ def test_a_level_past_the_model_range_resumes_from_the_cache(tmp_path):
     d2 = again.run()
     assert again.runs == 1
     np.testing.assert_array_equal(d2.hs_limit.values, ds.hs_limit.values)
+
+
+def test_pieces_keep_one_runs_records_when_dt_out_does_not_divide_two_seconds():
+    """dt_out 0.3 s (not a divisor of the 2 s piece): the pieces are a whole number of dt_out
+    (2.1 s), so a level run in pieces records at one run's times and its extremes are one
+    run's to rounding (with 2 s pieces it recorded at 2.0, 2.3, .. against 1.8, 2.1, 2.4, ..,
+    and the least chamber pressure read 85.9 kPa against one run's 121.6 kPa: a stop could
+    then rest on a sample no whole run has)."""
+    st = _short_study()
+    m = _Extremes(st.criteria)
+    level = _run_level(_level(st, 0.25), 6.0, 0.3, m)["seeds"]
+    for r, s in zip(level, st.seeds):
+        res = osom.Simulator(st.case_for(0.25, 8.0, 0.0, s)).run(6.0, 0.3)
+        assert r.get("stopped") is None
+        for c in st.criteria:
+            assert r[f"x.{c.name}"] == pytest.approx(c.value(res), rel=1e-9, abs=1e-12), c.name
+
+
+def test_a_norm_criterion_of_the_least_value_is_the_least_norm_and_bounds_it_so_far():
+    """A clearance-type criterion (stat 'min' over the norm of two channels, sense 'min'):
+    its value is the least norm over the window (it was the largest, the stat ignored), and
+    its extreme so far only falls as the records grow, at or above the whole run's value."""
+    from osom.operability.criteria import Channel, Criterion
+    from osom.results import Results
+    t = np.linspace(0.0, 6.0, 601)
+    rec = np.column_stack([t, 1.0 + np.sin(t), np.cos(t)])
+    res = Results(rec, ["a", "b"], ["m", "m"], [], [])
+    crit = Criterion("clearance", limit=0.5, unit="m", sense="min", stat="min", combine="norm",
+                     channels=(Channel("a", (("a", 1.0),)), Channel("b", (("b", 1.0),))))
+    full = crit.value(res)
+    assert full == pytest.approx(np.min(np.hypot(1.0 + np.sin(t), np.cos(t))), rel=1e-12) and full < 0.02
+    so_far = [crit.extreme_so_far(Results(rec[:k], ["a", "b"], ["m", "m"], [], [])) for k in (50, 200, 400, 601)]
+    assert all(a >= b for a, b in zip(so_far, so_far[1:])) and so_far[-1] == pytest.approx(full)
+    assert all(v >= full for v in so_far)

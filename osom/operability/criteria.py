@@ -181,7 +181,8 @@ class Criterion:
             parts = list(x)
             if self.stat == "dev":
                 parts = [p - p.mean() for p in parts]
-            return float(np.max(np.sqrt(sum(p * p for p in parts))))
+            nrm = np.sqrt(sum(p * p for p in parts))
+            return float(np.min(nrm) if self.stat == "min" else np.max(nrm))
         vals = [self._reduce(p) for p in x]
         return max(vals) if self.stat != "min" else min(vals)
 
@@ -195,7 +196,8 @@ class Criterion:
         extreme so far is such a value; for 'dev' (the largest distance from the window's
         mean, not known before the window ends) it is half the largest range of a channel so
         far, since no mean is nearer than that to both ends of the range."""
-        if type(self).series is not Criterion.series or not self.channels:
+        if any(getattr(type(self), f) is not getattr(Criterion, f) for f in ("series", "value", "reduce")) \
+                or not self.channels:
             return None
         if not ((self.sense == "max" and self.stat in ("max", "absmax", "dev"))
                 or (self.sense == "min" and self.stat == "min")):

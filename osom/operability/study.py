@@ -149,9 +149,12 @@ def _run_level(level, t_end, dt_out, metrics):
     rows = [None if c is not None else dict(r) for c, r in zip(level.cases, level.known)]
     sims = {k: Simulator(c) for k, c in enumerate(level.cases) if c is not None}
     parts = {k: [] for k in sims}
-    t = 0.0
+    # a whole number of dt_out a piece: each piece's records fall on one run's (multiples of dt_out)
+    piece = dt_out * max(1, round(PIECE / dt_out))
+    j = 0
     while sims:
-        t = min(t_end, t + PIECE)
+        j += 1
+        t = min(t_end, j * piece)
         if t_end - t < 1e-9 * t_end:
             t = t_end
         failed = False
@@ -360,7 +363,10 @@ class Study:
                 certainly fails (module docstring; ``n_stopped``); off by itself for an
                 estimator that is not monotone in the seeds' extremes.  A stopped level
                 gives the search fewer estimates than a finished one, so the levels that
-                follow it may differ from early_stop=False's.
+                follow it may differ from early_stop=False's: each level's verdict is the
+                same, the table (later levels, the limit within tol, the governing criterion,
+                ``model_range`` when a seed would have left the model's range after the
+                stop) need not be.
     """
 
     def __init__(self, case, criteria, tp, heading, *, seeds=3, estimator="mpm", tol: float = 0.1,
@@ -756,10 +762,13 @@ class Study:
                     for h in hs:
                         ext = {c.name: [] for c in self.criteria}
                         ser = {c.name: [] for c in self.criteria}
-                        for row in next(per_level):
+                        level_rows = next(per_level)
+                        for row in level_rows:
                             if row.get("stopped") is not None:          # stopped early: the level fails
-                                if row.get("failing"):
-                                    stopped[h] = list(row["failing"])
+                                # the criteria that fail under this study's estimator (a cached
+                                # row's own list may come from another estimator or other seeds)
+                                stopped[h] = (_certain_fail(level_rows, self.criteria, self.estimator)
+                                              or list(row.get("failing") or []))
                                 for c in self.criteria:
                                     ext[c.name].append(row.get(f"x.{c.name}", math.nan))
                                     ser[c.name].append(None)
