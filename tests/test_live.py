@@ -207,6 +207,10 @@ def test_ctrl_c_stops_the_live_run(case):
             time.sleep(0.005)
 
     killer = threading.Thread(target=interrupt, daemon=True)
+    # Python's own SIGINT handler for the test: a process started in the background by a
+    # non-interactive shell ignores SIGINT, and Python then installs none (the signal would be
+    # lost and the loop run to the case's end at 1x, 60 s)
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
     killer.start()
     try:
         with pytest.raises(KeyboardInterrupt) as ei:
@@ -215,6 +219,7 @@ def test_ctrl_c_stops_the_live_run(case):
     finally:
         done.set()
         killer.join()
+        signal.signal(signal.SIGINT, old)
     assert sent, "the main thread never waited in frames()"
     res = ei.value.results
     assert not live.running and res.data.shape[0] >= 2
