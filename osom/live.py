@@ -31,7 +31,7 @@ import numpy as np
 
 from . import _core
 from .model import _real
-from .params import ParamTypeError, _is_bool
+from .params import _check_bool
 from .results import Results
 
 __all__ = ["Live", "Frame", "LEVERS", "SEA_RANGES", "check_sea", "Replay", "replay"]
@@ -121,9 +121,7 @@ class Live:
         names = core.state_names + core.signal_names
         if isinstance(signals, str):            # a string is a sequence too: of one-letter names
             raise ValueError(f"signals = {signals!r}: allowed a list of state or signal names, e.g. [{signals!r}]")
-        if not _is_bool(paused):
-            raise ParamTypeError(f"paused = {paused!r} ({type(paused).__name__}) has the wrong type: allowed True "
-                                 "or False")
+        _check_bool("paused", paused)
         t_end = _real("t_end", t_end)           # a number: not True, not "10"
         idx = []
         for s in signals:
@@ -242,8 +240,7 @@ class Live:
         references stand (within the reference's lag behind the schedule, a few
         hundredths of a radian at the 0.1 rad/s speed limit); released, the references
         go on towards the schedules at their speed limits."""
-        if not _is_bool(on):                      # estop("false") would have engaged it
-            raise ParamTypeError(f"on = {on!r} ({type(on).__name__}) has the wrong type: allowed True or False")
+        _check_bool("on", on)                     # estop("false") would have engaged it
         hold, zero, follow = self._estop_lists
         self._live.estop(bool(on), hold, zero, follow)
 

@@ -24,7 +24,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 from . import _core
 from . import waves as _waves
-from .params import Arg, Limit, ParamTypeError, _is_bool, check_args, factory as _declared_factory, factory_arguments
+from .params import Arg, Limit, ParamTypeError, _check_bool, _huge, _is_bool, check_args, factory as _declared_factory, factory_arguments
 from .waves import G as _WAVE_G, WaveWarning
 
 __all__ = ["Node", "Component", "Fluid", "SolverSettings", "Case", "component_types", "CASE_SETTINGS",
@@ -117,10 +117,7 @@ class Fluid:
         for f in fields(self):
             v, name = getattr(self, f.name), f"fluid.{f.name}"
             if f.name == "variable_beta":
-                if not _is_bool(v):
-                    raise ParamTypeError(f"{name} = {v!r} ({type(v).__name__}) has the wrong type: "
-                                         "allowed True or False")
-                out[f.name] = float(bool(v))
+                out[f.name] = float(_check_bool(name, v))
             else:
                 out[f.name] = _real(name, v)
         return out
@@ -680,12 +677,6 @@ def _real(name: str, v, finite: bool = False) -> float:
     if finite and not math.isfinite(x):
         raise ValueError(f"{name} = {x!r} is not a finite number")
     return x
-
-
-def _huge(v: int) -> str:
-    """An int too large for a float, shown by its order of magnitude."""
-    digits = str(abs(int(v)))
-    return f"{'-' if v < 0 else ''}{digits[0]}e+{len(digits) - 1}"
 
 
 @lru_cache(maxsize=None)

@@ -71,14 +71,26 @@ def _is_bool(v) -> bool:
     return isinstance(v, bool) or (type(v).__module__ == "numpy" and type(v).__name__ in ("bool", "bool_"))
 
 
+def _check_bool(name: str, v) -> bool:
+    """``v`` as a bool, refusing anything else (a string 'false' would be true), naming ``name``."""
+    if not _is_bool(v):
+        raise ParamTypeError(f"{name} = {v!r} ({type(v).__name__}) has the wrong type: allowed True or False")
+    return bool(v)
+
+
+def _huge(v: int) -> str:
+    """An int too large for a float, shown by its order of magnitude."""
+    digits = str(abs(int(v)))
+    return f"{'-' if v < 0 else ''}{digits[0]}e+{len(digits) - 1}"
+
+
 def _fmt(x) -> str:
     if isinstance(x, float):
         if math.isinf(x):
             return "inf" if x > 0 else "-inf"
         return f"{x:.6g}"
     if isinstance(x, int) and abs(x) >= 10**20:
-        digits = str(abs(x))
-        return f"{float(x):.6g}" if len(digits) < 300 else f"{'-' if x < 0 else ''}{digits[0]}e+{len(digits) - 1}"
+        return f"{float(x):.6g}" if len(str(abs(x))) < 300 else _huge(x)
     return repr(x)
 
 

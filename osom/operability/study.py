@@ -173,26 +173,18 @@ def _run_level(level, t_end, dt_out, metrics):
                 row.setdefault("error", None)
                 rows[k] = row
             break
-        sofar = {k: _joined(parts[k]) for k in sims if parts[k]}
+        bounds = {k: {f"x.{c.name}": c.extreme_so_far(_joined(parts[k])) for c in level.criteria}
+                  for k in sims if parts[k]}
         if failed:
             failing = []
         else:
-            vals = []
-            for k in range(n):
-                if k in sofar:
-                    vals.append({f"x.{c.name}": c.extreme_so_far(sofar[k]) for c in level.criteria})
-                else:
-                    vals.append(rows[k])
-            failing = _certain_fail(vals, level.criteria, level.estimator)
+            failing = _certain_fail([bounds[k] if k in bounds else rows[k] for k in range(n)], level.criteria,
+                                    level.estimator)
             if not failing:
                 continue
         for k in list(sims):             # the level's verdict is known: the other seeds stop here
             row = {"stopped": float(sims[k].t), "failing": failing, "error": None}
-            if k in sofar:
-                for c in level.criteria:
-                    v = c.extreme_so_far(sofar[k])
-                    if v is not None:
-                        row[f"x.{c.name}"] = v
+            row.update({x: v for x, v in bounds.get(k, {}).items() if v is not None})
             rows[k] = row
             del sims[k]
     return {"seeds": rows, "error": None}
@@ -541,9 +533,12 @@ class Study:
                                   self.estimator))
             todo.append((i, keys, cases, full))
 
+        def seed_rows(got):                  # a level's job that failed as a whole: its error for every seed
+            return got.get("seeds") or [{"error": got.get("error") or "the level's runs returned nothing"}] * n
+
         def store(j, got):
             i, keys, cases, full = todo[j]
-            seeds = got.get("seeds") or [{"error": got.get("error") or "the level's runs returned nothing"}] * n
+            seeds = seed_rows(got)
             for row, key, case, known in zip(seeds, keys, cases, full):
                 if known is not None:
                     continue
@@ -565,8 +560,7 @@ class Study:
             got = run_cases(bundles, self.metrics, executor=self.executor, max_workers=self.max_workers,
                             progress=False, on_row=store, runner=_run_level)
             for (i, _, _, full), g in zip(todo, got):
-                seeds = g.get("seeds") or [{"error": g.get("error") or "the level's runs returned nothing"}] * n
-                out[i] = [f if f is not None else r for f, r in zip(full, seeds)]
+                out[i] = [f if f is not None else r for f, r in zip(full, seed_rows(g))]
         return out
 
     def calm(self):
