@@ -42,6 +42,22 @@ def test_a_start_within_tol_of_the_limit_closes_in_two_levels(osc, exact, offset
     assert s.order[1] == pytest.approx(exact - offset * TOL, abs=1e-3)
 
 
+@pytest.mark.parametrize("exact", [1.3, 1.7, 2.1])
+def test_a_start_far_below_the_limit_is_followed_by_the_cells_own_prediction(osc, exact):
+    """A neighbours' start more than tol below the limit passes; the next level is the
+    cell's own prediction from it (exact for the oscillator: the limit plus tol/2, a fail;
+    below the upward cap UP x start here), not start + tol, and the level tol below that closes the bracket: three wave levels
+    (four before this round, the second at start + tol; the crane operation's Tp 10 s and
+    14 s / 0 deg, started at 1.104 m below limits of 1.5-1.75 m, took 4 and 5 levels at
+    tol 0.25 and now take 3)."""
+    start = 0.9
+    s = _started(osc, exact, start)
+    assert s.final_status == "ok" and s.lo <= exact < s.hi and s.hi - s.lo <= TOL + 1e-9
+    assert s.order[1] == pytest.approx(start, abs=1e-3)
+    assert s.order[2] > start + TOL + 1e-6 and s.order[2] == pytest.approx(exact + TOL / 2, abs=0.02)
+    assert len(s.order) - 1 == 3
+
+
 @pytest.mark.parametrize("start", [0.2, 3.5])
 def test_a_wrong_start_still_finds_the_limit(osc, start):
     s = _started(osc, 1.7, start)

@@ -37,10 +37,12 @@ criterion that failed there (the governing one when it is the lowest fail) and t
 message kept (:attr:`CellSearch.model_range`).
 
 A start from outside (``start``: the :class:`~osom.operability.Study` gives a cell the limits
-of its finished neighbours) replaces the first round: the one level ``start``, then one
-level tol beyond it on the side its outcome says (start + tol after a pass, start - tol,
-not below hs_min, after a fail), so a limit within tol of the start closes in two levels;
-the rounds after these two are the ones above, and the start's misses are no surprise.
+of its finished neighbours) replaces the first round: the one level ``start`` (its miss is
+no surprise).  After a fail there, start - tol (not below hs_min), so a limit within tol
+below the start closes in two levels.  After a pass the cell's own prediction from that
+level takes over (the upward round above: at least start + tol, which a limit within tol
+above the start closes), since a neighbour's limit low by more than tol would otherwise be
+climbed in steps of tol.
 
 A level stopped early (``record(..., stopped=)``: its seeds run in lock step were stopped
 once a criterion's estimate over their extremes so far failed, which the finished runs'
@@ -432,15 +434,13 @@ class CellSearch:
         first = len(self.levels) == 1
         if self.start is not None and len(self.levels) <= 2:
             # a start from outside (the limits of the cell's neighbours, Study): one level
-            # there, then one tol beyond it on the side its outcome says, so a limit within
-            # tol of the start closes in two levels; the start's misses are no surprise
+            # there (its miss is no surprise); after a fail one tol below it, so a limit
+            # within tol below closes in two levels; after a pass the upward round below
+            # (at least start + tol, where a limit within tol above closes)
             if first:
-                cand = [self.start]
-            elif hi is None:
-                cand = [lo + tol]
-            else:
-                cand = [max(hi - tol, self.hs_min)]
-            return self._levels(cand, lo, hi, top, count=False)
+                return self._levels([self.start], lo, hi, top, count=False)
+            if hi is not None:
+                return self._levels([max(hi - tol, self.hs_min)], lo, hi, top, count=False)
         p = self.prediction()
         fallback = not math.isfinite(p) or self._surprises >= 3
         if first and self.hs_min > 0 and (not math.isfinite(p) or p - tol / 2 <= self.hs_min):

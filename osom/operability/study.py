@@ -10,7 +10,8 @@ Two savings of simulated seconds, both on by default (``neighbours``, ``early_st
   waves (next Tp, next heading) are done, and start at the largest middle of those
   neighbours' brackets when every one of them has a limit above zero (a neighbour below
   hs_min or failing in calm water: the screening's start, hs_min in a brute-force range), so
-  a limit within tol of its neighbours' closes in two levels (:class:`.search.CellSearch`'s
+  a limit within tol of its neighbours' closes in two levels, and one further above is
+  reached by the cell's own prediction from that first level (:class:`.search.CellSearch`'s
   ``start``).  The cells of a wave wait for the earlier ones: fewer runs at a time than
   searching every cell at once.
 * Early stopping (:func:`_run_level`): one job a level, its seeds run in lock step in pieces
