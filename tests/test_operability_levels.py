@@ -255,3 +255,87 @@ def test_a_norm_criterion_of_the_least_value_is_the_least_norm_and_bounds_it_so_
     so_far = [crit.extreme_so_far(Results(rec[:k], ["a", "b"], ["m", "m"], [], [])) for k in (50, 200, 400, 601)]
     assert all(a >= b for a, b in zip(so_far, so_far[1:])) and so_far[-1] == pytest.approx(full)
     assert all(v >= full for v in so_far)
+
+
+def test_a_range_stop_cached_by_a_study_without_early_stopping_decides_its_level(tmp_path):
+    """A cache filled by a study without early stopping (each run on its own) holds a
+    model-range row for each seed that left the range; with only the first such row of
+    each level left (its other seeds' rows removed), a study with early stopping takes those
+    levels from that one row (the level fails whatever its other seeds do) and simulates
+    nothing but calm water (before, the other seeds were simulated again: the row's error
+    was dropped when it was handed to the level's job)."""
+    import os
+    from osom.operability.study import run_key
+    first = _short_study({"vessel.angle_limit": 0.0812}, executor=ThreadPoolExecutor(2), cache=tmp_path,
+                         early_stop=False)
+    ds = first.run()
+    assert set(ds.governing.values.ravel()) == {"model range"}
+    removed = 0
+    for i, tp in enumerate(ds.tp.values):
+        for j, hd in enumerate(ds.heading.values):
+            for h in ds.levels.values[i, j]:
+                if not (np.isfinite(h) and h > 0):
+                    continue
+                files = [tmp_path / (run_key(first.case_for(float(h), float(tp), float(hd), s), first.criteria)
+                                     + ".json") for s in first.seeds]
+                rows = [first.cache.get(f.name[:-5]) for f in files]
+                hit = [k for k, r in enumerate(rows) if r is not None and r.get("error")]
+                if hit:
+                    for k, f in enumerate(files):
+                        if k != hit[0] and f.exists():
+                            os.remove(f)
+                            removed += 1
+    assert removed >= 1
+    again = _short_study({"vessel.angle_limit": 0.0812}, executor=ThreadPoolExecutor(2), cache=tmp_path)
+    d2 = again.run()
+    assert again.runs == 1                           # calm water only
+    np.testing.assert_array_equal(d2.hs_limit.values, ds.hs_limit.values)
+    assert set(d2.governing.values.ravel()) == {"model range"}
+
+
+def test_seeds_finishing_the_last_piece_keep_finished_rows_when_another_fails_there(monkeypatch):
+    """One seed of a level fails in the level's last piece (made to: its run raises the
+    model-range error there): the other seeds have run to t_end and keep their finished
+    rows (the whole run's extremes, no 'stopped'), equal to one run's; before, they were
+    stored as stopped at t_end with bounds."""
+    import osom.simulator as simmod
+    st = _short_study()
+    real = simmod.Simulator
+
+    class Failing(real):
+        def run(self, t_end=None, dt_out=None, *a, **k):
+            if t_end is not None and t_end >= 6.0 - 1e-9 and self.case.sea is not None and self.case.sea.seed == st.seeds[0]:
+                raise simmod.SolverError(f"the vessel's roll at t = {t_end:g} s is outside the model's range")
+            return super().run(t_end, dt_out, *a, **k)
+
+    monkeypatch.setattr(simmod, "Simulator", Failing)
+    level = _run_level(_level(st, 0.25), 6.0, 0.05, _Extremes(st.criteria))["seeds"]
+    monkeypatch.setattr(simmod, "Simulator", real)
+    assert "outside the model's range" in level[0]["error"]
+    for r, s in zip(level[1:], st.seeds[1:]):
+        assert r.get("stopped") is None and r["error"] is None
+        res = osom.Simulator(st.case_for(0.25, 8.0, 0.0, s)).run(6.0, 0.05)
+        for c in st.criteria:
+            assert r[f"x.{c.name}"] == pytest.approx(c.value(res), rel=1e-9, abs=1e-12), c.name
+
+
+def test_a_piece_ends_at_each_criterion_windows_first_record():
+    """The level's checks: every 2 s and at the first record of each criterion's window (the
+    crane operation's hold window starts at 50.6555 s: a check at 50.70 s, where the hold
+    criteria's extremes so far first exist, not only at 52 s); all multiples of dt_out (one
+    run's record times), increasing, ending at t_end; a window starting at 0 or a criterion
+    without one adds nothing."""
+    from osom.operability.study import _piece_ends
+    from osom.operability import PayloadSwing
+    crit = [PayloadSwing(limit=0.5, window=(50.65550123735209, 60.0)), PayloadSwing(limit=0.5, window=(0.0, 60.0)),
+            PayloadSwing(limit=0.5)]
+    for dt in (0.05, 0.3):
+        ends = _piece_ends(60.0, dt, crit)
+        assert ends[-1] == 60.0 and all(b > a for a, b in zip(ends, ends[1:]))
+        assert all(abs(t / dt - round(t / dt)) < 1e-9 for t in ends)
+        first = math.ceil(50.65550123735209 / dt) * dt
+        assert any(abs(t - first) < 1e-9 for t in ends)
+        piece = dt * round(2.0 / dt)
+        regular = [t for t in ends if abs(t - first) > 1e-9]
+        assert all(abs(t / piece - round(t / piece)) < 1e-9 or t == 60.0 for t in regular)
+    assert _piece_ends(60.0, 0.05, crit)[24:27] == pytest.approx([50.0, 50.7, 52.0])

@@ -15,7 +15,7 @@ Two savings of simulated seconds, both on by default (``neighbours``, ``early_st
   ``start``).  The cells of a wave wait for the earlier ones: fewer runs at a time than
   searching every cell at once.
 * Early stopping (:func:`_run_level`): one job a level, its seeds run in lock step in pieces
-  of :data:`PIECE` s; once a criterion's estimator over the seeds' extremes so far
+  of about :data:`PIECE` s (one ending at each criterion window's first record); once a criterion's estimator over the seeds' extremes so far
   (:meth:`~.criteria.Criterion.extreme_so_far`) fails, the finished runs' estimate would fail
   too, so the level stops there with the same verdict.  Exact for an estimator that never
   falls when a seed's extreme grows (:func:`.stats.monotone`: 'mean', 'max', 'mpm' up to 4
@@ -96,8 +96,34 @@ class _Extremes:
 
 #: early stopping: the seeds of a level run in lock step in pieces of this many simulated seconds
 PIECE = 2.0
+
+
+def _piece_ends(t_end: float, dt_out: float, criteria) -> list:
+    """The times at which a level run in lock step is checked: every whole number of dt_out
+    nearest :data:`PIECE` s, and each criterion window's first record (the first multiple
+    of dt_out at or after its start), where its extreme so far first exists: a level failing
+    there stops at once, not at the next piece's end.  All multiples of dt_out, so every
+    piece records at one run's times; the last is t_end."""
+    piece = dt_out * max(1, round(PIECE / dt_out))
+    n = max(1, math.ceil(t_end / piece - 1e-9))
+    ends = {min(t_end, j * piece) for j in range(1, n + 1)}
+    for c in criteria:
+        w0 = getattr(c, "window", None)
+        if w0 is not None:
+            t = math.ceil(w0[0] / dt_out - 1e-9) * dt_out
+            if 0.0 < t < t_end - 1e-9 * t_end:
+                ends.add(t)
+    out = []
+    for t in sorted(ends):                      # no two checks within rounding of each other
+        if t_end - t < 1e-9 * t_end:
+            t = t_end
+        if not out or t - out[-1] > 1e-9 * t_end:
+            out.append(t)
+    return out
 #: the suffix of a stopped run's cache key (its extremes so far: bounds, not a finished run's values)
 STOPPED = ".stopped"
+#: the row of a seed not run because another seed of its level left the model's range there
+SKIPPED = {"skipped": "another seed of this level left the model's range", "error": None}
 
 
 def _certain_fail(rows, criteria, estimator) -> list:
@@ -136,28 +162,26 @@ def _joined(parts):
 
 
 def _run_level(level, t_end, dt_out, metrics):
-    """Every seed of ``level`` run in lock step, :data:`PIECE` simulated seconds at a time
-    (a run in pieces takes the solver's same steps; only its record times are those of the
+    """Every seed of ``level`` run in lock step, in pieces of about :data:`PIECE` simulated
+    seconds, one also ending at each criterion window's first record (:func:`_piece_ends`;
+    a run in pieces takes the solver's same steps; only its record times are those of the
     pieces' starts plus multiples of dt_out, equal to one run's to rounding).  After each
     piece the criteria's extremes so far (:meth:`Criterion.extreme_so_far`) over the running
     seeds, with the known seeds' extremes, are estimated: once a criterion's estimate fails,
     the finished runs' would too (a monotone estimator), so the level stops there: each
     running seed's row is its extremes so far with ``stopped`` (s, its simulated time) and
     ``failing``.  A seed whose run fails (the model's range, or a solver failure) stops the
-    level as well: the level fails, or its cell does.  Returns {"seeds": [row per seed]}."""
+    level as well: the level fails, or its cell does; in the last piece the others have
+    finished and keep their finished rows.  Returns {"seeds": [row per seed]}."""
     from ..simulator import Simulator, SolverError
     n = len(level.cases)
     rows = [None if c is not None else dict(r) for c, r in zip(level.cases, level.known)]
     sims = {k: Simulator(c) for k, c in enumerate(level.cases) if c is not None}
     parts = {k: [] for k in sims}
-    # a whole number of dt_out a piece: each piece's records fall on one run's (multiples of dt_out)
-    piece = dt_out * max(1, round(PIECE / dt_out))
-    j = 0
+    # multiples of dt_out: each piece's records fall on one run's
+    ends = iter(_piece_ends(t_end, dt_out, level.criteria))
     while sims:
-        j += 1
-        t = min(t_end, j * piece)
-        if t_end - t < 1e-9 * t_end:
-            t = t_end
+        t = next(ends)
         failed = False
         for k in list(sims):
             try:
@@ -166,8 +190,8 @@ def _run_level(level, t_end, dt_out, metrics):
                 rows[k] = {"error": str(e)}
                 del sims[k]
                 failed = True
-        if t >= t_end and not failed:
-            for k in list(sims):
+        if t >= t_end:                   # the seeds still running finished (another may have failed
+            for k in list(sims):         # in this last piece: its error row decides the level)
                 res = _joined(parts[k])
                 row = dict(metrics(res)) if metrics else {}
                 row.setdefault("wall_time", res.wall_time)
@@ -520,11 +544,13 @@ class Study:
             rows = [f if f is not None else (self.cache.get(k + STOPPED) if self.cache else None)
                     for f, k in zip(full, keys)]
             # a run past the model's range (an error row: only those are cached) decides the
-            # level whatever its other seeds do
-            done = all(f is not None for f in full) or (all(r is not None for r in rows) and (
+            # level whatever its other seeds do, run or not (a run cached by a study without
+            # early stopping or by the brute force, its other seeds not run)
+            past_range = any(f is not None and range_stop(f.get("error")) is not None for f in full)
+            done = past_range or all(f is not None for f in full) or (all(r is not None for r in rows) and (
                 any(r.get("error") is not None for r in rows) or _certain_fail(rows, self.criteria, self.estimator)))
             if done:
-                out[i] = rows
+                out[i] = [r if r is not None else dict(SKIPPED) for r in rows]
                 self.cached += n
                 if bar is not None:
                     bar.update(n)
@@ -759,6 +785,8 @@ class Study:
                         ser = {c.name: [] for c in self.criteria}
                         level_rows = next(per_level)
                         for row in level_rows:
+                            if row.get("skipped"):          # not run: another seed left the model's range
+                                continue
                             if row.get("stopped") is not None:          # stopped early: the level fails
                                 # the criteria that fail under this study's estimator (a cached
                                 # row's own list may come from another estimator or other seeds)
