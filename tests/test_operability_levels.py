@@ -339,3 +339,27 @@ def test_a_piece_ends_at_each_criterion_windows_first_record():
         regular = [t for t in ends if abs(t - first) > 1e-9]
         assert all(abs(t / piece - round(t / piece)) < 1e-9 or t == 60.0 for t in regular)
     assert _piece_ends(60.0, 0.05, crit)[24:27] == pytest.approx([50.0, 50.7, 52.0])
+
+
+def test_the_linearisation_takes_its_pose_from_the_calm_water_run():
+    """The screening's pose from the study's calm-water run (the same case run to t_pose:
+    the same solver steps, the same state) gives the same linearisation bit for bit as
+    running the calm case again, and the study counts those seconds once (the crane
+    operation's table: 120 s for calm water and the screening, 180 s before); a pose at
+    another time or of another size is refused naming it."""
+    from dataclasses import replace
+    from osom.operability.linear import Linearisation
+    wave = osom.cases.crane_operation(hs=1.0, tp=8.0, t_end=6.0)
+    sim = osom.Simulator(replace(wave, sea=None))
+    sim.run(6.0, 0.05)
+    a = Linearisation(wave, 6.0, settle=2.0)
+    b = Linearisation(wave, 6.0, settle=2.0, pose=(sim.t, sim.state))
+    assert np.array_equal(a.y0, b.y0) and np.array_equal(a.A, b.A) and a.t0 == b.t0
+    assert (a.simulated, b.simulated) == (8.0, 2.0)
+    with pytest.raises(ValueError, match="pose must be"):
+        Linearisation(wave, 6.0, settle=2.0, pose=(5.0, sim.state))
+    with pytest.raises(ValueError, match="pose must be"):
+        Linearisation(wave, 6.0, settle=2.0, pose=(6.0, sim.state[:-1]))
+    st = _short_study(screening=True)
+    st.screen()
+    assert st.sim_seconds == pytest.approx(6.0 + 60.0)         # calm water, then the settle alone

@@ -127,9 +127,12 @@ class Linearisation:
     ``case`` is a case with waves (its sea gives the band, gamma and spreading); the pose
     is taken from the same case without its sea.  ``settle`` (s, default 60) is how long
     the hung payload's case is left in calm water before it is hung again (0: hung once,
-    at ``t_pose``)."""
+    at ``t_pose``).  ``pose``: (t_pose, state) of the case without its sea when already
+    run there (the study's calm-water run; the same solver steps give the same state), so
+    that run is not simulated again."""
 
-    def __init__(self, case, t_pose: float | None = None, amplitude: float = 0.01, settle: float = 60.0):
+    def __init__(self, case, t_pose: float | None = None, amplitude: float = 0.01, settle: float = 60.0,
+                 pose=None):
         from ..simulator import Simulator
         if case.sea is None:
             raise ValueError("the case for the linearisation must have a sea (its band, gamma and spreading)")
@@ -143,8 +146,18 @@ class Linearisation:
         if not 0 <= self.settle <= 1e5:
             raise ValueError(f"settle = {settle!r} is out of range: allowed [0, 1e5] s")
         sim = Simulator(self.calm_case)
-        sim.run(self.t_pose, self.t_pose)
-        y = hang_payload(sim, sim.t, sim.state)
+        self.simulated = self.settle                # s simulated here (the run to t_pose unless given)
+        if pose is None:
+            sim.run(self.t_pose, self.t_pose)
+            self.simulated += self.t_pose
+            t, y = sim.t, sim.state
+        else:
+            t, y = float(pose[0]), np.array(pose[1], dtype=float)
+            if abs(t - self.t_pose) > 1e-9 * max(1.0, self.t_pose) or y.shape != sim.state.shape:
+                raise ValueError(f"pose must be (t_pose = {self.t_pose:g} s, a state of {sim.state.size} values), "
+                                 f"got t = {t:g} s and {y.size} values")
+            sim.set_state(y, t)
+        y = hang_payload(sim, t, y)
         if self.settle > 0:
             sim.set_state(y, sim.t)
             sim.run(sim.t + self.settle, self.settle)

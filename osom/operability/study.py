@@ -595,10 +595,12 @@ class Study:
         from ..simulator import Simulator
         if getattr(self, "_calm", None) is None:
             case = self.case_for(0.0, self.tp[0], self.heading[0], self.seeds[0])
-            res = Simulator(case).run()
+            sim = Simulator(case)
+            res = sim.run()
             self.runs += 1
             self.sim_seconds += float(case.t_end)
             self._calm = res
+            self._calm_end = (case, sim.t, sim.state.copy())
         return self._calm
 
     def screen(self) -> dict:
@@ -608,8 +610,13 @@ class Study:
         t = time.perf_counter()
         calm = self.calm()
         wave = self.case_for(min(1.0, self.hs_max), self.tp[0], self.heading[0], self.seeds[0])
-        lin = Linearisation(wave, self.t_pose)
-        self.sim_seconds += lin.t0
+        # the pose from the calm-water run when that is the same case run to t_pose
+        c_case, c_t, c_y = self._calm_end
+        t_pose = float(wave.t_end) if self.t_pose is None else self.t_pose
+        same = abs(c_t - t_pose) <= 1e-9 * max(1.0, t_pose) and \
+            run_key(c_case, []) == run_key(replace(wave, sea=None), [])
+        lin = Linearisation(wave, self.t_pose, pose=(c_t, c_y) if same else None)
+        self.sim_seconds += lin.simulated
         self.linearisation = lin
         sea = wave.sea
         gamma = sea.gamma
