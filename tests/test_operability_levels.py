@@ -46,8 +46,8 @@ def test_a_start_within_tol_of_the_limit_closes_in_two_levels(osc, exact, offset
 def test_a_start_far_below_the_limit_is_followed_by_the_cells_own_prediction(osc, exact):
     """A neighbours' start more than tol below the limit passes; the next level is the
     cell's own prediction from it (exact for the oscillator: the limit plus tol/2, a fail;
-    below the upward cap UP x start here), not start + tol, and the level tol below that closes the bracket: three wave levels
-    (four before this round, the second at start + tol; the crane operation's Tp 10 s and
+    below the margins' fit's upward cap UP x start here), not start + tol, and the level tol
+    below that closes the bracket: three wave levels (four before this round, the second at start + tol; the crane operation's Tp 10 s and
     14 s / 0 deg, started at 1.104 m below limits of 1.5-1.75 m, took 4 and 5 levels at
     tol 0.25 and now take 3)."""
     start = 0.9
@@ -56,6 +56,20 @@ def test_a_start_far_below_the_limit_is_followed_by_the_cells_own_prediction(osc
     assert s.order[1] == pytest.approx(start, abs=1e-3)
     assert s.order[2] > start + TOL + 1e-6 and s.order[2] == pytest.approx(exact + TOL / 2, abs=0.02)
     assert len(s.order) - 1 == 3
+
+
+@pytest.mark.parametrize("exact", [1.05, 1.08])
+def test_a_convex_response_just_above_a_start_closes_in_three_levels(exact):
+    """The price of following the prediction after a start passes: a response growing as
+    Hs^2 with its limit within tol above the start is extrapolated from that one level as a
+    line, which puts the crossing too high; the next level overshoots and fails, and the
+    bracket closes below it: three or four wave levels (two with start + tol, the seventh
+    round's rule); the limit is found either way."""
+    crit = _criterion(1.0)
+    s = CellSearch([crit], {"heave": 0.0}, None, tol=TOL, hs_max=HS_MAX, start=1.0)
+    _drive(s, lambda h: {"heave": [(h / exact) ** 2 * u for u in (0.9, 1.0, 1.1)]})
+    assert s.final_status == "ok" and s.lo <= exact < s.hi and s.hi - s.lo <= TOL + 1e-9
+    assert s.order[1] == 1.0 and s.order[2] > 1.0 + TOL and 3 <= len(s.order) - 1 <= 4
 
 
 @pytest.mark.parametrize("start", [0.2, 3.5])
@@ -304,7 +318,8 @@ def test_seeds_finishing_the_last_piece_keep_finished_rows_when_another_fails_th
 
     class Failing(real):
         def run(self, t_end=None, dt_out=None, *a, **k):
-            if t_end is not None and t_end >= 6.0 - 1e-9 and self.case.sea is not None and self.case.sea.seed == st.seeds[0]:
+            last = t_end is not None and t_end >= 6.0 - 1e-9
+            if last and self.case.sea is not None and self.case.sea.seed == st.seeds[0]:
                 raise simmod.SolverError(f"the vessel's roll at t = {t_end:g} s is outside the model's range")
             return super().run(t_end, dt_out, *a, **k)
 
@@ -339,6 +354,10 @@ def test_a_piece_ends_at_each_criterion_windows_first_record():
         regular = [t for t in ends if abs(t - first) > 1e-9]
         assert all(abs(t / piece - round(t / piece)) < 1e-9 or t == 60.0 for t in regular)
     assert _piece_ends(60.0, 0.05, crit)[24:27] == pytest.approx([50.0, 50.7, 52.0])
+    # a window starting on a record time whose multiple of dt_out rounds below it (3 x 0.3 =
+    # 0.8999999999999999 < 0.9): the check is at the first record the window's mask takes
+    ends = _piece_ends(6.0, 0.3, [PayloadSwing(limit=0.5, window=(0.9, 6.0))])
+    assert ends[0] >= 0.9 and ends[0] == pytest.approx(1.2) and ends[1] == pytest.approx(2.1)
 
 
 def test_the_linearisation_takes_its_pose_from_the_calm_water_run():
@@ -363,3 +382,20 @@ def test_the_linearisation_takes_its_pose_from_the_calm_water_run():
     st = _short_study(screening=True)
     st.screen()
     assert st.sim_seconds == pytest.approx(6.0 + 60.0)         # calm water, then the settle alone
+
+
+def test_a_fixed_step_calm_run_does_not_lend_its_pose():
+    """With a fixed-step method the calm-water run's steps are clipped at its record times,
+    so its final state is not that of one run to t_pose (4.9e-17 apart, measured): no pose
+    is lent, and the screening simulates the calm case to t_pose again; nor for another
+    t_pose or another case."""
+    from dataclasses import replace
+    from osom.operability.study import _calm_pose
+    wave = osom.cases.crane_operation(hs=1.0, tp=8.0, t_end=6.0)
+    calm = replace(wave, sea=None)
+    y = np.zeros(3)
+    assert _calm_pose((calm, 6.0, y), wave, None) == (6.0, y)
+    assert _calm_pose((calm, 6.0, y), wave, 5.0) is None
+    assert _calm_pose((calm.with_params({"vessel.payload_mass": 1e4}), 6.0, y), wave, None) is None
+    rk4 = {"solver.method": "rk4", "solver.h": 1e-4}
+    assert _calm_pose((calm.with_params(rk4), 6.0, y), wave.with_params(rk4), None) is None

@@ -128,8 +128,9 @@ class Linearisation:
     is taken from the same case without its sea.  ``settle`` (s, default 60) is how long
     the hung payload's case is left in calm water before it is hung again (0: hung once,
     at ``t_pose``).  ``pose``: (t_pose, state) of the case without its sea when already
-    run there (the study's calm-water run; the same solver steps give the same state), so
-    that run is not simulated again."""
+    run there (the study's calm-water run: CVODE's steps do not depend on the record times,
+    so the state is the same bit for bit), so that run is not simulated
+    again."""
 
     def __init__(self, case, t_pose: float | None = None, amplitude: float = 0.01, settle: float = 60.0,
                  pose=None):

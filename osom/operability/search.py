@@ -40,9 +40,11 @@ A start from outside (``start``: the :class:`~osom.operability.Study` gives a ce
 of its finished neighbours) replaces the first round: the one level ``start`` (its miss is
 no surprise).  After a fail there, start - tol (not below hs_min), so a limit within tol
 below the start closes in two levels.  After a pass the cell's own prediction from that
-level takes over (the upward round above: at least start + tol, which a limit within tol
-above the start closes), since a neighbour's limit low by more than tol would otherwise be
-climbed in steps of tol.
+level takes over (the upward round above: start + tol when the predicted crossing is below
+it, else the crossing plus the margin), since a neighbour's limit low by more than tol would
+otherwise be climbed in steps of tol; a limit within tol above the start then closes in two
+levels when the prediction from one level is right, and in three when it overshoots (a
+response growing faster than linearly in Hs, extrapolated as a line from one level).
 
 A level stopped early (``record(..., stopped=)``: its seeds run in lock step were stopped
 once a criterion's estimate over their extremes so far failed, which the finished runs'
@@ -436,7 +438,6 @@ class CellSearch:
             # a start from outside (the limits of the cell's neighbours, Study): one level
             # there (its miss is no surprise); after a fail one tol below it, so a limit
             # within tol below closes in two levels; after a pass the upward round below
-            # (at least start + tol, where a limit within tol above closes)
             if first:
                 return self._levels([self.start], lo, hi, top, count=False)
             if hi is not None:

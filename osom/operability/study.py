@@ -9,13 +9,14 @@ Two savings of simulated seconds, both on by default (``neighbours``, ``early_st
   searched from the screening; each later wave's cells open once their neighbours of earlier
   waves (next Tp, next heading) are done, and start at the largest middle of those
   neighbours' brackets when every one of them has a limit above zero (a neighbour below
-  hs_min or failing in calm water: the screening's start, hs_min in a brute-force range), so
-  a limit within tol of its neighbours' closes in two levels, and one further above is
-  reached by the cell's own prediction from that first level (:class:`.search.CellSearch`'s
-  ``start``).  The cells of a wave wait for the earlier ones: fewer runs at a time than
-  searching every cell at once.
+  hs_min or failing in calm water: the screening's start, hs_min in a brute-force range):
+  a limit within tol below that start closes in two levels, one above it is reached by the
+  cell's own prediction from that first level (:class:`.search.CellSearch`'s ``start``).
+  The cells of a wave wait for the earlier ones: fewer runs at a time than searching every
+  cell at once.
 * Early stopping (:func:`_run_level`): one job a level, its seeds run in lock step in pieces
-  of about :data:`PIECE` s (one ending at each criterion window's first record); once a criterion's estimator over the seeds' extremes so far
+  of about :data:`PIECE` s (one ending at each criterion window's first record); once a
+  criterion's estimator over the seeds' extremes so far
   (:meth:`~.criteria.Criterion.extreme_so_far`) fails, the finished runs' estimate would fail
   too, so the level stops there with the same verdict.  Exact for an estimator that never
   falls when a seed's extreme grows (:func:`.stats.monotone`: 'mean', 'max', 'mpm' up to 4
@@ -110,7 +111,10 @@ def _piece_ends(t_end: float, dt_out: float, criteria) -> list:
     for c in criteria:
         w0 = getattr(c, "window", None)
         if w0 is not None:
-            t = math.ceil(w0[0] / dt_out - 1e-9) * dt_out
+            k = math.ceil(w0[0] / dt_out - 1e-9)
+            while k * dt_out < w0[0]:           # the record the window's mask (t >= start) takes
+                k += 1
+            t = k * dt_out
             if 0.0 < t < t_end - 1e-9 * t_end:
                 ends.add(t)
     out = []
@@ -148,6 +152,20 @@ class _Level:
         self.cases, self.known, self.criteria, self.estimator = list(cases), list(known), list(criteria), estimator
         first = next(c for c in self.cases if c is not None)
         self.t_end, self.dt_out = float(first.t_end), float(first.dt_out)
+
+
+def _calm_pose(calm_end, wave, t_pose):
+    """(t, state) of the calm-water run's end ``calm_end`` = (case, t, state) for the
+    screening's linearisation of ``wave`` at ``t_pose`` (None: the case's t_end) when that
+    run is the same case without its sea run to t_pose with CVODE, else None (simulated
+    again: a fixed step is clipped at each record time, so a run recording every dt_out
+    does not take the steps of one run to t_pose)."""
+    case, t, y = calm_end
+    t_pose = float(wave.t_end) if t_pose is None else float(t_pose)
+    if abs(t - t_pose) <= 1e-9 * max(1.0, t_pose) and case.solver.method in ("bdf", "adams") \
+            and run_key(case, []) == run_key(replace(wave, sea=None), []):
+        return t, y
+    return None
 
 
 def _joined(parts):
@@ -524,8 +542,10 @@ class Study:
         seeds in lock step (:func:`_run_level`), stopped once a criterion certainly fails;
         the cache holds each finished run under its key and each stopped one under the key
         + :data:`STOPPED` (its extremes so far, which no other reader takes for a run's), and
-        a level is taken from it when every seed's run finished there, or when the stopped
-        ones with the finished ones certainly fail (the same verdict)."""
+        a level is taken from it when every seed's run finished there, when the stopped
+        ones with the finished ones certainly fail (the same verdict), or when one seed's
+        cached run left the model's range (the level fails; its other seeds are not run:
+        :data:`SKIPPED` rows)."""
         n = len(self.seeds)
         if not self.early_stop:
             rows = self._evaluate([(h, tp, hd, s) for h, tp, hd in levels for s in self.seeds], bar)
@@ -551,7 +571,7 @@ class Study:
                 any(r.get("error") is not None for r in rows) or _certain_fail(rows, self.criteria, self.estimator)))
             if done:
                 out[i] = [r if r is not None else dict(SKIPPED) for r in rows]
-                self.cached += n
+                self.cached += sum(r is not None for r in rows)
                 if bar is not None:
                     bar.update(n)
                 continue
@@ -610,12 +630,7 @@ class Study:
         t = time.perf_counter()
         calm = self.calm()
         wave = self.case_for(min(1.0, self.hs_max), self.tp[0], self.heading[0], self.seeds[0])
-        # the pose from the calm-water run when that is the same case run to t_pose
-        c_case, c_t, c_y = self._calm_end
-        t_pose = float(wave.t_end) if self.t_pose is None else self.t_pose
-        same = abs(c_t - t_pose) <= 1e-9 * max(1.0, t_pose) and \
-            run_key(c_case, []) == run_key(replace(wave, sea=None), [])
-        lin = Linearisation(wave, self.t_pose, pose=(c_t, c_y) if same else None)
+        lin = Linearisation(wave, self.t_pose, pose=_calm_pose(self._calm_end, wave, self.t_pose))
         self.sim_seconds += lin.simulated
         self.linearisation = lin
         sea = wave.sea
