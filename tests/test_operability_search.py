@@ -284,3 +284,20 @@ def test_the_cells_coordinates_are_refused_with_their_units(capsys):
     case = osom.cases.crane_operation(hs=1.0, tp=8.0, t_end=20.0)
     with pytest.raises(ValueError, match=r"^heading = nan is out of range: allowed \(-inf, inf\) rad$"):
         Study(case, [PayloadSwing(limit=0.5)], tp=[8.0], heading=[float("nan")])
+
+
+def test_a_pessimistic_prediction_falls_back_to_growing_steps_not_to_doubling():
+    """A concave response (each seed's extreme as sqrt(Hs)): the margins' line through the
+    last two levels calls a fail too early, three times a pass follows; the search then steps
+    up by twice its last upward step (2.302 + 2 x 0.320 = 2.942 m, a fail), not to twice the
+    last pass (4.0 m), and closes the bracket in 8 wave levels (10 with doubling: 4.0, 3.151,
+    2.726, 2.514, 2.408, 2.355 m after the third pass)."""
+    crit = _criterion(1.0)
+    s = CellSearch([crit], {"heave": 0.0}, {"heave": 0.5}, tol=TOL, hs_max=HS_MAX, hs_min=0.5)
+    _drive(s, lambda h: {"heave": [(h / 2.2) ** 0.5 * u for u in (0.95, 1.0, 1.05)]})
+    assert s.final_status == "ok" and s.hi - s.lo <= TOL + 1e-9 and s._surprises == 3
+    passes = [h for h in s.order[1:] if s.levels[h]["passed"]]
+    third = passes[3]                                 # 0.5 m, then three surprising passes
+    nxt = s.order[s.order.index(third) + 1]
+    assert nxt == pytest.approx(third + 2 * (third - passes[2]), abs=1e-3) and nxt < 2 * third
+    assert not s.levels[nxt]["passed"] and len(s.order) - 1 == 8

@@ -25,8 +25,9 @@ low levels is wild, and the highest levels cost the most); inside a bracket the 
 that leaves the smaller bracket (lo + tol or hi - tol when p is within tol of an end), and
 once an outcome went against the time-domain prediction never closer to an end than a
 fifth of a bracket wider than 3 tol.  After three outcomes against it (the screening's
-first-round misses do not count: it is only a start) the search falls back to doubling and
-plain bisection.  No level is proposed at or above a level that failed.  It ends when hi - lo <=
+first-round misses do not count: it is only a start) the search falls back to plain
+bisection, and upwards to steps twice the last one (at least 2 tol; doubling Hs when
+nothing predicts a crossing).  No level is proposed at or above a level that failed.  It ends when hi - lo <=
 tol (status "ok"), when hs_max passes ("above hs_max": the limit is at least hs_max), when
 calm water already fails ("fails in calm water", limit 0), when hs_min fails ("below
 hs_min", limit 0), after ``max_levels`` levels ("not converged"), or when a run fails
@@ -459,7 +460,14 @@ class CellSearch:
             # from low levels is wild, and the highest levels cost the most (the runs take
             # the most steps); the series predictor's is not capped (its error is measured)
             cap = self.hs_max if self.predicts else min(self.hs_max, max(UP * lo, lo + 2 * tol))
-            if fallback:
+            if fallback and math.isfinite(p) and lo > 0:
+                # the prediction kept calling a fail that passed: steps twice the last
+                # upward one (at least 2 tol), growing while they pass; doubling lo would
+                # leap far above a limit the passes have just approached
+                below = [h for h in self.order if 0 < h < lo and self.levels[h]["passed"]]
+                step = lo - max(below) if below else lo
+                cand = [min(self.hs_max, lo + max(2 * step, 2 * tol))]
+            elif fallback:
                 cand = [min(self.hs_max, max(2 * lo, lo + 2 * tol)) if lo > 0 else 0.5 * self.hs_max]
             elif p < lo + tol:
                 cand = [lo + tol]                                            # a fail closes it
