@@ -197,24 +197,44 @@ def write_table(res, path: Path, fmt: str) -> Path | None:
     return atomic_write(path, lambda tmp: res.to_dataframe().to_parquet(tmp))
 
 
+def _folder(option: str, path, what: str) -> Path:
+    """The folder ``path`` of a command-line ``option``, made if missing; a usage error
+    naming the option when it is an existing file or cannot be made."""
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise _Usage(f"{option} {str(path)!r}: File exists and is not a folder: {option} names the folder "
+                     f"{what} are written to") from None
+    except OSError as e:
+        raise _Usage(f"{option} {str(path)!r}: the folder for {what} cannot be made: "
+                     f"{e.strerror or e}") from None
+    return path
+
+
 def _cmd_run(args) -> int:
     case, sets = _case_with_sets(args.name, args.set)
     t_end = case.t_end if args.t_end is None else args.t_end
     if not (t_end > 0 and math.isfinite(t_end)):
         raise _Usage(f"--t-end = {t_end} is out of range: allowed (0, inf) s")
-    if (args.vtf or args.vtk) and not (0 < args.fps <= 1e4):
-        raise _Usage(f"--fps = {args.fps} is out of range: allowed (0, 1e4] frames per simulated second")
+    if not (args.vtf or args.vtk):
+        shaping = [o for o, v in (("--fps", args.fps), ("--vtf-method", args.vtf_method)) if v is not None]
+        if shaping:
+            raise _Usage(f"{' and '.join(shaping)} {'applies' if len(shaping) == 1 else 'apply'} to the 3D export "
+                         "only: give --vtf PATH or --vtk DIR too (without either it would be ignored)")
+    fps = 50.0 if args.fps is None else args.fps
+    if (args.vtf or args.vtk) and not (0 < fps <= 1e4):
+        raise _Usage(f"--fps = {fps} is out of range: allowed (0, 1e4] frames per simulated second")
     _check_table_format(args.format)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = _folder("--out", args.out, "the results table and the summary")
     plots_dir = Path(args.plots) if args.plots else out / "plots"
-    if not args.no_plots:
-        plots_dir.mkdir(parents=True, exist_ok=True)    # before the run: a bad folder costs no run
+    if not args.no_plots:                               # before the run: a bad folder costs no run
+        plots_dir = _folder("--plots" if args.plots else "--out", plots_dir, "the plots")
     failed = interrupted = None
     dt_out = case.dt_out if args.dt_out is None else args.dt_out
     export = {}
     if args.vtf or args.vtk:
-        export = dict(vtf=args.vtf, vtk=args.vtk, fps=args.fps, vtf_method=args.vtf_method)
+        export = dict(vtf=args.vtf, vtk=args.vtk, fps=fps, vtf_method=args.vtf_method)
     plotter = None if args.no_plots else _Plotter()   # a worker process: matplotlib loads while the solver runs
     try:
         res = Simulator(case).run(t_end, dt_out, **export)
@@ -355,9 +375,10 @@ def _parser(run_epilog: str) -> argparse.ArgumentParser:
     r.add_argument("--vtf", default=None, metavar="PATH",
                    help="stream a GLview VTF animation of the scene to PATH during the run")
     r.add_argument("--vtk", default=None, metavar="DIR", help="write a ParaView time series (scene.pvd) to DIR")
-    r.add_argument("--fps", type=float, default=50.0, help="animation frames per simulated second (default 50)")
-    r.add_argument("--vtf-method", default="transformations", choices=("transformations", "displacement"),
-                   help="VTF: one matrix per body and frame (default) or every node moved")
+    r.add_argument("--fps", type=float, default=None,
+                   help="animation frames per simulated second (default 50; with --vtf or --vtk)")
+    r.add_argument("--vtf-method", default=None, choices=("transformations", "displacement"),
+                   help="VTF: one matrix per body and frame (default) or every node moved (with --vtf)")
     r.set_defaults(fn=_cmd_run)
     from .operability.cli import add_parser as _operability_parser
     _operability_parser(sub)

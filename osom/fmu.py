@@ -61,6 +61,7 @@ import math
 import re
 import uuid
 import zipfile
+from collections.abc import Iterable
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
@@ -198,12 +199,16 @@ def _variables(case: Case, outputs=None, built=None):
     states, signals, inputs = sim.state_names, sim.signal_names, sim.input_names
     units = dict(zip(states, sim.state_units))
     units.update(zip(signals, sim._core.signal_units))
-    if isinstance(outputs, str):
-        raise ValueError(f"outputs = {outputs!r}: allowed a list of state or signal names, e.g. [{outputs!r}]")
-    want = None if outputs is None else set(outputs)
-    if want is not None and want - set(units):
-        raise ValueError(f"outputs: {', '.join(map(repr, sorted(want - set(units))))} are no state or signal of "
+    if isinstance(outputs, (str, bytes)) or not (outputs is None or isinstance(outputs, Iterable)):
+        eg = outputs.decode(errors="replace") if isinstance(outputs, bytes) else outputs
+        eg = eg if isinstance(eg, str) else next(iter(units))
+        raise ValueError(f"outputs = {outputs!r}: allowed a list of state or signal names, e.g. [{eg!r}]")
+    want = None if outputs is None else list(outputs)
+    unknown = [] if want is None else [o for o in want if not (isinstance(o, str) and o in units)]
+    if unknown:
+        raise ValueError(f"outputs: {', '.join(dict.fromkeys(map(repr, unknown)))} are no state or signal of "
                          f"case {case.name!r}")
+    want = None if want is None else set(want)
     var, seen, outs = [], set(), []
 
     def add(*args, **kw):
@@ -316,7 +321,7 @@ def export(case: Case, path, *, outputs=None, fmi_version: str = "2.0") -> Path:
     when this osom was built without the FMU library."""
     if not isinstance(case, Case):
         raise TypeError(f"export needs an osom.Case, got {type(case).__name__}")
-    if fmi_version not in _PLATFORM:
+    if not isinstance(fmi_version, str) or fmi_version not in _PLATFORM:
         raise ValueError(f"fmi_version = {fmi_version!r}: allowed '2.0' or '3.0'")
     lib = library_dir() / "osom_fmu.so"
     if not lib.is_file():

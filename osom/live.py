@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _core
-from .model import _real
+from .model import _input_value, _real
 from .params import _check_bool
 from .results import Results
 
@@ -133,7 +133,7 @@ class Live:
         if isinstance(queue, bool) or not isinstance(queue, int) or not 1 <= queue <= 100000:
             raise ValueError(f"queue = {queue!r} is out of range: allowed whole numbers in [1, 100000] frames")
         self._sim, self._case = sim, sim.case
-        self._inputs = core.input_names
+        self._inputs, self._input_ranges = core.input_names, core.input_ranges
         self._signals = tuple(signals)
         self._t_start = core.t                  # raises RuntimeError when a call is under way
         self._bodies = tuple(core.poses(self._t_start, core.state)[0])
@@ -189,12 +189,13 @@ class Live:
     def set_input(self, name: str, value: float) -> bool:
         """Set an input (:attr:`osom.Simulator.input_names`) at the next frame; False (nothing
         done) for an input the emergency stop holds while it is on."""
-        return self._live.set_input(self._input(name), float(value))
+        i = self._input(name)
+        return self._live.set_input(i, _input_value(self._inputs, self._input_ranges, name, value))
 
     def set_rate(self, name: str, rate: float) -> bool:
         """Move an input by ``rate`` (its unit per second of simulated time) at every frame; 0
         holds it.  False (nothing done) while the emergency stop is on."""
-        return self._live.set_rate(self._input(name), float(rate))
+        return self._live.set_rate(self._input(name), _real(f"input {name} rate", rate))
 
     def set_lever(self, lever: str, value: float) -> bool:
         """An operator lever (:data:`LEVERS`): slew, boom or jib as a rate of the controller's

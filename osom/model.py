@@ -679,6 +679,16 @@ def _real(name: str, v, finite: bool = False) -> float:
     return x
 
 
+def _input_value(names, ranges, name: str, value) -> float:
+    """An external input's value as a float: a real number, or a bool for an input whose
+    range is [0, 1] (a hold); anything else (a text "1.5", True for a force) a
+    ParamTypeError naming the input.  ``names``, ``ranges``: the Simulator's input_names
+    and input_ranges (an unknown name is left to the C layer, which lists the inputs)."""
+    if _is_bool(value) and name in names and ranges[names.index(name)] == (0.0, 1.0):
+        return float(value)
+    return _real(f"input {name}", value)
+
+
 @lru_cache(maxsize=None)
 def _param_spec(ctype: str, pname: str):
     """(length, is_switch) of a component parameter from the C name table, or None if unknown."""

@@ -5,12 +5,14 @@ import math
 import numbers
 import os
 import time as _time
+from collections.abc import Mapping
 
 import numpy as np
 
 from . import _core
 from . import provenance as _provenance
-from .model import Case, _real
+from .model import Case, _input_value, _real
+from .params import ParamTypeError, _check_bool
 from .results import Results
 
 __all__ = ["Simulator", "SolverError"]
@@ -141,8 +143,11 @@ class Simulator:
 
     def set_input(self, name: str, value: float) -> None:
         """Set an external input, e.g. ``"valve.u"`` or ``"cylinder.f_ext"`` (SI units; the
-        names are :attr:`input_names`); ValueError for an unknown name."""
-        self._core.set_input(name, float(value))
+        names are :attr:`input_names`); ValueError for an unknown name, a value out of its
+        :attr:`input_ranges`, or one that is not a number (a text; a bool but for a 0/1 input
+        such as ``valve.hold``)."""
+        core = self._core
+        core.set_input(name, _input_value(core.input_names, core.input_ranges, name, value))
 
     def get_input(self, name: str) -> float:
         """The current value of external input ``name`` (SI units); ValueError naming the
@@ -247,26 +252,30 @@ class Simulator:
 
     # -- integration ----------------------------------------------------------------
     def run(self, t_end: float | None = None, dt_out: float | None = None, *, vtf=None, vtk=None,
-            fps: float = 50.0, vtf_method: str = "transformations", carpet=None, stl=None,
-            vtf_detached: bool = True) -> Results:
+            fps: float | None = None, vtf_method: str | None = None, carpet=None, stl=None,
+            vtf_detached: bool | None = None) -> Results:
         """Integrate to ``t_end`` (default the case's), recording every ``dt_out``.
 
         3D export, streamed while the run goes on (issue 5):
 
         * ``vtf``: path of a GLview ASCII VTF file.  Every body (hull, crane links,
           payload) is moved by one 4x3 matrix per frame (``vtf_method="transformations"``,
-          the thesis's first method) or every node is moved (``"displacement"``); the sea
+          the default, the thesis's first method) or every node is moved (``"displacement"``); the sea
           is a wave carpet and the wire a line of beams.  The file is valid after every
           committed frame, so a viewer can reload it during the run and a killed run
-          leaves every committed frame (``vtf_detached``: the file is written by a helper
-          process, so even SIGKILL cannot tear a write).
+          leaves every committed frame (``vtf_detached``, default True: the file is written by a
+          helper process, so even SIGKILL cannot tear a write).
         * ``vtk``: folder for a ParaView time series (``scene.pvd`` + one ``.vtu`` a frame).
         * ``fps``: frames per simulated second (default 50), from the solver's dense output:
           the records are the same with or without export.
         * ``carpet``: (length, width, nx, ny) of the wave carpet in metres and quads,
           default (320, 160, 32, 16) around the vessel; (0, 0, 0, 0) for none.
         * ``stl``: {"vessel.hull": (path, scale, (x, y, z))} replaces a body's mesh by an
-          ASCII or binary STL file (body coordinates, z down, scaled then offset).
+          ASCII or binary STL file (body coordinates, z down, scaled then offset); a path
+          alone is scale 1, offset 0.
+
+        ``fps``, ``vtf_method``, ``carpet``, ``stl`` and ``vtf_detached`` shape the export: given
+        without ``vtf`` or ``vtk`` they would do nothing, and ValueError says so.
 
         Coordinates in the files: x north, y west, z up (NED turned 180 deg about north).
         One run per file or folder: each is locked for the run, and a second run given the
@@ -291,16 +300,7 @@ class Simulator:
         core, case = self._core, self.case     # the ones this run uses, whatever happens to self
         t_end = _real("t_end", case.t_end if t_end is None else t_end)      # a number: not "1", not True
         dt_out = _real("dt_out", case.dt_out if dt_out is None else dt_out)  # (the case's too: a field set by hand)
-        kw = {}
-        if vtf is not None or vtk is not None:
-            kw = dict(vtf=None if vtf is None else os.fspath(vtf), vtk=None if vtk is None else os.fspath(vtk),
-                      fps=float(fps), vtf_method=str(vtf_method), detached=bool(vtf_detached))
-            if carpet is not None:
-                kw["carpet"] = tuple(float(c) for c in carpet)
-            if stl is not None:
-                kw["stl"] = {str(k): (os.fspath(v[0]), float(v[1]), tuple(float(c) for c in v[2]))
-                             if isinstance(v, (tuple, list)) else (os.fspath(v), 1.0, (0.0, 0.0, 0.0))
-                             for k, v in dict(stl).items()}
+        kw = _export_args(vtf, vtk, fps, vtf_method, carpet, stl, vtf_detached)
         try:
             t_start = core.t                    # for the provenance: where this run starts
         except RuntimeError:                    # a call under way: core.run below says so
@@ -379,6 +379,45 @@ class Simulator:
         except RuntimeError:                   # its time belongs to a call under way
             now = "running"
         return f"<osom.Simulator case={self.case.name!r} {now}, {len(self.state_names)} states>"
+
+
+def _export_args(vtf, vtk, fps, vtf_method, carpet, stl, detached) -> dict:
+    """The export's keywords for the C run, each checked naming its argument; {} without
+    vtf or vtk (then an export option given is refused: it would be ignored)."""
+    given = {"fps": fps, "vtf_method": vtf_method, "carpet": carpet, "stl": stl, "vtf_detached": detached}
+    if vtf is None and vtk is None:
+        if any(v is not None for v in given.values()):
+            names = ", ".join(k for k, v in given.items() if v is not None)
+            raise ValueError(f"{names}: export options, which apply to a 3D export only: give vtf=PATH or "
+                             "vtk=FOLDER too (without either they would be ignored)")
+        return {}
+    kw = dict(vtf=None if vtf is None else os.fspath(vtf), vtk=None if vtk is None else os.fspath(vtk),
+              fps=50.0 if fps is None else _real("fps", fps),
+              vtf_method="transformations" if vtf_method is None else vtf_method,
+              detached=True if detached is None else _check_bool("vtf_detached", detached))
+    if not isinstance(kw["vtf_method"], str):
+        raise ParamTypeError(f"vtf_method = {vtf_method!r} ({type(vtf_method).__name__}) has the wrong type: "
+                             "allowed 'transformations' or 'displacement'")
+    if carpet is not None:
+        if isinstance(carpet, (str, bytes)) or not hasattr(carpet, "__len__") or len(carpet) != 4:
+            raise ValueError(f"carpet = {carpet!r}: allowed (length, width, nx, ny) in metres and quad counts, "
+                             "or None for the default (320, 160, 32, 16)")
+        kw["carpet"] = tuple(_real(f"carpet[{i}]", c) for i, c in enumerate(carpet))
+    if stl is not None:
+        if not isinstance(stl, Mapping):
+            raise ValueError(f"stl = {stl!r}: allowed a dict of body name -> path or (path, scale, (x, y, z)), "
+                             "e.g. {'vessel.hull': 'hull.stl'}")
+        kw["stl"] = {}
+        for k, v in stl.items():
+            if isinstance(v, (str, bytes, os.PathLike)):
+                v = (v, 1.0, (0.0, 0.0, 0.0))
+            if not (isinstance(v, (tuple, list)) and len(v) == 3 and isinstance(v[0], (str, bytes, os.PathLike))
+                    and isinstance(v[2], (tuple, list)) and len(v[2]) == 3):
+                raise ValueError(f"stl[{k!r}] = {v!r}: allowed a path or (path, scale, (x, y, z)) (the offset in "
+                                 "body coordinates, m)")
+            kw["stl"][str(k)] = (os.fspath(v[0]), _real(f"stl[{k!r}] scale", v[1]),
+                                 tuple(_real(f"stl[{k!r}] offset", c) for c in v[2]))
+    return kw
 
 
 def _restore(case, t, y, inputs):

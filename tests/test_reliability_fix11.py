@@ -1,0 +1,163 @@
+"""Reliability of the public surface against bad input (task fix11): each test says what it
+checks and, where it was seen failing before its fix, what it raised or did then; a test
+without that note guards what a fix must keep (it passed before as after)."""
+import math
+
+import numpy as np
+import pytest
+
+import osom
+from osom.params import ParamTypeError
+
+
+# -- Simulator.set_input and the live session's inputs: numbers, not texts or bools ----------
+
+@pytest.mark.parametrize("value", ["1.5", True, None, [1.0]], ids=["str", "bool", "none", "list"])
+def test_set_input_refuses_a_text_or_bool_naming_the_input(value):
+    """Simulator.set_input("cylinder.f_ext", "1.5") (and True, None, [1.0]): ParamTypeError
+    naming the input, the input unchanged.  Seen failing: "1.5" and True went through
+    float() and were set (1.5 N, 1 N); None and [1.0] raised float()'s TypeError naming no
+    input."""
+    sim = osom.Simulator(osom.cases.single_cylinder())
+    with pytest.raises(ParamTypeError, match=r"^input cylinder\.f_ext = .* has the wrong type: allowed a number"):
+        sim.set_input("cylinder.f_ext", value)
+    assert sim.get_input("cylinder.f_ext") == 0.0
+
+
+def test_set_input_still_takes_numbers_and_a_bool_for_a_hold():
+    """A NumPy float for a force, and a bool for valve.hold (an input of range [0, 1], as a
+    0/1 switch parameter takes one) are taken."""
+    sim = osom.Simulator(osom.cases.single_cylinder())
+    sim.set_input("cylinder.f_ext", np.float64(2.5))
+    sim.set_input("valve.hold", True)
+    assert sim.get_input("cylinder.f_ext") == 2.5 and sim.get_input("valve.hold") == 1.0
+    with pytest.raises(ValueError, match=r"valve\.hold = 5 is out of range"):
+        sim.set_input("valve.hold", 5)
+
+
+@pytest.mark.parametrize("how", ["set_input", "set_rate", "set_lever"])
+def test_live_inputs_refuse_a_text_or_bool_naming_the_input(how):
+    """Live.set_input(name, "1.5"), set_rate(name, True), set_lever("slew", "1.5"): a
+    ParamTypeError naming the input.  Seen failing: all three accepted (float("1.5"),
+    float(True)) and returned True, the lever moving at 1.5 rad/s."""
+    session = osom.Simulator(osom.cases.crane_operation()).live(speed=1.0, paused=True)
+    try:
+        call = {"set_input": lambda: session.set_input("slew_valve.u", "1.5"),
+                "set_rate": lambda: session.set_rate("slew_ctrl.ref_offset", True),
+                "set_lever": lambda: session.set_lever("slew", "1.5")}[how]
+        with pytest.raises(ParamTypeError, match=r"^input slew_\w+\.\w+ (rate )?= .* has the wrong type"):
+            call()
+        assert session.set_input("slew_valve.hold", False) and session.set_lever("slew", np.float64(0.01))
+    finally:
+        session.stop()
+
+
+# -- Simulator.run's export options without an export ------------------------------------------
+
+@pytest.mark.parametrize("kw", [dict(fps=10.0), dict(stl={"vessel.hull": "hull.stl"}), dict(carpet=(10, 10, 2, 2)),
+                                dict(vtf_method="displacement"), dict(vtf_detached=False)],
+                         ids=["fps", "stl", "carpet", "vtf_method", "vtf_detached"])
+def test_export_options_without_vtf_or_vtk_are_refused_naming_them(kw):
+    """Simulator.run(fps=10) (or stl=, carpet=, vtf_method=, vtf_detached=) without vtf or
+    vtk: ValueError naming the option and saying vtf or vtk is needed, before the run.
+    Seen failing: the run went on and the option was ignored without a word (no animation,
+    the missing STL file never looked at)."""
+    sim = osom.Simulator(osom.cases.single_cylinder())
+    name = next(iter(kw))
+    with pytest.raises(ValueError, match=rf"^{name}: export options, which apply to a 3D export only: give vtf=PATH"):
+        sim.run(0.02, 0.01, **kw)
+    assert sim.t == 0.0
+
+
+@pytest.mark.parametrize("kw, what", [
+    (dict(fps="20"), r"^fps = '20' \(str\) has the wrong type"),
+    (dict(fps=True), r"^fps = True \(bool\) has the wrong type"),
+    (dict(vtf_detached="no"), r"^vtf_detached = 'no' \(str\) has the wrong type: allowed True or False"),
+    (dict(carpet="abcd"), r"^carpet = 'abcd': allowed \(length, width, nx, ny\)"),
+    (dict(carpet=5), r"^carpet = 5: allowed \(length, width, nx, ny\)"),
+    (dict(carpet=(10, "a", 2, 2)), r"^carpet\[1\] = 'a' \(str\) has the wrong type"),
+    (dict(stl=["hull.stl"]), r"^stl = \['hull.stl'\]: allowed a dict of body name"),
+    (dict(stl={"vessel.hull": ("hull.stl",)}), r"^stl\['vessel.hull'\] = \('hull.stl',\): allowed a path or"),
+    (dict(stl={"vessel.hull": ("hull.stl", "x", (0, 0, 0))}), r"^stl\['vessel.hull'\] scale = 'x' \(str\)"),
+], ids=["fps_text", "fps_bool", "detached_text", "carpet_text", "carpet_number", "carpet_item_text", "stl_list",
+        "stl_tuple_short", "stl_scale_text"])
+def test_export_options_of_the_wrong_shape_name_the_option(tmp_path, kw, what):
+    """run(vtf=..., fps="20" / True), vtf_detached="no", a carpet or stl of the wrong shape:
+    an error naming the option, and no VTF file.  Seen failing: fps "20" and True ran (at 20
+    and 1 frames a second), "no" ran detached (bool of a non-empty text); carpet "abcd"
+    raised "could not convert string to float: 'a'", carpet 5 TypeError "'int' object is
+    not iterable", the stl list "dictionary update sequence element #0 has length 8; 2 is
+    required", the short tuple IndexError "tuple index out of range", the text scale
+    "could not convert string to float: 'x'", none naming the option."""
+    sim = osom.Simulator(osom.cases.crane_operation(t_end=0.1))
+    with pytest.raises(ValueError, match=what):
+        sim.run(0.1, 0.05, vtf=tmp_path / "a.vtf", **kw)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_export_options_with_a_vtf_still_shape_it(tmp_path):
+    """fps, carpet and a path-alone stl still reach the export: 0.5 s at 10 fps is 6 frames."""
+    import struct
+    stl = tmp_path / "box.stl"
+    tri = [0.0, 0.0, -1.0, 0, 0, 0, 10, 0, 0, 0, 10, 0]
+    stl.write_bytes(b"\0" * 80 + struct.pack("<I", 1) + struct.pack("<12fH", *tri, 0))
+    res = osom.Simulator(osom.cases.crane_operation(t_end=0.5)).run(
+        0.5, 0.1, vtf=tmp_path / "a.vtf", fps=10, carpet=(20, 10, 2, 2), stl={"vessel.hull": stl})
+    assert res.stats["export"]["frames"] == 6
+    assert osom.vtf.read(tmp_path / "a.vtf").frames == 6
+
+
+# -- osom run: export options without an export, --out a file ---------------------------------
+
+@pytest.mark.parametrize("opts, what", [(["--fps", "10"], "--fps applies"),
+                                        (["--vtf-method", "displacement"], "--vtf-method applies"),
+                                        (["--fps", "10", "--vtf-method", "displacement"], "--fps and --vtf-method apply")],
+                         ids=["fps", "vtf_method", "both"])
+def test_osom_run_export_options_without_vtf_or_vtk_are_a_usage_error(tmp_path, capsys, opts, what):
+    """`osom run CASE --fps 10` (or --vtf-method) without --vtf or --vtk: exit 2 saying the
+    option needs one, before the run, nothing written.  Seen failing: the run went on (exit
+    0), the option ignored without a word."""
+    from osom.cli import main
+    assert main(["run", "single_cylinder", "--t-end", "0.02", "--out", str(tmp_path / "out"), *opts]) == 2
+    assert f"{what} to the 3D export only: give --vtf PATH or --vtk DIR" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_osom_run_out_naming_a_file_says_it_must_be_a_folder(tmp_path, capsys):
+    """`osom run CASE --out FILE` (an existing regular file), and --out under a file: exit 2
+    naming --out and saying it names a folder.  Seen failing: "osom: error: [Errno 17] File
+    exists: 'afile'" and "[Errno 20] Not a directory: 'afile/sub'", naming no option."""
+    from osom.cli import main
+    (tmp_path / "afile").write_text("keep")
+    assert main(["run", "single_cylinder", "--t-end", "0.02", "--out", str(tmp_path / "afile")]) == 2
+    err = capsys.readouterr().err
+    assert "--out " in err and "afile': File exists and is not a folder: --out names the folder" in err
+    assert main(["run", "single_cylinder", "--t-end", "0.02", "--no-plots", "--out", str(tmp_path / "afile" / "s")]) == 2
+    assert "--out " in (err := capsys.readouterr().err) and "cannot be made: Not a directory" in err
+    assert (tmp_path / "afile").read_text() == "keep"
+
+
+# -- osom.fmu.export: outputs and fmi_version of the wrong type --------------------------------
+
+@pytest.mark.parametrize("outputs, what", [(3, r"^outputs = 3: allowed a list of state or signal names, e\.g\. \['"),
+                                           (b"cylinder.x", r"^outputs = b'cylinder.x': allowed a list .* \['cylinder.x'\]"),
+                                           (["cylinder.x", 3, "nosuch"], r"^outputs: 3, 'nosuch' are no state or signal")],
+                         ids=["int", "bytes", "mixed"])
+def test_fmu_outputs_not_a_list_of_names_is_refused_naming_outputs(tmp_path, outputs, what):
+    """fmu.export(outputs=3), outputs=b"cylinder.x", outputs=["cylinder.x", 3, "nosuch"]:
+    ValueError naming outputs, no file.  Seen failing: TypeError "'int' object is not
+    iterable" from deep inside, the bytes taken byte by byte ("outputs: 46, 99, 100, ... are
+    no state or signal") and the mixed list TypeError "'<' not supported between instances
+    of 'str' and 'int'" (sorting the unknown names)."""
+    from osom import fmu
+    with pytest.raises(ValueError, match=what):
+        fmu.export(osom.cases.single_cylinder(), tmp_path / "a.fmu", outputs=outputs)
+    assert not (tmp_path / "a.fmu").exists()
+
+
+def test_fmu_version_of_the_wrong_type_names_fmi_version(tmp_path):
+    """fmu.export(fmi_version=["2.0"]): ValueError naming fmi_version.  Seen failing:
+    TypeError "unhashable type: 'list'"."""
+    from osom import fmu
+    with pytest.raises(ValueError, match=r"^fmi_version = \['2.0'\]: allowed '2.0' or '3.0'"):
+        fmu.export(osom.cases.single_cylinder(), tmp_path / "a.fmu", fmi_version=["2.0"])
