@@ -23,6 +23,7 @@ under way) releases it and returns the :class:`osom.Results` of every frame comp
 from __future__ import annotations
 
 import math
+import numbers
 import os
 import time as _time
 from dataclasses import dataclass
@@ -81,6 +82,47 @@ def _check_pace(speed, fps, what: str) -> None:
             raise ValueError(f"{name} = {v!r} is out of range: allowed (0, {hi}] {unit}")
 
 
+def _grid_args(t, x0, dx, nx, y0, dy, ny) -> tuple:
+    """sea_elevation's arguments checked: finite numbers for the time and the grid's origin
+    and spacing, whole numbers for its counts (the C grid checks their range)."""
+    out = [_real(n, v, finite=True) for n, v in (("t", t), ("x0", x0), ("dx", dx))]
+    for n, v in (("nx", nx), ("ny", ny)):
+        if isinstance(v, bool) or not isinstance(v, numbers.Integral):
+            raise ValueError(f"{n} = {v!r} is out of range: allowed a whole number >= 1 (grid points)")
+    out.insert(3, int(nx))
+    return (*out, _real("y0", y0, finite=True), _real("dy", dy, finite=True), int(ny))
+
+
+def _check_queue(queue) -> None:
+    """The frames a paced run or a replay holds for its consumer: a whole number in [1, 100000]."""
+    if isinstance(queue, bool) or not isinstance(queue, int) or not 1 <= queue <= 100000:
+        raise ValueError(f"queue = {queue!r} is out of range: allowed whole numbers in [1, 100000] frames")
+
+
+def _head_field(path, head: dict, key: str, ok, allowed: str):
+    """``head[key]`` of a recording's header if ``ok(value)``, else ValueError naming the file,
+    the field and what osom writes there (a header edited or written by another program)."""
+    v = head.get(key)
+    try:
+        good = key in head and ok(v)
+    except (TypeError, ValueError):
+        good = False
+    if not good:
+        shown = repr(v) if len(repr(v)) <= 60 else repr(v)[:57] + "..."
+        raise ValueError(f"{path} is not a live recording osom wrote: its header's {key!r} is "
+                         f"{shown if key in head else 'missing'}: allowed {allowed}")
+    return v
+
+
+def _names(v) -> bool:
+    return isinstance(v, list) and all(isinstance(x, str) for x in v)
+
+
+def _numbers(n):
+    return lambda v: (isinstance(v, list) and len(v) == n
+                      and all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v))
+
+
 def _recording(path, what: str) -> tuple:
     """(header, the bytes after it) of a recording's file ``path`` (PREFIX.frames, its sea):
     ValueError naming the file when its first line is not a whole JSON header (an empty
@@ -130,8 +172,7 @@ class Live:
                                  "signal_names)")
             idx.append(names.index(s))
         _check_pace(speed, fps, "simulated")
-        if isinstance(queue, bool) or not isinstance(queue, int) or not 1 <= queue <= 100000:
-            raise ValueError(f"queue = {queue!r} is out of range: allowed whole numbers in [1, 100000] frames")
+        _check_queue(queue)
         self._sim, self._case = sim, sim.case
         self._inputs, self._input_ranges = core.input_names, core.input_ranges
         self._signals = tuple(signals)
@@ -312,7 +353,7 @@ class Live:
         ramp the run has begun, blended at ``t`` as the solver had it; beyond the last
         frame, as far as the ramps begun so far take it), the same, bit for bit, as a
         replay's (:meth:`Replay.sea_elevation`).  None for a calm-water case."""
-        return self._live.sea_grid(float(t), float(x0), float(dx), int(nx), float(y0), float(dy), int(ny))
+        return self._live.sea_grid(*_grid_args(t, x0, dx, nx, y0, dy, ny))
 
     def set_dp(self, north: float | None = None, east: float | None = None, heading: float | None = None) -> None:
         """The DP's set-point while running, from the next frame: ``north``, ``east`` (m) and
@@ -462,8 +503,14 @@ class Replay:
         meta, raw = _recording(self._prefix + ".frames", "frames")
         if meta.get("format") not in _FRAMES_FORMATS:
             raise ValueError(f"{self._prefix}.frames is not a live recording (format {meta.get('format')!r})")
+        _check_queue(queue)
+        path = self._prefix + ".frames"
+        bodies = _head_field(path, meta, "bodies", _names, "a list of body names")
+        signals = _head_field(path, meta, "signals", _names, "a list of signal names")
+        n = 2 + 12 * len(bodies) + len(signals)
+        _head_field(path, meta, "frame_size", lambda v: v == n and type(v) is int,
+                    f"2 + 12 x {len(bodies)} bodies + {len(signals)} signals = {n} (numbers a frame)")
         self._sea = _RecordedSea.read(self._prefix, meta.get("sea"))
-        n = int(meta["frame_size"])
         whole = len(raw) // (8 * n)                  # a torn last frame is left out
         rows = np.frombuffer(raw[:whole * 8 * n], dtype=float).reshape(whole, n)
         # frames at the replay's rate: the recorded frame at or before each of its times
@@ -473,7 +520,7 @@ class Replay:
             k = np.unique(np.clip(np.searchsorted(t, want + 1e-9) - 1, 0, whole - 1))
             rows = rows[k]
         self._rows = rows
-        self._bodies, self._signals = tuple(meta["bodies"]), tuple(meta["signals"])
+        self._bodies, self._signals = tuple(bodies), tuple(signals)
         self._speed = float(speed)
         self._q = deque(maxlen=queue)
         self._cv = threading.Condition()
@@ -516,7 +563,7 @@ class Replay:
         ``set_sea``, its ramp as the run blended it), by the sum the live run's carpet takes;
         None for a recording without its sea (format 1, or calm water: the page then shows
         the case's sea)."""
-        return None if self._sea is None else self._sea.grid(t, x0, dx, nx, y0, dy, ny)
+        return None if self._sea is None else self._sea.grid(*_grid_args(t, x0, dx, nx, y0, dy, ny))
 
     @property
     def bodies(self) -> tuple:
@@ -626,7 +673,14 @@ class _RecordedSea:
         head, raw = _recording(path, "sea")
         if head.get("format") != SEA_FORMAT:
             raise ValueError(f"{path} is not a live recording's sea (format {head.get('format')!r})")
-        m = int(head["record_size"])
+        n = _head_field(path, head, "n", lambda v: type(v) is int and v >= 1, "a whole number >= 1 (wave components)")
+        m = _head_field(path, head, "record_size", lambda v: type(v) is int and v == 2 + 4 * n,
+                        f"2 + 4 x n = {2 + 4 * n} (numbers a record)")
+        for key in ("omega", "phase"):
+            _head_field(path, head, key, _numbers(n), f"a list of n = {n} finite numbers")
+        _head_field(path, head, "depth", lambda v: v is None or _numbers(1)([v]) and v > 0,
+                    "None (deep water) or a depth > 0 m")
+        _head_field(path, head, "g", lambda v: _numbers(1)([v]) and v > 0, "a gravity > 0 m/s^2")
         whole = len(raw) // (8 * m)                  # a torn last record is left out
         if whole == 0:
             raise ValueError(f"{path} holds no record of the sea (a recording cut before its start)")

@@ -161,3 +161,99 @@ def test_fmu_version_of_the_wrong_type_names_fmi_version(tmp_path):
     from osom import fmu
     with pytest.raises(ValueError, match=r"^fmi_version = \['2.0'\]: allowed '2.0' or '3.0'"):
         fmu.export(osom.cases.single_cylinder(), tmp_path / "a.fmu", fmi_version=["2.0"])
+
+
+# -- a live recording's header edited out of shape, a replay's queue, the sea's grid ------------
+
+@pytest.fixture(scope="module")
+def recording(tmp_path_factory):
+    """A live session of the crane operation in waves (0.3 s at 100x) recorded to PREFIX."""
+    import time
+    prefix = tmp_path_factory.mktemp("rec") / "rec"
+    session = osom.Simulator(osom.cases.crane_operation(hs=1.0)).live(speed=100.0, t_end=0.3, record=str(prefix))
+    time.sleep(0.3)
+    session.stop()
+    return prefix
+
+
+def _edited_recording(src, dst, frames=None, sea=None):
+    """A copy of recording ``src`` at prefix ``dst`` with its frames' (and sea's) header
+    items changed (None: removed)."""
+    import json
+    import shutil
+    out = {}
+    for ext, edit in ((".frames", frames), (".sea", sea)):
+        with open(f"{src}{ext}", "rb") as f:
+            head, raw = json.loads(f.readline()), f.read()
+        for k, v in (edit or {}).items():
+            head.pop(k) if v is None else head.__setitem__(k, v)
+        if ext == ".frames":
+            head["sea"] = f"{dst.name}.sea"
+        out[ext] = (json.dumps(head) + "\n").encode() + raw
+    for ext, data in out.items():
+        dst.with_name(dst.name + ext).write_bytes(data)
+    shutil.copy(f"{src}.csv", f"{dst}.csv")
+    return dst
+
+
+_F = r"e\.frames is not a live recording osom wrote: its header's"
+_S = r"e\.sea is not a live recording osom wrote: its header's"
+
+
+@pytest.mark.parametrize("frames, sea, what", [
+    (dict(frame_size=0), None, _F + r" 'frame_size' is 0: allowed 2 \+ 12 x 5 bodies \+ 0 signals = 62"),
+    (dict(frame_size=5), None, _F + r" 'frame_size' is 5: allowed"),
+    (dict(frame_size=None), None, _F + r" 'frame_size' is missing"),
+    (dict(bodies=3), None, _F + r" 'bodies' is 3: allowed a list of body names"),
+    (None, dict(record_size=0), _S + r" 'record_size' is 0: allowed 2 \+ 4 x n = "),
+    (None, dict(n=0), _S + r" 'n' is 0: allowed a whole number >= 1"),
+    (None, dict(omega=None), _S + r" 'omega' is missing"),
+    (None, dict(depth="deep"), _S + r" 'depth' is 'deep': allowed None \(deep water\)"),
+], ids=["frame_size_0", "frame_size_5", "frame_size_missing", "bodies_number", "sea_record_size_0", "sea_n_0",
+        "sea_omega_missing", "sea_depth_text"])
+def test_a_recording_whose_header_was_edited_is_refused_naming_the_file_and_the_item(recording, tmp_path, frames,
+                                                                                       sea, what):
+    """live.replay of a recording whose PREFIX.frames or PREFIX.sea header was edited (or
+    written by another program): ValueError naming the file and the header's item.  Seen
+    failing: ZeroDivisionError "integer division or modulo by zero" (frame_size 0, sea
+    record_size 0), KeyError 'frame_size' and 'omega', TypeError "'int' object is not
+    iterable", "could not convert string to float: 'deep'", NumPy's shape errors, and
+    frame_size 5 replayed as a recording of no frames, without a word."""
+    from osom import live
+    assert len(list(live.replay(_edited_recording(recording, tmp_path / "ok"), speed=100.0).frames(0.5))) > 0
+    with pytest.raises(ValueError, match=what):
+        live.replay(_edited_recording(recording, tmp_path / "e", frames, sea), speed=100.0)
+
+
+@pytest.mark.parametrize("queue", [0, -1, 1.5, "a"])
+def test_a_replays_queue_out_of_range_is_refused_as_lives_is(recording, queue):
+    """live.replay(PREFIX, queue=0) (and -1, 1.5, "a"): ValueError naming queue and its
+    range, as Simulator.live's.  Seen failing: queue 0 replayed into a queue that holds
+    nothing (frames() yielded no frame, every one counted dropped), -1 raised deque's
+    "maxlen must be non-negative", 1.5 and "a" "an integer is required"."""
+    from osom import live
+    with pytest.raises(ValueError, match=r"^queue = .* is out of range: allowed whole numbers in \[1, 100000\] frames"):
+        live.replay(recording, speed=100.0, queue=queue)
+
+
+@pytest.mark.parametrize("bad, what", [(dict(t=math.nan), r"^t = nan is not a finite number"),
+                                       (dict(dx=math.inf), r"^dx = inf is not a finite number"),
+                                       (dict(nx=2.5), r"^nx = 2.5 is out of range: allowed a whole number >= 1")],
+                         ids=["t_nan", "dx_inf", "nx_fraction"])
+def test_sea_elevation_refuses_a_grid_that_is_no_grid(recording, bad, what):
+    """Replay.sea_elevation (and Live's) at t = NaN, with dx = inf, nx = 2.5: ValueError
+    naming the argument.  Seen failing: a grid of NaN returned as if fine (t NaN, dx inf)
+    and nx 2.5 taken as 2 (a (3, 2) grid)."""
+    from osom import live
+    grid = dict(t=0.1, x0=0.0, dx=1.0, nx=3, y0=0.0, dy=1.0, ny=3)
+    with live.replay(recording, speed=100.0) as rep:
+        assert np.isfinite(rep.sea_elevation(**grid)).all()
+        with pytest.raises(ValueError, match=what):
+            rep.sea_elevation(**{**grid, **bad})
+    session = osom.Simulator(osom.cases.crane_operation(hs=1.0)).live(speed=1.0, paused=True)
+    try:
+        assert session.sea_elevation(**grid).shape == (3, 3)
+        with pytest.raises(ValueError, match=what):
+            session.sea_elevation(**{**grid, **bad})
+    finally:
+        session.stop()
