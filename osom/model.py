@@ -413,7 +413,14 @@ class Case:
         at once; component, node and fluid parameters against the C name table when the
         case is validated (an error from a consistency check there is reported with the
         settings that led to it)."""
-        changes = dict(params or {})
+        try:                                  # "load=3" or 0 would have been no change, or dict()'s error
+            if isinstance(params, (str, bytes)):
+                raise TypeError
+            changes = {} if params is None else dict(params)
+        except (TypeError, ValueError):
+            shown = repr(params) if len(repr(params)) <= 60 else repr(params)[:57] + "..."
+            raise ParamTypeError(f"params = {shown} ({type(params).__name__}) has the wrong type: allowed a dict "
+                                 "of parameter name -> value, e.g. {'cylinder.load': 3e4}, or keywords") from None
         changes.update(kw)
         known = set(self.param_names())
         for key in changes:
@@ -495,14 +502,43 @@ class Case:
         return to_case(source)
 
     # -- compiled form -----------------------------------------------------------
+    def _check_fields(self) -> None:
+        """The fields of a case built by hand have the types its parts need: ParamTypeError
+        naming the field (else an AttributeError or a C argument error, naming nothing)."""
+        if not isinstance(self.name, str):
+            raise ParamTypeError(f"case name = {_shown(self.name)} has the wrong type: allowed a str")
+        for what, items, kind in (("nodes", self.nodes, Node), ("components", self.components, Component)):
+            if isinstance(items, (str, bytes, Mapping)) or not isinstance(items, (list, tuple)):
+                raise ParamTypeError(f"case {self.name!r}: {what} = {_shown(items)} has the wrong type: allowed a "
+                                     f"list of osom.{kind.__name__}")
+            for i, x in enumerate(items):
+                if not isinstance(x, kind):
+                    raise ParamTypeError(f"case {self.name!r}: {what}[{i}] = {_shown(x)} has the wrong type: "
+                                         f"allowed an osom.{kind.__name__}")
+                for f in (("name",) if kind is Node else ("type", "name")):
+                    if not isinstance(getattr(x, f), str):
+                        raise ParamTypeError(f"case {self.name!r}: {what}[{i}].{f} = {_shown(getattr(x, f))} has the "
+                                             "wrong type: allowed a str")
+                for f in (() if kind is Node else ("params", "init")):
+                    if not isinstance(getattr(x, f), Mapping):
+                        raise ParamTypeError(f"component {x.name!r}: {f} = {_shown(getattr(x, f))} has the wrong "
+                                             "type: allowed a dict of name -> value")
+        for f, kind in (("fluid", Fluid), ("solver", SolverSettings), ("sea", (_waves.Sea, type(None)))):
+            if not isinstance(getattr(self, f), kind):
+                allowed = "an osom.waves.Sea or None (calm water)" if f == "sea" else f"an osom.{kind.__name__}"
+                raise ParamTypeError(f"case {self.name!r}: {f} = {_shown(getattr(self, f))} has the wrong type: "
+                                     f"allowed {allowed}")
+
     def to_core(self):
         """(nodes, components, fluid, sea, hydro) in the form osom._core.Simulator takes."""
+        self._check_fields()
         index = {n.name: i for i, n in enumerate(self.nodes)}
         cindex = {c.name: i for i, c in enumerate(self.components)}
         nodes = []
         for n in self.nodes:
-            volume = 0.0 if n.tank else _real(f"{n.name}.volume", n.volume)
-            nodes.append((n.name, bool(n.tank), volume, _real(f"{n.name}.p0", n.p0)))
+            tank = _check_bool(f"{n.name}.tank", n.tank)        # tank="no" would be a tank
+            volume = 0.0 if tank else _real(f"{n.name}.volume", n.volume)
+            nodes.append((n.name, tank, volume, _real(f"{n.name}.p0", n.p0)))
         comps = []
         for c in self.components:
             for k, v in c.params.items():
@@ -550,7 +586,7 @@ def _warn_short_waves(case: Case) -> None:
     The message names what to change: the sea's band (sea.t_dwn) or the panel counts.
     Parameters that are not valid numbers are left to the model's own checks."""
     sea = case.sea
-    if sea is None:
+    if not isinstance(sea, _waves.Sea):         # None (calm), or a field set by hand: to_core names it
         return
     c = sea.components
     live = c["amplitude"] > 0
@@ -558,7 +594,9 @@ def _warn_short_waves(case: Case) -> None:
         return
     k = c["k"]
     types = component_types()
-    for comp in case.components:
+    for comp in case.components if isinstance(case.components, (list, tuple)) else ():
+        if not (isinstance(comp, Component) and isinstance(comp.type, str) and isinstance(comp.params, Mapping)):
+            continue                            # a field set by hand: to_core names it
         spec = {p["name"]: p["default"] for p in types.get(comp.type, {}).get("params", ())}
         if "panels_x" not in spec:
             continue
@@ -677,6 +715,12 @@ def _real(name: str, v, finite: bool = False) -> float:
     if finite and not math.isfinite(x):
         raise ValueError(f"{name} = {x!r} is not a finite number")
     return x
+
+
+def _shown(v) -> str:
+    """``v`` for a message: its repr (cut at 60 characters) and its type."""
+    text = repr(v) if len(repr(v)) <= 60 else repr(v)[:57] + "..."
+    return f"{text} ({type(v).__name__})"
 
 
 def _input_value(names, ranges, name: str, value) -> float:

@@ -73,15 +73,22 @@ class Results:
             return self.t
         try:
             return self.data[:, self._index[name]]
-        except KeyError:
+        except (KeyError, TypeError):           # TypeError: a list of names (unhashable)
             import difflib
             close = difflib.get_close_matches(str(name), self.names, n=3, cutoff=0.5)
             hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
             raise KeyError(f"no signal {name!r} in the results{hint}") from None
 
     def at(self, name: str, t: float) -> float:
-        """Value of a signal at time t (linear interpolation)."""
-        return float(np.interp(t, self.t, self[name]))
+        """Value of a signal at time t (linear interpolation between the rows); ValueError for
+        a t outside the recorded times (no value there: np.interp would hold the end's)."""
+        from .model import _real
+        y = self[name]
+        t = _real("t", t)
+        if not len(self) or not self.t[0] <= t <= self.t[-1]:
+            span = f"[{self.t[0]:g}, {self.t[-1]:g}] s" if len(self) else "no time (no rows)"
+            raise ValueError(f"t = {t!r} s is out of range: allowed the recorded times {span}")
+        return float(np.interp(t, self.t, y))
 
     def window(self, name: str, t0: float, t1: float) -> np.ndarray:
         """The values of signal ``name`` at the output times t0 <= t <= t1 (s)."""

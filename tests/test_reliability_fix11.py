@@ -257,3 +257,117 @@ def test_sea_elevation_refuses_a_grid_that_is_no_grid(recording, bad, what):
             session.sea_elevation(**{**grid, **bad})
     finally:
         session.stop()
+
+
+# -- Results.at outside the run, a list of names ------------------------------------------------
+
+@pytest.fixture(scope="module")
+def short_run():
+    return osom.Simulator(osom.cases.single_cylinder()).run(0.05, 0.01)
+
+
+@pytest.mark.parametrize("t", [1e9, 0.06, -1.0, math.nan])
+def test_results_at_a_time_outside_the_run_is_refused_naming_t_and_the_span(short_run, t):
+    """res.at("cylinder.x", t) for a t the run did not reach (or NaN): ValueError naming t
+    and the recorded span.  Seen failing: np.interp held the last (or first) row's value, so
+    a run a SolverError cut at 5 s gave its 5 s value as the one "at 14.2 s" (the payload
+    notebook's metric), as if fine; NaN returned NaN."""
+    with pytest.raises(ValueError, match=r"^t = .* s is out of range: allowed the recorded times \[0, 0.05\] s"):
+        short_run.at("cylinder.x", t)
+
+
+def test_results_at_still_interpolates_within_the_run(short_run):
+    """Inside the run (its ends too) at() interpolates between the rows; a text time is a
+    ParamTypeError naming t (was np.interp's own error)."""
+    x, t = short_run["cylinder.x"], short_run.t
+    assert short_run.at("cylinder.x", t[0]) == x[0] and short_run.at("cylinder.x", t[-1]) == x[-1]
+    assert short_run.at("cylinder.x", 0.5 * (t[1] + t[2])) == pytest.approx(0.5 * (x[1] + x[2]), rel=1e-12)
+    with pytest.raises(ParamTypeError, match=r"^t = '0.01' \(str\) has the wrong type"):
+        short_run.at("cylinder.x", "0.01")
+
+
+def test_results_indexed_by_a_list_of_names_says_no_such_signal(short_run):
+    """res[["cylinder.x"]] (pandas' way to take columns): a KeyError naming it.  Seen
+    failing: TypeError "unhashable type: 'list'"."""
+    with pytest.raises(KeyError, match=r"no signal \['cylinder.x'\] in the results"):
+        short_run[["cylinder.x"]]
+
+
+# -- with_params given something other than a mapping ---------------------------------------------
+
+@pytest.mark.parametrize("params", ["load=3", "", 0, 3, [1, 2]], ids=["text", "empty_text", "zero", "number", "list"])
+def test_with_params_of_a_non_mapping_is_refused(params):
+    """case.with_params("load=3") (and "", 0, 3, [1, 2]): ParamTypeError saying a dict is
+    wanted.  Seen failing: "" and 0 were taken as no change (dict(params or {})), the case
+    returned unchanged as if the setting had been made; "load=3" raised "dictionary update
+    sequence element #0 has length 1; 2 is required", 3 "'int' object is not iterable"."""
+    with pytest.raises(ParamTypeError, match=r"^params = .* has the wrong type: allowed a dict of parameter name"):
+        osom.cases.single_cylinder().with_params(params)
+
+
+def test_with_params_still_takes_a_mapping_pairs_or_a_series():
+    """A dict, a list of (name, value) pairs and a pandas Series (a sweep table's row) set
+    the parameters; None and {} change nothing.  Seen failing (the Series): "The truth value
+    of a Series is ambiguous" (from ``params or {}``)."""
+    pd = pytest.importorskip("pandas")
+    case = osom.cases.single_cylinder()
+    assert case.with_params({"load": 1e3}).args["load"] == 1e3
+    assert case.with_params([("load", 2e3)]).args["load"] == 2e3
+    assert case.with_params(pd.Series({"load": 3e3})).args["load"] == 3e3
+    assert case.with_params(None).args == case.with_params({}).args == case.args
+
+
+# -- a case built by hand from its fields: the fields' types -------------------------------------
+
+def _hand(**kw):
+    from dataclasses import replace
+    base = osom.cases.single_cylinder()
+    return replace(osom.Case("hand", list(base.nodes), list(base.components)), **kw)
+
+
+def _with_node(**kw):
+    base = osom.cases.single_cylinder()
+    return osom.Case("hand", [osom.Node("extra", **kw)] + list(base.nodes), list(base.components))
+
+
+def _with_component(**kw):
+    base = osom.cases.single_cylinder()
+    return osom.Case("hand", list(base.nodes), list(base.components) + [
+        osom.Component(**{"type": "pump", "name": "extra", "ports": ("tank", "supply"), **kw})])
+
+
+@pytest.mark.parametrize("make, what", [
+    (lambda: _with_node(tank="no"), r"^extra\.tank = 'no' \(str\) has the wrong type: allowed True or False"),
+    (lambda: osom.Case("hand", [osom.Node(3)], []), r"^case 'hand': nodes\[0\]\.name = 3 \(int\) has the wrong type"),
+    (lambda: _with_component(type=3), r"^case 'hand': components\[8\]\.type = 3 \(int\) has the wrong type"),
+    (lambda: _with_component(params=[1]), r"^component 'extra': params = \[1\] \(list\) has the wrong type: allowed a dict"),
+    (lambda: _with_component(init=[1]), r"^component 'extra': init = \[1\] \(list\) has the wrong type"),
+    (lambda: _hand(nodes={"tank": osom.Node("tank", tank=True)}), r"^case 'hand': nodes = .* \(dict\) has the wrong "
+                                                                   r"type: allowed a list of osom\.Node"),
+    (lambda: _hand(components=["pump"]), r"^case 'hand': components\[0\] = 'pump' \(str\) has the wrong type: allowed "
+                                         r"an osom\.Component"),
+    (lambda: _hand(fluid=None), r"^case 'hand': fluid = None \(NoneType\) has the wrong type: allowed an osom\.Fluid"),
+    (lambda: _hand(solver=None), r"^case 'hand': solver = None \(NoneType\) has the wrong type"),
+    (lambda: _hand(sea="calm"), r"^case 'hand': sea = 'calm' \(str\) has the wrong type: allowed an osom\.waves\.Sea "
+                                r"or None"),
+    (lambda: _hand(name=3), r"^case name = 3 \(int\) has the wrong type: allowed a str"),
+], ids=["tank_text", "node_name_int", "type_int", "params_list", "init_list", "nodes_dict", "component_text",
+        "fluid_none", "solver_none", "sea_text", "name_int"])
+def test_a_hand_built_case_with_a_field_of_the_wrong_type_is_refused_naming_it(make, what):
+    """osom.Simulator of a case built from its fields with one of the wrong type: a
+    ParamTypeError naming the field.  Seen failing: Node(tank="no") was taken as a tank
+    (bool of a non-empty text), a node named 3 and a component type 3 gave the C layer's
+    "argument 1 must be str, not int", params/init as a list, nodes as a dict, fluid and
+    solver None and a text sea AttributeErrors ("'list' object has no attribute 'items'",
+    "'str' object has no attribute 'name'", "... 'as_dict'", "... 'apply'", "...
+    'components'"), and a case named 3 was built (its FMU export then failed)."""
+    with pytest.raises(ParamTypeError, match=what):
+        osom.Simulator(make())
+
+
+def test_a_hand_built_case_of_lists_or_tuples_still_runs():
+    """Nodes and components as tuples, and a numpy bool for a tank, are taken."""
+    base = osom.cases.single_cylinder()
+    nodes = tuple(osom.Node(n.name, n.volume, n.p0, np.bool_(n.tank)) for n in base.nodes)
+    res = osom.Simulator(osom.Case("hand", nodes, tuple(base.components))).run(0.02, 0.01)
+    assert np.array_equal(res.data, osom.Simulator(base).run(0.02, 0.01).data)
