@@ -371,3 +371,55 @@ def test_a_hand_built_case_of_lists_or_tuples_still_runs():
     nodes = tuple(osom.Node(n.name, n.volume, n.p0, np.bool_(n.tank)) for n in base.nodes)
     res = osom.Simulator(osom.Case("hand", nodes, tuple(base.components))).run(0.02, 0.01)
     assert np.array_equal(res.data, osom.Simulator(base).run(0.02, 0.01).data)
+
+
+# -- a user's hull mesh: panels beyond any solve, no volume, faces outside the nodes ---------------
+
+def test_subdividing_into_more_panels_than_any_solve_is_refused_at_once():
+    """bem.subdivide(box, max_panel=1e-3) (a 10 m box into 1 mm panels, 4e7 of them):
+    ValueError naming max_panel and the bound, at once.  Seen failing: it ran on (a Python
+    loop making each of the 4e7 panels; stopped after 10 s and again after 20 s, far from
+    done); a BEM solve cannot hold even 1e5 panels' matrices."""
+    import time
+    from osom.hydro import bem
+    nodes, faces = bem.box_mesh(10.0, 4.0, 2.0)
+    t0 = time.perf_counter()
+    with pytest.raises(ValueError, match=r"^subdivide: max_panel = 0.001 m would make more than 100000 panels"):
+        bem.subdivide(nodes, faces, 1e-3)
+    assert time.perf_counter() - t0 < 5.0
+    n2, f2 = bem.subdivide(nodes, faces, 0.5)             # a fine mesh still subdivides
+    assert len(f2) > len(faces) and bem.hull_hydrostatics(n2, f2)["volume"] == pytest.approx(80.0, rel=1e-9)
+
+
+@pytest.mark.parametrize("mesh, what", [
+    ("empty", r"encloses a volume of 0 m\^3: allowed > 0"),
+    ("z_up", r"encloses a volume of -80 m\^3: allowed > 0 \(outward normals, osom's frame with z down"),
+    ("face_beyond", r"face 0 = \[0, 1, 1000000\]: allowed 3 or 4 node indices in \[0, 165\)"),
+], ids=["empty", "z_up", "face_beyond"])
+def test_hydrostatics_of_a_mesh_without_volume_or_with_stray_faces_is_refused(mesh, what):
+    """bem.hull_hydrostatics, cog_for_gm and hydrostatic_stiffness of a mesh with no face,
+    one in z-up axes (its volume negative) or a face naming a node beyond the nodes:
+    ValueError naming the function and the fault.  Seen failing: NaN centres of buoyancy and
+    a NaN CoG returned with only NumPy's RuntimeWarning (no face), V = -80 m^3 and z_b = -1
+    m returned as if fine (z up: the CoG and the 6x6 stiffness computed from them), and
+    IndexError "index 1000000 is out of bounds for axis 0 with size 165"."""
+    from osom.hydro import bem
+    nodes, faces = bem.box_mesh(10.0, 4.0, 2.0)
+    nodes, faces = {"empty": (np.zeros((0, 3)), []), "z_up": (nodes * [1.0, 1.0, -1.0], faces),
+                    "face_beyond": (nodes, [[0, 1, 10**6]])}[mesh]
+    for fn, call in (("hull_hydrostatics", lambda: bem.hull_hydrostatics(nodes, faces)),
+                     ("hull_hydrostatics", lambda: bem.cog_for_gm(nodes, faces, mass=8.2e4, gm_t=1.0)),
+                     ("hydrostatic_stiffness", lambda: bem.hydrostatic_stiffness(nodes, faces, mass=8.2e4,
+                                                                                 cog=[0, 0, 0]))):
+        with pytest.raises(ValueError, match=rf"^{fn}: .*{what}"):
+            call()
+
+
+def test_hydrostatic_stiffness_names_a_cog_that_is_no_point():
+    """hydrostatic_stiffness(cog=[0, 0]): ValueError naming cog.  Seen failing: NumPy's
+    "operands could not be broadcast together with shapes (2,) (3,)"."""
+    from osom.hydro import bem
+    nodes, faces = bem.box_mesh(10.0, 4.0, 2.0)
+    with pytest.raises(ValueError, match=r"^hydrostatic_stiffness: cog = \[0, 0\]; allowed: \(x, y, z\)"):
+        bem.hydrostatic_stiffness(nodes, faces, mass=8.2e4, cog=[0, 0])
+    assert bem.hydrostatic_stiffness(nodes, faces, mass=8.2e4, cog=[0, 0, 0])[0].shape == (6, 6)

@@ -95,15 +95,26 @@ def subdivide(nodes, faces, max_panel: float):
     may split a shared edge differently: a constant-panel BEM needs no conforming mesh."""
     if not (math.isfinite(max_panel) and max_panel > 0):
         raise ValueError(f"subdivide: max_panel = {max_panel}; allowed: > 0 m")
-    nodes = np.asarray(nodes, float)
+    nodes, faces = _checked_mesh("subdivide", nodes, faces)
     out_nodes, out_faces = [], []
     node = _node_index(out_nodes)
 
     def parts(*lengths):
         return max(1, int(math.ceil(max(lengths) / max_panel - 1e-9)))
+
+    def edges(P):
+        return [np.linalg.norm(P[(k + 1) % len(P)] - P[k]) for k in range(len(P))]
+    count = 0
+    for f in faces:                 # the panels it would make, before making any
+        e = edges(nodes[f])
+        count += parts(e[0], e[2]) * parts(e[1], e[3]) if len(f) == 4 else parts(*e) ** 2
+        if count > MAX_PANELS:
+            raise ValueError(f"subdivide: max_panel = {max_panel:g} m would make more than {MAX_PANELS} panels of "
+                             f"the mesh's {len(faces)}: allowed a max_panel that keeps them within {MAX_PANELS} (a BEM "
+                             "solve's matrices grow as the panels squared: 16 GB each at 32000)")
     for f in faces:
         P = nodes[f]
-        e = [np.linalg.norm(P[(k + 1) % len(f)] - P[k]) for k in range(len(f))]
+        e = edges(P)
         if len(f) == 4:
             n, m = parts(e[0], e[2]), parts(e[1], e[3])
             def at(u, v):
@@ -122,6 +133,38 @@ def subdivide(nodes, faces, max_panel: float):
                     if i + j < k - 1:
                         out_faces.append([node(tp(i + 1, j)), node(tp(i + 1, j + 1)), node(tp(i, j + 1))])
     return np.array(out_nodes), out_faces
+
+
+#: the most panels :func:`subdivide` makes (far beyond what a BEM solve can hold in memory)
+MAX_PANELS = 100_000
+
+
+def _checked_mesh(what: str, nodes, faces) -> tuple:
+    """(nodes as an (n, 3) float array, faces as lists of ints) of a user's mesh, or ValueError
+    naming ``what``: finite coordinates, faces of 3 or 4 node indices within the nodes."""
+    try:
+        nodes = np.asarray(nodes, dtype=float).reshape(-1, 3) if np.size(nodes) else np.zeros((0, 3))
+    except (TypeError, ValueError):
+        raise ValueError(f"{what}: nodes must be an (n, 3) array of coordinates (m)") from None
+    if not np.isfinite(nodes).all():
+        raise ValueError(f"{what}: the mesh's nodes hold nan or inf")
+    out = []
+    for i, f in enumerate(faces):
+        f = [int(k) for k in f]
+        if len(f) not in (3, 4) or min(f) < 0 or max(f) >= len(nodes):
+            raise ValueError(f"{what}: face {i} = {f}: allowed 3 or 4 node indices in [0, {len(nodes)})")
+        out.append(f)
+    return nodes, out
+
+
+def _check_volume(what: str, vol: float) -> float:
+    """The wetted volume V of a mesh, or ValueError when it encloses none (no face, normals
+    pointing in, or a mesh in z-up axes given as osom's): every hydrostatic quantity divides by V."""
+    if not (math.isfinite(vol) and vol > 0):
+        raise ValueError(f"{what}: the wetted surface encloses a volume of {vol:g} m^3: allowed > 0 (outward "
+                         "normals, osom's frame with z down, open at the waterline z = 0; read_mesh(frame=...) "
+                         "turns a z-up mesh)")
+    return vol
 
 
 def _node_index(nodes: list):
@@ -338,10 +381,10 @@ def hull_hydrostatics(nodes, faces) -> dict:
     dS over the faces, each exactly by Green's theorem on its projection, (1/12) sum_k c_k
     (y_k^2 + y_k y_k+1 + y_k+1^2), c_k = x_k y_k+1 - x_k+1 y_k).  The metacentric radii are
     i_xx / V, i_yy / V."""
-    nodes = np.asarray(nodes, float)
+    nodes, faces = _checked_mesh("hull_hydrostatics", nodes, faces)
     av, cen = _face_vectors(nodes, faces)
     nz, x, z = av[:, 2], cen[:, 0], cen[:, 2]
-    vol = float((z * nz).sum())
+    vol = _check_volume("hull_hydrostatics", float((z * nz).sum()))
     _, _, iyy, ixx, _ = _waterplane_moments(nodes, faces)
     return {"volume": vol, "x_b": float((x * z * nz).sum() / vol), "z_b": float((0.5 * z * z * nz).sum() / vol),
             "awp": float(nz.sum()), "i_xx": float(ixx), "i_yy": float(iyy)}
@@ -468,12 +511,16 @@ def hydrostatic_stiffness(nodes, faces, *, mass: float, cog, ref_point=(0.0, 0.0
     for name, v in (("mass", mass), ("rho", rho), ("g", g)):
         if not (math.isfinite(v) and v > 0):
             raise ValueError(f"hydrostatic_stiffness: {name} = {v}; allowed: > 0")
+    for name, v in (("ref_point", ref_point), ("cog", cog)):
+        if np.shape(v) != (3,) or not np.isfinite(np.asarray(v, dtype=float)).all():
+            raise ValueError(f"hydrostatic_stiffness: {name} = {v!r}; allowed: (x, y, z), finite (m, osom's frame)")
+    nodes, faces = _checked_mesh("hydrostatic_stiffness", nodes, faces)
     r = np.asarray(ref_point, dtype=float)
-    nodes = (np.asarray(nodes, float) - r) * _FLIP        # z up, y port, about the reference point
+    nodes = (nodes - r) * _FLIP                            # z up, y port, about the reference point
     cg = (np.asarray(cog, dtype=float) - r) * _FLIP
     av, cen = _face_vectors(nodes, faces)
     nz, x, y, z = -av[:, 2], cen[:, 0], cen[:, 1], cen[:, 2]     # nz: the projected area (> 0)
-    vol = float((-z * nz).sum())
+    vol = _check_volume("hydrostatic_stiffness", float((-z * nz).sum()))
     xb, yb, zb = ((x * -z * nz).sum() / vol, (y * -z * nz).sum() / vol, -(0.5 * z * z * nz).sum() / vol)
     # the waterplane's moments in osom's axes (y starboard), turned into these (y port: the odd ones in y flip)
     sx, sy, sxx, syy, sxy = _waterplane_moments(nodes * _FLIP, faces)
