@@ -8,10 +8,12 @@ from __future__ import annotations
 
 import math
 import numbers
+from collections.abc import Mapping
 
 import numpy as np
 
 from . import cases
+from .model import _real
 from .simulator import Simulator
 
 __all__ = ["THESIS", "relief_study", "speed_limit_study", "gain_study", "bulk_modulus_study",
@@ -47,6 +49,13 @@ def lag(t, ref, x, levels=np.linspace(0.1, 0.9, 9), t0: float = 0.0, t1: float =
     Returns 0 for a constant reference and inf if x never reaches a level in the window;
     ValueError for a window [t0, t1] that holds none of the run's times."""
     t, ref, x = np.asarray(t), np.asarray(ref), np.asarray(x)
+    if not t.ndim == ref.ndim == x.ndim == 1 or not t.size == ref.size == x.size:
+        raise ValueError(f"lag: t, ref and x must be 1-d arrays of one length (one run), not of shapes "
+                         f"{t.shape}, {ref.shape}, {x.shape}")
+    fractions = np.asarray(levels, dtype=float).ravel()
+    if not fractions.size or not ((fractions >= 0) & (fractions <= 1)).all():
+        raise ValueError(f"lag: levels = {levels!r}: allowed one or more fractions in [0, 1] of the "
+                         "reference's range")
     m = (t >= t0) & (t <= t1)
     if not m.any():
         span = f"[{t.min():g}, {t.max():g}] s" if t.size else "no time (no rows)"
@@ -57,7 +66,7 @@ def lag(t, ref, x, levels=np.linspace(0.1, 0.9, 9), t0: float = 0.0, t1: float =
     if hi - lo <= 0:
         return 0.0
     worst = 0.0
-    for f in levels:
+    for f in fractions:
         level = lo + f * (hi - lo)
         ir = np.argmax(ref >= level)
         if ref[ir] < level:
@@ -166,14 +175,20 @@ def sensitivity(base=None, factors: dict | None = None, delta: float = 0.2, exec
     from .sweep import run_table
     base = sensitivity_base() if base is None else base
     factors = SENSITIVITY_FACTORS if factors is None else factors
-    if not (0 < delta < 1):
+    if not (0 < _real("delta", delta) < 1):
         raise ValueError(f"delta = {delta} is out of range: allowed (0, 1)")
+    if not isinstance(factors, Mapping):
+        raise ValueError(f"factors = {factors!r}: allowed a dict of factor name -> the parameter it perturbs, "
+                         "e.g. {'load': 'cylinder.load'}")
     values = base.params()
     meta, cases = [("base", None, 1.0, None)], [base]
     for name, param in factors.items():
         if param not in values:
             raise ValueError(f"sensitivity factor {name!r}: the case has no parameter {param!r}")
         v0 = values[param]
+        if isinstance(v0, bool) or not isinstance(v0, numbers.Real):
+            raise ValueError(f"sensitivity factor {name!r}: parameter {param!r} is {v0!r} "
+                             f"({type(v0).__name__}), not a number to scale by 1 -/+ delta")
         for s in (1 - delta, 1 + delta):
             meta.append((name, param, s, v0 * s))
             cases.append(base.with_params({param: v0 * s}))     # every error before any run

@@ -423,3 +423,44 @@ def test_hydrostatic_stiffness_names_a_cog_that_is_no_point():
     with pytest.raises(ValueError, match=r"^hydrostatic_stiffness: cog = \[0, 0\]; allowed: \(x, y, z\)"):
         bem.hydrostatic_stiffness(nodes, faces, mass=8.2e4, cog=[0, 0])
     assert bem.hydrostatic_stiffness(nodes, faces, mass=8.2e4, cog=[0, 0, 0])[0].shape == (6, 6)
+
+
+# -- studies: sensitivity's factors and delta, lag's levels and arrays --------------------------
+
+@pytest.mark.parametrize("kw, what", [
+    (dict(delta="0.2"), r"^delta = '0.2' \(str\) has the wrong type: allowed a number"),
+    (dict(factors=["cylinder.load"]), r"^factors = \['cylinder.load'\]: allowed a dict of factor name"),
+    (dict(factors={"x": "controller.schedule_x"}), r"^sensitivity factor 'x': parameter 'controller.schedule_x' is "
+                                                   r"\[.*\] \(list\), not a number to scale"),
+    (dict(factors={"x": "tau_ref"}), r"^sensitivity factor 'x': parameter 'tau_ref' is None \(NoneType\)"),
+], ids=["delta_text", "factors_list", "list_parameter", "none_parameter"])
+def test_sensitivity_refuses_what_it_cannot_scale_before_any_run(monkeypatch, kw, what):
+    """studies.sensitivity with delta "0.2", factors as a list, or a factor naming a list or
+    None parameter: ValueError naming it, before any run.  Seen failing: TypeError "'<' not
+    supported between instances of 'int' and 'str'", AttributeError "'list' object has no
+    attribute 'items'", TypeError "can't multiply sequence by non-int of type 'float'" and
+    "unsupported operand type(s) for *: 'NoneType' and 'float'"."""
+    import sys
+    from osom import studies
+
+    def no_run(*a, **k):
+        raise AssertionError("a run started before the bad argument was refused")
+    monkeypatch.setattr(sys.modules["osom.sweep"], "run_table", no_run)    # osom.sweep is the function
+    args = {"factors": {"x": "cylinder.load"}, **kw}
+    with pytest.raises(ValueError, match=what):
+        studies.sensitivity(studies.sensitivity_base(t_end=0.01), **args)
+
+
+@pytest.mark.parametrize("kw, what", [(dict(levels=[]), r"^lag: levels = \[\]: allowed one or more fractions in \[0, 1\]"),
+                                      (dict(levels=[2.0]), r"^lag: levels = \[2.0\]: allowed"),
+                                      (dict(x=[0.0, 1.0]), r"^lag: t, ref and x must be 1-d arrays of one length")],
+                         ids=["no_levels", "level_2", "x_shorter"])
+def test_lag_refuses_no_levels_or_arrays_of_other_lengths(kw, what):
+    """studies.lag with no levels, a level beyond the range (2), or x shorter than t:
+    ValueError.  Seen failing: no levels and level 2 returned 0.0 s (no delay: nothing was
+    measured), x shorter than t NumPy's IndexError "boolean index did not match"."""
+    from osom import studies
+    args = {"t": [0.0, 1.0, 2.0, 3.0], "ref": [0.0, 1.0, 2.0, 2.0], "x": [0.0, 0.0, 1.0, 2.0], **kw}
+    with pytest.raises(ValueError, match=what):
+        studies.lag(**args)
+    assert studies.lag([0.0, 1.0, 2.0, 3.0], [0.0, 1.0, 2.0, 2.0], [0.0, 0.0, 1.0, 2.0]) == 1.0
