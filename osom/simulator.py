@@ -139,7 +139,7 @@ class Simulator:
 
     def set_state(self, y, t: float | None = None) -> None:
         """Set the state vector (and optionally the time); restarts the solver."""
-        self._core.set_state(self.t if t is None else float(t), np.asarray(y, dtype=float))
+        self._core.set_state(self.t if t is None else _real("t", t), _state_arg(y))
 
     def set_input(self, name: str, value: float) -> None:
         """Set an external input, e.g. ``"valve.u"`` or ``"cylinder.f_ext"`` (SI units; the
@@ -156,11 +156,11 @@ class Simulator:
 
     def rhs(self, t: float, y) -> np.ndarray:
         """The compiled right-hand side dy/dt = f(t, y), for other integrators."""
-        return self._core.rhs(float(t), np.asarray(y, dtype=float))
+        return self._core.rhs(_real("t", t), _state_arg(y))
 
     def signals(self, t: float, y) -> dict:
         """Recorded signals at (t, y), by name."""
-        v = self._core.signals(float(t), np.asarray(y, dtype=float))
+        v = self._core.signals(_real("t", t), _state_arg(y))
         return dict(zip(self._core.signal_names, v))
 
     def poses(self, t: float | None = None, y=None) -> dict:
@@ -169,8 +169,8 @@ class Simulator:
         Returns ``{"vessel.hull": (R, r), ...}``: R (3x3) maps body axes to the NED frame
         {n}, r (3) is the body origin in {n} (hull: o_b; column: slew bearing; boom and
         jib: their joints; payload: its centre)."""
-        t = self.t if t is None else float(t)
-        y = self.state if y is None else np.asarray(y, dtype=float)
+        t = self.t if t is None else _real("t", t)
+        y = self.state if y is None else _state_arg(y)
         names, P = self._core.poses(t, y)
         return {n: (P[i, :9].reshape(3, 3).copy(), P[i, 9:].copy()) for i, n in enumerate(names)}
 
@@ -193,9 +193,9 @@ class Simulator:
         component alone) carried through the links and the nodes' pressure law.  Its
         eigenvalues are the linearised system's modes (hydraulic natural frequencies,
         vessel periods)."""
-        t = self.t if t is None else float(t)
-        y = self.state if y is None else np.asarray(y, dtype=float)
-        return self._core.jacobian(t, y, bool(local_dq))
+        t = self.t if t is None else _real("t", t)
+        y = self.state if y is None else _state_arg(y)
+        return self._core.jacobian(t, y, _check_bool("local_dq", local_dq))
 
     def modes(self, t: float | None = None, y=None, *, f_min: float = 0.0, f_max: float = math.inf,
               top: int = 3) -> list[dict]:
@@ -379,6 +379,16 @@ class Simulator:
         except RuntimeError:                   # its time belongs to a call under way
             now = "running"
         return f"<osom.Simulator case={self.case.name!r} {now}, {len(self.state_names)} states>"
+
+
+def _state_arg(y) -> np.ndarray:
+    """A state vector as a float array (the C layer checks its shape and values), or ValueError
+    naming it when it holds no numbers (a text, None)."""
+    try:
+        return np.asarray(y, dtype=float)
+    except (TypeError, ValueError):
+        raise ParamTypeError(f"state y = {y!r:.60} ({type(y).__name__}) has the wrong type: allowed an array of "
+                             "the state's numbers (Simulator.state_names)") from None
 
 
 def _export_args(vtf, vtk, fps, vtf_method, carpet, stl, detached) -> dict:

@@ -464,3 +464,29 @@ def test_lag_refuses_no_levels_or_arrays_of_other_lengths(kw, what):
     with pytest.raises(ValueError, match=what):
         studies.lag(**args)
     assert studies.lag([0.0, 1.0, 2.0, 3.0], [0.0, 1.0, 2.0, 2.0], [0.0, 0.0, 1.0, 2.0]) == 1.0
+
+
+# -- Simulator's time and state arguments: numbers, not texts or bools ---------------------------
+
+@pytest.mark.parametrize("call, what", [
+    (lambda s, y: s.set_state(y, "1"), r"^t = '1' \(str\) has the wrong type: allowed a number"),
+    (lambda s, y: s.set_state(y, True), r"^t = True \(bool\) has the wrong type"),
+    (lambda s, y: s.set_state("abc"), r"^state y = 'abc' \(str\) has the wrong type: allowed an array"),
+    (lambda s, y: s.rhs("0", y), r"^t = '0' \(str\) has the wrong type"),
+    (lambda s, y: s.signals(True, y), r"^t = True \(bool\) has the wrong type"),
+    (lambda s, y: s.poses("0"), r"^t = '0' \(str\) has the wrong type"),
+    (lambda s, y: s.jacobian(local_dq="no"), r"^local_dq = 'no' \(str\) has the wrong type: allowed True or False"),
+], ids=["set_state_t_text", "set_state_t_bool", "set_state_text", "rhs_t_text", "signals_t_bool", "poses_t_text",
+        "jacobian_local_dq_text"])
+def test_simulator_time_state_and_flags_refuse_texts_and_bools(call, what):
+    """set_state(y, "1"), set_state(y, True), set_state("abc"), rhs("0", y), signals(True, y),
+    poses("0"), jacobian(local_dq="no"): ParamTypeError naming the argument, the Simulator
+    left at t = 0.  Seen failing: the texts and bools went through float()/bool(): the
+    Simulator moved to t = 1 s, the Jacobian took local differences for "no"; set_state("abc")
+    raised "could not convert string to float: 'abc'" naming nothing."""
+    sim = osom.Simulator(osom.cases.single_cylinder())
+    with pytest.raises(ParamTypeError, match=what):
+        call(sim, sim.state)
+    assert sim.t == 0.0
+    sim.set_state(sim.state, np.float64(0.5))
+    assert sim.t == 0.5 and sim.jacobian(local_dq=np.bool_(True)).shape == sim.jacobian().shape
