@@ -209,9 +209,13 @@ def load_scatter(source, *, period: str | None = None) -> "xr.DataArray":
         path = Path(source)
         if not path.is_file():
             raise ValueError(f"scatter = {str(source)!r}: no such file")
-        comments = [ln[1:].strip() for ln in path.read_text().splitlines() if ln.lstrip().startswith("#")]
+        try:                        # an empty, binary or ragged file: pandas' error names no file
+            comments = [ln[1:].strip() for ln in path.read_text().splitlines() if ln.lstrip().startswith("#")]
+            df = pd.read_csv(path, comment="#", index_col=0, dtype=str, skipinitialspace=True)
+        except ValueError as e:             # EmptyDataError, ParserError, UnicodeDecodeError
+            raise ValueError(f"scatter = {str(source)!r}: not a CSV scatter table (Hs classes down, periods "
+                             f"across): {e}") from None
         note = comments[0] if comments else str(path)
-        df = pd.read_csv(path, comment="#", index_col=0, dtype=str, skipinitialspace=True)
         note = note or str(path)
     elif isinstance(source, pd.DataFrame):
         df, note = source, "pandas.DataFrame"
@@ -473,7 +477,11 @@ def _read_series(series):
             _xr()
             series = read_netcdf(path, "series")
         else:
-            df = pd.read_csv(path, comment="#")
+            try:                    # an empty, binary or ragged file: pandas' error names no file
+                df = pd.read_csv(path, comment="#")
+            except ValueError as e:         # EmptyDataError, ParserError, UnicodeDecodeError
+                raise ValueError(f"series = {str(series)!r}: not a CSV table of time, hs (and tp, heading): "
+                                 f"{e}") from None
             series = df.set_index(df.columns[0])
     if type(series).__module__.startswith("xarray") and type(series).__name__ == "Dataset":
         if "time" not in series.dims:

@@ -490,3 +490,21 @@ def test_simulator_time_state_and_flags_refuse_texts_and_bools(call, what):
     assert sim.t == 0.0
     sim.set_state(sim.state, np.float64(0.5))
     assert sim.t == 0.5 and sim.jacobian(local_dq=np.bool_(True)).shape == sim.jacobian().shape
+
+
+# -- weather: a CSV hindcast or scatter table that is empty, binary or ragged -------------------
+
+@pytest.mark.parametrize("data", [b"", b"\xff\xfe\x00abc", b"time,hs,tp\n2020-01-01,1,8\n2020-01-02,1,8,5,5\n"],
+                         ids=["empty", "binary", "ragged"])
+def test_a_csv_series_or_scatter_that_is_no_table_names_the_file(tmp_path, data):
+    """weather_windows and load_scatter on an empty, a binary or a ragged CSV file:
+    ValueError naming the argument and the file.  Seen failing: pandas' EmptyDataError "No
+    columns to parse from file", a UnicodeDecodeError and a ParserError "Error tokenizing
+    data. C error: Expected 3 fields in line 3, saw 5", none naming the file."""
+    from osom import weather
+    path = tmp_path / "bad.csv"
+    path.write_bytes(data)
+    with pytest.raises(ValueError, match=r"^series = '.*bad\.csv': not a CSV table of time, hs"):
+        weather.weather_windows(path, 2.0, 3600, 3600)
+    with pytest.raises(ValueError, match=r"^scatter = '.*bad\.csv': not a CSV scatter table"):
+        weather.load_scatter(path)
