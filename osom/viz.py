@@ -28,6 +28,7 @@ draws into them through each function's ``axes``).
 """
 from __future__ import annotations
 
+import numbers
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping, Sequence
@@ -652,21 +653,31 @@ def plot_tornado(df, metric: str, title: str | None = None, ax=None) -> "Figure"
     return fig
 
 
+def _sea(sea, what: str):
+    """``sea`` if it is an osom.waves.Sea; ValueError for None (a calm-water case) or another object."""
+    from .waves import Sea
+    if not isinstance(sea, Sea):
+        raise ValueError(f"{what}: sea = {sea!r:.60} is not an osom.waves.Sea"
+                         + (" (None: the case is in calm water, it has no sea to draw)" if sea is None else ""))
+    return sea
+
+
 def plot_spectrum(sea, title: str | None = None, axes=None, bins: int | None = None) -> "Figure":
     """A sea's spectrum and its components, two panels sharing the frequency axis
     ω [rad/s]: the spectrum S(ω) [m² s/rad] over and a little beyond the
     discretised band, with the components' energy per frequency bin, Σ a²/2 / Δω
     over ``bins`` equal bins of the band (default about one per three
     components), as bars; and each component's amplitude a [m] at its frequency."""
-    comp = sea.components
+    comp = _sea(sea, "plot_spectrum").components
     w, a = comp["omega"], comp["amplitude"]
     if w.size == 0:
         raise ValueError("the sea has no components")
     band = sea.band or (float(w.min()), float(w.max()))
+    if bins is not None and (isinstance(bins, bool) or not isinstance(bins, numbers.Integral)
+                             or not 1 <= bins <= 100_000):
+        raise ValueError(f"bins = {bins!r} is out of range: allowed whole numbers in [1, 100000]")
     fig, (ax_s, ax_a) = _axes(axes, 2)
     nb = max(1, len(w) // 3) if bins is None else int(bins)
-    if nb < 1:
-        raise ValueError(f"bins = {bins} is out of range: allowed [1, inf)")
     edges = np.linspace(band[0], band[1], nb + 1)
     energy, _ = np.histogram(w, bins=edges, weights=0.5 * a ** 2)
     dw = np.diff(edges)
@@ -698,7 +709,7 @@ def plot_wave_elevation(sea, x: float = 0.0, y: float = 0.0, t=None, title: str 
     against time [s], with ±Hs/2 of the components (= ±2 σ) dashed.  ``t``:
     the times [s], default 0..180 s every 0.1 s."""
     t = np.arange(0.0, 180.0 + 1e-9, 0.1) if t is None else np.asarray(t, dtype=float).ravel()
-    eta = np.asarray(sea.elevation(float(x), float(y), t), dtype=float).ravel()
+    eta = np.asarray(_sea(sea, "plot_wave_elevation").elevation(float(x), float(y), t), dtype=float).ravel()
     fig, (ax,) = _axes(ax, 1, figsize=(8.0, 3.5))
     ax.plot(t, eta, color="C0", lw=1.2, label=f"η at (x, y) = ({float(x):g}, {float(y):g}) m")
     hs = sea.hs_components()

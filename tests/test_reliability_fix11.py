@@ -508,3 +508,26 @@ def test_a_csv_series_or_scatter_that_is_no_table_names_the_file(tmp_path, data)
         weather.weather_windows(path, 2.0, 3600, 3600)
     with pytest.raises(ValueError, match=r"^scatter = '.*bad\.csv': not a CSV scatter table"):
         weather.load_scatter(path)
+
+
+# -- figures of a sea: a calm case's None, a bin count that is no count ---------------------------
+
+@pytest.mark.parametrize("call, what", [
+    (lambda viz, sea: viz.plot_spectrum(None), r"^plot_spectrum: sea = None is not an osom\.waves\.Sea \(None: the "
+                                               r"case is in calm water"),
+    (lambda viz, sea: viz.plot_wave_elevation(None), r"^plot_wave_elevation: sea = None is not an osom\.waves\.Sea"),
+    (lambda viz, sea: viz.plot_spectrum(sea, bins=2.5), r"^bins = 2.5 is out of range: allowed whole numbers in "
+                                                        r"\[1, 100000\]"),
+], ids=["spectrum_calm", "elevation_calm", "bins_fraction"])
+def test_sea_figures_refuse_a_calm_case_and_a_fractional_bin_count(call, what):
+    """viz.plot_spectrum(case.sea) and plot_wave_elevation of a calm-water case (sea None),
+    and plot_spectrum(bins=2.5): ValueError saying why.  Seen failing: AttributeError
+    "'NoneType' object has no attribute 'components'" (and "... 'elevation'"); bins 2.5 drawn
+    as 2 bins."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from osom import viz
+    sea = osom.cases.crane_operation().sea
+    with pytest.raises(ValueError, match=what):
+        call(viz, sea)
+    assert viz.plot_spectrum(sea, bins=np.int64(5)) is not None
