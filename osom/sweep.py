@@ -69,8 +69,14 @@ def sweep(case, grid: Mapping[str, Sequence[Any]], metrics: Callable | None = No
     own pool's workers at once and raises ``KeyboardInterrupt`` whose ``.results`` is this
     table so far: the finished rows, the others with ``error`` = "interrupted
     (KeyboardInterrupt) before it finished"."""
+    from .model import Case
+    from .params import _check_bool
+    if not isinstance(case, Case):
+        raise ValueError(f"case = {case!r:.60}: allowed an osom.Case (e.g. osom.cases.get({case!r:.40}))"
+                         if isinstance(case, str) else f"case: allowed an osom.Case, not {type(case).__name__}")
     if not isinstance(grid, Mapping):
         raise ValueError(f"grid must be a mapping of parameter name -> values, not {type(grid).__name__}")
+    _check_bool("progress", progress)                 # progress="no" would show the bar
     keys = list(grid)
     values = [_grid_values(k, grid[k]) for k in keys]       # each once: an iterator is read once
     if mode == "product":
@@ -99,6 +105,8 @@ def run_table(cases, labels: Sequence[Mapping], metrics: Callable | None = None,
     and its ``error`` (object column, None where the case succeeded).  On KeyboardInterrupt
     the exception's ``.results`` becomes this table of the rows so far."""
     import pandas  # noqa: F401 - imported now, not in the Ctrl-C path
+    if metrics is not None and not callable(metrics):      # else every run, then every row an error
+        raise ValueError(f"metrics = {metrics!r:.60}: allowed a function Results -> dict of numbers, or None")
     try:
         rows = run_cases(cases, metrics, **kw)
     except KeyboardInterrupt as e:
@@ -107,9 +115,30 @@ def run_table(cases, labels: Sequence[Mapping], metrics: Callable | None = None,
     return _frame(labels, rows)
 
 
+def _clash(lab: Mapping, row: dict) -> dict:
+    """``row`` (a case's metrics) under ``lab`` (its labels: the grid's values): the labels
+    win, and a metric named as a label with another value is an error of that row (it would
+    have put the metric's value in the label's column, as if the case had been run there)."""
+    clash = [k for k in row if k in lab and k != "error" and not _same_value(row[k], lab[k])]
+    out = {**lab, **{k: v for k, v in row.items() if k not in lab}}
+    if clash and out.get("error") is None:
+        k = clash[0]
+        out["error"] = (f"metrics returned {k!r} = {row[k]!r}, a column of the table (this case's {k!r} = "
+                        f"{lab[k]!r}): the table keeps the case's value; give the metric another name")
+    return out
+
+
+def _same_value(a, b) -> bool:
+    try:
+        return bool(a == b) or (a != a and b != b)         # NaN equals NaN here
+    except (TypeError, ValueError):                        # arrays: not one truth value
+        return False
+
+
 def _frame(labels, rows):
     import pandas as pd
-    df = pd.DataFrame([{**dict(lab), **r} for lab, r in zip(labels, rows)])
+    rows = [_clash(dict(lab), r) for lab, r in zip(labels, rows)]
+    df = pd.DataFrame(rows)
     # object, whatever the mix of rows (pandas would otherwise infer a string dtype whose
     # missing value is NaN); None where the case succeeded
     errors = [None if e is None or (isinstance(e, float) and math.isnan(e)) or e == "" else str(e)
@@ -178,6 +207,9 @@ def run_cases(cases, metrics: Callable | None = None, executor: Executor | None 
             bar = tqdm(total=len(jobs), desc=desc, leave=False)
         except ImportError:
             pass
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise ValueError(f"executor = {executor!r:.60}: allowed None (osom's own process pool) or a "
+                         "concurrent.futures.Executor (one with submit)")
     try:
         if executor is None:
             n = check_max_workers(max_workers)

@@ -531,3 +531,49 @@ def test_sea_figures_refuse_a_calm_case_and_a_fractional_bin_count(call, what):
     with pytest.raises(ValueError, match=what):
         call(viz, sea)
     assert viz.plot_spectrum(sea, bins=np.int64(5)) is not None
+
+
+# -- sweep: a metric named as a grid column, arguments of the wrong kind --------------------------
+
+def _metric_named_load(res):
+    return {"load": 5.0, "x_end": float(res["cylinder.x"][-1])}
+
+
+def _metric_echoing_load(res):
+    return {"load": 1e3, "x_end": float(res["cylinder.x"][-1])}
+
+
+def test_a_metric_named_as_a_grid_column_does_not_overwrite_the_grid_value():
+    """sweep over load with metrics returning {"load": 5.0, ...}: the row keeps the grid's
+    load (1000) and its error says the metric clashed; a metric equal to the grid's value is
+    no error.  Seen failing: the table's load column said 5.0 for the run made at 1000 kg,
+    without a word (the metrics overwrote the label)."""
+    from concurrent.futures import ThreadPoolExecutor
+    case = osom.cases.single_cylinder(t_end=0.02)
+    with ThreadPoolExecutor(1) as ex:
+        df = osom.sweep(case, {"load": [1e3]}, metrics=_metric_named_load, executor=ex, progress=False)
+        same = osom.sweep(case, {"load": [1e3]}, metrics=_metric_echoing_load, executor=ex, progress=False)
+    assert df["load"].tolist() == [1e3] and list(df.columns[:2]) == ["load", "x_end"]
+    assert df["error"][0].startswith("metrics returned 'load' = 5.0, a column of the table (this case's 'load' = "
+                                     "1000.0)")
+    assert same["load"].tolist() == [1e3] and same["error"].tolist() == [None]
+
+
+@pytest.mark.parametrize("kw, what", [
+    (dict(metrics=3), r"^metrics = 3: allowed a function Results -> dict of numbers, or None"),
+    (dict(progress="no"), r"^progress = 'no' \(str\) has the wrong type: allowed True or False"),
+    (dict(executor=3), r"^executor = 3: allowed None \(osom's own process pool\) or a concurrent\.futures\.Executor"),
+    (dict(case="single_cylinder"), r"^case = 'single_cylinder': allowed an osom\.Case"),
+], ids=["metrics_number", "progress_text", "executor_number", "case_name"])
+def test_sweep_refuses_arguments_of_the_wrong_kind_before_any_run(monkeypatch, kw, what):
+    """sweep(metrics=3), (progress="no"), (executor=3), sweep("single_cylinder", ...):
+    ValueError naming the argument, before any run.  Seen failing: metrics 3 ran every case
+    and then gave each row the error "'int' object is not callable"; progress "no" showed
+    the bar; executor 3 AttributeError "'int' object has no attribute 'submit'"; the case's
+    name AttributeError "'str' object has no attribute 'with_params'"."""
+    def no_run(*a, **k):
+        raise AssertionError("a case ran before the bad argument was refused")
+    monkeypatch.setattr(osom.Simulator, "run", no_run)
+    args = {"case": osom.cases.single_cylinder(t_end=0.02), "grid": {"load": [1e3]}, "progress": False, **kw}
+    with pytest.raises(ValueError, match=what):
+        osom.sweep(**args)
