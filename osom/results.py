@@ -91,7 +91,12 @@ class Results:
         return float(np.interp(t, self.t, y))
 
     def window(self, name: str, t0: float, t1: float) -> np.ndarray:
-        """The values of signal ``name`` at the output times t0 <= t <= t1 (s)."""
+        """The values of signal ``name`` at the output times t0 <= t <= t1 (s; t1 may be inf);
+        ValueError for t0 > t1 or a NaN bound (a window that cannot hold a time)."""
+        from .model import _real
+        t0, t1 = _real("t0", t0), _real("t1", t1)
+        if not t0 <= t1:
+            raise ValueError(f"t0 = {t0!r} s, t1 = {t1!r} s is out of range: allowed t0 <= t1 (s)")
         m = (self.t >= t0) & (self.t <= t1)
         return self[name][m]
 

@@ -577,3 +577,14 @@ def test_sweep_refuses_arguments_of_the_wrong_kind_before_any_run(monkeypatch, k
     args = {"case": osom.cases.single_cylinder(t_end=0.02), "grid": {"load": [1e3]}, "progress": False, **kw}
     with pytest.raises(ValueError, match=what):
         osom.sweep(**args)
+
+
+def test_results_window_with_its_ends_swapped_or_nan_is_refused(short_run):
+    """res.window(name, t0, t1) with t0 > t1 or a NaN bound: ValueError naming t0 and t1.
+    Seen failing: an empty array returned as if the run had no time there (its .mean()
+    then NaN with a RuntimeWarning); an inf t1 still takes the run's end."""
+    with pytest.raises(ValueError, match=r"^t0 = 0.04 s, t1 = 0.01 s is out of range: allowed t0 <= t1"):
+        short_run.window("cylinder.x", 0.04, 0.01)
+    with pytest.raises(ValueError, match=r"^t0 = nan s, t1 = 0.01 s is out of range"):
+        short_run.window("cylinder.x", math.nan, 0.01)
+    assert len(short_run.window("cylinder.x", 0.02, math.inf)) == 4
