@@ -386,7 +386,7 @@ class Case:
         ``osom params CASE`` prints.  ``states=True`` adds the components' initial states
         (``NAME.init.STATE``; value None: the model's own initial value)."""
         import pandas as pd
-        rows = [d.row(self.args) for d in _declared(self, states).values()]
+        rows = [d.row(self.args) for d in _declared(self, _check_bool("states", states)).values()]
         return pd.DataFrame(rows, columns=list(_ROW_COLUMNS))
 
     def parse_param(self, name: str, text: str) -> Any:
@@ -399,6 +399,9 @@ class Case:
         checked against the declared range (ValueError, or ParamTypeError for the wrong type,
         naming the parameter, the value and the allowed range).  An unknown name returns the
         text unchanged: :meth:`with_params` then refuses it with a suggestion."""
+        if not isinstance(text, str):           # a number here: parse is for the command line's text
+            raise ParamTypeError(f"parse_param({name!r}, {text!r}): the value must be the text of a value, e.g. "
+                                 f"{str(text)!r}; set a number with with_params({{{name!r}: {text!r}}})")
         d = _declared(self, True).get(name)
         return text if d is None else d.parse(text)
 

@@ -588,3 +588,16 @@ def test_results_window_with_its_ends_swapped_or_nan_is_refused(short_run):
     with pytest.raises(ValueError, match=r"^t0 = nan s, t1 = 0.01 s is out of range"):
         short_run.window("cylinder.x", math.nan, 0.01)
     assert len(short_run.window("cylinder.x", 0.02, math.inf)) == 4
+
+
+def test_parse_param_of_a_number_and_describe_states_of_a_text_are_refused():
+    """case.parse_param("load", 3) (a number where the command line's text belongs) and
+    case.describe(states="no"): ParamTypeError naming them.  Seen failing: AttributeError
+    "'int' object has no attribute 'strip'"; states "no" listed the initial states (bool of
+    a non-empty text)."""
+    case = osom.cases.single_cylinder()
+    with pytest.raises(ParamTypeError, match=r"^parse_param\('load', 3\): the value must be the text of a value"):
+        case.parse_param("load", 3)
+    with pytest.raises(ParamTypeError, match=r"^states = 'no' \(str\) has the wrong type: allowed True or False"):
+        case.describe(states="no")
+    assert case.parse_param("load", "3") == 3.0 and len(case.describe(states=True)) > len(case.describe())
