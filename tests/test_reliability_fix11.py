@@ -601,3 +601,18 @@ def test_parse_param_of_a_number_and_describe_states_of_a_text_are_refused():
     with pytest.raises(ParamTypeError, match=r"^states = 'no' \(str\) has the wrong type: allowed True or False"):
         case.describe(states="no")
     assert case.parse_param("load", "3") == 3.0 and len(case.describe(states=True)) > len(case.describe())
+
+
+# -- the live page's protocol: a command or lever name that is a list or an object ------------------
+
+@pytest.mark.parametrize("text", ['{"cmd": [1]}', '{"cmd": {"a": 1}}', '{"cmd": "lever", "name": [1], "value": 0}'],
+                         ids=["cmd_list", "cmd_object", "lever_name_list"])
+def test_a_command_or_lever_named_by_a_list_is_a_protocol_error(text):
+    """protocol.parse of a message whose cmd (or lever name) is a JSON list or object:
+    ProtocolError (the server answers that client with an error and goes on).  Seen
+    failing: TypeError "unhashable type: 'list'" (and 'dict'), which the server's receive
+    loop (server.py's _ws, as read there) takes for a broken connection: that browser is
+    dropped without an error message."""
+    from osom.live_server.protocol import ProtocolError, parse
+    with pytest.raises(ProtocolError, match=r"(cmd|lever name) = .* is unknown: allowed"):
+        parse(text, {"slew": 0.1, "boom": 0.1, "jib": 0.1, "winch": 0.5})

@@ -73,7 +73,7 @@ def parse(text, levers: dict | None = None) -> dict:
     if not isinstance(msg, dict):
         raise ProtocolError(f"expected a JSON object with a 'cmd', got {type(msg).__name__}")
     cmd = msg.get("cmd")
-    if cmd not in COMMANDS:
+    if not isinstance(cmd, str) or cmd not in COMMANDS:     # a list or object: unhashable, not a name
         raise ProtocolError(f"cmd = {cmd!r} is unknown: allowed {', '.join(map(repr, COMMANDS))}")
     fields = COMMANDS[cmd]
     extra = sorted(set(msg) - set(fields) - {"cmd"})
@@ -89,7 +89,7 @@ def parse(text, levers: dict | None = None) -> dict:
             if not isinstance(v, bool):
                 raise ProtocolError(f"{cmd}.{name} = {v!r}: allowed true or false")
         elif kind == "lever":
-            if v not in LEVERS:
+            if not isinstance(v, str) or v not in LEVERS:
                 raise ProtocolError(f"lever name = {v!r} is unknown: allowed {', '.join(map(repr, LEVERS))}")
         elif kind == "sea":
             try:
