@@ -24,7 +24,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 from . import _core
 from . import waves as _waves
-from .params import Arg, Limit, ParamTypeError, _check_bool, _huge, _is_bool, check_args, factory as _declared_factory, factory_arguments
+from .params import Arg, Limit, ParamTypeError, _check_bool, _is_bool, _real, check_args, factory as _declared_factory, factory_arguments
 from .waves import G as _WAVE_G, WaveWarning
 
 __all__ = ["Node", "Component", "Fluid", "SolverSettings", "Case", "component_types", "CASE_SETTINGS",
@@ -703,21 +703,6 @@ def _naming(e: ValueError, changes: Mapping[str, Any]) -> ValueError:
         return e
     said = ", ".join(f"{k} = {v!r}" for k, v in changes.items())
     return type(e)(f"{msg} (the case as set by with_params: {said})")
-
-
-def _real(name: str, v, finite: bool = False) -> float:
-    """v as a float if it is a real number (int, float, NumPy scalar; not bool, str, None or
-    an array), else ParamTypeError naming ``name``; with ``finite``, nan/inf are refused."""
-    if _is_bool(v) or not isinstance(v, numbers.Real):
-        shown = repr(v) if len(repr(v)) <= 60 else repr(v)[:57] + "..."
-        raise ParamTypeError(f"{name} = {shown} ({type(v).__name__}) has the wrong type: allowed a number")
-    try:
-        x = float(v)
-    except OverflowError:                       # an int beyond the floats (10**400)
-        raise ValueError(f"{name} = {_huge(v)} is out of range: beyond the largest float (1.8e308)") from None
-    if finite and not math.isfinite(x):
-        raise ValueError(f"{name} = {x!r} is not a finite number")
-    return x
 
 
 def _shown(v) -> str:

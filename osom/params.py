@@ -78,6 +78,21 @@ def _check_bool(name: str, v) -> bool:
     return bool(v)
 
 
+def _real(name: str, v, finite: bool = False) -> float:
+    """v as a float if it is a real number (int, float, NumPy scalar; not bool, str, None or
+    an array), else ParamTypeError naming ``name``; with ``finite``, nan/inf are refused."""
+    if _is_bool(v) or not isinstance(v, numbers.Real):
+        shown = repr(v) if len(repr(v)) <= 60 else repr(v)[:57] + "..."
+        raise ParamTypeError(f"{name} = {shown} ({type(v).__name__}) has the wrong type: allowed a number")
+    try:
+        x = float(v)
+    except OverflowError:                       # an int beyond the floats (10**400)
+        raise ValueError(f"{name} = {_huge(v)} is out of range: beyond the largest float (1.8e308)") from None
+    if finite and not math.isfinite(x):
+        raise ValueError(f"{name} = {x!r} is not a finite number")
+    return x
+
+
 def _huge(v: int) -> str:
     """An int too large for a float, shown by its order of magnitude."""
     digits = str(abs(int(v)))

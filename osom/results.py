@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from ._files import atomic_write
+from .params import _real
 
 __all__ = ["Results"]
 
@@ -82,7 +83,6 @@ class Results:
     def at(self, name: str, t: float) -> float:
         """Value of a signal at time t (linear interpolation between the rows); ValueError for
         a t outside the recorded times (no value there: np.interp would hold the end's)."""
-        from .model import _real
         y = self[name]
         t = _real("t", t)
         if not len(self) or not self.t[0] <= t <= self.t[-1]:
@@ -93,7 +93,6 @@ class Results:
     def window(self, name: str, t0: float, t1: float) -> np.ndarray:
         """The values of signal ``name`` at the output times t0 <= t <= t1 (s; t1 may be inf);
         ValueError for t0 > t1 or a NaN bound (a window that cannot hold a time)."""
-        from .model import _real
         t0, t1 = _real("t0", t0), _real("t1", t1)
         if not t0 <= t1:
             raise ValueError(f"t0 = {t0!r} s, t1 = {t1!r} s is out of range: allowed t0 <= t1 (s)")
