@@ -24,7 +24,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 from . import _core
 from . import waves as _waves
-from .params import Arg, Limit, ParamTypeError, _check_bool, _huge, _is_bool, check_args, factory as _declared_factory, factory_arguments
+from .params import Arg, Limit, ParamTypeError, _check_bool, _is_bool, _real, check_args, factory as _declared_factory, factory_arguments
 from .waves import G as _WAVE_G, WaveWarning
 
 __all__ = ["Node", "Component", "Fluid", "SolverSettings", "Case", "component_types", "CASE_SETTINGS",
@@ -386,7 +386,7 @@ class Case:
         ``osom params CASE`` prints.  ``states=True`` adds the components' initial states
         (``NAME.init.STATE``; value None: the model's own initial value)."""
         import pandas as pd
-        rows = [d.row(self.args) for d in _declared(self, states).values()]
+        rows = [d.row(self.args) for d in _declared(self, _check_bool("states", states)).values()]
         return pd.DataFrame(rows, columns=list(_ROW_COLUMNS))
 
     def parse_param(self, name: str, text: str) -> Any:
@@ -399,6 +399,9 @@ class Case:
         checked against the declared range (ValueError, or ParamTypeError for the wrong type,
         naming the parameter, the value and the allowed range).  An unknown name returns the
         text unchanged: :meth:`with_params` then refuses it with a suggestion."""
+        if not isinstance(text, str):           # a number here: parse is for the command line's text
+            raise ParamTypeError(f"parse_param({name!r}, {text!r}): the value must be the text of a value, e.g. "
+                                 f"{str(text)!r}; set a number with with_params({{{name!r}: {text!r}}})")
         d = _declared(self, True).get(name)
         return text if d is None else d.parse(text)
 
@@ -413,7 +416,14 @@ class Case:
         at once; component, node and fluid parameters against the C name table when the
         case is validated (an error from a consistency check there is reported with the
         settings that led to it)."""
-        changes = dict(params or {})
+        try:                                  # "load=3" or 0 would have been no change, or dict()'s error
+            if isinstance(params, (str, bytes)):
+                raise TypeError
+            changes = {} if params is None else dict(params)
+        except (TypeError, ValueError):
+            shown = repr(params) if len(repr(params)) <= 60 else repr(params)[:57] + "..."
+            raise ParamTypeError(f"params = {shown} ({type(params).__name__}) has the wrong type: allowed a dict "
+                                 "of parameter name -> value, e.g. {'cylinder.load': 3e4}, or keywords") from None
         changes.update(kw)
         known = set(self.param_names())
         for key in changes:
@@ -495,14 +505,43 @@ class Case:
         return to_case(source)
 
     # -- compiled form -----------------------------------------------------------
+    def _check_fields(self) -> None:
+        """The fields of a case built by hand have the types its parts need: ParamTypeError
+        naming the field (else an AttributeError or a C argument error, naming nothing)."""
+        if not isinstance(self.name, str):
+            raise ParamTypeError(f"case name = {_shown(self.name)} has the wrong type: allowed a str")
+        for what, items, kind in (("nodes", self.nodes, Node), ("components", self.components, Component)):
+            if isinstance(items, (str, bytes, Mapping)) or not isinstance(items, (list, tuple)):
+                raise ParamTypeError(f"case {self.name!r}: {what} = {_shown(items)} has the wrong type: allowed a "
+                                     f"list of osom.{kind.__name__}")
+            for i, x in enumerate(items):
+                if not isinstance(x, kind):
+                    raise ParamTypeError(f"case {self.name!r}: {what}[{i}] = {_shown(x)} has the wrong type: "
+                                         f"allowed an osom.{kind.__name__}")
+                for f in (("name",) if kind is Node else ("type", "name")):
+                    if not isinstance(getattr(x, f), str):
+                        raise ParamTypeError(f"case {self.name!r}: {what}[{i}].{f} = {_shown(getattr(x, f))} has the "
+                                             "wrong type: allowed a str")
+                for f in (() if kind is Node else ("params", "init")):
+                    if not isinstance(getattr(x, f), Mapping):
+                        raise ParamTypeError(f"component {x.name!r}: {f} = {_shown(getattr(x, f))} has the wrong "
+                                             "type: allowed a dict of name -> value")
+        for f, kind in (("fluid", Fluid), ("solver", SolverSettings), ("sea", (_waves.Sea, type(None)))):
+            if not isinstance(getattr(self, f), kind):
+                allowed = "an osom.waves.Sea or None (calm water)" if f == "sea" else f"an osom.{kind.__name__}"
+                raise ParamTypeError(f"case {self.name!r}: {f} = {_shown(getattr(self, f))} has the wrong type: "
+                                     f"allowed {allowed}")
+
     def to_core(self):
         """(nodes, components, fluid, sea, hydro) in the form osom._core.Simulator takes."""
+        self._check_fields()
         index = {n.name: i for i, n in enumerate(self.nodes)}
         cindex = {c.name: i for i, c in enumerate(self.components)}
         nodes = []
         for n in self.nodes:
-            volume = 0.0 if n.tank else _real(f"{n.name}.volume", n.volume)
-            nodes.append((n.name, bool(n.tank), volume, _real(f"{n.name}.p0", n.p0)))
+            tank = _check_bool(f"{n.name}.tank", n.tank)        # tank="no" would be a tank
+            volume = 0.0 if tank else _real(f"{n.name}.volume", n.volume)
+            nodes.append((n.name, tank, volume, _real(f"{n.name}.p0", n.p0)))
         comps = []
         for c in self.components:
             for k, v in c.params.items():
@@ -550,7 +589,7 @@ def _warn_short_waves(case: Case) -> None:
     The message names what to change: the sea's band (sea.t_dwn) or the panel counts.
     Parameters that are not valid numbers are left to the model's own checks."""
     sea = case.sea
-    if sea is None:
+    if not isinstance(sea, _waves.Sea):         # None (calm), or a field set by hand: to_core names it
         return
     c = sea.components
     live = c["amplitude"] > 0
@@ -558,7 +597,9 @@ def _warn_short_waves(case: Case) -> None:
         return
     k = c["k"]
     types = component_types()
-    for comp in case.components:
+    for comp in case.components if isinstance(case.components, (list, tuple)) else ():
+        if not (isinstance(comp, Component) and isinstance(comp.type, str) and isinstance(comp.params, Mapping)):
+            continue                            # a field set by hand: to_core names it
         spec = {p["name"]: p["default"] for p in types.get(comp.type, {}).get("params", ())}
         if "panels_x" not in spec:
             continue
@@ -664,19 +705,20 @@ def _naming(e: ValueError, changes: Mapping[str, Any]) -> ValueError:
     return type(e)(f"{msg} (the case as set by with_params: {said})")
 
 
-def _real(name: str, v, finite: bool = False) -> float:
-    """v as a float if it is a real number (int, float, NumPy scalar; not bool, str, None or
-    an array), else ParamTypeError naming ``name``; with ``finite``, nan/inf are refused."""
-    if _is_bool(v) or not isinstance(v, numbers.Real):
-        shown = repr(v) if len(repr(v)) <= 60 else repr(v)[:57] + "..."
-        raise ParamTypeError(f"{name} = {shown} ({type(v).__name__}) has the wrong type: allowed a number")
-    try:
-        x = float(v)
-    except OverflowError:                       # an int beyond the floats (10**400)
-        raise ValueError(f"{name} = {_huge(v)} is out of range: beyond the largest float (1.8e308)") from None
-    if finite and not math.isfinite(x):
-        raise ValueError(f"{name} = {x!r} is not a finite number")
-    return x
+def _shown(v) -> str:
+    """``v`` for a message: its repr (cut at 60 characters) and its type."""
+    text = repr(v) if len(repr(v)) <= 60 else repr(v)[:57] + "..."
+    return f"{text} ({type(v).__name__})"
+
+
+def _input_value(names, ranges, name: str, value) -> float:
+    """An external input's value as a float: a real number, or a bool for an input whose
+    range is [0, 1] (a hold); anything else (a text "1.5", True for a force) a
+    ParamTypeError naming the input.  ``names``, ``ranges``: the Simulator's input_names
+    and input_ranges (an unknown name is left to the C layer, which lists the inputs)."""
+    if _is_bool(value) and name in names and ranges[names.index(name)] == (0.0, 1.0):
+        return float(value)
+    return _real(f"input {name}", value)
 
 
 @lru_cache(maxsize=None)

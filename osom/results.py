@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from ._files import atomic_write
+from .params import _real
 
 __all__ = ["Results"]
 
@@ -73,18 +74,28 @@ class Results:
             return self.t
         try:
             return self.data[:, self._index[name]]
-        except KeyError:
+        except (KeyError, TypeError):           # TypeError: a list of names (unhashable)
             import difflib
             close = difflib.get_close_matches(str(name), self.names, n=3, cutoff=0.5)
             hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
             raise KeyError(f"no signal {name!r} in the results{hint}") from None
 
     def at(self, name: str, t: float) -> float:
-        """Value of a signal at time t (linear interpolation)."""
-        return float(np.interp(t, self.t, self[name]))
+        """Value of a signal at time t (linear interpolation between the rows); ValueError for
+        a t outside the recorded times (no value there: np.interp would hold the end's)."""
+        y = self[name]
+        t = _real("t", t)
+        if not len(self) or not self.t[0] <= t <= self.t[-1]:
+            span = f"[{self.t[0]:g}, {self.t[-1]:g}] s" if len(self) else "no time (no rows)"
+            raise ValueError(f"t = {t!r} s is out of range: allowed the recorded times {span}")
+        return float(np.interp(t, self.t, y))
 
     def window(self, name: str, t0: float, t1: float) -> np.ndarray:
-        """The values of signal ``name`` at the output times t0 <= t <= t1 (s)."""
+        """The values of signal ``name`` at the output times t0 <= t <= t1 (s; t1 may be inf);
+        ValueError for t0 > t1 or a NaN bound (a window that cannot hold a time)."""
+        t0, t1 = _real("t0", t0), _real("t1", t1)
+        if not t0 <= t1:
+            raise ValueError(f"t0 = {t0!r} s, t1 = {t1!r} s is out of range: allowed t0 <= t1 (s)")
         m = (self.t >= t0) & (self.t <= t1)
         return self[name][m]
 
