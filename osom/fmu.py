@@ -323,6 +323,9 @@ def export(case: Case, path, *, outputs=None, fmi_version: str = "2.0") -> Path:
         raise TypeError(f"export needs an osom.Case, got {type(case).__name__}")
     if not isinstance(fmi_version, str) or fmi_version not in _PLATFORM:
         raise ValueError(f"fmi_version = {fmi_version!r}: allowed '2.0' or '3.0'")
+    if Path(path).is_dir():
+        raise ValueError(f"path = {str(path)!r} is a folder: export writes one .fmu file, give its name "
+                         f"(e.g. {str(Path(path) / (case.name + '.fmu'))!r})")
     lib = library_dir() / "osom_fmu.so"
     if not lib.is_file():
         raise FileNotFoundError(f"osom's FMU library {lib} is not installed (osom built without csrc/fmu)")

@@ -205,7 +205,17 @@ def to_case(source):
         make = _factory(factory)
     except ValueError as e:
         raise ValueError(f"the provenance names the factory {factory!r}, which this osom does not have: {e}") from None
-    case = make(**prov.get("arguments", {}))     # not cases.get: an argument may be 'name'
+    args = prov.get("arguments", {})
+    try:
+        case = make(**args)                      # not cases.get: an argument may be 'name'
+    except TypeError as e:                       # an argument this osom's factory does not take
+        import inspect
+        known = set(inspect.signature(make).parameters)
+        extra = sorted(set(args) - known)
+        if not extra:
+            raise
+        raise ValueError(f"the provenance gives {factory}() the argument(s) {extra}, which this osom's "
+                         f"{factory} does not take (it takes {sorted(known)})") from None
 
     if prov.get("overrides"):
         case = case.with_params(prov["overrides"])

@@ -2,6 +2,7 @@
 checks and, where it was seen failing before its fix, what it raised or did then; a test
 without that note guards what a fix must keep (it passed before as after)."""
 import math
+import os
 
 import numpy as np
 import pytest
@@ -616,3 +617,30 @@ def test_a_command_or_lever_named_by_a_list_is_a_protocol_error(text):
     from osom.live_server.protocol import ProtocolError, parse
     with pytest.raises(ProtocolError, match=r"(cmd|lever name) = .* is unknown: allowed"):
         parse(text, {"slew": 0.1, "boom": 0.1, "jib": 0.1, "winch": 0.5})
+
+
+def test_fmu_export_to_a_folder_names_the_path():
+    """fmu.export (and `osom fmu -o`) given a folder: a ValueError naming the path and the
+    file name to give (it was "[Errno 21] Is a directory" from the rename); nothing written."""
+    from osom import fmu
+    import tempfile
+    case = osom.cases.crane_operation(hs=1.0, tp=8.0, t_end=0.5)
+    with tempfile.TemporaryDirectory() as d:
+        with pytest.raises(ValueError, match=r"path = .* is a folder: export writes one \.fmu file"):
+            fmu.export(case, d)
+        assert os.listdir(d) == []
+
+
+def test_from_provenance_with_an_argument_the_factory_does_not_take_names_it():
+    """A provenance whose factory arguments hold one this osom's factory does not take (an
+    edited file, or another version's): a ValueError naming the argument and the ones the
+    factory takes (it was the factory's TypeError)."""
+    import copy
+    res = osom.Simulator(osom.cases.crane_operation(hs=1.0, tp=8.0, t_end=0.2)).run()
+    prov = copy.deepcopy(res.provenance)
+    prov["arguments"]["bogus"] = 1
+    with pytest.raises(ValueError, match=r"argument\(s\) \['bogus'\].*does not take"):
+        osom.Case.from_provenance(prov)
+    prov["arguments"].pop("bogus")
+    again = osom.Case.from_provenance(prov)                                   # the untouched one rebuilds
+    assert again.factory == "crane_operation" and again.args["t_end"] == 0.2
