@@ -132,7 +132,8 @@ def part_brute(args):
     bf = st.brute_force(GRID)
     wall, cpu = time.perf_counter() - t, _cpu() - cpu
     out = {"tp": tp, "headings_deg": hd, "grid": GRID, "runs": int(bf.attrs["runs"]),
-           "simulated_s": float(bf.attrs["simulated_seconds"]), "wall_s": wall, "cpu_s": cpu, "load_before": load0,
+           "simulated_s": float(bf.attrs["simulated_seconds"]),
+           "simulated_s_all_runs": float(bf.attrs["simulated_seconds_all_runs"]), "wall_s": wall, "cpu_s": cpu, "load_before": load0,
            "load_after": _load(), "hs_limit": bf.hs_limit.values.tolist(),
            "non_monotone": bf.non_monotone.values.tolist(), "passed": bf.passed.values.tolist()}
     print(f"brute force: {out['runs']} runs, {out['simulated_s']:.0f} simulated s, wall {wall:.0f} s, "
@@ -170,6 +171,9 @@ def compare(table, brute):
     shared_s = table["simulated_s"] - t_run * (int(np.array(table["n_levels"]).sum()) * table["seeds"])
     sim_scr = runs_scr * t_run + shared_s * frac
     runs_bf = cells * len(brute["grid"]) * table["seeds"]
+    # the brute force's simulated seconds: its runs' own (one stopped at the model's range
+    # counts up to there, as the search's do), or every run at t_run from a file without them
+    sim_bf = brute.get("simulated_s_all_runs", runs_bf * t_run)
     scale = runs_bf / max(brute["runs"], 1)          # > 1 when some brute-force runs came from a cache
     wall_bf, cpu_bf = brute["wall_s"] * scale, brute.get("cpu_s", math.nan) * scale
     wall_scr, cpu_scr = table["wall_s"] * frac, table.get("cpu_s", math.nan) * frac
@@ -177,13 +181,13 @@ def compare(table, brute):
            "search_hs_limit": scr.tolist(), "brute_hs_limit": lim.tolist(),
            "search_runs_these_cells": runs_scr, "search_levels_per_cell": float(lev.mean()),
            "search_runs_per_cell": runs_scr / cells, "search_simulated_s": sim_scr,
-           "brute_runs": runs_bf, "brute_runs_simulated": brute["runs"], "brute_simulated_s": runs_bf * t_run,
-           "ratio_simulated_s": runs_bf * t_run / max(sim_scr, 1e-9),
+           "brute_runs": runs_bf, "brute_runs_simulated": brute["runs"], "brute_simulated_s": sim_bf,
+           "ratio_simulated_s": sim_bf / max(sim_scr, 1e-9),
            "search_wall_s": wall_scr, "brute_wall_s": wall_bf, "ratio_wall": wall_bf / max(wall_scr, 1e-9),
            "search_cpu_s": cpu_scr, "brute_cpu_s": cpu_bf, "ratio_cpu": cpu_bf / max(cpu_scr, 1e-9),
            "brute_wall_scaled_from_simulated_runs": scale != 1.0}
     print(f"compare on {out['cells']} cells: {out['cells_within_one_tol']} within one tolerance of the brute-force "
-          f"bracket; simulated s brute {runs_bf * t_run:.0f} / search {sim_scr:.0f} = {out['ratio_simulated_s']:.1f}x "
+          f"bracket; simulated s brute {sim_bf:.0f} / search {sim_scr:.0f} = {out['ratio_simulated_s']:.1f}x "
           f"({out['search_levels_per_cell']:.2f} levels, {out['search_runs_per_cell']:.1f} runs a cell); wall brute "
           f"{wall_bf:.0f} s / search {wall_scr:.0f} s = {out['ratio_wall']:.1f}x; CPU brute {cpu_bf:.0f} s / search "
           f"{cpu_scr:.0f} s = {out['ratio_cpu']:.1f}x")

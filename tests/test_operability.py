@@ -337,6 +337,10 @@ def test_a_run_past_the_model_range_fails_its_level_not_its_cell():
     # a stopped run counts the seconds it simulated (less than the 6 s of a whole one)
     assert 0 < st.sim_seconds < 6.0 * st.runs
     bf = st.brute_force([0.25, 0.5, 0.75, 1.0])
+    # the brute force's runs past the range count their seconds up to there, as the search's
+    n_bf = 2 * 4 * 2
+    assert 6.0 * 2 * 2 < bf.attrs["simulated_seconds_all_runs"] < 6.0 * n_bf
+    assert bf.attrs["simulated_seconds_all_runs"] == pytest.approx(bf.attrs["simulated_seconds"])   # none cached
     assert np.isfinite(bf.hs_limit.values).all()                             # no cell failed
     assert (bf.passed.values[..., 1:] == 0).all()                            # from 0.5 m: out of range
     np.testing.assert_array_less(np.abs(bf.hs_limit.values.ravel() - lim), 0.25 + 1e-9)

@@ -981,7 +981,10 @@ class Study:
 
         Returns a Dataset: ``passed`` (tp, heading, hs), ``estimate`` (tp, heading, hs,
         criterion), ``hs_limit`` (the largest grid level up to which every level passed; 0
-        when the first fails) and ``non_monotone`` (a pass above a fail)."""
+        when the first fails) and ``non_monotone`` (a pass above a fail); attrs ``runs`` and
+        ``simulated_seconds`` (the runs simulated here) and ``simulated_seconds_all_runs``
+        (every run of the grid, cached ones too: a run stopped at the model's range counts
+        its seconds up to there, as the search's do)."""
         import xarray as xr
         from .stats import estimate
         t = time.perf_counter()
@@ -989,6 +992,8 @@ class Study:
         runs0, sim0 = self.runs, self.sim_seconds
         jobs = [(h, tp, hd, s) for tp in self.tp for hd in self.heading for h in grid for s in self.seeds]
         rows = self._evaluate(jobs, metrics=_Extremes(self.criteria))          # extremes only: no series
+        t_run = float(self.base.t_end)
+        whole = sum((range_stop(r.get("error")) if r.get("error") is not None else t_run) or 0.0 for r in rows)
         nt, nh, ng, nc = len(self.tp), len(self.heading), len(grid), len(self.criteria)
         passed = np.full((nt, nh, ng), -1, dtype=np.int8)
         estm = np.full((nt, nh, ng, nc), np.nan)
@@ -1037,6 +1042,7 @@ class Study:
             coords={"tp": np.array(self.tp), "heading": np.array(self.heading), "hs": np.array(grid),
                     "criterion": np.array([c.name for c in self.criteria], dtype=str)},
             attrs={"runs": self.runs - runs0, "simulated_seconds": self.sim_seconds - sim0,
+                   "simulated_seconds_all_runs": whole,
                    "wall_time_s": time.perf_counter() - t, "estimator": estimator_name(self.estimator)})
 
 
