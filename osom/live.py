@@ -32,7 +32,7 @@ import numpy as np
 
 from . import _core
 from .model import _input_value, _real
-from .params import _check_bool
+from .params import _check_bool, _cut
 from .results import Results
 
 __all__ = ["Live", "Frame", "LEVERS", "SEA_RANGES", "check_sea", "Replay", "replay"]
@@ -108,9 +108,8 @@ def _head_field(path, head: dict, key: str, ok, allowed: str):
     except (TypeError, ValueError):
         good = False
     if not good:
-        shown = repr(v) if len(repr(v)) <= 60 else repr(v)[:57] + "..."
         raise ValueError(f"{path} is not a live recording osom wrote: its header's {key!r} is "
-                         f"{shown if key in head else 'missing'}: allowed {allowed}")
+                         f"{_cut(v) if key in head else 'missing'}: allowed {allowed}")
     return v
 
 

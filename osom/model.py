@@ -24,7 +24,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 from . import _core
 from . import waves as _waves
-from .params import Arg, Limit, ParamTypeError, _check_bool, _is_bool, _real, check_args, factory as _declared_factory, factory_arguments
+from .params import Arg, Limit, ParamTypeError, _check_bool, _is_bool, _real, _shown, check_args, factory as _declared_factory, factory_arguments
 from .waves import G as _WAVE_G, WaveWarning
 
 __all__ = ["Node", "Component", "Fluid", "SolverSettings", "Case", "component_types", "CASE_SETTINGS",
@@ -703,12 +703,6 @@ def _naming(e: ValueError, changes: Mapping[str, Any]) -> ValueError:
         return e
     said = ", ".join(f"{k} = {v!r}" for k, v in changes.items())
     return type(e)(f"{msg} (the case as set by with_params: {said})")
-
-
-def _shown(v) -> str:
-    """``v`` for a message: its repr (cut at 60 characters) and its type."""
-    text = repr(v) if len(repr(v)) <= 60 else repr(v)[:57] + "..."
-    return f"{text} ({type(v).__name__})"
 
 
 def _input_value(names, ranges, name: str, value) -> float:

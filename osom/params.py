@@ -78,12 +78,22 @@ def _check_bool(name: str, v) -> bool:
     return bool(v)
 
 
+def _cut(v) -> str:
+    """``v``'s repr for a message, cut at 60 characters."""
+    text = repr(v)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _shown(v) -> str:
+    """``v`` for a message: its repr (cut at 60 characters) and its type."""
+    return f"{_cut(v)} ({type(v).__name__})"
+
+
 def _real(name: str, v, finite: bool = False) -> float:
     """v as a float if it is a real number (int, float, NumPy scalar; not bool, str, None or
     an array), else ParamTypeError naming ``name``; with ``finite``, nan/inf are refused."""
     if _is_bool(v) or not isinstance(v, numbers.Real):
-        shown = repr(v) if len(repr(v)) <= 60 else repr(v)[:57] + "..."
-        raise ParamTypeError(f"{name} = {shown} ({type(v).__name__}) has the wrong type: allowed a number")
+        raise ParamTypeError(f"{name} = {_shown(v)} has the wrong type: allowed a number")
     try:
         x = float(v)
     except OverflowError:                       # an int beyond the floats (10**400)

@@ -35,6 +35,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from ._files import read_netcdf
+from .params import _shown
 
 __all__ = ["of_run", "parameters", "platform_info", "to_case", "load", "plain"]
 
@@ -180,11 +181,6 @@ _SHAPES = (("parameters", Mapping, "a mapping of dotted name -> value"),
            ("arguments", (Mapping, type(None)), "a mapping of argument -> value"),
            ("overrides", (Mapping, type(None)), "a mapping of dotted name -> value"),
            ("run", (Mapping, type(None)), "a mapping with t_start, t_end and dt_out"))
-
-
-def _shown(v) -> str:
-    text = repr(v)
-    return f"{text[:57]}... ({type(v).__name__})" if len(text) > 60 else f"{text} ({type(v).__name__})"
 
 
 def to_case(source):
