@@ -25,6 +25,9 @@ The first command runs everything on a quiet machine (the full brute force is 42
 * ``bias``: each criterion's screening estimate against its own brute-force limit, cell by
   cell (:func:`part_bias`; with ``--cache`` holding the brute force's runs nothing is
   simulated).
+* ``floor``: the fewest simulated seconds of a search confirming each cell of the table
+  written by ``--parts table --out OUT`` (read back from OUT_table.nc and ``--cache``) in the
+  time domain, and the largest ratio to the brute force's seconds in OUT (:func:`part_floor`).
 * ``fdtd``: in Hs 1 m, Tp 8 s, three headings, the screening's standard deviations (vessel
   heave, roll, pitch, crane tip, payload swing, chamber pressures) against 3 seeds of 400 s
   runs held at the critical pose (the first 100 s dropped), with 200 wave components.
@@ -198,6 +201,65 @@ def compare(table, brute):
     return out
 
 
+def floor(hs_limit, fail_s, pass_s=180.0, shared_s=0.0):
+    """The simulated seconds of a search that confirms every cell's bracket in the time
+    domain with the fewest levels: a cell below the range (limit 0) its one failing level
+    at hs_min, a cell inside it one passing level (``pass_s``: every seed to t_end) and one
+    failing level; ``fail_s[i][j]``: the seconds of the failing level that closed cell
+    (i, j)'s bracket (its seeds stopped early or at the model's range), ``shared_s`` the
+    calm-water run and the screening.  Returns (total, below, inside, cells inside)."""
+    lim, fail = np.asarray(hs_limit, dtype=float), np.asarray(fail_s, dtype=float)
+    inside = lim > 0
+    below_s = float(fail[~inside].sum())
+    inside_s = float((pass_s + fail[inside]).sum())
+    return shared_s + below_s + inside_s, below_s, inside_s, int(inside.sum())
+
+
+def part_floor(args):
+    """The floor of the table written by ``--parts table --out OUT`` (its OUT_table.nc and
+    its ``--cache``): per cell the failing level that closed its bracket, counted on its
+    seeds' rows in the cache (a stopped run's seconds, a run stopped at the model's range up
+    to there), under :func:`floor`; against the brute force's own simulated seconds in OUT
+    when it has them, the largest ratio any such search could reach on this table."""
+    import xarray as xr
+    from osom.operability.study import STOPPED, range_stop
+    if _CACHE is None:
+        raise SystemExit("--parts floor needs --cache: the table's run cache")
+    out_json = Path(args.out)
+    ds = xr.open_dataset(out_json.with_name(out_json.stem + "_table.nc"))
+    tp, hd = [float(x) for x in ds.tp.values], [float(x) for x in np.degrees(ds.heading.values)]
+    st = _study(tp, hd, tol=float(ds.attrs["tol"]), hs_min=args.hs_min)
+
+    def seconds(h, t, w):
+        total = 0.0
+        for seed in st.seeds:
+            key = op.study.run_key(st.case_for(h, t, w, seed), st.criteria)
+            row = next((json.loads(f.read_text()) for f in (Path(_CACHE) / (key + STOPPED + ".json"),
+                                                           Path(_CACHE) / (key + ".json")) if f.exists()), None)
+            if row is None:
+                raise SystemExit(f"the cache {_CACHE} has no run of Hs {h} m, Tp {t} s, {w} rad, seed {seed}")
+            stop = row.get("stopped") if row.get("stopped") is not None else range_stop(row.get("error"))
+            total += float(st.base.t_end if stop is None else stop)
+        return total
+
+    fail = [[seconds(float(ds.hs_fail.values[i, j]), t, float(ds.heading.values[j])) for j in range(len(hd))]
+            for i, t in enumerate(tp)]
+    st.screen()                                  # calm water and the screening: what every table simulates first
+    shared = st.sim_seconds
+    pass_s = len(st.seeds) * float(st.base.t_end)
+    total, below, inside, n_in = floor(ds.hs_limit.values, fail, pass_s, shared)
+    res = json.loads(out_json.read_text()) if out_json.exists() else {}
+    bf = res.get("brute", {}).get("simulated_s_all_runs")
+    out = {"floor_s": total, "below_s": below, "inside_s": inside, "cells_inside": n_in, "fail_level_s": fail,
+           "table_s": res.get("table", {}).get("simulated_s"), "brute_s": bf,
+           "ceiling_ratio": None if bf is None else bf / total}
+    print(f"floor: {total:.0f} simulated s (calm water and screening {shared:.0f}, {len(tp) * len(hd) - n_in} "
+          f"cells below the range {below:.0f}, {n_in} inside {inside:.0f})"
+          + ("" if out["table_s"] is None else f"; the table {out['table_s']:.0f}")
+          + ("" if bf is None else f"; brute force {bf:.0f}: at most {bf / total:.2f}x"))
+    return out
+
+
 def part_bias(args):
     """Each criterion's screening estimate against its own brute-force limit, per cell: the
     ratio of the brute force's bracket middle (the criterion alone, its first failing grid
@@ -279,7 +341,7 @@ def part_fdtd(args):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--parts", nargs="+", default=["table", "brute", "fdtd"], choices=["table", "brute", "fdtd", "compare", "bias"])
+    p.add_argument("--parts", nargs="+", default=["table", "brute", "fdtd"], choices=["table", "brute", "fdtd", "compare", "bias", "floor"])
     p.add_argument("--tp", type=float, nargs="+", default=TP)
     p.add_argument("--headings", type=float, nargs="+", default=HEADINGS_DEG, help="deg")
     p.add_argument("--brute-tp", type=float, nargs="+", default=None)
@@ -325,6 +387,9 @@ def main(argv=None):
         _write(path, res)
     if "bias" in args.parts:
         res["bias"] = part_bias(args)
+        _write(path, res)
+    if "floor" in args.parts:
+        res["floor"] = part_floor(args)
         _write(path, res)
     return 0
 

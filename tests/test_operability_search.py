@@ -270,6 +270,21 @@ def test_the_benchmark_checks_each_cell_within_the_tables_own_tolerance():
     assert bench.compare(table(0.1), brute)["cells_within_one_tol"] == 0
 
 
+def test_the_benchmarks_floor_counts_one_level_below_the_range_and_two_inside():
+    """benchmarks/bench_operability.py's floor(): a cell below the range costs its one
+    failing level, a cell inside it a passing level of every seed to t_end and its failing
+    level, plus the calm water and screening once: 30 + (180 + 100) + (180 + 60) + 120 =
+    670 s for a row of three cells with limits 0, 1.2 and 2.4 m."""
+    import importlib.util
+    from pathlib import Path
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_operability.py"
+    spec = importlib.util.spec_from_file_location("bench_operability", path)
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    total, below, inside, n = bench.floor([[0.0, 1.2, 2.4]], [[30.0, 100.0, 60.0]], pass_s=180.0, shared_s=120.0)
+    assert (total, below, inside, n) == (670.0, 30.0, 520.0, 2)
+
+
 def test_the_cells_coordinates_are_refused_with_their_units(capsys):
     """A bad Tp or heading is named with its value as a plain number and its unit (the
     message showed the NumPy scalar's repr, np.float64(0.0), and no unit)."""
