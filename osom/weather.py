@@ -13,7 +13,7 @@ variable ``hs_limit`` (m, NaN where a cell failed)):
   next window start, per calendar month.
 
 >>> import osom.weather as ow
->>> sc = ow.load_scatter(ow.EXAMPLE_SCATTER)          # a synthetic example table (see its file)
+>>> sc = ow.load_scatter("north_atlantic")            # DNV-RP-C205's North Atlantic Hs-Tz table
 >>> res = ow.operability(lim, sc, gamma=3.3)           # lim: the limiting-Hs Dataset
 >>> res["operability"], float(res["operability_total"])
 >>> ww = ow.weather_windows("hindcast.csv", lim, t_pop=12 * 3600, t_c=6 * 3600,
@@ -70,11 +70,14 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["operability", "weather_windows", "WeatherWindows", "load_scatter", "tz_to_tp",
            "tz_over_tp", "alpha_factor", "alpha_table", "plot_operability", "plot_waiting_times",
-           "FORECAST_LEVELS", "EXAMPLE_SCATTER", "ALPHA_TABLE", "T_POP_MAX"]
+           "FORECAST_LEVELS", "EXAMPLE_SCATTER", "NORTH_ATLANTIC", "SCATTER_TABLES", "ALPHA_TABLE", "T_POP_MAX"]
 
 DATA = Path(__file__).with_name("data")
 ALPHA_TABLE = DATA / "dnv_alpha_waves.csv"       # DNV-OS-H101 (2011) Tables 4-1 .. 4-5
 EXAMPLE_SCATTER = DATA / "scatter_example.csv"   # synthetic, for the format and the examples
+NORTH_ATLANTIC = DATA / "scatter_north_atlantic.csv"   # DNV-RP-C205 App. C / IACS Rec. 34, Hs-Tz
+#: the shipped scatter tables by name: load_scatter("north_atlantic") (and osom operability --scatter)
+SCATTER_TABLES = {"north_atlantic": NORTH_ATLANTIC, "example": EXAMPLE_SCATTER}
 FORECAST_LEVELS = ("A", "B", "C", "monitored", "A-monitored")
 T_POP_MAX = 72 * 3600.0      # s: DNV, weather-restricted operations have T_POP <= 72 h
 _GAMMA_RANGE = (1.0, 7.0)    # the Tz/Tp fit's range, 1 <= gamma < 7
@@ -192,7 +195,10 @@ def _scatter_array(values, hs, per, period: str, source: str, units: str):
 def load_scatter(source, *, period: str | None = None) -> "xr.DataArray":
     """A scatter table as an ``xarray.DataArray`` with dims ``(hs, tz)`` or ``(hs, tp)``.
 
-    ``source`` is a CSV file (first column the Hs classes, header the period classes; classes as
+    ``source`` is the name of a shipped table (:data:`SCATTER_TABLES`: ``"north_atlantic"``,
+    DNV-RP-C205 Appendix C's North Atlantic Hs-Tz table (IACS Rec. 34), per 100 000 sea states,
+    its source and checks in its file's header; ``"example"``, a synthetic table for the
+    format), a CSV file (first column the Hs classes, header the period classes; classes as
     bounds ``"lo-hi"`` or as centres; lines starting with ``#`` are comments and the first one
     is kept as ``attrs["source"]``), a ``pandas.DataFrame`` laid out the same way (index Hs,
     columns periods), or a DataArray with dims ``hs`` and ``tz``/``tp`` (class bounds from the
@@ -205,10 +211,13 @@ def load_scatter(source, *, period: str | None = None) -> "xr.DataArray":
     if isinstance(source, xr.DataArray):
         return _scatter_from_dataarray(source, period)
     note = ""
+    if isinstance(source, str) and source in SCATTER_TABLES and not Path(source).exists():
+        source = SCATTER_TABLES[source]
     if isinstance(source, (str, Path)):
         path = Path(source)
         if not path.is_file():
-            raise ValueError(f"scatter = {str(source)!r}: no such file")
+            raise ValueError(f"scatter = {str(source)!r}: no such file (the shipped tables by name: "
+                             f"{', '.join(map(repr, SCATTER_TABLES))})")
         try:                        # an empty, binary or ragged file: pandas' error names no file
             comments = [ln[1:].strip() for ln in path.read_text().splitlines() if ln.lstrip().startswith("#")]
             df = pd.read_csv(path, comment="#", index_col=0, dtype=str, skipinitialspace=True)

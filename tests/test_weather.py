@@ -120,6 +120,64 @@ def test_load_scatter_formats(tmp_path):
         ow.load_scatter(tmp_path / "missing.csv")
 
 
+# DNV-RP-C205 Appendix C / IACS Rec. 34's North Atlantic table: its printed totals (sea states
+# per 100 000, rounded to whole ones), per Hs class 0-1 .. 16-17 m and per Tz class 1-2 .. 18-19 s
+NA_ROW_TOTALS = [3050, 22575, 23810, 19128, 13289, 8328, 4806, 2586, 1309, 626, 285, 124, 51, 21, 8, 3, 1]
+NA_COLUMN_TOTALS = [0, 0, 1, 165, 2091, 9280, 19922, 24879, 20870, 12898, 6245, 2479, 837, 247, 66, 16, 3, 1]
+
+
+def test_the_north_atlantic_table_matches_its_printed_totals():
+    """The shipped North Atlantic Hs-Tz table (osom/data/scatter_north_atlantic.csv), checked
+    as transcribed: every Hs row and Tz column sums to the table's printed total within that
+    total's rounding (0.5 sea state; one mistyped digit of 1 or more in a cell shows in both
+    its row and its column), the cells to 100 000.0 (a slip of 0.1 shows there); by name and
+    by path the same table, its source line kept."""
+    sc = ow.load_scatter("north_atlantic")
+    assert sc.dims == ("hs", "tz") and sc.shape == (17, 18)
+    assert sc["hs_lo"].values.tolist() == list(range(17)) and sc["tz_lo"].values.tolist() == list(range(1, 19))
+    assert np.all(np.abs(sc.values.sum(axis=1) - NA_ROW_TOTALS) <= 0.5 + 1e-9)
+    assert np.all(np.abs(sc.values.sum(axis=0) - NA_COLUMN_TOTALS) <= 0.5 + 1e-9)
+    assert float(sc.values.sum()) == pytest.approx(100000.0, abs=1e-6)
+    assert "DNV-RP-C205" in sc.attrs["source"] and "North Atlantic" in sc.attrs["source"]
+    assert ow.load_scatter(ow.NORTH_ATLANTIC).equals(sc)
+    with pytest.raises(ValueError, match="shipped tables by name: 'north_atlantic'"):
+        ow.load_scatter("north_atlantik")
+
+
+def test_the_north_atlantic_table_follows_the_standards_joint_model():
+    """DNV-RP-C205's joint model fitted to the North Atlantic table, as an independent check
+    of the transcription: the Hs classes' shares against its 3-parameter Weibull (alpha 3.041
+    m, beta 1.484, gamma 0.661 m) within 4 % from 1-2 m to 13-14 m (measured -3.3 % to +3.6 %;
+    the 0-1 m class is 24 % off, that Weibull's misfit at small Hs, and the classes above 14 m
+    hold fewer than 10 sea states each, cells given to 0.1: neither is checked),
+    and each Hs row's median Tz (linear within the classes) against exp(0.70 + 1.27 Hs^0.131)
+    within 0.05 s for 0.5-15.5 m (measured 0.00-0.03 s; the 16.5 m row, 1 sea state, 0.15 s)."""
+    from math import exp
+    sc = ow.load_scatter("north_atlantic")
+    a, b, g = 3.041, 1.484, 0.661
+    F = lambda h: 0.0 if h <= g else 1.0 - exp(-((h - g) / a) ** b)     # noqa: E731
+    rows = sc.values.sum(axis=1)
+    for k in range(1, 14):
+        assert (F(k + 1) - F(k)) * 1e5 == pytest.approx(rows[k], rel=0.04)
+    edges = np.arange(1, 20, dtype=float)
+    for k in range(16):
+        c = np.concatenate([[0.0], np.cumsum(sc.values[k]) / rows[k]])
+        median = float(np.interp(0.5, c, edges))
+        assert median == pytest.approx(exp(0.70 + 1.27 * (k + 0.5) ** 0.131), abs=0.05)
+
+
+def test_operability_over_the_north_atlantic_is_the_share_of_its_hs_classes():
+    """A limit of 2 m at every Tz the table maps into (Tp 1 .. 25 s covers its Tz 1.5 .. 18.5 s, Tp 1.93 .. 23.8 s
+    for gamma 3.3): the workable sea states are the Hs classes 0-1 and 1-2 m, (3050.4 +
+    22575.4) / 100 000 = 25.6258 % of the cells as shipped; 100 % for a limit above 17 m."""
+    sc = ow.load_scatter("north_atlantic")
+    res = ow.operability(limit_table(2.0, tp=[1.0, 25.0]).to_dataset(), sc, gamma=3.3)
+    assert float(res["operability_total"]) == pytest.approx(100.0 * sc.values[:2].sum() / sc.values.sum(), abs=1e-9)
+    assert float(res["operability_total"]) == pytest.approx(25.6258, abs=1e-4)
+    res = ow.operability(limit_table(17.0, tp=[1.0, 25.0]).to_dataset(), sc, gamma=3.3)
+    assert float(res["operability_total"]) == pytest.approx(100.0, abs=1e-9)
+
+
 def _share(sc, rows):
     return 100.0 * float(sc.values[rows].sum()) / float(sc.values.sum())
 

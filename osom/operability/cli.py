@@ -3,11 +3,12 @@
     osom operability crane_operation --tp 6 8 10 --heading 0 90 180 --seeds 3 --out out
         [--t-end 60] [--set key=value ...] [--tol 0.1] [--hs-max 4] [--estimator mpm]
         [--workers N | --threads N | --scheduler ADDRESS] [--cache DIR] [--no-screening]
-        [--scatter CSV]
+        [--scatter TABLE]
 
 Writes ``OUT/operability_<case>.nc`` (the Dataset), ``OUT/plots/operability_polar.png`` and
 ``operability_heatmap.png``, and prints the table.  With ``--scatter`` (a scatter table
-``osom.weather.load_scatter`` reads) and ``osom.weather`` available, it also prints the
+``osom.weather.load_scatter`` reads: a CSV file, or ``north_atlantic``, DNV-RP-C205's North
+Atlantic Hs-Tz table shipped with osom) and ``osom.weather`` available, it also prints the
 operability per heading and overall and writes ``operability_scatter.png``.
 """
 from __future__ import annotations
@@ -47,7 +48,9 @@ def add_parser(subparsers):
                    help="every cell from the screening's start (no waves started from the finished neighbours)")
     p.add_argument("--no-early-stop", action="store_true",
                    help="every level's runs to the end (no lock-step seeds stopped once a criterion certainly fails)")
-    p.add_argument("--scatter", default=None, metavar="CSV", help="scatter table for the operability percentage")
+    p.add_argument("--scatter", default=None, metavar="TABLE", help="scatter table for the operability percentage: a CSV file (osom.weather.load_scatter's "
+                        "format) or a shipped table's name: north_atlantic (DNV-RP-C205 App. C / IACS Rec. 34, "
+                        "Hs-Tz), example (synthetic)")
     p.add_argument("--out", default="out", help="output folder (default out/)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(fn=run)
