@@ -13,6 +13,8 @@
     osom live --replay PREFIX [--port N] [--host H] [--speed S] [--fps F]
                                     (a paced run in the browser: http://127.0.0.1:8765/)
     osom fmu CASE [--set KEY=VALUE ...] [-o CASE.fmu] [--fmi-version 2.0|3.0]   (a co-simulation FMU)
+    osom operability CASE [--tp S ...] [--heading DEG ...] [--seeds N] [--tol M] [--scatter TABLE]
+                     [--out DIR] ...   (limiting Hs per Tp and heading: osom operability --help)
 
 ``--set`` takes each value in its parameter's declared type (``Case.parse_param``): an
 int for ``seed=3``, a choice for ``name=1.2`` or ``solver.method=mri``, ``true``/``false``,
@@ -29,7 +31,6 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import json
-import math
 import os
 import shlex
 import sys
@@ -78,8 +79,10 @@ def _case_with_sets(name: str, sets_text) -> tuple:
 # -- osom cases / studies ----------------------------------------------------------------
 
 def _cmd_cases(args) -> int:
-    for name, doc in _cases.list_cases().items():
-        print(f"{name:18s} {doc}")
+    listing = _cases.list_cases()
+    width = max(len(n) for n in listing)
+    for name, doc in listing.items():
+        print(f"{name:{width}s} {doc}")
     return 0
 
 
@@ -214,9 +217,15 @@ def _folder(option: str, path, what: str) -> Path:
 
 def _cmd_run(args) -> int:
     case, sets = _case_with_sets(args.name, args.set)
+    from .model import CASE_SETTINGS
+    for option, key in (("--t-end", "t_end"), ("--dt-out", "dt_out")):
+        given = getattr(args, key)
+        if given is not None:                 # the ranges --set t_end= / dt_out= are held to
+            try:
+                CASE_SETTINGS[key].check(given)
+            except ValueError as e:
+                raise _Usage(f"{option}: {e}") from None
     t_end = case.t_end if args.t_end is None else args.t_end
-    if not (t_end > 0 and math.isfinite(t_end)):
-        raise _Usage(f"--t-end = {t_end} is out of range: allowed (0, inf) s")
     if not (args.vtf or args.vtk):
         shaping = [o for o, v in (("--fps", args.fps), ("--vtf-method", args.vtf_method)) if v is not None]
         if shaping:
@@ -363,8 +372,8 @@ def _parser(run_epilog: str) -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="run a case, print a summary, write results and plots", epilog=run_epilog,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     r.add_argument("name", metavar="CASE")
-    r.add_argument("--t-end", type=float, default=None, help="end time (s)")
-    r.add_argument("--dt-out", type=float, default=None, help="output interval (s)")
+    r.add_argument("--t-end", type=float, default=None, help="end time (s; default the case's t_end, osom params CASE)")
+    r.add_argument("--dt-out", type=float, default=None, help="output interval (s; default the case's dt_out)")
     r.add_argument("--set", action="append", metavar="KEY=VALUE", help="set a parameter (repeatable)")
     r.add_argument("--out", default="out", help="folder for results and summary (default out/)")
     r.add_argument("--plots", default=None, help="folder for plots (default OUT/plots)")

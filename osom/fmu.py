@@ -58,6 +58,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import os
 import re
 import uuid
 import zipfile
@@ -323,9 +324,15 @@ def export(case: Case, path, *, outputs=None, fmi_version: str = "2.0") -> Path:
         raise TypeError(f"export needs an osom.Case, got {type(case).__name__}")
     if not isinstance(fmi_version, str) or fmi_version not in _PLATFORM:
         raise ValueError(f"fmi_version = {fmi_version!r}: allowed '2.0' or '3.0'")
-    if Path(path).is_dir():
-        raise ValueError(f"path = {str(path)!r} is a folder: export writes one .fmu file, give its name "
-                         f"(e.g. {str(Path(path) / (case.name + '.fmu'))!r})")
+    text = os.fspath(path) if isinstance(path, (str, os.PathLike)) else path
+    if not isinstance(text, str) or not text:
+        raise TypeError(f"path must be a file name (str or os.PathLike), not {type(path).__name__} ({path!r})")
+    if Path(text).is_dir() or text.endswith(("/", os.sep)):
+        raise ValueError(f"path = {text!r} is a folder: export writes one .fmu file, give its name "
+                         f"(e.g. {str(Path(text) / (case.name + '.fmu'))!r})")
+    if Path(text).suffix.lower() != ".fmu":
+        raise ValueError(f"path = {text!r} has no .fmu suffix: an FMU is a zip file named *.fmu (FMI 2.0 and "
+                         f"3.0, 'FMU distribution'), which importers look for; e.g. {str(Path(text).with_suffix('.fmu'))!r}")
     lib = library_dir() / "osom_fmu.so"
     if not lib.is_file():
         raise FileNotFoundError(f"osom's FMU library {lib} is not installed (osom built without csrc/fmu)")

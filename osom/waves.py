@@ -36,6 +36,9 @@ G = 9.81                 # m/s^2, the wave model's gravity (= the C core's OSOM_
 GAMMA_MAX = 20.0         # upper end of the accepted JONSWAP gamma (A_g > 0 needs gamma < 32.6)
 _SPREAD_MAX = 1000.0
 _PERIODS = (1e-3, 1e5)   # s, the periods a sea's band may span: capillary ripples (0.1 s) to beyond tides
+#: rad: a wave heading within one turn either way (a larger value is probably in degrees: 180
+#: taken as radians is 28.6 turns); the case factories' angles hold the same range
+HEADING_RANGE = (-2 * math.pi, 2 * math.pi)
 _DISCRETISATIONS = ("equal", "equal_energy", "nodes")
 _SPREADINGS = (None, "cos2s", "cosn")
 
@@ -144,7 +147,7 @@ def spreading(kind: str, theta, param: float, heading: float = 0.0):
     if kind not in ("cos2s", "cosn"):
         raise ValueError(f"spreading = {kind!r} is unknown: allowed 'cos2s', 'cosn'")
     p = _number("s" if kind == "cos2s" else "n", param, 0, _SPREAD_MAX, lo_open=True)
-    h = _number("heading", heading, -math.inf, math.inf, lo_open=True, hi_open=True, unit="rad")
+    h = _number("heading", heading, *HEADING_RANGE, unit="rad")
     return _out(_core.spreading(kind, p, np.asarray(theta, dtype=float) - h))
 
 
@@ -230,7 +233,8 @@ class Sea:
                 if self.s is not None:
                     raise ValueError("s is the exponent of spreading='cos2s'; 'cosn' takes n")
                 param = _number("n", 2.0 if self.n is None else self.n, 0, _SPREAD_MAX, lo_open=True)
-        heading = _number("heading", self.heading, -math.inf, math.inf, lo_open=True, hi_open=True, unit="rad")
+        heading = _number("heading", self.heading, *HEADING_RANGE, unit="rad (one turn either way: a larger value "
+                          "is probably in degrees)")
         seed = _integer("seed", self.seed, 0, 2**64 - 1)
         if not isinstance(self.random_frequency, (bool, np.bool_)):
             raise ValueError(f"random_frequency must be True or False, not {self.random_frequency!r}")

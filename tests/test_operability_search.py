@@ -297,7 +297,7 @@ def test_the_cells_coordinates_are_refused_with_their_units(capsys):
     assert args.fn(args) == 2
     assert "tp = 0.0 is out of range: allowed (0, inf) s" in capsys.readouterr().err
     case = osom.cases.crane_operation(hs=1.0, tp=8.0, t_end=20.0)
-    with pytest.raises(ValueError, match=r"^heading = nan is out of range: allowed \(-inf, inf\) rad$"):
+    with pytest.raises(ValueError, match=r"^heading = nan is out of range: allowed \[-6.28319, 6.28319\] rad \(one turn"):
         Study(case, [PayloadSwing(limit=0.5)], tp=[8.0], heading=[float("nan")])
 
 

@@ -24,12 +24,13 @@ def add_parser(subparsers):
     """Register ``operability`` on an argparse subparsers object."""
     p = subparsers.add_parser("operability", help="limiting Hs per (Tp, heading): criteria, screening, bisection")
     p.add_argument("name", help="case name (osom cases); its criteria: the crane operation's set")
-    p.add_argument("--tp", type=float, nargs="+", default=[6.0, 8.0, 10.0], help="peak periods (s)")
+    p.add_argument("--tp", type=float, nargs="+", default=[6.0, 8.0, 10.0], help="peak periods (s; default 6 8 10)")
     p.add_argument("--heading", type=float, nargs="+", default=[0.0, 90.0, 180.0],
-                   help="wave headings (deg; going-to, from the bow towards starboard: 0 following, 180 head seas)")
+                   help="wave headings (deg; going-to, from the bow towards starboard: 0 following, 180 head seas; "
+                        "default 0 90 180)")
     p.add_argument("--seeds", type=int, default=3, help="realisations per sea state (default 3)")
     p.add_argument("--estimator", default="mpm",
-                   help="extreme over seeds: mpm, mean, max or qNN (the NN %% Gumbel quantile, e.g. q90)")
+                   help="extreme over seeds: mpm, mean, max or qNN (the NN %% Gumbel quantile, e.g. q90; default mpm)")
     p.add_argument("--tol", type=float, default=0.1, help="Hs tolerance (m, default 0.1)")
     p.add_argument("--hs-max", type=float, default=4.0, help="largest Hs studied (m, default 4)")
     p.add_argument("--hs-min", type=float, default=0.0,
@@ -48,7 +49,8 @@ def add_parser(subparsers):
                    help="every cell from the screening's start (no waves started from the finished neighbours)")
     p.add_argument("--no-early-stop", action="store_true",
                    help="every level's runs to the end (no lock-step seeds stopped once a criterion certainly fails)")
-    p.add_argument("--scatter", default=None, metavar="TABLE", help="scatter table for the operability percentage: a CSV file (osom.weather.load_scatter's "
+    p.add_argument("--scatter", default=None, metavar="TABLE",
+                   help="scatter table for the operability percentage: a CSV file (osom.weather.load_scatter's "
                         "format) or a shipped table's name: north_atlantic (DNV-RP-C205 App. C / IACS Rec. 34, "
                         "Hs-Tz), example (synthetic)")
     p.add_argument("--out", default="out", help="output folder (default out/)")
@@ -69,6 +71,14 @@ def _estimator(text: str):
     raise ValueError(f"--estimator = {text!r} is unknown: allowed mpm, mean, max, qNN (e.g. q90)")
 
 
+def _cell_text(lim: float, fail: float, governing: str) -> str:
+    """One cell of the printed table: [pass, fail) m and the governing criterion in full."""
+    if math.isnan(lim):
+        return "failed"
+    hi = "inf" if not math.isfinite(fail) else f"{fail:.2f}"
+    return f"[{lim:.2f}, {hi}) {governing}".rstrip()
+
+
 def run(args) -> int:
     import numpy as np
     from .. import cases as _cases
@@ -78,8 +88,13 @@ def run(args) -> int:
     from .study import Study, to_netcdf
     executor, client, pool = None, None, None
     try:
+        import importlib.util
+        missing = [m for m in ("xarray", "scipy") if importlib.util.find_spec(m) is None]
+        if missing:                     # the study's Dataset and netCDF need them: say so before it runs
+            raise ImportError(f"osom operability needs {' and '.join(missing)} (the table is an xarray Dataset "
+                              "written to netCDF): pip install 'osom[operability]'")
         case = _cases.get(args.name)
-        sets = parse_sets(args.set)
+        sets = parse_sets(args.set, case)
         if args.t_end is not None:
             sets["t_end"] = args.t_end
         if "hs" in case.args and case.args.get("hs", 0) == 0:
@@ -138,15 +153,16 @@ def run(args) -> int:
         fig.savefig(plots / name, dpi=110, bbox_inches="tight")
         plt.close(fig)
         files.append(plots / name)
-    print(f"osom operability {case.name}: limiting Hs (m) [governing criterion], {ds.attrs['estimator']} of "
-          f"{len(study.seeds)} seeds, tol {study.tol:g} m, Hs up to {study.hs_max:g} m")
-    print("  Tp (s) \\ heading (deg): " + "  ".join(f"{np.degrees(h):>14.0f}" for h in ds.heading.values))
-    for i, tp in enumerate(ds.tp.values):
-        cells = []
-        for j in range(ds.sizes["heading"]):
-            v, g = float(ds.hs_limit.values[i, j]), str(ds.governing.values[i, j])
-            cells.append(f"{'failed' if math.isnan(v) else f'{v:.2f}':>5} [{g[:7]:<7}]")
-        print(f"  {tp:>22g}  " + "  ".join(cells))
+    print(f"osom operability {case.name}: limiting Hs (m) as [the largest level that passed, the smallest that "
+          f"failed) and the governing criterion; {ds.attrs['estimator']} of {len(study.seeds)} seeds, tol "
+          f"{study.tol:g} m, Hs from {study.hs_min:g} up to {study.hs_max:g} m")
+    texts = [[_cell_text(float(ds.hs_limit.values[i, j]), float(ds.hs_fail.values[i, j]), str(ds.governing.values[i, j]))
+              for j in range(ds.sizes["heading"])] for i in range(ds.sizes["tp"])]
+    width = max([len(t) for row in texts for t in row] + [6])
+    corner = "Tp (s) \\ heading (deg)"
+    print(f"  {corner:>22}  " + "  ".join(f"{np.degrees(h):>{width}.0f}" for h in ds.heading.values))
+    for tp, row in zip(ds.tp.values, texts):
+        print(f"  {tp:>22g}  " + "  ".join(f"{t:<{width}}" for t in row))
     bad = [f"Tp {ds.tp.values[i]:g} s, heading {np.degrees(ds.heading.values[j]):.0f} deg: {s}"
            for i in range(ds.sizes["tp"]) for j in range(ds.sizes["heading"])
            for s in [str(ds.status.values[i, j])] if s not in ("ok", "above hs_max")]

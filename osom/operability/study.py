@@ -50,7 +50,7 @@ from pathlib import Path
 import numpy as np
 
 from .._files import atomic_write, netcdf_engine
-from ..waves import _distinct_directions
+from ..waves import HEADING_RANGE, _distinct_directions
 
 from .criteria import bind_all
 from .search import MODEL_RANGE, CellSearch
@@ -262,14 +262,15 @@ def _decode_row(row: dict) -> dict:
     return out
 
 
-def _number_list(name, v, lo=0.0, lo_open=True, unit=""):
+def _number_list(name, v, lo=0.0, lo_open=True, unit="", hi=math.inf):
     vals = np.atleast_1d(np.asarray(v, dtype=float)).ravel()
     if vals.size == 0:
         raise ValueError(f"{name} must hold at least one value")
-    bad = [float(x) for x in vals if not math.isfinite(x) or (x <= lo if lo_open else x < lo)]
+    bad = [float(x) for x in vals if not math.isfinite(x) or (x <= lo if lo_open else x < lo) or x > hi]
     if bad:
         unit = f" {unit}" if unit else ""
-        raise ValueError(f"{name} = {bad[0]!r} is out of range: allowed {'(' if lo_open else '['}{lo:g}, inf){unit}")
+        top = "inf)" if math.isinf(hi) else f"{hi:.6g}]"
+        raise ValueError(f"{name} = {bad[0]!r} is out of range: allowed {'(' if lo_open else '['}{lo:.6g}, {top}{unit}")
     if len(set(vals.tolist())) != vals.size:
         raise ValueError(f"{name} has repeated values: {vals.tolist()}")
     return [float(x) for x in vals]
@@ -412,7 +413,9 @@ class Study:
                  early_stop: bool = True):
         self.base = case
         self.tp = _number_list("tp", tp, unit="s")
-        self.heading = _number_list("heading", heading, lo=-math.inf, unit="rad")
+        self.heading = _number_list("heading", heading, lo=HEADING_RANGE[0], lo_open=False,
+                                    hi=HEADING_RANGE[1], unit="rad (one turn either way: degrees given "
+                                    "as radians are out of it)")
         _distinct_directions("heading", self.heading)
         if isinstance(seeds, (int, np.integer)) and not isinstance(seeds, bool):
             if seeds < 1:
