@@ -39,4 +39,5 @@ from . import vtf  # noqa: E402  (osom.vtf.read: the GLview VTF reader)
 from . import live  # noqa: E402  (osom.live.replay: a recorded live session played back)
 
 __all__ = ["Case", "Component", "Fluid", "Node", "SolverSettings", "Results", "Simulator",
-           "SolverError", "cases", "sweep", "component_types", "vtf", "__version__"]
+           "SolverError", "WaveWarning", "cases", "sweep", "component_types", "vtf", "waves", "live",
+           "__version__"]

@@ -364,7 +364,9 @@ def pump_buildup(**kw):
 
 
 def report() -> str:
-    """Every study as a markdown table, osom beside the thesis (used by ``osom studies``)."""
+    """Chapter 6's studies as markdown tables, osom beside the thesis (used by ``osom studies``):
+    relief valve, speed limitation, controller gain, bulk modulus, payload, largest load and
+    the pump; not the sensitivity study (Table 6.5, :func:`sensitivity`)."""
     pd_opts = dict(index=False, floatfmt=".4g")
 
     def md(df):
