@@ -126,3 +126,23 @@ def test_osom_cases_lines_up_every_name(capsys):
     assert len(lines) == len(names)
     for ln, n in zip(lines, names):
         assert ln.startswith(n) and ln[len(n):width + 1].strip() == "" and ln[width + 1] != " "
+
+
+def test_rotary_friction_is_in_rotary_units():
+    """The motor's and the joint (slew) motor's friction acts on an angular velocity and gives a
+    torque: their friction_* parameters are in N m, rad/s, N m s/rad, N m/rad, and the joint
+    motor's LuGre state z in rad (the joint cylinder's stays in m, its friction in N, m/s);
+    the names and values are unchanged.  Seen failing: both motors took the linear block (N s/m,
+    m/s, N/m) and the joint motor shared the cylinder's state table (slew_motor.z [m])."""
+    from osom.model import component_types
+    t = component_types()
+    for kind in ("motor", "joint_motor"):
+        units = {p["name"]: p["unit"] for p in t[kind]["params"]}
+        assert (units["friction_fc"], units["friction_vs"], units["friction_b"], units["friction_sigma0"],
+                units["friction_sigma1"]) == ("N m", "rad/s", "N m s/rad", "N m/rad", "N m s/rad"), kind
+    assert dict((n, u) for n, u, _ in t["joint_motor"]["states"])["z"] == "rad"
+    assert dict((n, u) for n, u, _ in t["joint_cylinder"]["states"])["z"] == "m"
+    units = {p["name"]: p["unit"] for p in t["joint_cylinder"]["params"]}
+    assert (units["friction_b"], units["friction_vs"]) == ("N s/m", "m/s")
+    res = osom.Simulator(osom.cases.crane_operation(hs=0.0, t_end=0.1)).run()
+    assert res.units["slew_motor.z"] == "rad" and res.units["boom_cyl.z"] == "m"

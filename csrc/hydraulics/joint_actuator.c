@@ -51,10 +51,13 @@ static const char *const ja_ports[] = {"A", "B"};
 enum { JA_POS = 11 };                    /* the index of the output "position" */
 static const osom_var_spec jc_outs[] = { JA_OUTS("m", "m/s") };
 static const osom_var_spec jm_outs[] = { JA_OUTS("rad", "rad/s") };
-static const osom_var_spec ja_states[] = {
-    {"z", "m", 1e-6}, {"leak_volume", "m^3", 1e-3, 1},
-    {"work", "J", 1e5, 1}, {"loss_friction", "J", 1e3, 1}, {"loss_leak", "J", 1e3, 1},
-};
+/* the states both actuators have: the LuGre bristle deflection z (m on the
+ * rod, rad on the slew) and the bookkeeping quadratures */
+#define JA_STATES(z_unit)                                                                             \
+    {"z", z_unit, 1e-6}, {"leak_volume", "m^3", 1e-3, 1},                                           \
+    {"work", "J", 1e5, 1}, {"loss_friction", "J", 1e3, 1}, {"loss_leak", "J", 1e3, 1}
+static const osom_var_spec jc_states[] = { JA_STATES("m") };
+static const osom_var_spec jm_states[] = { JA_STATES("rad") };
 
 /* the outputs both actuators give: a torque on one joint (1..3), position,
  * velocity, and |p_a - p_b| for the compensator's logic box */
@@ -251,7 +254,7 @@ const osom_comp_type osom_type_joint_cylinder = {
     .level = 1,
     .nports = 2, .ports = ja_ports,
     .np = sizeof jc_params / sizeof jc_params[0], .params = jc_params,
-    .nx = 5, .states = ja_states,
+    .nx = 5, .states = jc_states,
     .nsig = sizeof jc_signals / sizeof jc_signals[0], .signals = jc_signals,
     .nout = sizeof jc_outs / sizeof jc_outs[0], .outs = jc_outs,
     .nu = 0, .inputs = NULL,
@@ -269,7 +272,7 @@ static const osom_param_spec jm_params[] = {
     {"leakage", "m^3/(s Pa)", 5e-12, 0, 1e-3, 0, 1, "inner leakage coefficient A <-> B"},
     {"v0_a", "m^3", 0.01, 0, 100, 1, 1, "volume of chamber A with its line"},
     {"v0_b", "m^3", 0.01, 0, 100, 1, 1, "volume of chamber B with its line"},
-    OSOM_FRICTION_PARAMS(0.0, 1e5),
+    OSOM_JOINT_FRICTION_PARAMS("friction", 0.0, 1e5),     /* on the slew rate: N m, rad/s */
 };
 static const osom_var_spec jm_signals[] = {
     {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"torque", "N m", 1e3}, {"t_friction", "N m", 1e3},
@@ -339,7 +342,7 @@ const osom_comp_type osom_type_joint_motor = {
     .level = 1,
     .nports = 2, .ports = ja_ports,
     .np = sizeof jm_params / sizeof jm_params[0], .params = jm_params,
-    .nx = 5, .states = ja_states,
+    .nx = 5, .states = jm_states,
     .nsig = sizeof jm_signals / sizeof jm_signals[0], .signals = jm_signals,
     .nout = sizeof jm_outs / sizeof jm_outs[0], .outs = jm_outs,
     .nu = 0, .inputs = NULL,

@@ -23,7 +23,7 @@ static const osom_param_spec mot_params[] = {
     {"v0_a", "m^3", 0.01, 0, 100, 1, 1, "volume of chamber A with its line"},
     {"v0_b", "m^3", 0.01, 0, 100, 1, 1, "volume of chamber B with its line"},
     {"theta_init", "rad", 0.0, -1e6, 1e6, 0, 1, "initial output angle"},
-    OSOM_FRICTION_PARAMS(0.0, 1e5),
+    OSOM_JOINT_FRICTION_PARAMS("friction", 0.0, 1e5),     /* on the output speed omega: N m, rad/s */
 };
 static const char *const mot_ports[] = {"A", "B"};
 static const osom_var_spec mot_states[] = {
