@@ -9,7 +9,7 @@ OUT/crane_operation.vtf` (60 s in Hs 2.5 m, Tp 8 s, with the GLview animation), 
 
 1. the ratio: the whole command's wall time (process start to exit: imports, case, run,
    CSV, summary JSON, figures) over the solver's own wall time in that same process
-   (``wall_time_s`` of its summary: ``Simulator.run`` with the VTF export); the goal is 2
+   (``solver wall time [s]`` of its summary: ``Simulator.run`` with the VTF export); the goal is 2
    or less; best (lowest) of N, and the median;
 2. the same whole time over the solver's time in a process that only runs the solver
    (best of N): matplotlib loads in a thread beside the solver in ``osom run``, and on a
@@ -177,13 +177,13 @@ def main():
                 wall, cpu, _ = child(py, _CLI, command(out, a.set), tmp)
                 with open(os.path.join(out, f"{CASE}_summary.json")) as f:
                     s = json.load(f)
-                runs[py].append({"whole_s": wall, "whole_cpu_s": cpu, "solver_s": s["wall_time_s"],
-                                 "ratio": wall / s["wall_time_s"],
-                                 "sea": {k: s.get(k) for k in ("sea", "Hs [m]", "Tp [s]")}, "steps": s["solver_steps"],
+                runs[py].append({"whole_s": wall, "whole_cpu_s": cpu, "solver_s": s["solver wall time [s]"],
+                                 "ratio": wall / s["solver wall time [s]"],
+                                 "sea": {k: s.get(k) for k in ("sea", "Hs [m]", "Tp [s]")}, "steps": s["solver steps"],
                                  "figures": len([f for f in s["files"] if f.endswith(".png")])})
                 shutil.rmtree(out)
                 print(f"{os.path.basename(os.path.dirname(os.path.dirname(py))) or py} run {i}: whole {wall:6.2f} s, "
-                      f"solver {s['wall_time_s']:5.2f} s, ratio {runs[py][-1]['ratio']:.2f}, load {load_average()}",
+                      f"solver {s['solver wall time [s]']:5.2f} s, ratio {runs[py][-1]['ratio']:.2f}, load {load_average()}",
                       flush=True)
         for i in range(a.repeat):
             for k, py in enumerate(pythons):

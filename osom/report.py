@@ -96,9 +96,13 @@ def summary(case, res) -> dict:
     ``osom run`` prints and writes as ``CASE_summary.json`` (with ``provenance``)."""
     s = {"case": case.name}
     s.update(setup(case, res))
-    s.update({"t_end_s": float(res.t[-1]) if len(res) else math.nan, "rows": len(res),
-              "wall_time_s": res.wall_time, "realtime_factor": res.realtime_factor,
-              "solver_steps": res.stats.get("steps", 0)})
+    # the run as it went: the time it reached (below duration when it stopped early), its
+    # rows, the solver's own wall time (Simulator.run: the whole command takes longer) and
+    # simulated seconds per second of that, its steps
+    s.update({"time reached [s]": float(res.t[-1]) if len(res) else math.nan, "rows recorded": len(res),
+              "solver wall time [s]": res.wall_time,
+              "realtime factor (simulated s per solver wall s)": res.realtime_factor,
+              "solver steps": res.stats.get("steps", 0)})
     for name in res.names:
         unit = res.units.get(name, "")
         if name.endswith((".x", ".theta")) and ("cylinder" in name or "motor" in name):
@@ -107,9 +111,9 @@ def summary(case, res) -> dict:
             s[f"{name} peak |.| [{unit}]"] = float(abs(res[name]).max())
     s.update(_hydraulics(case, res))
     if "vessel.N" in res:
-        s["vessel horizontal excursion max [m]"] = float(np.hypot(res["vessel.N"] - res["vessel.N"][0],
+        s["vessel horizontal excursion from the start max [m]"] = float(np.hypot(res["vessel.N"] - res["vessel.N"][0],
                                                                   res["vessel.E"] - res["vessel.E"][0]).max())
-        s["vessel heading deviation max [deg]"] = float(np.degrees(np.abs(res["vessel.psi"] - res["vessel.psi"][0]).max()))
+        s["vessel heading deviation from the start max [deg]"] = float(np.degrees(np.abs(res["vessel.psi"] - res["vessel.psi"][0]).max()))
         s["vessel heave std [m]"] = float(np.std(res["vessel.D"]))
         s["vessel roll std [deg]"] = float(np.degrees(np.std(res["vessel.phi"])))
         s["vessel pitch std [deg]"] = float(np.degrees(np.std(res["vessel.theta"])))
@@ -120,10 +124,12 @@ def summary(case, res) -> dict:
             s[f"crane {name} q{k} final [deg]"] = float(np.degrees(res[f"vessel.q{k}"][-1]))
         s["wire tension min [kN]"] = float(res["vessel.tension"].min() / 1e3)
         s["wire tension max [kN]"] = float(res["vessel.tension"].max() / 1e3)
-        s["wire slack samples"] = int((res["vessel.slack"] > 0).sum())
+        # the rows with a slack wire segment, each taken for its output interval
+        slack = res["vessel.slack"][:-1] > 0
+        s["wire slack time, sampled at the rows [s]"] = float(np.diff(res.t)[slack].sum()) if len(res) > 1 else 0.0
         if "vessel.payload_N" in res:
             off = np.hypot(res["vessel.payload_N"] - res["vessel.tip_N"], res["vessel.payload_E"] - res["vessel.tip_E"])
-            s["payload swing max [m]"] = float(off.max())
+            s["payload horizontal offset from the crane tip max [m]"] = float(off.max())
     return s
 
 

@@ -233,7 +233,7 @@ def test_cli_run_writes_results_summary_and_plots(tmp_path):
     from osom.cli import main
     assert main(["run", "osom_vessel", "--t-end", "20", "--out", str(tmp_path)]) == 0
     summary = json.loads((tmp_path / "osom_vessel_summary.json").read_text())
-    assert summary["vessel horizontal excursion max [m]"] < 1.0
+    assert summary["vessel horizontal excursion from the start max [m]"] < 1.0
     assert (tmp_path / "osom_vessel.csv").stat().st_size > 1000
     assert {p.name for p in (tmp_path / "plots").iterdir()} == {
         "osom_vessel_position.png", "osom_vessel_attitude.png", "osom_vessel_dp.png"}

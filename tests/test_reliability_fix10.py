@@ -298,7 +298,7 @@ def test_osom_run_stopped_by_ctrl_c_writes_the_rows_so_far(tmp_path, capsys):
     res = osom.Results.from_csv(tmp_path / "crane_operation.csv")
     assert 0.0 < res.t[-1] < 150.0 and len(res) > 1
     summary = json.loads((tmp_path / "crane_operation_summary.json").read_text())
-    assert summary["error"].startswith("interrupted (Ctrl-C) at t = ") and summary["rows"] == len(res)
+    assert summary["error"].startswith("interrupted (Ctrl-C) at t = ") and summary["rows recorded"] == len(res)
     assert not list(tmp_path.glob("plots/*.png"))
 
 
