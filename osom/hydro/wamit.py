@@ -17,7 +17,10 @@ and gravity g:
 WAMIT's axes are x forward, y port, z up, its time factor exp(+i omega t) and BETA the
 direction the waves travel towards, from x towards y (port); so to osom's frame: T = diag(1,
 -1, -1, 1, -1, -1) (T M T, T X), heading = -BETA, and no conjugate.  Missing (i, j) lines are
-zeros (WAMIT omits the zero couplings of a symmetric body).
+zeros (WAMIT omits the zero couplings of a symmetric body); as these are zero by the body's
+symmetry, they are the same at every period: a period (of a ``.1`` file) or a period and
+heading (of a ``.3`` file) without a line the others hold (and, in ``.1``, the PER = 0 block
+holds) is a file cut short, refused naming the file, the period and what is missing.
 """
 from __future__ import annotations
 
@@ -68,6 +71,16 @@ def _rows(path, ncol_min, name):
     return rows
 
 
+def _shown_pairs(pairs):
+    return ", ".join(f"({i + 1}, {j + 1})" for i, j in sorted(pairs))
+
+
+def _others(pairs, missing):
+    """Which blocks of a ``.1`` file hold the ``missing`` (i, j) pairs, for a message."""
+    per = sorted(p for p, got in pairs.items() if missing & got)
+    return "the PER = 0 lines" if per == [0.0] else f"{len(per)} other blocks of the file"
+
+
 def _mode(v, path):
     i = int(v) - 1
     if not (0 <= i < 6 and v == i + 1):
@@ -97,9 +110,12 @@ def read_wamit(base, *, rho: float = 1025.0, g: float = 9.81, ulen: float = 1.0,
     a_inf = np.zeros((6, 6))
     seen_inf = False
     A, B = {}, {}
+    pairs = {}                                        # period -> the (i, j) its lines hold
     for r in _rows(paths[".1"], 4, ".1"):
         per, i, j = r[0], _mode(r[1], paths[".1"]), _mode(r[2], paths[".1"])
         scale = rho * L ** length_power(i, j)
+        if per >= 0:
+            pairs.setdefault(per, set()).add((i, j))
         if per == 0.0:
             a_inf[i, j] = r[3] * scale
             seen_inf = True
@@ -114,12 +130,20 @@ def read_wamit(base, *, rho: float = 1025.0, g: float = 9.81, ulen: float = 1.0,
     if not seen_inf:
         raise ValueError(f"read_wamit: {paths['.1']} has no PER = 0 lines (the infinite-frequency added mass)")
     omega = np.array(sorted(A))
+    held = set().union(*pairs.values())
+    for per, got in pairs.items():
+        if per > 0 and got != held:
+            raise ValueError(f"read_wamit: {paths['.1']}: period {per:g} s has no lines for (I, J) = "
+                             f"{_shown_pairs(held - got)}, which {_others(pairs, held - got)} hold (WAMIT writes "
+                             "the same couplings at every period): the file is cut short or edited")
     # .3
     X, betas = {}, set()
+    modes = {}                                        # (period, heading) -> the modes its lines hold
     for r in _rows(paths[".3"], 7, ".3"):
         per, beta, i = r[0], r[1], _mode(r[2], paths[".3"])
         if per <= 0:
             continue
+        modes.setdefault((per, beta), set()).add(i)
         w = 2 * math.pi / per
         X.setdefault((round(w, 12), beta), np.zeros(6, complex))[i] = complex(r[5], r[6]) * rho * g * L ** length_power(i, kind="excitation")
         betas.add(beta)
@@ -127,6 +151,14 @@ def read_wamit(base, *, rho: float = 1025.0, g: float = 9.81, ulen: float = 1.0,
     w3 = sorted({k[0] for k in X})
     if len(w3) != len(omega) or not np.allclose(w3, omega, rtol=1e-6):
         raise ValueError(f"read_wamit: {paths['.3']} has other frequencies than {paths['.1']}")
+    for b in betas:
+        held = set().union(*(m for (per, bb), m in modes.items() if bb == b))
+        for (per, bb), got in modes.items():
+            if bb == b and got != held:
+                raise ValueError(f"read_wamit: {paths['.3']}: period {per:g} s, heading {b:g} deg has no lines "
+                                 f"for I = {', '.join(str(i + 1) for i in sorted(held - got))}, which the "
+                                 "heading's other periods hold (WAMIT writes the same modes at every period): "
+                                 "the file is cut short or edited")
     Xa = np.zeros((len(betas), len(omega), 6), complex)
     for bi, b in enumerate(betas):
         for wi, w in enumerate(w3):
