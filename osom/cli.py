@@ -154,18 +154,24 @@ def _cmd_params(args) -> int:
 
 def _cmd_info(args) -> int:
     from . import vtf
-    f = vtf.read(args.file)
+    try:
+        f, cut = vtf.read(args.file), None
+    except vtf.VTFIndexError as e:                 # a cut file: say so, then what it holds
+        f, cut = e.partial, e
     s = f.summary()
     t0, t1 = f.time_span
-    print(f"{s['file']}: {s['size_bytes'] / 1e6:.3g} MB, {f.frames} frames, t = {t0:g} .. {t1:g} s"
-          + (f", {f.method} method" if f.method else ""))
+    if cut is None:
+        print(f"{s['file']}: {s['size_bytes'] / 1e6:.3g} MB, {f.frames} frames, t = {t0:g} .. {t1:g} s"
+              + (f", {f.method} method" if f.method else ""))
+    else:
+        print(f"{s['file']}: {s['size_bytes'] / 1e6:.3g} MB, CUT SHORT: {str(cut).removeprefix(s['file'] + ': ')}")
     width = max(len(m["name"]) for m in s["meshes"]) if s["meshes"] else 4
     print(f"  {'mesh':<{width}}  {'nodes':>7}  {'elements':>8}")
     for m in s["meshes"]:
         print(f"  {m['name']:<{width}}  {m['nodes']:>7}  {m['elements']:>8}" + ("  body" if m["body"] else ""))
     for r in s["results"]:
         print(f"  result {r['name']!r}: {r['kind']} on {r['mesh']}")
-    return 0
+    return 0 if cut is None else 1
 
 
 # -- osom run -------------------------------------------------------------------------------

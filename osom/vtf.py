@@ -48,7 +48,7 @@ from typing import Mapping
 
 import numpy as np
 
-__all__ = ["read", "VTF", "Mesh", "Result", "VTFError"]
+__all__ = ["read", "VTF", "Mesh", "Result", "VTFError", "VTFIndexError"]
 
 HEADER = "*VTF-1.00"
 #: element types and their nodes per element
@@ -63,6 +63,17 @@ _BLOCK = re.compile(r"\*([A-Z0-9_]+)\s+(\d+)\s*\Z")
 
 class VTFError(ValueError):
     """The file is not a VTF file osom can read (the message names the line)."""
+
+
+class VTFIndexError(VTFError):
+    """The file's closing index (the ``*GLVIEW...`` blocks listing each frame's results, which
+    a writer puts last) is missing or cut: a write that was interrupted.  ``partial`` is a
+    :class:`VTF` of the file's meshes without frames, ``frames_found`` the number of complete
+    frames a scan of its result blocks finds (their times are in the index only)."""
+
+    def __init__(self, msg: str, partial: "VTF", frames_found: int):
+        super().__init__(msg)
+        self.partial, self.frames_found = partial, frames_found
 
 
 @dataclass(frozen=True, eq=False)
@@ -370,7 +381,13 @@ def _parse(text: str, path: str, size: int) -> VTF:
     nodes, elements, tresults, results, steps = {}, {}, {}, {}, []
     tables: dict[int, list] = {1: [], 3: []}      # width -> [(block, data, what)], read in bulk
     done = []                                      # (store, id, block, extra) once the tables are read
-    for b in _split(text):
+    blocks = _split(text)
+    found = _frames_by_scan(blocks)
+    cut = None                                     # why the closing index is missing or cut
+    if found is not None and not any(b.kind in _STEP_KINDS for b in blocks):
+        cut = "it has no index blocks (*GLVIEWTRANSFORMATION, *GLVIEWVECTOR, ...)"
+        blocks = [b for b in blocks if b.kind not in _RESULT_KINDS]
+    for b in blocks:
         if b.kind in ("NODES", "TRANSFORMATIONRESULT", "RESULTS"):
             lead = b.lead()
             heads = [(n, k, r) for n, k, r, _ in b.directives] if lead is None else lead[0]
@@ -400,7 +417,12 @@ def _parse(text: str, path: str, size: int) -> VTF:
         elif b.kind == "ELEMENTS":
             elements[b.id] = _elements(b)
         elif b.kind in _STEP_KINDS:
-            steps.append(_steps(b))
+            try:
+                steps.append(_steps(b))
+            except VTFError as e:
+                if b is not blocks[-1]:
+                    raise
+                cut = f"it ends inside *{b.kind} {b.id} ({e})"
         # other blocks (*GLVIEWGEOMETRY, *INTERNALSTRING, ...) carry nothing read here
     read = {w: _bulk(items, w) for w, items in tables.items()}
     for store, b, extra, width, i in done:
@@ -436,6 +458,23 @@ def _parse(text: str, path: str, size: int) -> VTF:
         mesh_of_nodes[nref] = name
         for e in eids:
             mesh_of_block[e] = name
+
+    if cut is None:
+        listed = {kind: set() for kind in _RESULT_KINDS}
+        for s in steps:
+            listed["TRANSFORMATIONRESULT" if s[1] == "transformation" else "RESULTS"].update(
+                rid for frame_ids in s[3] for rid, _ in frame_ids)
+        unlisted = [f"*{kind} {rid}" for kind, store in (("TRANSFORMATIONRESULT", tresults), ("RESULTS", results))
+                    for rid in store if rid not in listed[kind]]
+        if unlisted:
+            cut = f"{len(unlisted)} of its result blocks are in no frame of its index (the first: {unlisted[0]})"
+    if cut is not None:
+        partial = VTF(path, size, MappingProxyType(meshes), (), None, _frozen(np.empty(0)),
+                      MappingProxyType({}), MappingProxyType({}))
+        raise VTFIndexError(f"{path}: the closing index, which lists each frame's results and times, is missing "
+                            f"or cut: {cut}; the file was cut short (an interrupted write?).  Its result blocks "
+                            f"hold {found or 0} complete frames (by a scan; their times are in the index only)",
+                            partial, found or 0)
 
     # frames: every index block has the same steps; times from the first one's step names
     counts = {len(s[3]) for s in steps}
@@ -517,6 +556,24 @@ def _parse(text: str, path: str, size: int) -> VTF:
     bodies = tuple(m for m in meshes if m in body_order)
     return VTF(path, size, MappingProxyType(meshes), bodies, method, _frozen(times),
                MappingProxyType(out_results), MappingProxyType(matrices))
+
+
+_RESULT_KINDS = ("TRANSFORMATIONRESULT", "RESULTS")
+
+
+def _frames_by_scan(blocks: list) -> int | None:
+    """The complete frames the result blocks hold, without the index: the fewest result
+    blocks any one target (the element block of a *TRANSFORMATIONRESULT, the node block of a
+    *RESULTS) has; None without result blocks."""
+    counts: dict = {}
+    for b in blocks:
+        if b.kind in _RESULT_KINDS:
+            key = "ELEMENT_BLOCK_ID" if b.kind == "TRANSFORMATIONRESULT" else "PER_NODE"
+            lead = b.lead()
+            heads = [(n, k, r) for n, k, r, _ in b.directives] if lead is None else lead[0]
+            target = next((r for _, k, r in heads if k == key), None)
+            counts[(b.kind, target)] = counts.get((b.kind, target), 0) + 1
+    return min(counts.values()) if counts else None
 
 
 def _elements(b: _Block):

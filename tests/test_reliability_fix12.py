@@ -72,3 +72,54 @@ def test_a_wamit_file_omitting_the_same_couplings_at_every_period_still_reads(wa
     assert back.added_mass[:, 2, 2] == pytest.approx(db.added_mass[:, 2, 2], rel=1e-12)
     assert not back.excitation[..., 5].any() and back.excitation[..., 4].all()
 
+
+# -- osom info / osom.vtf.read of a VTF cut inside its closing index ----------------------
+
+@pytest.fixture(scope="module")
+def vtf_text(tmp_path_factory):
+    path = tmp_path_factory.mktemp("vtf12") / "a.vtf"
+    osom.Simulator(osom.cases.crane_operation()).run(0.1, 0.01, vtf=path, fps=50)
+    return path.read_text()
+
+
+def _index_start(text):
+    return text.index("\n*GLVIEWTRANSFORMATION") + 1
+
+
+@pytest.mark.parametrize("where, why", [
+    (lambda t: _index_start(t), "it has no index blocks"),
+    (lambda t: _index_start(t) + 40, r"in no frame of its index \(the first: \*TRANSFORMATIONRESULT 1\)"),
+    (lambda t: t.index("%STEP 4", _index_start(t)) + 8, r"it ends inside \*GLVIEWTRANSFORMATION 1 .*step 4 lists"),
+    (lambda t: t.index("*GLVIEWVECTOR 2"), r"6 of its result blocks are in no frame of its index"),
+    (lambda t: t.rindex("%STEP 6") + 8, r"it ends inside \*GLVIEWVECTOR 2 .*step 6 lists no results"),
+], ids=["before_the_index", "in_its_first_block", "inside_a_step", "before_the_last_block", "in_the_last_step"])
+def test_a_vtf_cut_in_its_index_says_so_and_osom_info_reports_what_it_holds(vtf_text, tmp_path, capsys, where, why):
+    """osom.vtf.read of a VTF cut before or inside its closing index (the *GLVIEW... blocks
+    listing each frame's results and times, written last): VTFIndexError (a VTFError) saying
+    the index is missing or cut, its ``partial`` the meshes, its ``frames_found`` the 6
+    frames a scan of the result blocks finds; ``osom info`` prints that (exit 1), then the
+    meshes.  Seen failing: cut before the index or between two of its blocks it read as a
+    file of 0 frames (osom info: "0 frames, t = nan .. nan s", exit 0) or as one without
+    the last result (the wire's displacement gone, not a word); cut inside a block, a bare
+    error naming a line ("step 4 lists no results") and no report."""
+    cut = tmp_path / "cut.vtf"
+    cut.write_text(vtf_text[:where(vtf_text)])
+    with pytest.raises(osom.vtf.VTFIndexError, match=rf"the closing index, .* is missing or cut: .*{why}.* 6 complete frames") as e:
+        osom.vtf.read(cut)
+    assert e.value.frames_found == 6 and "vessel.hull" in e.value.partial.meshes
+    from osom.cli import main
+    assert main(["info", str(cut)]) == 1
+    out = capsys.readouterr().out
+    assert "CUT SHORT: the closing index" in out and "nan" not in out and "vessel.hull" in out
+
+
+def test_a_whole_vtf_still_reads_with_its_frames(vtf_text, tmp_path, capsys):
+    """The whole file: 6 frames, t = 0 .. 0.1 s, osom info exit 0."""
+    whole = tmp_path / "whole.vtf"
+    whole.write_text(vtf_text)
+    f = osom.vtf.read(whole)
+    assert f.frames == 6 and f.time_span == (0.0, 0.1) and len(f.results) == 2
+    from osom.cli import main
+    assert main(["info", str(whole)]) == 0
+    assert "6 frames, t = 0 .. 0.1 s" in capsys.readouterr().out
+
