@@ -24,7 +24,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 from . import _core
 from . import waves as _waves
-from .params import Arg, Limit, ParamTypeError, _check_bool, _is_bool, _real, _shown, check_args, factory as _declared_factory, factory_arguments
+from .params import Arg, Limit, ParamTypeError, _check_bool, _is_bool, _real, _scalar, _shown, check_args, factory as _declared_factory, factory_arguments
 from .waves import G as _WAVE_G, WaveWarning
 
 __all__ = ["Node", "Component", "Fluid", "SolverSettings", "Case", "component_types", "CASE_SETTINGS",
@@ -425,6 +425,7 @@ class Case:
             raise ParamTypeError(f"params = {shown} ({type(params).__name__}) has the wrong type: allowed a dict "
                                  "of parameter name -> value, e.g. {'cylinder.load': 3e4}, or keywords") from None
         changes.update(kw)
+        changes = {k: _scalar(v) for k, v in changes.items()}      # np.array(2.5): the 2.5 it holds
         known = set(self.param_names())
         for key in changes:
             if not isinstance(key, str):
@@ -730,6 +731,7 @@ def _param_value(name: str, ctype: str, pname: str, v):
     number, or for a list parameter (len > 1) a flat sequence of them; bool only for a
     0/1 switch.  Returns v unchanged, but an iterator (a generator) as the list it gave:
     the check has consumed it."""
+    v = _scalar(v)
     spec = _param_spec(ctype, pname)
     if spec is None:
         return v                          # unknown name: the C layer names it with a suggestion
@@ -744,7 +746,8 @@ def _param_value(name: str, ctype: str, pname: str, v):
         if items is not None:
             for i, x in enumerate(items):
                 _real(f"{name}[{i}]", x)
-            return items if iter(v) is v else v
+            scalars = [_scalar(x) for x in items]
+            return scalars if iter(v) is v or any(a is not b for a, b in zip(scalars, items)) else v
     _real(name, v)
     return v
 

@@ -71,8 +71,18 @@ def _is_bool(v) -> bool:
     return isinstance(v, bool) or (type(v).__module__ == "numpy" and type(v).__name__ in ("bool", "bool_"))
 
 
+def _scalar(v):
+    """A NumPy 0-d array (``np.array(2.5)``, what NumPy reductions and indexing give) as the
+    Python scalar it holds; anything else unchanged (an array of ndim >= 1 stays one, refused
+    by the checks naming its shape)."""
+    if type(v).__module__ == "numpy" and type(v).__name__ == "ndarray" and v.ndim == 0:
+        return v.item()
+    return v
+
+
 def _check_bool(name: str, v) -> bool:
     """``v`` as a bool, refusing anything else (a string 'false' would be true), naming ``name``."""
+    v = _scalar(v)
     if not _is_bool(v):
         raise ParamTypeError(f"{name} = {v!r} ({type(v).__name__}) has the wrong type: allowed True or False")
     return bool(v)
@@ -80,18 +90,21 @@ def _check_bool(name: str, v) -> bool:
 
 def _cut(v) -> str:
     """``v``'s repr for a message, cut at 60 characters."""
-    text = repr(v)
+    text = re.sub(r"\s*\n\s*", " ", repr(v)) if type(v).__module__ == "numpy" else repr(v)   # an array on one line
     return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _shown(v) -> str:
-    """``v`` for a message: its repr (cut at 60 characters) and its type."""
-    return f"{_cut(v)} ({type(v).__name__})"
+    """``v`` for a message: its repr (cut at 60 characters) and its type (an array's shape)."""
+    shape = getattr(v, "shape", None) if type(v).__module__ == "numpy" else None
+    return f"{_cut(v)} ({type(v).__name__}{f' of shape {shape}' if shape else ''})"
 
 
 def _real(name: str, v, finite: bool = False) -> float:
     """v as a float if it is a real number (int, float, NumPy scalar; not bool, str, None or
-    an array), else ParamTypeError naming ``name``; with ``finite``, nan/inf are refused."""
+    an array; a 0-d array is its scalar), else ParamTypeError naming ``name``; with ``finite``,
+    nan/inf are refused."""
+    v = _scalar(v)
     if _is_bool(v) or not isinstance(v, numbers.Real):
         raise ParamTypeError(f"{name} = {_shown(v)} has the wrong type: allowed a number")
     try:
@@ -197,6 +210,7 @@ class Arg:
     def convert(self, value: Any) -> Any:
         """The value in the declared type (a float for an int argument stays a float until
         check() finds it whole); ParamTypeError if it has the wrong type.  No range check."""
+        value = _scalar(value)
         if value is None and self.optional:
             return None
         t = self.type
@@ -297,12 +311,9 @@ class Arg:
         return "" if self.unit in ("-", "") else f" {self.unit}"
 
     def _type_error(self, value, wanted: str) -> ParamTypeError:
-        shown = repr(value)
-        if len(shown) > 60:
-            shown = shown[:57] + "..."
         if self.type in (int, float):
             wanted += f" in {self.range_text()}{self._unit()}"
-        return ParamTypeError(f"{self.name} = {shown} ({type(value).__name__}) has the wrong type: allowed {wanted}")
+        return ParamTypeError(f"{self.name} = {_shown(value)} has the wrong type: allowed {wanted}")
 
 
 def _fill(why: str, args: Mapping[str, Any] | None) -> str:

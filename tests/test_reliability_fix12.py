@@ -123,3 +123,41 @@ def test_a_whole_vtf_still_reads_with_its_frames(vtf_text, tmp_path, capsys):
     assert main(["info", str(whole)]) == 0
     assert "6 frames, t = 0 .. 0.1 s" in capsys.readouterr().out
 
+
+# -- a NumPy 0-d array is the scalar it holds ----------------------------------------------
+
+@pytest.mark.parametrize("key", ["accumulator.volume", "load", "t_end", "solver.rtol", "cylinder.init.x"])
+def test_with_params_takes_a_numpy_0d_array_as_its_number(key):
+    """with_params({key: np.array(0.2)}) for a component parameter, a factory argument, a
+    case setting, a solver setting and an initial state: the case takes 0.2 (a float), as
+    for 0.2.  Seen failing: ParamTypeError "... = array(0.2) (ndarray) has the wrong type"."""
+    case = osom.cases.single_cylinder()
+    want = case.with_params({key: 0.2})
+    got = case.with_params({key: np.array(0.2)})
+    assert got.overrides == want.overrides and got.args == want.args
+    assert [type(v) for v in (*got.overrides.values(), *got.args.values())] == \
+        [type(v) for v in (*want.overrides.values(), *want.args.values())]
+    assert got.t_end == want.t_end and got.solver == want.solver and got.components == want.components
+
+
+@pytest.mark.parametrize("value, what", [
+    (np.array([0.2]), r"= array\(\[0\.2\]\) \(ndarray of shape \(1,\)\) has the wrong type: allowed a number"),
+    (np.ones((2, 2)), r"= array\(\[\[1\., 1\.\], \[1\., 1\.\]\]\) \(ndarray of shape \(2, 2\)\) has the wrong type"),
+    (np.array(True), r"= True \(bool\) has the wrong type"),
+    (np.array(0.2 + 0j), r"= \(0\.2\+0j\) \(complex\) has the wrong type"),
+], ids=["1d", "2d", "0d_bool", "0d_complex"])
+def test_with_params_still_refuses_an_array_naming_its_shape(value, what):
+    """An array of ndim >= 1, and a 0-d array of a bool or a complex: ParamTypeError naming
+    the parameter (and the array's shape, on one line).  Seen failing in its message only:
+    it named no shape, a 2-D array's repr spread over two lines, and the 0-d arrays were
+    shown as array(True) (ndarray), array(0.2+0.j) (ndarray), not as what they hold."""
+    with pytest.raises(ParamTypeError, match=r"^accumulator\.volume " + what):
+        osom.cases.single_cylinder().with_params({"accumulator.volume": value})
+
+
+def test_run_takes_0d_arrays_as_its_times():
+    """Simulator.run(np.array(0.05), np.array(0.01)) runs to 0.05 s, as with floats.
+    Seen failing: ParamTypeError "t_end = array(0.05) (ndarray) has the wrong type"."""
+    res = osom.Simulator(osom.cases.single_cylinder()).run(np.array(0.05), np.array(0.01))
+    assert res.t[-1] == pytest.approx(0.05) and len(res.t) == 6
+
