@@ -262,7 +262,16 @@ def compensation_over_tp(periods, amplitude: float = 1.0, mru_delay: float = 0.0
     bad = [m for m in modes if m not in MODES]
     if bad or not modes:
         raise ValueError(f"modes = {modes!r}: allowed a non-empty selection of {', '.join(MODES)}")
-    periods = [float(T) for T in periods]
+    try:                                           # "8" would be the period 8 s, 8 no list
+        if isinstance(periods, (str, bytes)):
+            raise TypeError
+        periods = list(periods)
+    except TypeError:
+        raise ValueError(f"periods = {periods!r}: allowed a list of wave periods in (0, inf) s, e.g. [6, 8, 10]") from None
+    if not periods:
+        raise ValueError("periods = []: allowed a non-empty list of wave periods in (0, inf) s")
+    periods = [_number(f"periods[{i}]", T, 0.0, math.inf, lo_open=True, hi_open=True, unit="s")
+               for i, T in enumerate(periods)]        # all checked before the first run
     amp = {m: [] for m in modes}
     table = {k: [] for k in ("period", "mode", "criterion", "value", "limit", "unit", "holds")}
     for T in periods:

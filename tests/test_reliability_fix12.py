@@ -161,3 +161,29 @@ def test_run_takes_0d_arrays_as_its_times():
     res = osom.Simulator(osom.cases.single_cylinder()).run(np.array(0.05), np.array(0.01))
     assert res.t[-1] == pytest.approx(0.05) and len(res.t) == 6
 
+
+# -- splash.compensation_over_tp's periods --------------------------------------------------
+
+@pytest.mark.parametrize("periods, what", [
+    ([], r"^periods = \[\]: allowed a non-empty list of wave periods in \(0, inf\) s"),
+    (np.array([]), r"^periods = \[\]: allowed a non-empty list"),
+    ("8", r"^periods = '8': allowed a list of wave periods in \(0, inf\) s"),
+    (8.0, r"^periods = 8\.0: allowed a list of wave periods"),
+    ([8.0, math.nan], r"^periods\[1\] = nan is out of range: allowed \(0, inf\) s"),
+    ([8.0, -3.0], r"^periods\[1\] = -3\.0 is out of range: allowed \(0, inf\) s"),
+    ([math.inf], r"^periods\[0\] = inf is out of range"),
+], ids=["empty", "empty_array", "str", "float", "nan", "negative", "inf"])
+def test_compensation_over_tp_refuses_periods_that_are_none_before_any_run(monkeypatch, periods, what):
+    """compensation_over_tp([]) (an empty array, the text "8", one float, a list with nan,
+    a negative or inf period): ValueError naming periods (the item) and the allowed range,
+    before any run.  Seen failing: [] returned empty arrays; "8" ran the period 8 s; 8.0
+    raised float's TypeError "'float' object is not iterable"; [8, nan] and [8, -3] ran the
+    8 s periods (two 80 s runs) before the error; [inf] was refused naming period, not
+    periods[0], from within the first run's case."""
+    from osom import splash
+
+    def no_run(*a, **k):
+        raise AssertionError("a run started")
+    monkeypatch.setattr(splash, "regular_wave_hold", no_run)
+    with pytest.raises(ValueError, match=what):
+        splash.compensation_over_tp(periods)
