@@ -187,3 +187,157 @@ def test_compensation_over_tp_refuses_periods_that_are_none_before_any_run(monke
     monkeypatch.setattr(splash, "regular_wave_hold", no_run)
     with pytest.raises(ValueError, match=what):
         splash.compensation_over_tp(periods)
+
+
+# -- osom.hydro.bem: solve's arguments and the user's mesh, before any Capytaine solve -------
+
+class _Solved(Exception):
+    """Raised in place of the Capytaine solve: the arguments got through every check."""
+
+
+@pytest.fixture
+def no_solve(monkeypatch):
+    from osom.hydro import bem
+
+    def solved(*a, **k):
+        raise _Solved
+    monkeypatch.setattr(bem, "_run_capytaine", solved)
+    monkeypatch.setattr(bem, "cache_key", lambda *a: "key")     # Capytaine's version is part of it
+    return bem
+
+
+def _box():
+    from osom.hydro import bem
+    nodes, faces = bem.box_mesh(10.0, 4.0, 2.0, nx=4, ny=2, nz=1)
+    return np.asarray(nodes), [list(f) for f in faces]
+
+
+@pytest.mark.parametrize("edit, kw, what", [
+    (None, dict(heading=[]), r"^solve: heading = \[\]: allowed one or more finite directions \(rad\)"),
+    (None, dict(heading=[0.0, math.nan]), r"^solve: heading = \[0\.0, nan\]: allowed one or more finite"),
+    (None, dict(depth=1.0), r"^solve: depth = 1 m; allowed: > the mesh's draft \(2 m; inf: deep water\)"),
+    (None, dict(depth="30"), r"^solve: depth = '30' \(str\) has the wrong type: allowed a number"),
+    (None, dict(mass="8e4"), r"^solve: mass = '8e4' \(str\) has the wrong type: allowed a number"),
+    (None, dict(n_threads=0), r"^solve: n_threads = 0; allowed: None \(Capytaine's default\) or an integer >= 1"),
+    (None, dict(n_threads="4"), r"^solve: n_threads = '4'; allowed: None"),
+    (None, dict(lid="no"), r"^solve: lid = 'no' \(str\) has the wrong type: allowed True or False"),
+    ("empty", {}, r"^solve: the mesh has no faces"),
+    ("two_columns", {}, r"^solve: nodes must be an \(n, 3\) array of coordinates \(m\), not of shape \(27, 2\)"),
+    ("z_up", {}, r"^solve: the mesh spans z = -2 \.\. 0 m: allowed 0 \.\. the draft \(osom's frame, z down"),
+    ("whole_hull", {}, r"^solve: the mesh spans z = -1 \.\. 2 m: allowed 0 \.\. the draft"),
+    ("open", {}, r"^solve: the wetted surface is not closed below the waterline: its faces' area vectors sum to "
+                 r"\(8, 0\) m\^2 across x and y"),
+    ("no_bottom_panel", {}, r"^solve: the wetted surface is not closed .* encloses 80, 80, 70 m\^3 by x, y, z"),
+], ids=["heading_empty", "heading_nan", "depth_below_keel", "depth_str", "mass_str", "n_threads_0", "n_threads_str",
+        "lid_str", "empty", "two_columns", "z_up", "whole_hull", "open", "no_bottom_panel"])
+def test_solve_refuses_what_would_mislead_the_bem_before_solving(no_solve, edit, kw, what):
+    """bem.solve with no heading or a NaN one, a depth above the keel or given as text, a mass
+    as text, n_threads 0 or '4', lid='no'; or with a mesh that has no faces, nodes of two
+    columns, a z-up one (z from -2 to 0 in osom's frame), a whole hull (deck above the
+    waterline), one with an end missing, one without a bottom panel: ValueError (or
+    ParamTypeError) naming solve, the argument and what is allowed, before Capytaine solves.
+    Seen failing (probed with Capytaine 3.0.0): no heading, "from_capytaine: the dataset has
+    no 'excitation_force'" after the radiation solve; NaN, pandas' "non-unique MultiIndex";
+    depth 1 m under a 2 m draft returned A33 = 0 as if fine; depth '30' and mass '8e4' Python's
+    TypeError; n_threads 0 or '4' solved every problem to NaN, then "VesselHydro.excitation:
+    non-finite values"; lid='no' solved with a lid; no faces, NumPy's "zero-size array"; two
+    columns reshaped into other points (a face error on 18 nodes); z up, "not enough values to
+    unpack"; the open meshes were solved as if closed (a RuntimeWarning at most)."""
+    bem = no_solve
+    nodes, faces = _box()
+    if edit == "empty":
+        nodes, faces = np.zeros((0, 3)), []
+    elif edit == "two_columns":
+        nodes = nodes[:, :2]
+    elif edit == "z_up":
+        nodes = nodes * [1.0, -1.0, -1.0]
+    elif edit == "whole_hull":
+        nodes = nodes.copy()
+        nodes[nodes[:, 2] == 0.0, 2] = -1.0                      # the sides up to a 1 m freeboard
+    elif edit == "open":
+        faces = [f for f in faces if not np.all(nodes[f, 0] == 5.0)]
+    elif edit == "no_bottom_panel":
+        faces = [f for f in faces if not (np.all(nodes[f, 2] == 2.0) and nodes[f, 0].min() == -5.0
+                                          and nodes[f, 1].min() == -2.0)]
+    args = dict(omega=[0.5, 1.0], heading=[0.0], mass=8.2e4, cog=(0.0, 0.0, 0.0), cache_dir=False, fit=False)
+    args.update(kw)
+    with pytest.raises(ValueError, match=what):
+        bem.solve(nodes, faces, **args)
+
+
+def test_solve_still_takes_closed_wetted_surfaces_with_t_junctions(no_solve):
+    """The box, the shipped hull (3 m and 1 m panels), a box whose sides are one panel each
+    along a bottom of two (T-junctions at the bottom's middle), with NumPy number settings
+    too, get through every check to the solve."""
+    bem = no_solve
+    nodes, faces = bem.box_mesh(10.0, 4.0, 2.0, nx=2, ny=1, nz=1)
+    nodes = np.asarray(nodes)
+    merged = []
+    for side in (-2.0, 2.0):
+        two = [f for f in faces if np.all(nodes[f, 1] == side)]
+        # the first panel with its nodes at x = 0 moved to the second's far end (same y, z)
+        far = {tuple(nodes[i, 1:]): i for i in two[1] if nodes[i, 0] != 0.0}
+        merged.append([far[tuple(nodes[i, 1:])] if nodes[i, 0] == 0.0 else i for i in two[0]])
+        faces = [f for f in faces if f not in two]
+    t_junctions = (nodes, faces + merged)
+    assert len(t_junctions[1]) == 6 and bem.hull_hydrostatics(*t_junctions)["volume"] == pytest.approx(80.0)
+    for n, f in (_box(), bem.hull_mesh(), bem.hull_mesh(max_panel=1.0), t_junctions):
+        for kw in ({}, dict(n_threads=np.int64(2), depth=np.float64(50.0))):
+            with pytest.raises(_Solved):
+                bem.solve(n, f, [0.5, 1.0], [0.0], mass=8.2e4, cog=(0.0, 0.0, 0.0), cache_dir=False, fit=False, **kw)
+
+
+def _stl(path, nodes, faces):
+    with open(path, "w") as fh:
+        fh.write("solid box\n")
+        for q in faces:
+            for t in ([q] if len(q) == 3 else [q[:3], [q[0], q[2], q[3]]]):
+                fh.write(" facet normal 0 0 0\n  outer loop\n")
+                fh.writelines(f"   vertex {float(nodes[k][0])!r} {float(nodes[k][1])!r} {float(nodes[k][2])!r}\n"
+                              for k in t)
+                fh.write("  endloop\n endfacet\n")
+        fh.write("endsolid box\n")
+    return path
+
+
+@pytest.mark.parametrize("content, what", [
+    (b"", r"is not a mesh file Capytaine or meshio reads"),
+    (b"solid x\nendsolid x\n", r"is not a mesh file Capytaine or meshio reads"),
+    (bytes(range(256)) * 8, r"is not a mesh file Capytaine or meshio reads \(UnicodeDecodeError"),
+    ("cut", r"is not a mesh file Capytaine or meshio reads"),
+    ("nan", r"is not a mesh file .*NaN"),
+    ("inside_out", r"\(frame 'z_up'\): the wetted surface encloses a volume of -80 m\^3: allowed > 0"),
+    ("open", r"\(frame 'z_up'\): the wetted surface is not closed below the waterline"),
+], ids=["empty", "no_facets", "binary_garbage", "cut", "nan_vertex", "inside_out", "open"])
+def test_read_mesh_refuses_a_file_that_is_no_closed_hull_naming_it(tmp_path, content, what):
+    """read_mesh of an empty STL, one without facets, binary garbage, an STL cut in half, one
+    with a NaN vertex, an inside-out or an open box: ValueError naming read_mesh and the file.
+    Seen failing (Capytaine 3.0.0): IndexError "too many indices for array" (empty, no facets),
+    UnicodeDecodeError, "could not convert string to float: 'endface'" and "Mesh is invalid:
+    vertices coordinates contains NaN values" naming no file; the inside-out and the open box
+    were returned as if fine (the open one's hydrostatics too: its volume by z n_z is right)."""
+    pytest.importorskip("capytaine")
+    from osom.hydro import bem
+    # a closed box 10 x 4 x 3 m from z = -2 to +1, z up
+    N = np.array([[x, y, z] for x in (-5.0, 5.0) for y in (-2.0, 2.0) for z in (-2.0, 1.0)])
+    i = {tuple(p): k for k, p in enumerate(N.tolist())}
+    F = [[i[p] for p in q] for q in (
+        ((-5, -2, -2), (-5, 2, -2), (5, 2, -2), (5, -2, -2)), ((-5, -2, 1), (5, -2, 1), (5, 2, 1), (-5, 2, 1)),
+        ((-5, -2, -2), (5, -2, -2), (5, -2, 1), (-5, -2, 1)), ((-5, 2, -2), (-5, 2, 1), (5, 2, 1), (5, 2, -2)),
+        ((-5, -2, -2), (-5, -2, 1), (-5, 2, 1), (-5, 2, -2)), ((5, -2, -2), (5, 2, -2), (5, 2, 1), (5, -2, 1)))]
+    nodes, faces = bem.read_mesh(_stl(tmp_path / "box.stl", N, F))
+    assert bem.hull_hydrostatics(nodes, faces)["volume"] == pytest.approx(80.0)
+    path = tmp_path / "bad.stl"
+    if isinstance(content, bytes):
+        path.write_bytes(content)
+    elif content == "cut":
+        text = (tmp_path / "box.stl").read_text()
+        path.write_text(text[:len(text) // 2])
+    elif content == "nan":
+        N2 = N.copy()
+        N2[0, 0] = np.nan
+        _stl(path, N2, F)
+    else:
+        _stl(path, N, [q[::-1] for q in F] if content == "inside_out" else F[:-1])
+    with pytest.raises(ValueError, match=rf"^read_mesh: '{path}' {what}"):
+        bem.read_mesh(path)

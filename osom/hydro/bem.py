@@ -143,9 +143,12 @@ def _checked_mesh(what: str, nodes, faces) -> tuple:
     """(nodes as an (n, 3) float array, faces as lists of ints) of a user's mesh, or ValueError
     naming ``what``: finite coordinates, faces of 3 or 4 node indices within the nodes."""
     try:
-        nodes = np.asarray(nodes, dtype=float).reshape(-1, 3) if np.size(nodes) else np.zeros((0, 3))
+        nodes = np.asarray(nodes, dtype=float) if np.size(nodes) else np.zeros((0, 3))
+        if nodes.ndim != 2 or nodes.shape[1] != 3:        # (n, 2) would reshape into other points
+            raise ValueError
     except (TypeError, ValueError):
-        raise ValueError(f"{what}: nodes must be an (n, 3) array of coordinates (m)") from None
+        raise ValueError(f"{what}: nodes must be an (n, 3) array of coordinates (m), not of shape "
+                         f"{np.shape(nodes)}") from None
     if not np.isfinite(nodes).all():
         raise ValueError(f"{what}: the mesh's nodes hold nan or inf")
     out = []
@@ -165,6 +168,33 @@ def _check_volume(what: str, vol: float) -> float:
                          "normals, osom's frame with z down, open at the waterline z = 0; read_mesh(frame=...) "
                          "turns a z-up mesh)")
     return vol
+
+
+def _check_wetted(what: str, nodes, faces) -> float:
+    """The draft (m) of a wetted surface, or ValueError naming ``what`` when it is none: a mesh
+    without faces, one reaching above the waterline (z < 0: a whole hull, not its wetted part,
+    or a z-up mesh given as osom's), or one not closed below it.  Closed with its waterplane,
+    the faces' area vectors sum to zero across x and y (exactly, also on non-planar panels and
+    where panels meet at T-junctions) and the enclosed volume is the same by x n_x, y n_y and z
+    n_z (to the faces' one point each: 6e-4 apart on the shipped hull's 3 m panels, 5e-5 on
+    1 m): a hole or a missing face breaks both, where a Capytaine solve would go on."""
+    if not len(faces):
+        raise ValueError(f"{what}: the mesh has no faces")
+    z = nodes[np.unique(np.concatenate([np.asarray(f) for f in faces])), 2]
+    size = float(np.ptp(nodes, axis=0).max())
+    if z.min() < -1e-6 * size or not z.max() > 0:
+        raise ValueError(f"{what}: the mesh spans z = {z.min() + 0.0:g} .. {z.max() + 0.0:g} m: allowed 0 .. the draft (osom's "
+                         "frame, z down; the wetted surface, open at the waterline z = 0): read_mesh(path, frame=...) "
+                         "clips a whole hull and turns a z-up one")
+    av, cen = _face_vectors(nodes, faces)
+    across = np.abs(av[:, :2].sum(axis=0))
+    vol = [float((cen[:, k] * av[:, k]).sum()) for k in range(3)]
+    if across.max() > 1e-6 * np.linalg.norm(av, axis=1).sum() or max(vol) - min(vol) > 0.01 * abs(vol[2]):
+        raise ValueError(f"{what}: the wetted surface is not closed below the waterline: its faces' area vectors "
+                         f"sum to ({across[0]:.4g}, {across[1]:.4g}) m^2 across x and y (0 when the waterplane is "
+                         f"its only opening) and it encloses {vol[0]:.6g}, {vol[1]:.6g}, {vol[2]:.6g} m^3 by x, y, z "
+                         "(one volume): a hole or a missing face")
+    return float(z.max())
 
 
 def _node_index(nodes: list):
@@ -440,20 +470,30 @@ def read_mesh(path, *, scale: float = 1.0, frame: str = "z_up"):
     if not path.is_file():
         raise ValueError(f"read_mesh: no file {str(path)!r}")
     try:
-        m = cpt.load_mesh(str(path))
-    except Exception:
-        import meshio
-        mm = meshio.read(str(path))
-        cells = [c.data.tolist() for c in mm.cells if c.type in ("triangle", "quad")]
-        m = cpt.Mesh(mm.points, [f for block in cells for f in block])
+        try:
+            m = cpt.load_mesh(str(path))
+        except Exception:
+            import meshio
+            mm = meshio.read(str(path))
+            cells = [c.data.tolist() for c in mm.cells if c.type in ("triangle", "quad")]
+            if not cells or not np.size(mm.points):
+                raise ValueError("no triangles or quadrangles") from None
+            m = cpt.Mesh(mm.points, [f for block in cells for f in block])
+    except Exception as e:        # the readers' own: IndexError of an empty file, UnicodeDecodeError, ...
+        raise ValueError(f"read_mesh: {str(path)!r} is not a mesh file Capytaine or meshio reads "
+                         f"({type(e).__name__}: {str(e)[:200]})") from None
     v = np.asarray(m.vertices, float) * scale
     if frame == "osom":
         v = v * _FLIP
     m = cpt.Mesh(v, m.faces).immersed_part()
     if m.nb_faces == 0:
         raise ValueError(f"read_mesh: {str(path)!r} has no face below the waterline (frame {frame!r})")
-    return np.asarray(m.vertices, float) * _FLIP, [list(map(int, f[:3] if f[2] == f[3] else f))
-                                                   for f in np.asarray(m.faces)]
+    nodes, faces = np.asarray(m.vertices, float) * _FLIP, [list(map(int, f[:3] if f[2] == f[3] else f))
+                                                           for f in np.asarray(m.faces)]
+    what = f"read_mesh: {str(path)!r} (frame {frame!r})"
+    _check_wetted(what, nodes, faces)
+    _check_volume(what, waterplane(nodes, faces)[3])
+    return nodes, faces
 
 
 def vessel_mass_properties(case=None) -> dict:
@@ -584,14 +624,27 @@ def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0
     with the same mesh and settings (mass and CoG are not among them: the hydrostatics are
     computed afresh on every call, so a new KG does not solve the BEM again)."""
     from .database import wrap_heading
-    omega = np.asarray(omega, dtype=float)
+    from ..params import _check_bool, _real
+    try:
+        omega = np.asarray(omega, dtype=float)
+        heading = np.asarray(heading, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"solve: omega = {omega!r} and heading = {heading!r}: allowed lists of numbers "
+                         "(rad/s, rad)") from None
     if omega.ndim != 1 or omega.size < 2 or np.any(~np.isfinite(omega)) or np.any(omega <= 0) \
             or np.any(np.diff(omega) <= 0):
         raise ValueError("solve: omega must be at least two finite frequencies > 0, strictly "
                          f"increasing (rad/s); got {omega}")
-    heading = np.sort(wrap_heading(np.atleast_1d(np.asarray(heading, dtype=float))))
+    if heading.ndim > 1 or heading.size == 0 or not np.isfinite(heading).all():
+        raise ValueError(f"solve: heading = {heading.tolist()}: allowed one or more finite directions (rad)")
+    heading = np.sort(wrap_heading(np.atleast_1d(heading)))
     if np.any(np.diff(heading) <= 0):
         raise ValueError(f"solve: heading holds the same direction twice (after wrapping into [-pi, pi)): {heading}")
+    mass, depth = _real("solve: mass", mass), _real("solve: depth", depth)
+    lid, fit = _check_bool("solve: lid", lid), _check_bool("solve: fit", fit)
+    if n_threads is not None and (isinstance(n_threads, bool) or not isinstance(n_threads, (int, np.integer))
+                                  or n_threads < 1):
+        raise ValueError(f"solve: n_threads = {n_threads!r}; allowed: None (Capytaine's default) or an integer >= 1")
     if not (math.isfinite(mass) and mass > 0):
         raise ValueError(f"solve: mass = {mass}; allowed: > 0 kg")
     cog = np.asarray(cog, dtype=float)
@@ -600,8 +653,10 @@ def solve(nodes, faces, omega, heading, *, mass: float, cog, ref_point=(0.0, 0.0
         raise ValueError("solve: cog and ref_point must be 3 coordinates (m, osom's body frame)")
     if not (depth > 0):
         raise ValueError(f"solve: depth = {depth}; allowed: > 0 m (inf: deep water)")
-    nodes = np.asarray(nodes, dtype=float)
-    draft = float(np.max(nodes[:, 2]))
+    nodes, faces = _checked_mesh("solve", nodes, faces)
+    draft = _check_wetted("solve", nodes, faces)
+    if not depth > draft:
+        raise ValueError(f"solve: depth = {depth:g} m; allowed: > the mesh's draft ({draft:g} m; inf: deep water)")
     if lid_depth is not None and not (math.isfinite(lid_depth) and 0 < lid_depth < draft):
         raise ValueError(f"solve: lid_depth = {lid_depth}; allowed: 0 < lid_depth < the draft ({draft:g} m)")
     if lid_kind not in _LID_KINDS:
