@@ -341,3 +341,40 @@ def test_read_mesh_refuses_a_file_that_is_no_closed_hull_naming_it(tmp_path, con
         _stl(path, N, [q[::-1] for q in F] if content == "inside_out" else F[:-1])
     with pytest.raises(ValueError, match=rf"^read_mesh: '{path}' {what}"):
         bem.read_mesh(path)
+
+
+# -- fit_radiation's settings ---------------------------------------------------------------
+
+@pytest.mark.parametrize("kw, what", [
+    (dict(tol=0.0), r"tol = 0\.0 is out of range: allowed \(0, inf\)"),
+    (dict(tol=-1), r"tol = -1\.0 is out of range"),
+    (dict(tol=math.nan), r"tol = nan is out of range"),
+    (dict(tol="0.01"), r"tol must be a number, not str"),
+    (dict(max_order=0), r"max_order = 0; allowed: an integer >= 2"),
+    (dict(max_order=2.5), r"max_order = 2\.5; allowed: an integer >= 2"),
+    (dict(max_order_coupling=0), r"max_order_coupling = 0; allowed: an integer >= 2 .* or None"),
+    (dict(negligible=-1), r"negligible = -1\.0 is out of range: allowed \[0, 1\]"),
+    (dict(negligible=math.nan), r"negligible = nan is out of range"),
+    (dict(t_max=0.0), r"t_max = 0\.0 is out of range: allowed \(0, inf\) s"),
+    (dict(t_max=-5), r"t_max = -5\.0 is out of range"),
+    (dict(tol_time=0.0), r"tol_time = 0\.0 is out of range: allowed \(0, inf\)"),
+    (dict(tol_time=math.nan), r"tol_time = nan is out of range"),
+    (dict(settle=-0.5), r"settle = -0\.5 is out of range: allowed \[0, inf\)"),
+    (dict(settle=math.nan), r"settle = nan is out of range"),
+    (dict(tail=True, tail_weight=[]), r"tail_weight = \[\]: allowed a weight > 0 or a non-empty list"),
+    (dict(tail=True, tail_weight=[1.0, -1.0]), r"tail_weight\[1\] = -1\.0 is out of range"),
+    (dict(tail="no"), r"tail = 'no' \(str\) has the wrong type: allowed True or False"),
+], ids=lambda v: str(v) if not isinstance(v, dict) else "-".join(f"{k}={v[k]}" for k in v))
+def test_fit_radiation_refuses_a_setting_that_means_nothing_naming_it(kw, what):
+    """fit_radiation (and VesselHydro.with_radiation_fit) with tol 0, negative, NaN or text,
+    max_order(_coupling) 0 or 2.5, negligible -1 or NaN, t_max 0 or -5, tol_time 0 or NaN,
+    settle -0.5 or NaN, no tail weights or a negative one, tail='no': ValueError naming
+    fit_radiation, the setting and its range, before any fit.  Seen failing on the shipped
+    hull's table: tol 0 ZeroDivisionError, tol NaN and settle -0.5 or NaN StopIteration,
+    max_order 0 "min() arg is an empty sequence", 2.5 "cannot be interpreted as an integer",
+    text a TypeError; tol -1, negligible -1 or NaN, t_max 0 or -5 (the time-domain check on
+    no time), tol_time 0 (taken as off), [] or negative tail weights, tail='no' (on) were
+    fitted and returned."""
+    db = osom.hydro.shipped("supply_vessel")
+    with pytest.raises(ValueError, match=r"^fit_radiation: " + what):
+        db.with_radiation_fit(**kw)

@@ -23,6 +23,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..params import _check_bool
+
 __all__ = ["retardation_numerical", "vector_fit", "make_passive", "RationalFit", "RadiationFit", "fit_radiation",
            "kernel_frequency", "tail_exponent", "tail_damping"]
 
@@ -426,6 +428,31 @@ class RadiationFit:
                 "skipped": [f"{i + 1}{j + 1}" for i, j in self.skipped], "passivity": self.passivity}
 
 
+def _fit_settings(tol, max_order, max_order_coupling, negligible, t_max, tol_time, settle, tail_weight) -> tuple:
+    """fit_radiation's settings checked, each refused naming it and its range (tol 0 divided
+    by zero, a NaN one or a NaN settle stopped a search with StopIteration, a negative t_max
+    or a NaN negligible were used as given): (tol, negligible, settle, tail_weight) as floats."""
+    from ..waves import _number
+
+    def number(name, v, lo, hi=math.inf, lo_open=True, hi_open=True, unit=""):
+        return _number(f"fit_radiation: {name}", v, lo, hi, lo_open=lo_open, hi_open=hi_open, unit=unit)
+    for name, v in (("max_order", max_order), ("max_order_coupling", max_order_coupling)):
+        if (v is not None or name == "max_order") and (isinstance(v, bool) or not isinstance(v, (int, np.integer))
+                                                       or v < 2):
+            raise ValueError(f"fit_radiation: {name} = {v!r}; allowed: an integer >= 2 (the orders tried are "
+                             f"2, 4, .. {name}){' or None (max_order)' if name != 'max_order' else ''}")
+    for name, v in (("t_max", t_max), ("tol_time", tol_time)):
+        if v is not None:
+            number(name, v, 0.0, unit="s" if name == "t_max" else "")
+    weights = [tail_weight] if np.ndim(tail_weight) == 0 else list(tail_weight)
+    if not weights:
+        raise ValueError("fit_radiation: tail_weight = []: allowed a weight > 0 or a non-empty list of them")
+    return (number("tol", tol, 0.0), number("negligible", negligible, 0.0, 1.0, lo_open=False, hi_open=False),
+            number("settle", settle, 0.0, lo_open=False),
+            [number(f"tail_weight[{k}]", x, 0.0) for k, x in enumerate(weights)] if np.ndim(tail_weight)
+            else number("tail_weight", tail_weight, 0.0))
+
+
 def fit_radiation(omega, added_mass, radiation_damping, added_mass_inf, *, tol: float = 0.01,
                   max_order: int = 20, negligible: float = 1e-3, t_max: float | None = None,
                   tail: bool = False, tol_time: float | None = None, estimate_a_inf: bool = False,
@@ -459,6 +486,10 @@ def fit_radiation(omega, added_mass, radiation_damping, added_mass_inf, *, tol: 
     orders over the pairs, counted twice off the diagonal.  Also evaluates the time-domain
     error against :func:`retardation_numerical` on 0 .. ``t_max`` (default 2 pi / min(omega))
     and the passivity on w = 0 and 2000 frequencies up to 10 max(omega)."""
+    tol, negligible, settle, tail_weight = _fit_settings(tol, max_order, max_order_coupling, negligible, t_max,
+                                                         tol_time, settle, tail_weight)
+    tail, estimate_a_inf = _check_bool("fit_radiation: tail", tail), _check_bool("fit_radiation: estimate_a_inf",
+                                                                                 estimate_a_inf)
     w = np.asarray(omega, float)
     Bt = np.asarray(radiation_damping, float)
     K = kernel_frequency(w, added_mass, radiation_damping, added_mass_inf)
