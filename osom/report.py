@@ -183,6 +183,8 @@ class Plotter:
 
     def start(self, case, res, folder, dpi: int = 100) -> None:
         """Send the case and the records to the worker, which draws :func:`plots` of them."""
+        from .viz import _check_dpi
+        dpi = _check_dpi(dpi)                        # here, not in the worker: the error is the caller's
         self._folder = Path(folder)
         self._args = (case, res, self._folder.resolve(), dpi)      # the worker runs elsewhere
         if self._proc is not None:
@@ -350,6 +352,10 @@ def plots(case, res, folder: Path, dpi: int = 100, processes: int = 1) -> list:
     (:func:`_halves`: the two halves' panels about equal) while this one draws the first;
     the same PNGs, pixel for pixel (where ``os.fork`` is missing, one process draws all).
     A second process that fails raises RuntimeError (this one's figures are written)."""
+    from .viz import _check_dpi
+    dpi = _check_dpi(dpi)
+    if isinstance(processes, bool) or not isinstance(processes, (int, np.integer)) or processes < 1:
+        raise ValueError(f"processes = {processes!r}: allowed 1 or 2 (a whole number >= 1)")
     import matplotlib
     matplotlib.use("Agg")
     plan = _plan(case, res)

@@ -725,12 +725,27 @@ def plot_wave_elevation(sea, x: float = 0.0, y: float = 0.0, t=None, title: str 
 
 
 # -- output -----------------------------------------------------------------------------------
+#: the resolutions a figure is saved at, dots per inch: below 10 an 8 x 5 in figure is under 80 x 50
+#: pixels, above 1000 it is 8000 x 5000 (160 MB of RGBA in memory; 10**6 dpi was a MemoryError)
+_DPI_RANGE = (10, 1000)
+
+
+def _check_dpi(dpi) -> float:
+    """``dpi`` as a float in _DPI_RANGE, else ValueError (ParamTypeError for text) naming it."""
+    from .params import _real
+    v = _real("dpi", dpi)
+    if not _DPI_RANGE[0] <= v <= _DPI_RANGE[1]:
+        raise ValueError(f"dpi = {dpi!r} is out of range: allowed [{_DPI_RANGE[0]}, {_DPI_RANGE[1]}] dots per inch")
+    return v
+
+
 def save(fig: "Figure", path: str | os.PathLike, dpi: int = 150, **kw: Any) -> Path:
     """Write the figure (format from the suffix unless ``format`` is given), creating missing
     folders; returns the path.  Written beside ``path`` and renamed over it
     (:func:`osom._files.atomic_write`), so a save that fails or is interrupted leaves the
     previous file (or none), never a torn figure."""
     from ._files import atomic_write
+    dpi = _check_dpi(dpi)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     import matplotlib

@@ -378,3 +378,49 @@ def test_fit_radiation_refuses_a_setting_that_means_nothing_naming_it(kw, what):
     db = osom.hydro.shipped("supply_vessel")
     with pytest.raises(ValueError, match=r"^fit_radiation: " + what):
         db.with_radiation_fit(**kw)
+
+
+# -- figures: dpi and processes -------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def cylinder_run():
+    case = osom.cases.single_cylinder()
+    return case, osom.Simulator(case).run(0.05, 0.01)
+
+
+@pytest.mark.parametrize("kw, err, what", [
+    (dict(dpi=0), ValueError, r"^dpi = 0 is out of range: allowed \[10, 1000\] dots per inch"),
+    (dict(dpi=math.nan), ValueError, r"^dpi = nan is out of range"),
+    (dict(dpi=10**6), ValueError, r"^dpi = 1000000 is out of range"),
+    (dict(dpi="100"), ParamTypeError, r"^dpi = '100' \(str\) has the wrong type"),
+    (dict(processes=0), ValueError, r"^processes = 0: allowed 1 or 2"),
+    (dict(processes="2"), ValueError, r"^processes = '2': allowed 1 or 2"),
+], ids=["dpi_0", "dpi_nan", "dpi_1e6", "dpi_str", "processes_0", "processes_str"])
+def test_report_plots_refuses_a_dpi_or_processes_that_means_nothing(cylinder_run, tmp_path, kw, err, what):
+    """report.plots(dpi=0 | nan | 10**6 | '100', processes=0 | '2'): ValueError naming the
+    argument and its range, no figure written.  Seen failing: matplotlib's "dpi must be
+    positive", "cannot convert float NaN to integer", a MemoryError (std::bad_alloc) at 10**6,
+    "can't multiply sequence by non-int"; processes '2' a TypeError, 0 drew as 1."""
+    from osom import report
+    case, res = cylinder_run
+    with pytest.raises(err, match=what):
+        report.plots(case, res, tmp_path, **kw)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_viz_save_and_the_plot_worker_refuse_a_dpi_out_of_range(cylinder_run, tmp_path):
+    """viz.save(fig, path, dpi=1e6) and Plotter.start(..., dpi=0): the same ValueError, at
+    once (not in the worker), no file.  Seen failing: save handed 1e6 to matplotlib (where
+    report.plots at 10**6 dpi ran out of memory); start took dpi=0 without a word."""
+    from osom import report, viz
+    case, res = cylinder_run
+    with pytest.raises(ValueError, match=r"^dpi = 1000000\.0 is out of range"):
+        viz.save(viz.plot_cylinder(res), tmp_path / "c.png", dpi=1e6)
+    p = report.Plotter()
+    try:
+        with pytest.raises(ValueError, match=r"^dpi = 0 is out of range"):
+            p.start(case, res, tmp_path, dpi=0)
+    finally:
+        p.close()
+    assert list(tmp_path.iterdir()) == []
+    assert viz.save(viz.plot_cylinder(res), tmp_path / "c.png", dpi=np.int64(80)).stat().st_size > 0
