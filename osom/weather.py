@@ -104,6 +104,8 @@ def tz_over_tp(gamma: float = 3.3) -> float:
 
 def tz_to_tp(tz, gamma: float = 3.3):
     """Peak period Tp (s) of a JONSWAP sea with zero up-crossing period ``tz`` (s, > 0)."""
+    if isinstance(tz, (str, bytes, bool, np.bool_)) or np.asarray(tz).dtype.kind in "USb":
+        raise ValueError(f"tz = {tz!r} must be a number or an array of numbers (s), not {type(tz).__name__}")
     tz_a = np.asarray(tz, dtype=float)
     bad = tz_a[~(np.isfinite(tz_a) & (tz_a > 0))]
     if bad.size:

@@ -424,3 +424,34 @@ def test_viz_save_and_the_plot_worker_refuse_a_dpi_out_of_range(cylinder_run, tm
         p.close()
     assert list(tmp_path.iterdir()) == []
     assert viz.save(viz.plot_cylinder(res), tmp_path / "c.png", dpi=np.int64(80)).stat().st_size > 0
+
+
+# -- a text where a number is wanted; a shipped database by a path --------------------------
+
+@pytest.mark.parametrize("tz", ["5", b"5", True, ["5"]], ids=["str", "bytes", "bool", "list_of_str"])
+def test_tz_to_tp_refuses_a_text_or_bool(tz):
+    """weather.tz_to_tp("5") (bytes, True, ["5"]): ValueError naming tz.  Seen failing: NumPy's
+    float conversion took them, "5" gave Tp = 6.43 s and True 1.29 s."""
+    from osom import weather
+    with pytest.raises(ValueError, match=r"^tz = .* must be a number or an array of numbers \(s\)"):
+        weather.tz_to_tp(tz)
+    assert weather.tz_to_tp([5.0, 6.0]) == pytest.approx(weather.tz_to_tp(np.array([5, 6])))
+
+
+def test_read_wamit_names_rho_given_as_text(wamit_files):
+    """read_wamit(base, rho="1025"): ParamTypeError naming read_wamit's rho.  Seen failing:
+    math.isfinite's TypeError "must be real number, not str"."""
+    _, base = wamit_files
+    with pytest.raises(ParamTypeError, match=r"^read_wamit: rho = '1025' \(str\) has the wrong type"):
+        osom.hydro.read_wamit(base, rho="1025")
+
+
+@pytest.mark.parametrize("name", ["../hydro/supply_vessel", "supply_vessel.nc", "../../data/hydro/box_barge"])
+def test_shipped_takes_a_database_name_not_a_path(name):
+    """osom.hydro.shipped('../hydro/supply_vessel') (or '../../data/hydro/box_barge', or a file
+    name): ValueError listing the shipped names.  Seen failing: the two relative paths were
+    read as the files they led to (and one leading elsewhere listed "shipped: []", the folder
+    it led to); 'supply_vessel.nc' was refused before as after."""
+    with pytest.raises(ValueError, match=r"^osom\.hydro\.shipped: no database .*; shipped: \['box_barge', "
+                                         r"'supply_vessel'\]"):
+        osom.hydro.shipped(name)

@@ -25,8 +25,8 @@ def shipped(name: str = "supply_vessel") -> VesselHydro:
     """A shipped database (``osom/data/hydro/NAME.nc``, made by ``scripts/make_hydro_db.py``):
     ``"supply_vessel"`` (osom's hull at the Table 3.1 vessel's dimensions) or ``"box_barge"``
     (100 x 20 x 5 m)."""
-    path = Path(__file__).resolve().parent.parent / "data" / "hydro" / f"{name}.nc"
-    if not path.is_file():
-        have = sorted(p.stem for p in path.parent.glob("*.nc"))
+    folder = Path(__file__).resolve().parent.parent / "data" / "hydro"
+    have = sorted(p.stem for p in folder.glob("*.nc"))
+    if name not in have:                    # a path ('../x') or a file name is no database's name
         raise ValueError(f"osom.hydro.shipped: no database {name!r}; shipped: {have}")
-    return VesselHydro.from_netcdf(path)
+    return VesselHydro.from_netcdf(folder / f"{name}.nc")

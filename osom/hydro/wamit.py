@@ -97,8 +97,10 @@ def read_wamit(base, *, rho: float = 1025.0, g: float = 9.81, ulen: float = 1.0,
     The ``.1`` file must hold PER = 0 (A_inf); its frequencies must equal the ``.3`` file's.
     ``ref_point`` (osom's body frame) is the origin WAMIT's results are about (its body
     coordinates' origin); ``depth`` the water depth (WAMIT's ``.pot``; inf: deep)."""
+    from ..params import _real
     base = str(base)
     for v, name in ((rho, "rho"), (g, "g"), (ulen, "ulen")):
+        v = _real(f"read_wamit: {name}", v)
         if not (math.isfinite(v) and v > 0):
             raise ValueError(f"read_wamit: {name} = {v}; allowed: > 0")
     paths = {ext: base + ext for ext in (".1", ".3", ".hst")}
