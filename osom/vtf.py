@@ -384,9 +384,13 @@ def _parse(text: str, path: str, size: int) -> VTF:
     blocks = _split(text)
     found = _frames_by_scan(blocks)
     cut = None                                     # why the closing index is missing or cut
-    if found is not None and not any(b.kind in _STEP_KINDS for b in blocks):
+    if not any(b.kind in _STEP_KINDS for b in blocks):       # osom writes frame 0 at once: no frame is a cut
         cut = "it has no index blocks (*GLVIEWTRANSFORMATION, *GLVIEWVECTOR, ...)"
+        if not any(b.kind == "GLVIEWGEOMETRY" for b in blocks):
+            cut += ", nor the *GLVIEWGEOMETRY that follows the geometry (it ends inside the geometry)"
         blocks = [b for b in blocks if b.kind not in _RESULT_KINDS]
+        if blocks and blocks[-1].kind in ("NODES", "ELEMENTS"):
+            blocks = blocks[:-1]                   # the last one is cut: the meshes before it
     for b in blocks:
         if b.kind in ("NODES", "TRANSFORMATIONRESULT", "RESULTS"):
             lead = b.lead()

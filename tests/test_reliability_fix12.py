@@ -113,6 +113,32 @@ def test_a_vtf_cut_in_its_index_says_so_and_osom_info_reports_what_it_holds(vtf_
     assert "CUT SHORT: the closing index" in out and "nan" not in out and "vessel.hull" in out
 
 
+@pytest.mark.parametrize("blocks, meshes", [(1, 0), (3, 1), (5, 2), (18, 6)],
+                         ids=["in_elements_1", "in_nodes_2", "in_elements_4", "before_geometry_list"])
+def test_a_vtf_cut_in_its_geometry_says_so_and_keeps_the_whole_blocks(vtf_text, tmp_path, capsys, blocks, meshes):
+    """A VTF cut inside its geometry (in the block after the first ``blocks`` whole ones; or
+    just before *GLVIEWGEOMETRY): VTFIndexError saying it has no index and ends inside the
+    geometry, the partial file's meshes those of the whole blocks before the cut (the last
+    one left out: it may be cut, at a block's end too), 0 frames; osom info says CUT SHORT,
+    exit 1.  Seen failing: read as a file
+    of 0 frames, the cut block's rows as the mesh (59 of the hull's 749 elements), osom info
+    "0 frames, t = nan .. nan s", exit 0."""
+    starts = [k for k in range(len(vtf_text)) if vtf_text.startswith("\n*", k)]
+    end = starts[blocks] + (200 if blocks < 18 else 1)
+    cut = tmp_path / "cut.vtf"
+    cut.write_text(vtf_text[:end])
+    with pytest.raises(osom.vtf.VTFIndexError, match=r"it has no index blocks .*nor the \*GLVIEWGEOMETRY .* ends "
+                                                      r"inside the geometry") as e:
+        osom.vtf.read(cut)
+    assert len(e.value.partial.meshes) == meshes and e.value.frames_found == 0
+    if meshes:
+        assert e.value.partial.meshes["vessel.hull"].n_elements == 749
+    from osom.cli import main
+    assert main(["info", str(cut)]) == 1
+    out = capsys.readouterr().out
+    assert "CUT SHORT" in out and "nan" not in out
+
+
 def test_a_whole_vtf_still_reads_with_its_frames(vtf_text, tmp_path, capsys):
     """The whole file: 6 frames, t = 0 .. 0.1 s, osom info exit 0."""
     whole = tmp_path / "whole.vtf"
