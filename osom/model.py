@@ -338,7 +338,7 @@ class Case:
         for c in self.components:
             names += [f"{c.name}.{p['name']}" for p in types[c.type]["params"]]
             names += [f"{c.name}.init.{s[0]}" for s in types[c.type]["states"]]
-        return names
+        return list(dict.fromkeys(names))        # once each: a factory's t_end is also the case's
 
     def param_unit(self, key: str) -> str:
         """The unit of a component's parameter or initial state, ``"slew_ctrl.v_max"`` or

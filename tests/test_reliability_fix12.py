@@ -481,3 +481,13 @@ def test_shipped_takes_a_database_name_not_a_path(name):
     with pytest.raises(ValueError, match=r"^osom\.hydro\.shipped: no database .*; shipped: \['box_barge', "
                                          r"'supply_vessel'\]"):
         osom.hydro.shipped(name)
+
+
+def test_param_names_lists_each_name_once():
+    """Case.param_names() of every case: each name once (t_end, a factory argument and a
+    case setting, with its range either way).  Seen failing: 't_end' twice for
+    single_cylinder (and every factory taking t_end)."""
+    for name in osom.cases.CASES:
+        names = osom.cases.get(name).param_names()
+        assert len(names) == len(set(names)), name
+    assert "t_end" in osom.cases.single_cylinder().param_names()
