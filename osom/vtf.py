@@ -568,9 +568,22 @@ _RESULT_KINDS = ("TRANSFORMATIONRESULT", "RESULTS")
 def _frames_by_scan(blocks: list) -> int | None:
     """The complete frames the result blocks hold, without the index: the fewest result
     blocks any one target (the element block of a *TRANSFORMATIONRESULT, the node block of a
-    *RESULTS) has; None without result blocks."""
+    *RESULTS) has, the file's last block left out when it is one without all its rows (a cut
+    ended inside it); None without result blocks."""
     counts: dict = {}
+    last = blocks[-1] if blocks and blocks[-1].kind in _RESULT_KINDS else None
+    if last is not None:
+        d = {k: r for _, k, r, _ in last.directives}
+        width, want = 3, 4                                # a matrix: 4 rows of 3
+        if last.kind == "RESULTS":
+            width = int(d.get("DIMENSION", "0")) if d.get("DIMENSION", "").isdigit() else 0
+            ref = d.get("PER_NODE", "")[1:]
+            want = next((len(b.rows) for b in blocks if b.kind == "NODES" and ref.isdigit() and b.id == int(ref)), -1)
+        if len(last.rows) == want and all(len(r.split()) == width for r in last.rows):
+            last = None                                   # whole: it counts
     for b in blocks:
+        if b is last:
+            continue
         if b.kind in _RESULT_KINDS:
             key = "ELEMENT_BLOCK_ID" if b.kind == "TRANSFORMATIONRESULT" else "PER_NODE"
             lead = b.lead()

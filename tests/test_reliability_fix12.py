@@ -113,6 +113,21 @@ def test_a_vtf_cut_in_its_index_says_so_and_osom_info_reports_what_it_holds(vtf_
     assert "CUT SHORT: the closing index" in out and "nan" not in out and "vessel.hull" in out
 
 
+@pytest.mark.parametrize("block, rows, frames", [("*TRANSFORMATIONRESULT 50\n", 3, 4), ("*RESULTS 55\n", 3, 4),
+                                                 ("*TRANSFORMATIONRESULT 56\n", 3, 5), ("*RESULTS 66\n", 5, 6)])
+def test_a_vtf_cut_in_its_results_counts_the_whole_frames(vtf_text, tmp_path, block, rows, frames):
+    """A VTF cut among its frames' result blocks (after ``rows`` lines of ``block``; the file
+    holds 6 frames of 9 matrices and 2 displacement results each): VTFIndexError counting the
+    frames whose every block is whole (a cut block does not count; *RESULTS 66 with its 2
+    node rows after its 3 directives is whole).  Seen failing: read as 0 frames, no word."""
+    at = vtf_text.index(block)
+    end = at + sum(len(line) + 1 for line in vtf_text[at:].split("\n")[:rows + 1])
+    cut = tmp_path / "cut.vtf"
+    cut.write_text(vtf_text[:end])
+    with pytest.raises(osom.vtf.VTFIndexError, match=rf"it has no index blocks .* hold {frames} complete frames"):
+        osom.vtf.read(cut)
+
+
 @pytest.mark.parametrize("blocks, meshes", [(1, 0), (3, 1), (5, 2), (18, 6)],
                          ids=["in_elements_1", "in_nodes_2", "in_elements_4", "before_geometry_list"])
 def test_a_vtf_cut_in_its_geometry_says_so_and_keeps_the_whole_blocks(vtf_text, tmp_path, capsys, blocks, meshes):
