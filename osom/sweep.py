@@ -94,10 +94,17 @@ def sweep(case, grid: Mapping[str, Sequence[Any]], metrics: Callable | None = No
 
 
 def _grid_values(key, values) -> list:
-    """The values of grid[key] as a list; ValueError for a single value (a number, a text)."""
+    """The values of grid[key] as a list; ValueError for a single value (a number, a text, a
+    NumPy 0-d array) and for no values (the sweep would run nothing and return no rows)."""
+    from .params import _scalar
+    values = _scalar(values)
     if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
         raise ValueError(f"grid[{key!r}] = {values!r}: allowed a sequence of values, e.g. [{values!r}]")
-    return list(values)
+    out = list(values)
+    if not out:
+        raise ValueError(f"grid[{key!r}] = {values!r} holds no values: allowed one or more (none would run no case "
+                         "and return an empty table)")
+    return out
 
 
 def run_table(cases, labels: Sequence[Mapping], metrics: Callable | None = None, **kw):

@@ -506,3 +506,25 @@ def test_param_names_lists_each_name_once():
         names = osom.cases.get(name).param_names()
         assert len(names) == len(set(names)), name
     assert "t_end" in osom.cases.single_cylinder().param_names()
+
+
+# -- sweep: a grid's values -------------------------------------------------------------------
+
+@pytest.mark.parametrize("values, what", [
+    ([], r"^grid\['load'\] = \[\] holds no values: allowed one or more"),
+    (np.array([]), r"^grid\['load'\] = array\(\[\], dtype=float64\) holds no values"),
+    (np.array(1e3), r"^grid\['load'\] = 1000\.0: allowed a sequence of values, e.g. \[1000\.0\]"),
+], ids=["empty_list", "empty_array", "0d_array"])
+def test_sweep_refuses_a_grid_value_list_that_is_empty_or_one_value(monkeypatch, values, what):
+    """osom.sweep(case, {"load": []}) (an empty array; a 0-d array): ValueError naming the
+    grid's key, before any run.  Seen failing: [] and an empty array returned an empty table
+    (no row, no word), as compensation_over_tp([]) did; np.array(1e3) raised NumPy's
+    TypeError "iteration over a 0-d array"."""
+    import importlib
+    sweep_module = importlib.import_module("osom.sweep")      # osom.sweep is the function
+
+    def no_run(*a, **k):
+        raise AssertionError("a run started")
+    monkeypatch.setattr(sweep_module, "run_table", no_run)
+    with pytest.raises(ValueError, match=what):
+        osom.sweep(osom.cases.single_cylinder(), {"load": values}, t_end=0.02, dt_out=0.01)
