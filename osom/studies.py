@@ -88,6 +88,11 @@ def tracking_metrics(res, target: float, t_lift: float = 10.0, t_lower: float = 
     (m), and in gauge bar ``p_a_peak_bar``, ``p_a_hold_bar`` (mean of the 2 s before t_lower),
     ``p_acc_mean_bar`` (accumulator, during the lift), ``p_acc_peak_bar`` and ``p_osc_bar``
     (std of chamber A's pressure about its 0.5 s moving mean during the lift)."""
+    from .waves import _number
+    target = _number("tracking_metrics: target", target, 0.0, math.inf, lo_open=True, hi_open=True, unit="m")
+    t_lift = _number("tracking_metrics: t_lift", t_lift, 0.0, math.inf, hi_open=True, unit="s")
+    t_lower = _number("tracking_metrics: t_lower", t_lower, t_lift, math.inf, lo_open=True, hi_open=True,
+                      unit="s (after t_lift)")
     t, x, v = res.t, res["cylinder.x"], res["cylinder.v"]
     lift = (t >= t_lift) & (t < t_lower)
     lower = t >= t_lower
@@ -229,6 +234,12 @@ def relief_steady_pressure(r_disc, k_spring, x0=0.1, q=0.1, cd=0.9, k_flow=0.4, 
     r_disc (m), k_spring (N/m), x0 the spring's pre-compression (m), q the flow (m^3/s), rho
     (kg/m^3); needs scipy."""
     from scipy.optimize import brentq
+    from .waves import _number
+    for name, v, unit in (("r_disc", r_disc, "m"), ("k_spring", k_spring, "N/m"), ("q", q, "m^3/s"), ("cd", cd, "-"),
+                          ("rho", rho, "kg/m^3")):
+        _number(f"relief_steady_pressure: {name}", v, 0.0, math.inf, lo_open=True, hi_open=True, unit=unit)
+    for name, v, unit in (("x0", x0, "m"), ("k_flow", k_flow, "-")):
+        _number(f"relief_steady_pressure: {name}", v, 0.0, math.inf, hi_open=True, unit=unit)
     area = math.pi * r_disc ** 2
 
     def residual(p):
@@ -236,7 +247,21 @@ def relief_steady_pressure(r_disc, k_spring, x0=0.1, q=0.1, cd=0.9, k_flow=0.4, 
         x = aop / (2 * math.pi * r_disc)
         return p * area - k_spring * (x0 + x) - k_flow * rho * q * q / aop
 
+    if residual(1e5) * residual(1e9) > 0:
+        raise ValueError(f"relief_steady_pressure: no steady state between 1 and 10 000 bar for r_disc = {r_disc:g} m, "
+                         f"k_spring = {k_spring:g} N/m, x0 = {x0:g} m, q = {q:g} m^3/s")
     return brentq(residual, 1e5, 1e9)
+
+
+def _some(name, values) -> list:
+    """A study's values as a list, or ValueError naming them when they are none or no list
+    (a study of none would return an empty table)."""
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+        raise ValueError(f"{name} = {values!r}: allowed a list of values, e.g. [{values!r}]")
+    out = list(values)
+    if not out:
+        raise ValueError(f"{name} = {values!r} holds no values: allowed one or more")
+    return out
 
 
 def speed_limit_study(v_max_values=(1.0, 0.5), **kw):
@@ -244,6 +269,7 @@ def speed_limit_study(v_max_values=(1.0, 0.5), **kw):
     cylinder; ``kw`` go to :func:`osom.cases.single_cylinder`.  Returns a DataFrame, one row
     per limit: :func:`tracking_metrics` beside the thesis's peak speeds (m/s)."""
     rows = []
+    v_max_values = _some("speed_limit_study: v_max_values", v_max_values)
     for vm in v_max_values:
         res = Simulator(cases.single_cylinder(v_max=vm, **kw)).run()
         m = tracking_metrics(res, 2.0)
@@ -257,6 +283,7 @@ def gain_study(gains=(0.001, 0.005, 0.01, 0.1), **kw):
     on the 30 t single cylinder; ``kw`` go to :func:`osom.cases.single_cylinder`.  Returns a
     DataFrame, one row per gain: :func:`tracking_metrics` beside the thesis's lag (s)."""
     rows = []
+    gains = _some("gain_study: gains", gains)
     for kp in gains:
         res = Simulator(cases.single_cylinder(kp=kp, **kw)).run()
         m = tracking_metrics(res, 2.0)

@@ -528,3 +528,59 @@ def test_sweep_refuses_a_grid_value_list_that_is_empty_or_one_value(monkeypatch,
     monkeypatch.setattr(sweep_module, "run_table", no_run)
     with pytest.raises(ValueError, match=what):
         osom.sweep(osom.cases.single_cylinder(), {"load": values}, t_end=0.02, dt_out=0.01)
+
+
+# -- osom.studies' helpers --------------------------------------------------------------------
+
+@pytest.mark.parametrize("kw, what", [
+    (dict(r_disc=0.0), r"r_disc = 0\.0 is out of range: allowed \(0, inf\) m"),
+    (dict(k_spring=-1.0), r"k_spring = -1\.0 is out of range: allowed \(0, inf\) N/m"),
+    (dict(r_disc=math.nan), r"r_disc = nan is out of range"),
+    (dict(q=0.0), r"q = 0\.0 is out of range: allowed \(0, inf\) m\^3/s"),
+    (dict(rho=0.0), r"rho = 0\.0 is out of range"),
+    (dict(x0=-1.0), r"x0 = -1\.0 is out of range: allowed \[0, inf\) m"),
+    (dict(r_disc=0.001, k_spring=1e9, x0=1.0), r"no steady state between 1 and 10 000 bar"),
+], ids=["r_disc_0", "k_negative", "r_disc_nan", "q_0", "rho_0", "x0_negative", "no_root"])
+def test_relief_steady_pressure_names_the_argument_that_means_nothing(kw, what):
+    """studies.relief_steady_pressure with a zero disc radius, flow or density, a negative
+    spring rate or pre-compression, NaN, or no steady state in its bracket: ValueError naming
+    the argument.  Seen failing: ZeroDivisionError (r_disc, q, rho 0), SciPy's "The function
+    value at x=100000.0 is NaN" and "f(a) and f(b) must have different signs"; k_spring = -1
+    N/m returned 228 bar as if fine."""
+    pytest.importorskip("scipy")
+    from osom import studies
+    args = dict(r_disc=0.01, k_spring=1e5)
+    args.update(kw)
+    with pytest.raises(ValueError, match=r"^relief_steady_pressure: " + what):
+        studies.relief_steady_pressure(**args)
+    assert studies.relief_steady_pressure(0.01, 1e5) > 1e5
+
+
+@pytest.mark.parametrize("call, what", [
+    (lambda s: s.speed_limit_study(()), r"^speed_limit_study: v_max_values = \(\) holds no values"),
+    (lambda s: s.gain_study([]), r"^gain_study: gains = \[\] holds no values"),
+    (lambda s: s.gain_study(0.01), r"^gain_study: gains = 0\.01: allowed a list of values"),
+], ids=["speed_limit_empty", "gain_empty", "gain_one_number"])
+def test_a_study_of_no_values_is_refused(monkeypatch, call, what):
+    """speed_limit_study(()) and gain_study([]): ValueError (as compensation_over_tp([]));
+    gain_study(0.01) names gains.  Seen failing: an empty DataFrame without a word; 0.01
+    "'float' object is not iterable"."""
+    from osom import studies
+    monkeypatch.setattr(studies, "Simulator", None)             # no run may start
+    with pytest.raises(ValueError, match=what):
+        call(studies)
+
+
+@pytest.mark.parametrize("args, what", [
+    ((math.nan,), r"target = nan is out of range: allowed \(0, inf\) m"),
+    ((0.0,), r"target = 0\.0 is out of range"),
+    ((2.0, 10.0, 5.0), r"t_lower = 5\.0 is out of range: allowed \(10, inf\) s \(after t_lift\)"),
+    ((2.0, math.nan), r"t_lift = nan is out of range"),
+], ids=["target_nan", "target_0", "lower_before_lift", "t_lift_nan"])
+def test_tracking_metrics_refuses_a_target_or_times_that_mean_nothing(cylinder_run, args, what):
+    """tracking_metrics(res, nan) (0; t_lower before t_lift; a NaN t_lift): ValueError naming
+    it.  Seen failing: a dict of NaN and inf metrics returned as if fine (lag_s nan, t95_s
+    inf; with t_lower < t_lift no row in the lift: every lift metric NaN or 0)."""
+    from osom import studies
+    with pytest.raises(ValueError, match=r"^tracking_metrics: " + what):
+        studies.tracking_metrics(cylinder_run[1], *args)
