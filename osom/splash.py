@@ -223,7 +223,9 @@ def regular_wave_hold(period: float = 8.0, amplitude: float = 1.0, ahc: bool = T
     :func:`ahc_kp_limit`).  Extra keyword arguments are crane_vessel parameters."""
     from .model import Case, Component, Fluid, SolverSettings
     from .waves import Sea
+    from .params import _check_bool
     period = _number("period", period, 0.0, math.inf, lo_open=True, hi_open=True, unit="s")
+    ahc, phc = _check_bool("ahc", ahc), _check_bool("phc", phc)      # "no" would switch it on
     sea = Sea.from_components([2 * math.pi / period], [amplitude], [0.0], 0.0)
     p = dict(q1_init=90 * DEG, q2_init=30 * DEG, q3_init=-30 * DEG, payload_mass=payload_mass,
              payload_volume=payload_mass / 7850, wire_length=depth + 13.0, ahc=1 if ahc else 0, current_speed=0.0,
@@ -258,6 +260,8 @@ def compensation_over_tp(periods, amplitude: float = 1.0, mru_delay: float = 0.0
     ``period``, ``mode``, ``criterion``, ``value``, ``limit``, ``unit``, ``holds``."""
     from dataclasses import replace
     from .simulator import Simulator
+    if isinstance(modes, str):                     # "off" would be the modes 'o', 'f', 'f'
+        raise ValueError(f"modes = {modes!r}: allowed a list of {', '.join(MODES)}, e.g. ({modes!r},)")
     modes = tuple(modes)
     bad = [m for m in modes if m not in MODES]
     if bad or not modes:
@@ -272,6 +276,10 @@ def compensation_over_tp(periods, amplitude: float = 1.0, mru_delay: float = 0.0
         raise ValueError("periods = []: allowed a non-empty list of wave periods in (0, inf) s")
     periods = [_number(f"periods[{i}]", T, 0.0, math.inf, lo_open=True, hi_open=True, unit="s")
                for i, T in enumerate(periods)]        # all checked before the first run
+    for i, c in enumerate(criteria or ()):
+        if isinstance(c, type) or not all(callable(getattr(c, a, None)) for a in ("bind", "value", "holds")):
+            raise ValueError(f"criteria[{i}] = {c!r:.60}: allowed osom.operability criteria (with bind, value and "
+                             "holds), e.g. WireSlack()")
     amp = {m: [] for m in modes}
     table = {k: [] for k in ("period", "mode", "criterion", "value", "limit", "unit", "holds")}
     for T in periods:

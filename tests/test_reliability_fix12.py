@@ -584,3 +584,29 @@ def test_tracking_metrics_refuses_a_target_or_times_that_mean_nothing(cylinder_r
     from osom import studies
     with pytest.raises(ValueError, match=r"^tracking_metrics: " + what):
         studies.tracking_metrics(cylinder_run[1], *args)
+
+
+@pytest.mark.parametrize("call, err, what", [
+    (lambda sp: sp.regular_wave_hold(ahc="yes"), ParamTypeError, r"^ahc = 'yes' \(str\) has the wrong type"),
+    (lambda sp: sp.regular_wave_hold(phc="no"), ParamTypeError, r"^phc = 'no' \(str\) has the wrong type"),
+    (lambda sp: sp.compensation_over_tp([8.0], modes="off"), ValueError, r"^modes = 'off': allowed a list of off, "
+                                                                         r"passive, active, combined, e\.g\. \('off',\)"),
+    (lambda sp: sp.compensation_over_tp([8.0], criteria=[3]), ValueError, r"^criteria\[0\] = 3: allowed "
+                                                                          r"osom\.operability criteria"),
+    (lambda sp: sp.compensation_over_tp([8.0], criteria=[osom.operability.WireSlack]), ValueError,
+     r"^criteria\[0\] = <class .*WireSlack'>: allowed osom\.operability criteria"),
+], ids=["ahc_text", "phc_text", "modes_text", "criteria_number", "criteria_class"])
+def test_splash_studies_refuse_a_switch_mode_or_criterion_that_is_none(monkeypatch, call, err, what):
+    """regular_wave_hold(ahc="yes" | phc="no"), compensation_over_tp(modes="off",
+    criteria=[3] | [WireSlack]): refused naming the argument, before any run.  Seen failing:
+    "no" switched the passive compensator on (a text is true), "off" was refused as the
+    modes ('o', 'f', 'f'); a criterion that is none (a number, the class not an instance)
+    got through to c.bind, after the first run (the class: TypeError "bind() missing 1
+    required positional argument")."""
+    import osom.operability  # noqa: F401  (criteria_class)
+    from osom import splash
+    monkeypatch.setattr(splash, "harmonic_amplitude", None)         # no run may get this far
+    import osom.simulator
+    monkeypatch.setattr(osom.simulator, "Simulator", None)
+    with pytest.raises(err, match=what):
+        call(splash)
