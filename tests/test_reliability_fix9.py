@@ -145,7 +145,7 @@ def test_a_regular_wave_of_period_zero_names_period():
     from osom import splash
     with pytest.raises(ValueError, match=r"^period = 0.0 is out of range: allowed \(0, inf\) s"):
         splash.regular_wave_hold(period=0.0)
-    with pytest.raises(ValueError, match=r"^period = 0.0 is out of range"):
+    with pytest.raises(ValueError, match=r"^periods\[0\] = 0.0 is out of range"):    # the argument's item (fix12)
         splash.compensation_over_tp([0.0], t_end=1.0)
 
 
