@@ -352,7 +352,7 @@ class Case:
         comp = self.component(head)
         T = types[comp.type]
         if tail.startswith("init."):
-            unit = next((u for name, u, _ in T["states"] if name == tail[5:]), None)
+            unit = next((u for name, u, *_ in T["states"] if name == tail[5:]), None)
         else:
             unit = next((p["unit"] for p in T["params"] if p["name"] == tail), None)
         if unit is None:
@@ -360,7 +360,7 @@ class Case:
         if LINK_UNIT not in unit or not comp.links:
             return unit
         linked = self.component(comp.links[0])
-        out = next(u for name, u, _ in types[linked.type]["outputs"] if name == T["link_out"])
+        out = next(u for name, u, *_ in types[linked.type]["outputs"] if name == T["link_out"])
         return unit.replace(LINK_UNIT, out, 1)
 
     def params(self) -> dict:
@@ -840,9 +840,9 @@ def _declared(case: Case, states: bool = False) -> dict:
             value = c.params.get(p["name"], p["default"] if length == 1 else [])
             add("component", arg, value, length=length, switch=switch and length == 1)
         if states:
-            for sname, unit, _ in types[c.type]["states"]:
+            for sname, _unit, _scale, sdoc in types[c.type]["states"]:
                 key = f"{c.name}.init.{sname}"
-                add("state", Arg(key, float, case.param_unit(key), doc=f"initial {sname} (None: the model's)"),
+                add("state", Arg(key, float, case.param_unit(key), doc=f"initial {sname}: {sdoc} (None: the model's)"),
                     c.init.get(sname))
     for n in case.nodes:
         for name, arg in NODE_SETTINGS.items():

@@ -68,7 +68,7 @@ def test_name_table_says_link_unit_and_errors_resolve_it():
     resolved unit."""
     params = {p["name"]: p["unit"] for p in osom.component_types()["controller"]["params"]}
     assert params["v_max"] == "[link]/s" and params["schedule_x"] == "[link]"
-    outs = {name: unit for name, unit, _ in osom.component_types()["joint_motor"]["outputs"]}
+    outs = {name: unit for name, unit, *_ in osom.component_types()["joint_motor"]["outputs"]}
     assert outs["position"] == "rad" and outs["velocity"] == "rad/s"
     case = osom.cases.crane_operation(t_end=0.1)
     with pytest.raises(ValueError, match=r"slew_ctrl\.v_max = -1 is out of range: allowed \(0, inf\] rad/s"):

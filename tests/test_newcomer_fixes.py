@@ -140,8 +140,8 @@ def test_rotary_friction_is_in_rotary_units():
         units = {p["name"]: p["unit"] for p in t[kind]["params"]}
         assert (units["friction_fc"], units["friction_vs"], units["friction_b"], units["friction_sigma0"],
                 units["friction_sigma1"]) == ("N m", "rad/s", "N m s/rad", "N m/rad", "N m s/rad"), kind
-    assert dict((n, u) for n, u, _ in t["joint_motor"]["states"])["z"] == "rad"
-    assert dict((n, u) for n, u, _ in t["joint_cylinder"]["states"])["z"] == "m"
+    assert dict((n, u) for n, u, *_ in t["joint_motor"]["states"])["z"] == "rad"
+    assert dict((n, u) for n, u, *_ in t["joint_cylinder"]["states"])["z"] == "m"
     units = {p["name"]: p["unit"] for p in t["joint_cylinder"]["params"]}
     assert (units["friction_b"], units["friction_vs"]) == ("N s/m", "m/s")
     res = osom.Simulator(osom.cases.crane_operation(hs=0.0, t_end=0.1)).run()

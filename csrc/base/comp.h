@@ -50,6 +50,9 @@ typedef struct {
     const char *name;      /* local name, e.g. "x", "p_a"                    */
     const char *unit;      /* SI unit (may hold OSOM_UNIT_LINK)              */
     double      scale;     /* typical magnitude: absolute tolerance = rtol*scale */
+    const char *doc;       /* one line: what it is, its frame or sign convention
+                              where one matters, what a quadrature integrates
+                              (osom.component_types(), osom params --columns) */
     int         quad;      /* states only: 1 = bookkeeping integral that no
                               derivative depends on (a quadrature, kept out of
                               the Newton system)                             */
@@ -58,6 +61,25 @@ typedef struct {
     double      lo, hi;    /* inputs only: the allowed range (lo < hi), set
                               values outside it are refused; 0, 0: any finite */
 } osom_var_spec;
+
+/* The outputs of the link block (the crane_vessel reads fx..mz, tau1..tau3,
+ * f_winch, m_winch from every link) that a component leaves at zero, with
+ * the scale of its other outputs.                                           */
+#define OSOM_ZERO_HULL_LOADS(scale)                                                                   \
+    {"fx", "N", scale, "force on the hull: zero"}, {"fy", "N", scale, "force on the hull: zero"},   \
+    {"fz", "N", scale, "force on the hull: zero"}, {"mx", "N m", scale, "moment on the hull: zero"}, \
+    {"my", "N m", scale, "moment on the hull: zero"}, {"mz", "N m", scale, "moment on the hull: zero"}
+#define OSOM_ZERO_JOINT_TORQUES(scale)                                                                \
+    {"tau1", "N m", scale, "joint torque: zero"}, {"tau2", "N m", scale, "joint torque: zero"},     \
+    {"tau3", "N m", scale, "joint torque: zero"}
+#define OSOM_ZERO_WINCH(scale)                                                                        \
+    {"f_winch", "N", scale, "winch drum force: zero (a hydraulic winch's output)"},                 \
+    {"m_winch", "kg", scale, "winch reflected mass: zero (a hydraulic winch's output)"}
+
+/* The variables every non-tank node has (core/layout.c names them NODE.NAME):
+ * states p, v_comp, e_comp and signals beta, volume, with their docs.       */
+extern const osom_var_spec osom_node_states[3];
+extern const osom_var_spec osom_node_signals[2];
 
 /* Fluid properties shared by all nodes of a simulator. */
 typedef struct {

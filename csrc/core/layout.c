@@ -13,6 +13,18 @@
 #include "sim.h"
 #include "sim_internal.h"
 
+/* a node's pressure is a state; its compressed volume and energy are
+ * bookkeeping quadratures (core/rhs.c's node equation) */
+const osom_var_spec osom_node_states[3] = {
+    {"p", "Pa", 1e5, "node pressure, absolute (the state of the node equation)"},
+    {"v_comp", "m^3", 1e-3, "integral of (volume / beta) dp/dt: oil volume taken up by compressing the oil at the node", 1},
+    {"e_comp", "J", 1e3, "integral of (p - p_tank) (volume / beta) dp/dt: energy stored by compressing the oil at the node", 1},
+};
+const osom_var_spec osom_node_signals[2] = {
+    {"beta", "Pa", 1e5, "effective bulk modulus of the oil at the node's pressure (the fluid law; accumulators' capacitance not included)"},
+    {"volume", "m^3", 1e-3, "node volume: its own plus the volumes its components' ports add (cylinder chambers, pipe halves)"},
+};
+
 static char *join(const char *a, const char *b)
 {
     size_t n = strlen(a) + strlen(b) + 2;
@@ -140,24 +152,19 @@ int osom_model_finalize(osom_model *m, char *err)
     for (int i = 0; i < m->nnode; i++) {
         osom_node *nd = &m->node[i];
         if (nd->tank) continue;
-        m->state_name[nd->state] = join(nd->name, "p");
-        m->state_unit[nd->state] = "Pa";
-        m->state_scale[nd->state] = 1e5;
+        for (int k = 0; k < 3; k++) {
+            m->state_name[nd->state + k] = join(nd->name, osom_node_states[k].name);
+            m->state_unit[nd->state + k] = osom_node_states[k].unit;
+            m->state_scale[nd->state + k] = osom_node_states[k].scale;
+            m->state_quad[nd->state + k] = osom_node_states[k].quad;
+        }
         m->y0[nd->state] = nd->p0;
-        m->state_name[nd->state + 1] = join(nd->name, "v_comp");
-        m->state_unit[nd->state + 1] = "m^3";
-        m->state_scale[nd->state + 1] = 1e-3;
-        m->state_quad[nd->state + 1] = 1;
         m->y0[nd->state + 1] = 0.0;
-        m->state_name[nd->state + 2] = join(nd->name, "e_comp");
-        m->state_unit[nd->state + 2] = "J";
-        m->state_scale[nd->state + 2] = 1e3;
-        m->state_quad[nd->state + 2] = 1;
         m->y0[nd->state + 2] = 0.0;
-        m->signal_name[nd->sig] = join(nd->name, "beta");
-        m->signal_unit[nd->sig] = "Pa";
-        m->signal_name[nd->sig + 1] = join(nd->name, "volume");
-        m->signal_unit[nd->sig + 1] = "m^3";
+        for (int k = 0; k < 2; k++) {
+            m->signal_name[nd->sig + k] = join(nd->name, osom_node_signals[k].name);
+            m->signal_unit[nd->sig + k] = osom_node_signals[k].unit;
+        }
         nameok &= m->state_name[nd->state] && m->state_name[nd->state + 1] &&
                   m->state_name[nd->state + 2] && m->signal_name[nd->sig] && m->signal_name[nd->sig + 1];
     }

@@ -21,8 +21,11 @@ static const osom_param_spec acc_params[] = {
 };
 static const char *const acc_ports[] = {"p"};
 static const osom_var_spec acc_signals[] = {
-    {"p", "Pa", 1e5}, {"v_oil", "m^3", 1e-3}, {"v_gas", "m^3", 1e-3},
-    {"e_gas", "J", 1e3}, {"e_stored", "J", 1e3},
+    {"p", "Pa", 1e5, "gas and oil pressure, absolute: its port node's pressure"},
+    {"v_oil", "m^3", 1e-3, "oil volume held, volume - v_gas (0 at or below p_pre)"},
+    {"v_gas", "m^3", 1e-3, "gas volume, volume (p_pre / p)^(1/kappa) above p_pre, else volume"},
+    {"e_gas", "J", 1e3, "work done on the gas since the pre-charge state, int p dV_oil (closed form)"},
+    {"e_stored", "J", 1e3, "energy the circuit has stored in it, e_gas - p_tank v_oil = int (p - p_tank) dV_oil"},
 };
 
 double osom_accumulator_gas_volume(double v0, double p_pre, double kappa, double p)

@@ -16,8 +16,14 @@ static const osom_param_spec cv_params[] = {
     {"area_leak", "m^2", 1e-9, 0, 10, 0, 1, "leakage area when closed"},
 };
 static const char *const cv_ports[] = {"in", "out"};
-static const osom_var_spec cv_states[] = { {"volume", "m^3", 1e-3, 1}, {"loss", "J", 1e3, 1} };
-static const osom_var_spec cv_signals[] = { {"q", "m^3/s", 1e-3}, {"area", "m^2", 1e-4} };
+static const osom_var_spec cv_states[] = {
+    {"volume", "m^3", 1e-3, "integral of q: oil volume passed from in to out (negative: back through the leakage)", 1},
+    {"loss", "J", 1e3, "integral of (p_in - p_out) q: energy dissipated in the valve", 1},
+};
+static const osom_var_spec cv_signals[] = {
+    {"q", "m^3/s", 1e-3, "flow from in to out (orifice law on the open area)"},
+    {"area", "m^2", 1e-4, "open flow area: area_leak below p_close, area above p_open, smoothstep between"},
+};
 
 static int cv_check(const double *p, char *err, size_t n)
 {

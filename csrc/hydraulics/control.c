@@ -39,14 +39,20 @@ static const osom_param_spec ctrl_params[] = {
 };
 
 static const osom_var_spec ctrl_states[] = {
-    {"r_f", "[link]", 1.0}, {"y_f", "[link]", 1.0}, {"ie", "[link] s", 1.0}, {"d_f", "[link]", 1.0},
+    {"r_f", "[link]", 1.0, "filtered reference: the schedule (plus ref_offset) through the rate-limited first-order filter tau_ref, v_max (eqs. 5.15, 5.17)"},
+    {"y_f", "[link]", 1.0, "filtered measurement: scale times the linked actuator's position through the first-order filter tau_meas"},
+    {"ie", "[link] s", 1.0, "integral of the error r_f - y_f (held while the command saturates; stays 0 with ki = 0)"},
+    {"d_f", "[link]", 1.0, "derivative filter state: the error through a first-order filter td; de/dt = (error - d_f) / td"},
 };
 static const osom_var_spec ctrl_signals[] = {
-    {"ref", "[link]", 1.0}, {"ref_f", "[link]", 1.0}, {"meas_f", "[link]", 1.0},
-    {"error", "[link]", 1.0}, {"u", "m^2", 1e-3},
+    {"ref", "[link]", 1.0, "reference: the schedule at t (x_init before its first breakpoint) plus the input ref_offset"},
+    {"ref_f", "[link]", 1.0, "filtered reference (the state r_f)"},
+    {"meas_f", "[link]", 1.0, "filtered measurement (the state y_f)"},
+    {"error", "[link]", 1.0, "control error r_f - y_f"},
+    {"u", "m^2", 1e-3, "valve opening command kp e + ki ie + kd de/dt, saturated at +-u_max (signed: > 0 opens P->A)"},
 };
-static const osom_var_spec ctrl_outs[] = { {"u", "m^2", 1e-3} };
-static const osom_var_spec ctrl_inputs[] = { {"ref_offset", "[link]", 1.0} };
+static const osom_var_spec ctrl_outs[] = { {"u", "m^2", 1e-3, "valve opening command (the signal u), read by the linked valve"} };
+static const osom_var_spec ctrl_inputs[] = { {"ref_offset", "[link]", 1.0, "offset added to the scheduled reference"} };
 
 static int ctrl_check(const double *p, char *err, size_t n)
 {

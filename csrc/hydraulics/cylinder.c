@@ -39,17 +39,30 @@ static const osom_param_spec cyl_params[] = {
 };
 static const char *const cyl_ports[] = {"A", "B"};
 static const osom_var_spec cyl_states[] = {
-    {"x", "m", 1e-2}, {"v", "m/s", 1e-2}, {"z", "m", 1e-6}, {"leak_volume", "m^3", 1e-3, 1},
-    {"work", "J", 1e5, 1}, {"loss_friction", "J", 1e3, 1}, {"loss_leak", "J", 1e3, 1},
+    {"x", "m", 1e-2, "piston position from the fully retracted end (0) towards the stroke S; chamber A grows with x"},
+    {"v", "m/s", 1e-2, "piston velocity dx/dt (positive extending)"},
+    {"z", "m", 1e-6, "LuGre friction bristle deflection"},
+    {"leak_volume", "m^3", 1e-3, "integral of the inner leakage flow q_leak from A to B", 1},
+    {"work", "J", 1e5, "integral of (f_hyd - f_friction) v: work done on the piston and its load", 1},
+    {"loss_friction", "J", 1e3, "integral of f_friction v: energy dissipated by friction", 1},
+    {"loss_leak", "J", 1e3, "integral of (p_a - p_b) q_leak: energy dissipated by the inner leakage", 1},
 };
 static const osom_var_spec cyl_signals[] = {
-    {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"f_hyd", "N", 1e3}, {"f_friction", "N", 1e3},
-    {"f_stop", "N", 1e3}, {"q_leak", "m^3/s", 1e-3}, {"v_a", "m^3", 1e-3}, {"v_b", "m^3", 1e-3},
+    {"p_a", "Pa", 1e5, "chamber A (piston side) pressure, absolute: its port node's pressure"},
+    {"p_b", "Pa", 1e5, "chamber B (rod side) pressure, absolute: its port node's pressure"},
+    {"f_hyd", "N", 1e3, "hydraulic force on the piston, p_a A_a - p_b A_b - p_tank (A_a - A_b), positive extending"},
+    {"f_friction", "N", 1e3, "friction force on the piston at v, subtracted from f_hyd (positive opposes extending)"},
+    {"f_stop", "N", 1e3, "end-stop bumper force (positive pushes towards extension, at x < 0; negative at x > S)"},
+    {"q_leak", "m^3/s", 1e-3, "inner leakage flow from chamber A to B, leakage (p_a - p_b)"},
+    {"v_a", "m^3", 1e-3, "chamber A volume, v0_a + A_a x"},
+    {"v_b", "m^3", 1e-3, "chamber B volume, v0_b + A_b (S - x)"},
 };
 static const osom_var_spec cyl_outs[] = {
-    {"position", "m", 1.0}, {"velocity", "m/s", 1.0}, {"load_pressure", "Pa", 1e5},
+    {"position", "m", 1.0, "piston position x"},
+    {"velocity", "m/s", 1.0, "piston velocity v"},
+    {"load_pressure", "Pa", 1e5, "|p_a - p_b|"},
 };
-static const osom_var_spec cyl_inputs[] = { {"f_ext", "N", 1e3} };
+static const osom_var_spec cyl_inputs[] = { {"f_ext", "N", 1e3, "external force on the rod, positive extending"} };
 
 static double area_a(const double *p) { return 0.25 * M_PI * p[Y_D] * p[Y_D]; }
 static double area_b(const double *p) { return 0.25 * M_PI * (p[Y_D] * p[Y_D] - p[Y_DROD] * p[Y_DROD]); }

@@ -43,21 +43,31 @@ static const char *const ja_ports[] = {"A", "B"};
  * csrc/hydraulics/winch.c gives the last two), the actuator's position and
  * velocity (the rod's extension in m, or the slew's angle in rad) and the load
  * pressure */
-#define JA_OUTS(pos_unit, vel_unit)                                                                   \
-    {"fx", "N", 1.0}, {"fy", "N", 1.0}, {"fz", "N", 1.0}, {"mx", "N m", 1.0}, {"my", "N m", 1.0},     \
-    {"mz", "N m", 1.0}, {"tau1", "N m", 1.0}, {"tau2", "N m", 1.0}, {"tau3", "N m", 1.0},             \
-    {"f_winch", "N", 1.0}, {"m_winch", "kg", 1.0},                                                  \
-    {"position", pos_unit, 1.0}, {"velocity", vel_unit, 1.0}, {"load_pressure", "Pa", 1e5}
+#define JA_OUTS(pos_unit, vel_unit, pos_doc, vel_doc)                                                 \
+    OSOM_ZERO_HULL_LOADS(1.0),                    /* the actuator's forces are internal to the crane */ \
+    {"tau1", "N m", 1.0, "its torque on crane joint 1 (slew), zero unless it drives that joint"},   \
+    {"tau2", "N m", 1.0, "its torque on crane joint 2 (boom), zero unless it drives that joint"},    \
+    {"tau3", "N m", 1.0, "its torque on crane joint 3 (jib), zero unless it drives that joint"},     \
+    OSOM_ZERO_WINCH(1.0),                                                                            \
+    {"position", pos_unit, 1.0, pos_doc}, {"velocity", vel_unit, 1.0, vel_doc},                     \
+    {"load_pressure", "Pa", 1e5, "|p_a - p_b| (the compensator's logic box)"}
 enum { JA_POS = 11 };                    /* the index of the output "position" */
-static const osom_var_spec jc_outs[] = { JA_OUTS("m", "m/s") };
-static const osom_var_spec jm_outs[] = { JA_OUTS("rad", "rad/s") };
+static const osom_var_spec jc_outs[] = {
+    JA_OUTS("m", "m/s", "rod extension from fully retracted, length - l_closed", "rod extension rate dL/dt"),
+};
+static const osom_var_spec jm_outs[] = {
+    JA_OUTS("rad", "rad/s", "slew angle q1 of the linked crane", "slew rate q1_dot of the linked crane"),
+};
 /* the states both actuators have: the LuGre bristle deflection z (m on the
  * rod, rad on the slew) and the bookkeeping quadratures */
-#define JA_STATES(z_unit)                                                                             \
-    {"z", z_unit, 1e-6}, {"leak_volume", "m^3", 1e-3, 1},                                           \
-    {"work", "J", 1e5, 1}, {"loss_friction", "J", 1e3, 1}, {"loss_leak", "J", 1e3, 1}
-static const osom_var_spec jc_states[] = { JA_STATES("m") };
-static const osom_var_spec jm_states[] = { JA_STATES("rad") };
+#define JA_STATES(z_unit, rate)                                                                       \
+    {"z", z_unit, 1e-6, "LuGre friction bristle deflection (on the " rate ")"},                     \
+    {"leak_volume", "m^3", 1e-3, "integral of the inner leakage flow from A to B, leakage (p_a - p_b)", 1}, \
+    {"work", "J", 1e5, "integral of the joint torque times the joint rate: mechanical work delivered to the crane's joint", 1}, \
+    {"loss_friction", "J", 1e3, "integral of the friction force (torque) times the " rate ": energy dissipated by friction", 1}, \
+    {"loss_leak", "J", 1e3, "integral of (p_a - p_b) times the inner leakage flow: energy dissipated by the leakage", 1}
+static const osom_var_spec jc_states[] = { JA_STATES("m", "rod speed") };
+static const osom_var_spec jm_states[] = { JA_STATES("rad", "slew rate") };
 
 /* the outputs both actuators give: a torque on one joint (1..3), position,
  * velocity, and |p_a - p_b| for the compensator's logic box */
@@ -102,9 +112,16 @@ static const osom_param_spec jc_params[] = {
     OSOM_FRICTION_PARAMS(0.0, 1e4),
 };
 static const osom_var_spec jc_signals[] = {
-    {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"length", "m", 1.0}, {"arm", "m", 1.0},
-    {"force", "N", 1e3}, {"torque", "N m", 1e3}, {"f_friction", "N", 1e3}, {"power", "W", 1e3},
-    {"v_a", "m^3", 1e-3}, {"v_b", "m^3", 1e-3},
+    {"p_a", "Pa", 1e5, "chamber A (piston side) pressure, absolute: its port node's pressure"},
+    {"p_b", "Pa", 1e5, "chamber B (rod side) pressure, absolute: its port node's pressure"},
+    {"length", "m", 1.0, "rod length pin to pin, L(q) by the cosine rule (eq. 5.23)"},
+    {"arm", "m", 1.0, "moment arm dL/dq (eq. 5.22): joint torque per unit rod force"},
+    {"force", "N", 1e3, "net rod force p_a A_a - p_b A_b - p_tank (A_a - A_b) - f_friction, positive extending"},
+    {"torque", "N m", 1e3, "torque on the driven joint, force arm"},
+    {"f_friction", "N", 1e3, "friction force on the rod (at the rod speed), subtracted in force"},
+    {"power", "W", 1e3, "mechanical power delivered to the joint, force dL/dt"},
+    {"v_a", "m^3", 1e-3, "chamber A volume, v0_a + A_a (length - l_closed) (floored at 0.1 v0_a)"},
+    {"v_b", "m^3", 1e-3, "chamber B volume, v0_b + A_b (l_closed + stroke - length) (floored at 0.1 v0_b)"},
 };
 
 static double jc_aa(const double *p) { return 0.25 * M_PI * p[JC_D] * p[JC_D]; }
@@ -275,8 +292,12 @@ static const osom_param_spec jm_params[] = {
     OSOM_JOINT_FRICTION_PARAMS("friction", 0.0, 1e5),     /* on the slew rate: N m, rad/s */
 };
 static const osom_var_spec jm_signals[] = {
-    {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"torque", "N m", 1e3}, {"t_friction", "N m", 1e3},
-    {"flow", "m^3/s", 1e-3}, {"power", "W", 1e3},
+    {"p_a", "Pa", 1e5, "port A pressure, absolute: its node's pressure"},
+    {"p_b", "Pa", 1e5, "port B pressure, absolute: its node's pressure"},
+    {"torque", "N m", 1e3, "net torque on the slew, gear_ratio displacement (p_a - p_b) - t_friction"},
+    {"t_friction", "N m", 1e3, "friction torque at the slew rate, subtracted in torque"},
+    {"flow", "m^3/s", 1e-3, "displacement flow from A through the motor to B, displacement gear_ratio q1_dot (leakage not included)"},
+    {"power", "W", 1e3, "mechanical power delivered to the slew, torque q1_dot"},
 };
 
 static void jm_torque(const osom_io *io, double *tau, double *tfr, double *dz, double *w)

@@ -27,17 +27,28 @@ static const osom_param_spec mot_params[] = {
 };
 static const char *const mot_ports[] = {"A", "B"};
 static const osom_var_spec mot_states[] = {
-    {"theta", "rad", 1e-2}, {"omega", "rad/s", 1e-2}, {"z", "rad", 1e-6}, {"leak_volume", "m^3", 1e-3, 1},
-    {"work", "J", 1e5, 1}, {"loss_friction", "J", 1e3, 1}, {"loss_leak", "J", 1e3, 1},
+    {"theta", "rad", 1e-2, "output shaft angle (load side of the gearbox)"},
+    {"omega", "rad/s", 1e-2, "output shaft speed dtheta/dt; positive when the motor draws oil from A and returns it to B"},
+    {"z", "rad", 1e-6, "LuGre friction bristle deflection (on the output speed)"},
+    {"leak_volume", "m^3", 1e-3, "integral of the inner leakage flow q_leak from A to B", 1},
+    {"work", "J", 1e5, "integral of (torque - t_friction) omega: work done on the load", 1},
+    {"loss_friction", "J", 1e3, "integral of t_friction omega: energy dissipated by friction", 1},
+    {"loss_leak", "J", 1e3, "integral of (p_a - p_b) q_leak: energy dissipated by the inner leakage", 1},
 };
 static const osom_var_spec mot_signals[] = {
-    {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"torque", "N m", 1e3}, {"t_friction", "N m", 1e3},
-    {"q_leak", "m^3/s", 1e-3}, {"omega_motor", "rad/s", 1.0},
+    {"p_a", "Pa", 1e5, "port A pressure, absolute: its node's pressure"},
+    {"p_b", "Pa", 1e5, "port B pressure, absolute: its node's pressure"},
+    {"torque", "N m", 1e3, "hydraulic torque on the output shaft, gear_ratio displacement (p_a - p_b)"},
+    {"t_friction", "N m", 1e3, "friction torque on the output shaft, subtracted from torque"},
+    {"q_leak", "m^3/s", 1e-3, "inner leakage flow from A to B, leakage (p_a - p_b)"},
+    {"omega_motor", "rad/s", 1.0, "motor shaft speed, gear_ratio omega"},
 };
 static const osom_var_spec mot_outs[] = {
-    {"position", "rad", 1.0}, {"velocity", "rad/s", 1.0}, {"load_pressure", "Pa", 1e5},
+    {"position", "rad", 1.0, "output shaft angle theta"},
+    {"velocity", "rad/s", 1.0, "output shaft speed omega"},
+    {"load_pressure", "Pa", 1e5, "|p_a - p_b|"},
 };
-static const osom_var_spec mot_inputs[] = { {"t_ext", "N m", 1e3} };
+static const osom_var_spec mot_inputs[] = { {"t_ext", "N m", 1e3, "external torque on the output shaft, positive along omega"} };
 
 static void mot_init(const double *p, double *x)
 {

@@ -7,8 +7,11 @@ static const osom_param_spec orf_params[] = {
     {"area", "m^2", 1e-4, 0, 10, 0, 1, "flow area"},
 };
 static const char *const orf_ports[] = {"a", "b"};
-static const osom_var_spec orf_states[] = { {"volume", "m^3", 1e-3, 1}, {"loss", "J", 1e3, 1} };
-static const osom_var_spec orf_signals[] = { {"q", "m^3/s", 1e-3} };
+static const osom_var_spec orf_states[] = {
+    {"volume", "m^3", 1e-3, "integral of q: oil volume passed from a to b", 1},
+    {"loss", "J", 1e3, "integral of (p_a - p_b) q: energy dissipated in the orifice", 1},
+};
+static const osom_var_spec orf_signals[] = { {"q", "m^3/s", 1e-3, "flow from a to b (orifice law, eq. 5.7)"} };
 
 static void orf_eval(osom_io *io)
 {

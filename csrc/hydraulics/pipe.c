@@ -18,10 +18,14 @@ static const osom_param_spec pipe_params[] = {
 };
 static const char *const pipe_ports[] = {"a", "b"};
 static const osom_var_spec pipe_states[] = {
-    {"q", "m^3/s", 1e-3}, {"volume", "m^3", 1e-3, 1}, {"loss", "J", 1e3, 1},
+    {"q", "m^3/s", 1e-3, "flow from a to b (the fluid inertia's state)"},
+    {"volume", "m^3", 1e-3, "integral of q: oil volume passed from a to b", 1},
+    {"loss", "J", 1e3, "integral of dp_friction q: energy dissipated by wall friction", 1},
 };
 static const osom_var_spec pipe_signals[] = {
-    {"dp_friction", "Pa", 1e5}, {"reynolds", "-", 1e3}, {"e_kin", "J", 1e3},
+    {"dp_friction", "Pa", 1e5, "friction pressure drop from a to b (Darcy-Weisbach: laminar or Blasius), signed as q"},
+    {"reynolds", "-", 1e3, "Reynolds number |v| diameter / nu of the mean flow velocity"},
+    {"e_kin", "J", 1e3, "kinetic energy of the oil in the segment, rho length q^2 / (2 A)"},
 };
 
 /* friction pressure drop for mean velocity v (signed), written so that v = 0

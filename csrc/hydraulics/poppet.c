@@ -46,13 +46,22 @@ static const osom_param_spec comp_params[] = {
 };
 static const char *const poppet_ports[] = {"in", "out"};
 static const osom_var_spec poppet_states[] = {
-    {"x", "m", 1e-3}, {"v", "m/s", 1e-2}, {"volume", "m^3", 1e-3, 1}, {"loss", "J", 1e3, 1},
+    {"x", "m", 1e-3, "disc lift off the seat (open for x > 0; slightly negative pressed into the seat bumper)"},
+    {"v", "m/s", 1e-2, "disc velocity dx/dt, positive opening"},
+    {"volume", "m^3", 1e-3, "integral of q: oil volume discharged from in to out", 1},
+    {"loss", "J", 1e3, "integral of (p_in - p_out) q: throttling loss in the curtain", 1},
 };
 static const osom_var_spec relief_signals[] = {
-    {"q", "m^3/s", 1e-3}, {"p_in", "Pa", 1e5}, {"f_flow", "N", 1e3}, {"p_crack", "Pa", 1e5},
+    {"q", "m^3/s", 1e-3, "flow from in to out through the curtain area 2 pi r_disc x"},
+    {"p_in", "Pa", 1e5, "inlet pressure, absolute: the in node's pressure"},
+    {"f_flow", "N", 1e3, "flow (jet) force on the disc, k_flow rho q^2 / A_op, positive closing for forward flow (eq. 5.6)"},
+    {"p_crack", "Pa", 1e5, "cracking pressure, absolute: p_out + k_spring x0 / (pi r_disc^2) (eq. 6.2)"},
 };
 static const osom_var_spec comp_signals[] = {
-    {"q", "m^3/s", 1e-3}, {"p_in", "Pa", 1e5}, {"f_flow", "N", 1e3}, {"p_pilot", "Pa", 1e5},
+    {"q", "m^3/s", 1e-3, "bypass flow from in to out through the curtain area 2 pi r_disc x"},
+    {"p_in", "Pa", 1e5, "inlet pressure, absolute: the in node's pressure"},
+    {"f_flow", "N", 1e3, "flow (jet) force on the disc, k_flow rho q^2 / A_op, positive closing for forward flow (eq. 5.6)"},
+    {"p_pilot", "Pa", 1e5, "pilot pressure, absolute: p_tank + the largest load pressure of the linked actuators (the logic box)"},
 };
 
 double osom_poppet_area(double r, double x) { return x > 0.0 ? 2.0 * M_PI * r * x : 0.0; }

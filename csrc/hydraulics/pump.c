@@ -21,10 +21,16 @@ static const osom_param_spec pump_params[] = {
 };
 static const char *const pump_ports[] = {"in", "out"};
 static const osom_var_spec pump_states[] = {
-    {"volume", "m^3", 1e-3, 1}, {"leak_volume", "m^3", 1e-3, 1}, {"work", "J", 1e5, 1}, {"loss_leak", "J", 1e3, 1},
+    {"volume", "m^3", 1e-3, "integral of the net flow q delivered from port in to port out", 1},
+    {"leak_volume", "m^3", 1e-3, "integral of the leakage flow q_leak", 1},
+    {"work", "J", 1e5, "integral of (p_out - p_in) times the displacement flow (q + q_leak): the shaft's hydraulic work", 1},
+    {"loss_leak", "J", 1e3, "integral of (p_out - p_in) q_leak: energy lost to the leakage", 1},
 };
 static const osom_var_spec pump_signals[] = {
-    {"q", "m^3/s", 1e-3}, {"q_leak", "m^3/s", 1e-3}, {"power", "W", 1e3}, {"p_out", "Pa", 1e5},
+    {"q", "m^3/s", 1e-3, "net flow delivered from port in to port out: displacement flow less q_leak"},
+    {"q_leak", "m^3/s", 1e-3, "leakage flow, leakage (p_out - p_in)"},
+    {"power", "W", 1e3, "net hydraulic power delivered to the circuit, q (p_out - p_in)"},
+    {"p_out", "Pa", 1e5, "outlet pressure, absolute: the out node's pressure"},
 };
 
 static void pump_init(const double *p, double *x) { (void)p; x[0] = x[1] = x[2] = x[3] = 0.0; }

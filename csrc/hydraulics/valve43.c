@@ -31,15 +31,20 @@ static const osom_param_spec v43_params[] = {
 };
 static const char *const v43_ports[] = {"P", "T", "A", "B"};
 static const osom_var_spec v43_states[] = {
-    {"volume_p", "m^3", 1e-3, 1}, {"volume_t", "m^3", 1e-3, 1}, {"loss", "J", 1e3, 1},
+    {"volume_p", "m^3", 1e-3, "integral of q_pa + q_pb: oil volume taken in at port P", 1},
+    {"volume_t", "m^3", 1e-3, "integral of q_bt + q_at: oil volume returned out of port T", 1},
+    {"loss", "J", 1e3, "integral of the sum over the four paths of their pressure drop times flow: throttling and leakage loss", 1},
 };
 static const osom_var_spec v43_signals[] = {
-    {"u", "m^2", 1e-3}, {"q_pa", "m^3/s", 1e-3}, {"q_bt", "m^3/s", 1e-3},
-    {"q_pb", "m^3/s", 1e-3}, {"q_at", "m^3/s", 1e-3},
+    {"u", "m^2", 1e-3, "signed spool command (input u plus the linked controller's u) times (1 - hold): > 0 opens P->A and B->T, < 0 P->B and A->T"},
+    {"q_pa", "m^3/s", 1e-3, "flow from P to A"},
+    {"q_bt", "m^3/s", 1e-3, "flow from B to T"},
+    {"q_pb", "m^3/s", 1e-3, "flow from P to B"},
+    {"q_at", "m^3/s", 1e-3, "flow from A to T"},
 };
 static const osom_var_spec v43_inputs[] = {
-    {"u", "m^2", 1e-3},
-    {"hold", "-", 1.0, 0, 0, 0.0, 1.0},     /* 1: spool centred (emergency stop), 0: the command */
+    {"u", "m^2", 1e-3, "spool opening command added to the linked controller's (> 0 opens P->A and B->T)"},
+    {"hold", "-", 1.0, "1: spool centred (emergency stop), only leakage passes; 0: the command", 0, 0, 0.0, 1.0},
 };
 
 static int v43_check(const double *p, char *err, size_t n)

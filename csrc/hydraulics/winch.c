@@ -68,22 +68,35 @@ static const osom_param_spec w_params[] = {
 };
 static const char *const w_ports[] = {"A", "B"};
 static const osom_var_spec w_states[] = {
-    {"brake", "-", 1.0}, {"leak_volume", "m^3", 1e-3, 1},
-    {"work", "J", 1e5, 1}, {"loss_friction", "J", 1e3, 1}, {"loss_brake", "J", 1e3, 1}, {"loss_leak", "J", 1e3, 1},
+    {"brake", "-", 1.0, "brake engagement b in [0, 1]: first-order (brake_tau) towards 1 when holding or on estop, else 0"},
+    {"leak_volume", "m^3", 1e-3, "integral of the inner leakage flow from A to B, leakage (p_a - p_b)", 1},
+    {"work", "J", 1e5, "integral of the drum torque (paying out) times the drum speed: work on the drum and wire, what the crane receives", 1},
+    {"loss_friction", "J", 1e3, "integral of t_gear times the drum speed: the gearbox loss", 1},
+    {"loss_brake", "J", 1e3, "integral of t_brake times the drum speed: energy dissipated in the brake", 1},
+    {"loss_leak", "J", 1e3, "integral of (p_a - p_b) times the leakage flow: energy lost to the inner leakage", 1},
 };
 static const osom_var_spec w_signals[] = {
-    {"p_a", "Pa", 1e5}, {"p_b", "Pa", 1e5}, {"torque", "N m", 1e3}, {"t_gear", "N m", 1e3},
-    {"t_brake", "N m", 1e3}, {"flow", "m^3/s", 1e-3}, {"omega_motor", "rad/s", 1.0}, {"power", "W", 1e3},
+    {"p_a", "Pa", 1e5, "port A (hoisting side) pressure, absolute: its node's pressure"},
+    {"p_b", "Pa", 1e5, "port B pressure, absolute: its node's pressure"},
+    {"torque", "N m", 1e3, "hydraulic torque at the drum, gear_ratio displacement (p_a - p_b), positive hauling in"},
+    {"t_gear", "N m", 1e3, "gearbox loss torque at the drum, (1 - efficiency) |torque| tanh(w / gear_slip), signed as the drum speed"},
+    {"t_brake", "N m", 1e3, "brake torque at the drum, brake brake_torque tanh(w / brake_slip), signed as the drum speed"},
+    {"flow", "m^3/s", 1e-3, "displacement flow drawn from A, -displacement gear_ratio w (positive hauling in; leakage not included)"},
+    {"omega_motor", "rad/s", 1.0, "motor shaft speed, gear_ratio w (positive paying out)"},
+    {"power", "W", 1e3, "power delivered to the drum and wire, drum torque (paying out) times w"},
 };
 /* fx..tau3 (zero) and f_winch, m_winch: what the crane_vessel reads from every link */
 static const osom_var_spec w_outs[] = {
-    {"fx", "N", 1.0}, {"fy", "N", 1.0}, {"fz", "N", 1.0}, {"mx", "N m", 1.0}, {"my", "N m", 1.0},
-    {"mz", "N m", 1.0}, {"tau1", "N m", 1.0}, {"tau2", "N m", 1.0}, {"tau3", "N m", 1.0},
-    {"f_winch", "N", 1e3}, {"m_winch", "kg", 1e3},
-    {"velocity", "m/s", 1.0}, {"v_cmd", "m/s", 1.0}, {"brake", "-", 1.0}, {"load_pressure", "Pa", 1e5},
+    OSOM_ZERO_HULL_LOADS(1.0), OSOM_ZERO_JOINT_TORQUES(1.0),
+    {"f_winch", "N", 1e3, "drum force along the wire, drum torque / drum_radius, positive paying out"},
+    {"m_winch", "kg", 1e3, "drum and rotor inertia reflected onto the wire, (drum_inertia + gear_ratio^2 j_motor) / drum_radius^2"},
+    {"velocity", "m/s", 1.0, "wire speed (the crane's wire_speed, paying out positive)"},
+    {"v_cmd", "m/s", 1.0, "the crane's winch speed command passed on (0 on estop)"},
+    {"brake", "-", 1.0, "brake engagement (the state brake)"},
+    {"load_pressure", "Pa", 1e5, "|p_a - p_b|"},
 };
 enum { WO_F = 9, WO_M, WO_V, WO_CMD, WO_B, WO_LP, WO_N };
-static const osom_var_spec w_inputs[] = { {"estop", "-", 1.0, 0, 0, 0.0, 1.0} };   /* 1: the brake engages */
+static const osom_var_spec w_inputs[] = { {"estop", "-", 1.0, "1: emergency stop, the brake engages and v_cmd is 0", 0, 0, 0.0, 1.0} };
 
 static void w_init(const double *p, double *x)
 {
@@ -210,9 +223,16 @@ static const osom_param_spec wc_params[] = {
     {"v_max", "m/s", 1.0, 0, 1e3, 1, 1, "speed limit of the reference"},
     {"u_max", "m^2", 5e-4, 0, 1e3, 1, 1, "saturation of the valve command"},
 };
-static const osom_var_spec wc_states[] = { {"v_ref", "m/s", 1e-1}, {"ie", "m", 1e-2} };
-static const osom_var_spec wc_signals[] = { {"v_cmd", "m/s", 1e-1}, {"error", "m/s", 1e-1}, {"u", "m^2", 1e-4} };
-static const osom_var_spec wc_outs[] = { {"u", "m^2", 1e-4} };
+static const osom_var_spec wc_states[] = {
+    {"v_ref", "m/s", 1e-1, "speed reference: v_cmd through the rate-limited first-order filter tau_ref, a_max (paying out positive)"},
+    {"ie", "m", 1e-2, "integral of the speed error (held while the command clips the way the error pushes, or the brake holds; 0 with ki = 0)"},
+};
+static const osom_var_spec wc_signals[] = {
+    {"v_cmd", "m/s", 1e-1, "the winch's speed command clipped to +-v_max (paying out positive)"},
+    {"error", "m/s", 1e-1, "speed error v_ref - wire speed"},
+    {"u", "m^2", 1e-4, "valve command -(1 - brake) clip(u_ff v_ref + kp error + ki ie, u_max): > 0 opens P->A, hauling in"},
+};
+static const osom_var_spec wc_outs[] = { {"u", "m^2", 1e-4, "valve command (the signal u), read by the linked 4/3 valve"} };
 
 /* the controller at a state, what wc_outputs, wc_eval and wc_jac all read:
  * the speed command clipped to +-v_max (vc), the speed error e = v_ref - v,

@@ -45,29 +45,56 @@ static const osom_param_spec dp_params[] = {
 /* all slow (reference model, integrals, thrust lags of seconds): the
  * multirate method's slow part, with the vessel */
 static const osom_var_spec dp_states[] = {
-    {"n_d", "m", 1.0, 0, 1}, {"e_d", "m", 1.0, 0, 1}, {"psi_d", "rad", 1e-2, 0, 1},
-    {"n_d_dot", "m/s", 1e-2, 0, 1}, {"e_d_dot", "m/s", 1e-2, 0, 1}, {"psi_d_dot", "rad/s", 1e-3, 0, 1},
-    {"n_d_ddot", "m/s^2", 1e-3, 0, 1}, {"e_d_ddot", "m/s^2", 1e-3, 0, 1}, {"psi_d_ddot", "rad/s^2", 1e-4, 0, 1},
-    {"z_x", "m s", 1.0, 0, 1}, {"z_y", "m s", 1.0, 0, 1}, {"z_psi", "rad s", 1e-2, 0, 1},
-    {"f1x", "N", 1e3, 0, 1}, {"f1y", "N", 1e3, 0, 1}, {"f2x", "N", 1e3, 0, 1}, {"f2y", "N", 1e3, 0, 1},
-    {"f3y", "N", 1e3, 0, 1},
+    {"n_d", "m", 1.0, "desired north position in {n}: the reference model's smooth path to the setpoint", 0, 1},
+    {"e_d", "m", 1.0, "desired east position in {n} (reference model)", 0, 1},
+    {"psi_d", "rad", 1e-2, "desired heading (reference model)", 0, 1},
+    {"n_d_dot", "m/s", 1e-2, "desired north velocity (reference model)", 0, 1},
+    {"e_d_dot", "m/s", 1e-2, "desired east velocity (reference model)", 0, 1},
+    {"psi_d_dot", "rad/s", 1e-3, "desired yaw rate (reference model)", 0, 1},
+    {"n_d_ddot", "m/s^2", 1e-3, "desired north acceleration (reference model)", 0, 1},
+    {"e_d_ddot", "m/s^2", 1e-3, "desired east acceleration (reference model)", 0, 1},
+    {"psi_d_ddot", "rad/s^2", 1e-4, "desired yaw acceleration (reference model)", 0, 1},
+    {"z_x", "m s", 1.0, "PID integral of the position error along x_b (forward): desired minus actual, in the body frame", 0, 1},
+    {"z_y", "m s", 1.0, "PID integral of the position error along y_b (starboard)", 0, 1},
+    {"z_psi", "rad s", 1e-2, "PID integral of the heading error psi_d - psi (wrapped)", 0, 1},
+    {"f1x", "N", 1e3, "azimuth thruster 1 (aft, port) force along x_b: its command through a first-order lag", 0, 1},
+    {"f1y", "N", 1e3, "azimuth thruster 1 (aft, port) force along y_b", 0, 1},
+    {"f2x", "N", 1e3, "azimuth thruster 2 (aft, starboard) force along x_b", 0, 1},
+    {"f2y", "N", 1e3, "azimuth thruster 2 (aft, starboard) force along y_b", 0, 1},
+    {"f3y", "N", 1e3, "bow tunnel thruster force along y_b", 0, 1},
 };
 static const osom_var_spec dp_signals[] = {
-    {"x_cmd", "N", 1e3}, {"y_cmd", "N", 1e3}, {"n_cmd", "N m", 1e3},
-    {"x_thr", "N", 1e3}, {"y_thr", "N", 1e3}, {"n_thr", "N m", 1e3},
-    {"power", "W", 1e3}, {"alloc_flag", "-", 1.0},
-    {"thrust1", "N", 1e3}, {"thrust2", "N", 1e3}, {"thrust3", "N", 1e3},
-    {"azimuth1", "rad", 1.0}, {"azimuth2", "rad", 1.0},
+    {"x_cmd", "N", 1e3, "PID command (with the reference's acceleration feed-forward): surge force along x_b"},
+    {"y_cmd", "N", 1e3, "PID command: sway force along y_b"},
+    {"n_cmd", "N m", 1e3, "PID command: yaw moment about z_b"},
+    {"x_thr", "N", 1e3, "the thrusters' actual surge force along x_b"},
+    {"y_thr", "N", 1e3, "the thrusters' actual sway force along y_b"},
+    {"n_thr", "N m", 1e3, "the thrusters' actual yaw moment about z_b"},
+    {"power", "W", 1e3, "total thruster power, sum of k_p |T|^1.5"},
+    {"alloc_flag", "-", 1.0, "thrust allocation: 0 met with no thruster saturated, 1 met after redistributing, 2 command not met"},
+    {"thrust1", "N", 1e3, "azimuth thruster 1 (aft, port) thrust magnitude, >= 0"},
+    {"thrust2", "N", 1e3, "azimuth thruster 2 (aft, starboard) thrust magnitude, >= 0"},
+    {"thrust3", "N", 1e3, "bow tunnel thruster thrust along y_b, signed"},
+    {"azimuth1", "rad", 1.0, "azimuth thruster 1 thrust direction in {b}, atan2(f1y, f1x)"},
+    {"azimuth2", "rad", 1.0, "azimuth thruster 2 thrust direction in {b}, atan2(f2y, f2x)"},
 };
 static const osom_var_spec dp_outs[] = {
-    {"fx", "N", 1.0}, {"fy", "N", 1.0}, {"fz", "N", 1.0}, {"mx", "N m", 1.0}, {"my", "N m", 1.0},
-    {"mz", "N m", 1.0},
+    {"fx", "N", 1.0, "the thrusters' force on the hull at o_b along x_b"},
+    {"fy", "N", 1.0, "the thrusters' force on the hull at o_b along y_b"},
+    {"fz", "N", 1.0, "vertical thruster force: zero"},
+    {"mx", "N m", 1.0, "the thrusters' roll moment about x_b at o_b"},
+    {"my", "N m", 1.0, "the thrusters' pitch moment about y_b at o_b"},
+    {"mz", "N m", 1.0, "the thrusters' yaw moment about z_b at o_b"},
     /* no joint torques: the DP sits beside the crane's actuators on its links */
-    {"tau1", "N m", 1.0}, {"tau2", "N m", 1.0}, {"tau3", "N m", 1.0},
+    OSOM_ZERO_JOINT_TORQUES(1.0),
     /* nor a winch's drum force and reflected mass (the hydraulic winch's, issue 18) */
-    {"f_winch", "N", 1.0}, {"m_winch", "kg", 1.0},
+    OSOM_ZERO_WINCH(1.0),
 };
-static const osom_var_spec dp_inputs[] = { {"n_ref", "m", 1.0}, {"e_ref", "m", 1.0}, {"psi_ref", "rad", 1.0} };
+static const osom_var_spec dp_inputs[] = {
+    {"n_ref", "m", 1.0, "added to the setpoint n_set (north)"},
+    {"e_ref", "m", 1.0, "added to the setpoint e_set (east)"},
+    {"psi_ref", "rad", 1.0, "added to the setpoint psi_set (heading)"},
+};
 
 static void layout(const double *p, osom_thruster th[3])
 {

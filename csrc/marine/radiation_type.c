@@ -22,45 +22,48 @@
 static const osom_param_spec rad_params[] = {
     {"states", "-", 0, 0, OSOM_RAD_MAX, 0, 1, "radiation-memory states nr (from the database: rad_A is nr x nr)"},
 };
+/* one doc for the family x0 .. x{nr-1} */
+#define RAD_X(k) {"x" #k, "-", 1e3, "radiation memory state k of the database's state-space realisation of Cummins's convolution, " \
+                   "x_r' = rad_A x_r + rad_B nu (scaled per block: no one unit)"}
 static const osom_var_spec rad_states[] = {
-    {"x0", "-", 1e3}, {"x1", "-", 1e3}, {"x2", "-", 1e3}, {"x3", "-", 1e3}, {"x4", "-", 1e3}, {"x5", "-", 1e3},
-    {"x6", "-", 1e3}, {"x7", "-", 1e3}, {"x8", "-", 1e3}, {"x9", "-", 1e3}, {"x10", "-", 1e3}, {"x11", "-", 1e3},
-    {"x12", "-", 1e3}, {"x13", "-", 1e3}, {"x14", "-", 1e3}, {"x15", "-", 1e3}, {"x16", "-", 1e3}, {"x17", "-", 1e3},
-    {"x18", "-", 1e3}, {"x19", "-", 1e3}, {"x20", "-", 1e3}, {"x21", "-", 1e3}, {"x22", "-", 1e3}, {"x23", "-", 1e3},
-    {"x24", "-", 1e3}, {"x25", "-", 1e3}, {"x26", "-", 1e3}, {"x27", "-", 1e3}, {"x28", "-", 1e3}, {"x29", "-", 1e3},
-    {"x30", "-", 1e3}, {"x31", "-", 1e3}, {"x32", "-", 1e3}, {"x33", "-", 1e3}, {"x34", "-", 1e3}, {"x35", "-", 1e3},
-    {"x36", "-", 1e3}, {"x37", "-", 1e3}, {"x38", "-", 1e3}, {"x39", "-", 1e3}, {"x40", "-", 1e3}, {"x41", "-", 1e3},
-    {"x42", "-", 1e3}, {"x43", "-", 1e3}, {"x44", "-", 1e3}, {"x45", "-", 1e3}, {"x46", "-", 1e3}, {"x47", "-", 1e3},
-    {"x48", "-", 1e3}, {"x49", "-", 1e3}, {"x50", "-", 1e3}, {"x51", "-", 1e3}, {"x52", "-", 1e3}, {"x53", "-", 1e3},
-    {"x54", "-", 1e3}, {"x55", "-", 1e3}, {"x56", "-", 1e3}, {"x57", "-", 1e3}, {"x58", "-", 1e3}, {"x59", "-", 1e3},
-    {"x60", "-", 1e3}, {"x61", "-", 1e3}, {"x62", "-", 1e3}, {"x63", "-", 1e3}, {"x64", "-", 1e3}, {"x65", "-", 1e3},
-    {"x66", "-", 1e3}, {"x67", "-", 1e3}, {"x68", "-", 1e3}, {"x69", "-", 1e3}, {"x70", "-", 1e3}, {"x71", "-", 1e3},
-    {"x72", "-", 1e3}, {"x73", "-", 1e3}, {"x74", "-", 1e3}, {"x75", "-", 1e3}, {"x76", "-", 1e3}, {"x77", "-", 1e3},
-    {"x78", "-", 1e3}, {"x79", "-", 1e3}, {"x80", "-", 1e3}, {"x81", "-", 1e3}, {"x82", "-", 1e3}, {"x83", "-", 1e3},
-    {"x84", "-", 1e3}, {"x85", "-", 1e3}, {"x86", "-", 1e3}, {"x87", "-", 1e3}, {"x88", "-", 1e3}, {"x89", "-", 1e3},
-    {"x90", "-", 1e3}, {"x91", "-", 1e3}, {"x92", "-", 1e3}, {"x93", "-", 1e3}, {"x94", "-", 1e3}, {"x95", "-", 1e3},
-    {"x96", "-", 1e3}, {"x97", "-", 1e3}, {"x98", "-", 1e3}, {"x99", "-", 1e3}, {"x100", "-", 1e3}, {"x101", "-", 1e3},
-    {"x102", "-", 1e3}, {"x103", "-", 1e3}, {"x104", "-", 1e3}, {"x105", "-", 1e3}, {"x106", "-", 1e3}, {"x107", "-", 1e3},
-    {"x108", "-", 1e3}, {"x109", "-", 1e3}, {"x110", "-", 1e3}, {"x111", "-", 1e3}, {"x112", "-", 1e3}, {"x113", "-", 1e3},
-    {"x114", "-", 1e3}, {"x115", "-", 1e3}, {"x116", "-", 1e3}, {"x117", "-", 1e3}, {"x118", "-", 1e3}, {"x119", "-", 1e3},
-    {"x120", "-", 1e3}, {"x121", "-", 1e3}, {"x122", "-", 1e3}, {"x123", "-", 1e3}, {"x124", "-", 1e3}, {"x125", "-", 1e3},
-    {"x126", "-", 1e3}, {"x127", "-", 1e3}, {"x128", "-", 1e3}, {"x129", "-", 1e3}, {"x130", "-", 1e3}, {"x131", "-", 1e3},
-    {"x132", "-", 1e3}, {"x133", "-", 1e3}, {"x134", "-", 1e3}, {"x135", "-", 1e3}, {"x136", "-", 1e3}, {"x137", "-", 1e3},
-    {"x138", "-", 1e3}, {"x139", "-", 1e3}, {"x140", "-", 1e3}, {"x141", "-", 1e3}, {"x142", "-", 1e3}, {"x143", "-", 1e3},
-    {"x144", "-", 1e3}, {"x145", "-", 1e3}, {"x146", "-", 1e3}, {"x147", "-", 1e3}, {"x148", "-", 1e3}, {"x149", "-", 1e3},
-    {"x150", "-", 1e3}, {"x151", "-", 1e3}, {"x152", "-", 1e3}, {"x153", "-", 1e3}, {"x154", "-", 1e3}, {"x155", "-", 1e3},
-    {"x156", "-", 1e3}, {"x157", "-", 1e3}, {"x158", "-", 1e3}, {"x159", "-", 1e3},
+    RAD_X(0), RAD_X(1), RAD_X(2), RAD_X(3), RAD_X(4), RAD_X(5), RAD_X(6), RAD_X(7),
+    RAD_X(8), RAD_X(9), RAD_X(10), RAD_X(11), RAD_X(12), RAD_X(13), RAD_X(14), RAD_X(15),
+    RAD_X(16), RAD_X(17), RAD_X(18), RAD_X(19), RAD_X(20), RAD_X(21), RAD_X(22), RAD_X(23),
+    RAD_X(24), RAD_X(25), RAD_X(26), RAD_X(27), RAD_X(28), RAD_X(29), RAD_X(30), RAD_X(31),
+    RAD_X(32), RAD_X(33), RAD_X(34), RAD_X(35), RAD_X(36), RAD_X(37), RAD_X(38), RAD_X(39),
+    RAD_X(40), RAD_X(41), RAD_X(42), RAD_X(43), RAD_X(44), RAD_X(45), RAD_X(46), RAD_X(47),
+    RAD_X(48), RAD_X(49), RAD_X(50), RAD_X(51), RAD_X(52), RAD_X(53), RAD_X(54), RAD_X(55),
+    RAD_X(56), RAD_X(57), RAD_X(58), RAD_X(59), RAD_X(60), RAD_X(61), RAD_X(62), RAD_X(63),
+    RAD_X(64), RAD_X(65), RAD_X(66), RAD_X(67), RAD_X(68), RAD_X(69), RAD_X(70), RAD_X(71),
+    RAD_X(72), RAD_X(73), RAD_X(74), RAD_X(75), RAD_X(76), RAD_X(77), RAD_X(78), RAD_X(79),
+    RAD_X(80), RAD_X(81), RAD_X(82), RAD_X(83), RAD_X(84), RAD_X(85), RAD_X(86), RAD_X(87),
+    RAD_X(88), RAD_X(89), RAD_X(90), RAD_X(91), RAD_X(92), RAD_X(93), RAD_X(94), RAD_X(95),
+    RAD_X(96), RAD_X(97), RAD_X(98), RAD_X(99), RAD_X(100), RAD_X(101), RAD_X(102), RAD_X(103),
+    RAD_X(104), RAD_X(105), RAD_X(106), RAD_X(107), RAD_X(108), RAD_X(109), RAD_X(110), RAD_X(111),
+    RAD_X(112), RAD_X(113), RAD_X(114), RAD_X(115), RAD_X(116), RAD_X(117), RAD_X(118), RAD_X(119),
+    RAD_X(120), RAD_X(121), RAD_X(122), RAD_X(123), RAD_X(124), RAD_X(125), RAD_X(126), RAD_X(127),
+    RAD_X(128), RAD_X(129), RAD_X(130), RAD_X(131), RAD_X(132), RAD_X(133), RAD_X(134), RAD_X(135),
+    RAD_X(136), RAD_X(137), RAD_X(138), RAD_X(139), RAD_X(140), RAD_X(141), RAD_X(142), RAD_X(143),
+    RAD_X(144), RAD_X(145), RAD_X(146), RAD_X(147), RAD_X(148), RAD_X(149), RAD_X(150), RAD_X(151),
+    RAD_X(152), RAD_X(153), RAD_X(154), RAD_X(155), RAD_X(156), RAD_X(157), RAD_X(158), RAD_X(159),
 };
 _Static_assert(sizeof rad_states / sizeof rad_states[0] == OSOM_RAD_MAX, "state table");
 static const osom_var_spec rad_outs[] = {
-    {"fx", "N", 1e3}, {"fy", "N", 1e3}, {"fz", "N", 1e3},
-    {"mx", "N m", 1e3}, {"my", "N m", 1e3}, {"mz", "N m", 1e3},
-    {"tau1", "N m", 1e3}, {"tau2", "N m", 1e3}, {"tau3", "N m", 1e3},
-    {"f_winch", "N", 1e3}, {"m_winch", "kg", 1e3},   /* zero: what the crane_vessel reads from every link */
+    {"fx", "N", 1e3, "radiation memory force on the hull at o_b along x_b, -mu_x"},
+    {"fy", "N", 1e3, "radiation memory force along y_b, -mu_y"},
+    {"fz", "N", 1e3, "radiation memory force along z_b (down), -mu_z"},
+    {"mx", "N m", 1e3, "radiation memory moment about x_b, -mu_k"},
+    {"my", "N m", 1e3, "radiation memory moment about y_b, -mu_m"},
+    {"mz", "N m", 1e3, "radiation memory moment about z_b, -mu_n"},
+    OSOM_ZERO_JOINT_TORQUES(1e3), OSOM_ZERO_WINCH(1e3),   /* zero: what the crane_vessel reads from every link */
 };
 static const osom_var_spec rad_signals[] = {
-    {"mu_x", "N", 1e3}, {"mu_y", "N", 1e3}, {"mu_z", "N", 1e3},
-    {"mu_k", "N m", 1e3}, {"mu_m", "N m", 1e3}, {"mu_n", "N m", 1e3},
+    {"mu_x", "N", 1e3, "radiation memory force mu = rad_C x_r (Cummins's convolution of the velocity), surge; the hull gets -mu"},
+    {"mu_y", "N", 1e3, "radiation memory force mu, sway"},
+    {"mu_z", "N", 1e3, "radiation memory force mu, heave (z_b down)"},
+    {"mu_k", "N m", 1e3, "radiation memory moment mu, roll"},
+    {"mu_m", "N m", 1e3, "radiation memory moment mu, pitch"},
+    {"mu_n", "N m", 1e3, "radiation memory moment mu, yaw"},
 };
 
 static int rad_nstates(const double *p) { return (int)p[0]; }

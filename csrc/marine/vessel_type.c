@@ -39,11 +39,18 @@
 static const osom_param_spec vessel_params[] = { OSOM_VESSEL_PARAM_ENTRIES };
 static const osom_var_spec vessel_states[] = { OSOM_VESSEL_STATE_ENTRIES };
 static const osom_var_spec vessel_signals[] = {
-    {"fx_wave", "N", 1e3}, {"fy_wave", "N", 1e3}, {"fz_wave", "N", 1e3},
-    {"mx_wave", "N m", 1e3}, {"my_wave", "N m", 1e3}, {"mz_wave", "N m", 1e3},
-    {"fx_drift", "N", 1e3}, {"fy_drift", "N", 1e3},
-    {"sea_elevation", "m", 1.0}, {"draft", "m", 1.0},
-    {"kinetic_energy", "J", 1e3}, {"potential_energy", "J", 1e3},
+    {"fx_wave", "N", 1e3, "first-order wave force at o_b along x_b (panel Froude-Krylov or the BEM excitation; 0 without waves)"},
+    {"fy_wave", "N", 1e3, "first-order wave force along y_b (starboard)"},
+    {"fz_wave", "N", 1e3, "first-order wave force along z_b (down; BEM drift loads add their heave, roll, pitch and yaw parts to fz..mz)"},
+    {"mx_wave", "N m", 1e3, "first-order wave moment about x_b"},
+    {"my_wave", "N m", 1e3, "first-order wave moment about y_b"},
+    {"mz_wave", "N m", 1e3, "first-order wave moment about z_b"},
+    {"fx_drift", "N", 1e3, "slowly varying wave drift force along x_b (drift_loads, or the BEM database's drift)"},
+    {"fy_drift", "N", 1e3, "slowly varying wave drift force along y_b"},
+    {"sea_elevation", "m", 1.0, "sea surface elevation at the vessel's N, E (positive up)"},
+    {"draft", "m", 1.0, "calm-water draft, mass / (rho C_b L B) (a constant)"},
+    {"kinetic_energy", "J", 1e3, "hull kinetic energy, nu^T (M_RB + M_A) nu / 2"},
+    {"potential_energy", "J", 1e3, "hydrostatic restoring potential energy (0 without hydrostatics)"},
 };
 static const osom_var_spec vessel_outs[] = { OSOM_VESSEL_OUT_ENTRIES };
 static const osom_var_spec vessel_inputs[] = { OSOM_VESSEL_INPUT_ENTRIES };

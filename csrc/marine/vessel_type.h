@@ -74,19 +74,34 @@ enum { V_M, V_L, V_B, V_CB, V_CW, V_GMT, V_GML, V_RXX, V_RYY, V_RZZ, V_XG, V_YG,
  * not: through the crane vessel's shared mass matrix it follows the crane's
  * joint accelerations (integrate_mri.c)                                     */
 #define OSOM_VESSEL_STATE_ENTRIES \
-    {"N", "m", 1.0, 0, 1}, {"E", "m", 1.0, 0, 1}, {"D", "m", 1e-1, 0, 1}, \
-    {"phi", "rad", 1e-2, 0, 1}, {"theta", "rad", 1e-2, 0, 1}, {"psi", "rad", 1e-2, 0, 1}, \
-    {"u", "m/s", 1e-2}, {"v", "m/s", 1e-2}, {"w", "m/s", 1e-2}, \
-    {"p", "rad/s", 1e-3}, {"q", "rad/s", 1e-3}, {"r", "rad/s", 1e-3}
+    {"N", "m", 1.0, "north position of o_b (midship, centreline, calm waterline) in the earth frame {n} (NED)", 0, 1}, \
+    {"E", "m", 1.0, "east position of o_b in {n} (NED)", 0, 1}, \
+    {"D", "m", 1e-1, "heave: down position of o_b in {n} (NED, positive down; 0 the calm-water equilibrium)", 0, 1}, \
+    {"phi", "rad", 1e-2, "roll (Euler zyx), positive starboard side down", 0, 1}, \
+    {"theta", "rad", 1e-2, "pitch (Euler zyx), positive bow up", 0, 1}, \
+    {"psi", "rad", 1e-2, "heading (yaw, Euler zyx) from north, positive towards east", 0, 1}, \
+    {"u", "m/s", 1e-2, "surge velocity of o_b in the body frame {b} (x forward)"}, \
+    {"v", "m/s", 1e-2, "sway velocity of o_b in {b} (y starboard)"}, \
+    {"w", "m/s", 1e-2, "heave velocity of o_b in {b} (z down)"}, \
+    {"p", "rad/s", 1e-3, "roll rate about x_b"}, \
+    {"q", "rad/s", 1e-3, "pitch rate about y_b"}, \
+    {"r", "rad/s", 1e-3, "yaw rate about z_b"}
 
 #define OSOM_VESSEL_OUT_ENTRIES \
-    {"N", "m", 1.0}, {"E", "m", 1.0}, {"D", "m", 1.0}, {"phi", "rad", 1.0}, {"theta", "rad", 1.0}, \
-    {"psi", "rad", 1.0}, {"u", "m/s", 1.0}, {"v", "m/s", 1.0}, {"w", "m/s", 1.0}, \
-    {"p", "rad/s", 1.0}, {"q", "rad/s", 1.0}, {"r", "rad/s", 1.0}
+    {"N", "m", 1.0, "state N (NED)"}, {"E", "m", 1.0, "state E (NED)"}, {"D", "m", 1.0, "state D (NED, down)"}, \
+    {"phi", "rad", 1.0, "state phi (roll)"}, {"theta", "rad", 1.0, "state theta (pitch)"}, \
+    {"psi", "rad", 1.0, "state psi (heading)"}, {"u", "m/s", 1.0, "state u (surge, {b})"}, \
+    {"v", "m/s", 1.0, "state v (sway, {b})"}, {"w", "m/s", 1.0, "state w (heave, {b})"}, \
+    {"p", "rad/s", 1.0, "state p (roll rate)"}, {"q", "rad/s", 1.0, "state q (pitch rate)"}, \
+    {"r", "rad/s", 1.0, "state r (yaw rate)"}
 
 #define OSOM_VESSEL_INPUT_ENTRIES \
-    {"fx", "N", 1e3}, {"fy", "N", 1e3}, {"fz", "N", 1e3}, \
-    {"mx", "N m", 1e3}, {"my", "N m", 1e3}, {"mz", "N m", 1e3}
+    {"fx", "N", 1e3, "external force at o_b along x_b (forward)"}, \
+    {"fy", "N", 1e3, "external force at o_b along y_b (starboard)"}, \
+    {"fz", "N", 1e3, "external force at o_b along z_b (down)"}, \
+    {"mx", "N m", 1e3, "external moment about x_b (roll)"}, \
+    {"my", "N m", 1e3, "external moment about y_b (pitch)"}, \
+    {"mz", "N m", 1e3, "external moment about z_b (yaw)"}
 
 /* the rigid-body and hydrodynamic parameters from the component's parameters */
 void osom_vessel_from_params(const double *p, osom_vessel_par *v);

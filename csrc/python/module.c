@@ -27,11 +27,22 @@ static PyObject *list_of_specs(const osom_var_spec *v, int n)
     PyObject *l = PyList_New(n);
     if (!l) return NULL;
     for (int i = 0; i < n; i++) {
-        PyObject *t = Py_BuildValue("(ssd)", v[i].name, v[i].unit, v[i].scale);
+        PyObject *t = Py_BuildValue("(ssdz)", v[i].name, v[i].unit, v[i].scale, v[i].doc);
         if (!t) { Py_DECREF(l); return NULL; }
         PyList_SET_ITEM(l, i, t);
     }
     return l;
+}
+
+/* every non-tank node's states and signals (core/layout.c), as component_types' */
+static PyObject *core_node_variables(PyObject *self, PyObject *noargs)
+{
+    (void)self; (void)noargs;
+    PyObject *states = list_of_specs(osom_node_states, 3), *signals = list_of_specs(osom_node_signals, 2);
+    PyObject *d = states && signals ? Py_BuildValue("{s:O,s:O}", "states", states, "signals", signals) : NULL;
+    Py_XDECREF(states);
+    Py_XDECREF(signals);
+    return d;
 }
 
 static PyObject *core_component_types(PyObject *self, PyObject *noargs)
@@ -134,6 +145,8 @@ static PyObject *core_carpet(PyObject *self, PyObject *args)
 
 static PyMethodDef core_methods[] = {
     {"component_types", core_component_types, METH_NOARGS, "the name table of every component type"},
+    {"node_variables", core_node_variables, METH_NOARGS,
+     "every node's states and signals as (name, unit, scale, doc), in component_types' form"},
     {"carpet", core_carpet, METH_VARARGS,
      "carpet(centre_n, centre_e) -> (nodes, quads, (length, width, nx, ny)): the VTF export's wave carpet"},
     {"have_sparse", core_have_sparse, METH_NOARGS, "True when built with SUNDIALS' KLU (solver.jacobian = 'sparse')"},
