@@ -2,7 +2,7 @@
 
     osom --version
     osom cases
-    osom params CASE [--set KEY=VALUE ...] [--format table|csv|json] [--states]
+    osom params CASE [--set KEY=VALUE ...] [--format table|csv|json] [--states | --columns]
     osom run CASE [--t-end T] [--dt-out DT] [--set KEY=VALUE ...] [--out DIR] [--plots DIR]
                   [--no-plots] [--format csv|netcdf|parquet|none]
                   [--vtf PATH] [--vtk DIR] [--fps F] [--vtf-method transformations|displacement]
@@ -147,8 +147,33 @@ _GROUP_TITLES = {"argument": "factory arguments", "case": "case settings", "solv
                  "state": "initial states (None: the model's own)", "node": "hydraulic nodes", "fluid": "fluid"}
 
 
+def _columns_text(case, fmt: str = "table") -> str:
+    """Every column a run of ``case`` records (``Simulator.describe_columns()``: name,
+    kind, unit, doc, component, type) as a table, CSV or JSON."""
+    from .simulator import Simulator
+    df = Simulator(case).describe_columns()
+    rows = df.to_dict("records")
+    if fmt == "json":
+        return json.dumps(rows, indent=1) + "\n"
+    if fmt == "csv":
+        return df.to_csv(index=False, lineterminator="\n")
+    cols = ("name", "unit")
+    width = [max([len(c)] + [len(r[c]) for r in rows]) for c in cols]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(cols, width)) + "  doc"]
+    kind = None
+    for r in rows:
+        if r["kind"] != kind:
+            kind = r["kind"]
+            lines.append("# states" if kind == "state" else "# signals")
+        lines.append("  ".join(r[c].ljust(w) for c, w in zip(cols, width)) + "  " + r["doc"])
+    return "\n".join(lines) + "\n"
+
+
 def _cmd_params(args) -> int:
     case, _ = _case_with_sets(args.name, args.set)
+    if args.columns:
+        sys.stdout.write(_columns_text(case, args.format))
+        return 0
     sys.stdout.write(_params_text(case, args.format, args.states))
     return 0
 
@@ -364,7 +389,10 @@ def _parser(run_epilog: str) -> argparse.ArgumentParser:
     q.add_argument("name", metavar="CASE")
     q.add_argument("--set", action="append", metavar="KEY=VALUE", help="set a parameter first (repeatable)")
     q.add_argument("--format", choices=("table", "csv", "json"), default="table", help="default: table")
-    q.add_argument("--states", action="store_true", help="also the components' initial states (NAME.init.STATE)")
+    cols = q.add_mutually_exclusive_group()
+    cols.add_argument("--states", action="store_true", help="also the components' initial states (NAME.init.STATE)")
+    cols.add_argument("--columns", action="store_true",
+                      help="instead: every column a run records (states and signals): name, unit, doc")
     q.set_defaults(fn=_cmd_params)
     i = sub.add_parser("info", help="describe a VTF file: bodies, nodes, elements, frames, time span")
     i.add_argument("file", metavar="FILE.vtf")

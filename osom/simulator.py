@@ -115,6 +115,30 @@ class Simulator:
         besides the states), in the order :meth:`signals` computes them."""
         return self._core.signal_names
 
+    def describe_columns(self):
+        """Every column a run records (the states, then the signals: the names of
+        :class:`osom.Results`, ``Results.names``) as a pandas DataFrame, one row each:
+        ``name`` (``component.name``, or ``node.name`` for a hydraulic node's ``p``,
+        ``v_comp``, ``e_comp``, ``beta``, ``volume``), ``kind`` (``"state"`` or
+        ``"signal"``), ``unit`` (as recorded: a controller's ``[link]`` resolved),
+        ``doc`` (the C name table's one line: ``osom.component_types()``), ``component``
+        and ``type`` (the component's type, or ``"node"``).  What ``osom params CASE
+        --columns`` prints."""
+        import pandas as pd
+        types = _core.component_types()
+        node = _core.node_variables()
+        tables = {n.name: ("node", node) for n in self.case.nodes if not n.tank}
+        tables.update({c.name: (c.type, types[c.type]) for c in self.case.components})
+        rows = []
+        for kind, names, units in (("state", self.state_names, self.state_units),
+                                   ("signal", self.signal_names, self._core.signal_units)):
+            for name, unit in zip(names, units):
+                head, _, local = name.partition(".")
+                ctype, table = tables[head]
+                doc = next(d for n, _u, _s, d in table["states" if kind == "state" else "signals"] if n == local)
+                rows.append({"name": name, "kind": kind, "unit": unit, "doc": doc, "component": head, "type": ctype})
+        return pd.DataFrame(rows, columns=["name", "kind", "unit", "doc", "component", "type"])
+
     @property
     def input_names(self) -> tuple:
         """The external inputs :meth:`set_input` and :meth:`get_input` take (``"valve.u"``, ...)."""
