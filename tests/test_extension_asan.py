@@ -86,6 +86,9 @@ def test_raw_core_simulators_and_name_tables():
     for _ in range(20):
         types = _core.component_types()
         assert "cylinder" in types and types["controller"]["link_out"] == "position"
+        assert all(len(e) == 4 and e[3] for e in types["crane_vessel"]["signals"])   # (name, unit, scale, doc)
+        nv = _core.node_variables()
+        assert [e[0] for e in nv["states"]] == ["p", "v_comp", "e_comp"] and len(nv["signals"]) == 2
 
 
 def test_raw_core_bad_hydro_tuples():
