@@ -127,5 +127,9 @@ def test_crane_docs_match_the_run(crane_run):
     np.testing.assert_allclose(g["vessel.energy"], g["vessel.kinetic_energy"] + g["vessel.potential_energy"],
                                rtol=1e-12)
     assert np.all(g["vessel.tension_max"] >= g["vessel.tension"] - 1e-9)
+    # "force of the wire on the crane tip": the top segment's tension along it, pulling the tip down
+    hook = np.sqrt(g["vessel.hook_N"] ** 2 + g["vessel.hook_E"] ** 2 + g["vessel.hook_D"] ** 2)
+    np.testing.assert_allclose(hook, g["vessel.tension"], rtol=1e-12)
+    assert np.all(g["vessel.hook_D"] > 0)
     np.testing.assert_allclose(g["boom_ctrl.error"], g["boom_ctrl.r_f"] - g["boom_ctrl.y_f"], rtol=0, atol=1e-15)
     np.testing.assert_array_equal(g["boom_cyl.p_a"], g["boom_a.p"])
