@@ -41,7 +41,7 @@ static const osom_param_spec ctrl_params[] = {
 static const osom_var_spec ctrl_states[] = {
     {"r_f", "[link]", 1.0, "filtered reference: the schedule (plus ref_offset) through the rate-limited first-order filter tau_ref, v_max (eqs. 5.15, 5.17)"},
     {"y_f", "[link]", 1.0, "filtered measurement: scale times the linked actuator's position through the first-order filter tau_meas"},
-    {"ie", "[link] s", 1.0, "integral of the error r_f - y_f (held while the command saturates; stays 0 with ki = 0)"},
+    {"ie", "[link] s", 1.0, "integral of the error r_f - y_f (held while the command is clipped the way the error pushes; stays 0 with ki = 0)"},
     {"d_f", "[link]", 1.0, "derivative filter state: the error through a first-order filter td; de/dt = (error - d_f) / td"},
 };
 static const osom_var_spec ctrl_signals[] = {

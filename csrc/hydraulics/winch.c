@@ -230,7 +230,7 @@ static const osom_var_spec wc_states[] = {
 static const osom_var_spec wc_signals[] = {
     {"v_cmd", "m/s", 1e-1, "the winch's speed command clipped to +-v_max (paying out positive)"},
     {"error", "m/s", 1e-1, "speed error v_ref - wire speed"},
-    {"u", "m^2", 1e-4, "valve command -(1 - brake) clip(u_ff v_ref + kp error + ki ie, u_max): > 0 opens P->A, hauling in"},
+    {"u", "m^2", 1e-4, "valve command -(1 - brake) clip(u_ff v_ref + kp error + ki ie, u_max), u_ff_in in place of u_ff when v_ref < 0 (hauling in): > 0 opens P->A, hauling in"},
 };
 static const osom_var_spec wc_outs[] = { {"u", "m^2", 1e-4, "valve command (the signal u), read by the linked 4/3 valve"} };
 
