@@ -192,6 +192,25 @@ def _attrs(name, vr, causality, variability, desc, unit, start=None, lo=None, hi
     return " ".join(attrs), " ".join(real)
 
 
+def _joined(head: str, doc: str | None) -> str:
+    return f"{head}: {doc}" if doc else head
+
+
+def _column_docs(sim) -> dict:
+    """{state, signal or input name: its one-line doc from the C name tables} (the
+    descriptions of the FMU's inputs and outputs)."""
+    from .model import component_types
+    cols = sim.describe_columns()
+    docs = dict(zip(cols["name"], cols["doc"]))
+    types = component_types()
+    kinds = {c.name: c.type for c in sim.case.components}
+    for name in sim.input_names:
+        head, _, local = name.partition(".")
+        table = types.get(kinds.get(head), {}).get("inputs", ())
+        docs.update({name: d for n, _u, _s, d in table if n == local})
+    return docs
+
+
 def _variables(case: Case, outputs=None, built=None):
     """(variables, output value references, units): each variable the _attrs arguments;
     value references by instance.h's rule (the description's numbers, inputs, states,
@@ -224,10 +243,11 @@ def _variables(case: Case, outputs=None, built=None):
         name, x, unit, lo, hi, doc, tunable = v
         add(name, vr, "parameter", "tunable" if tunable else "fixed", doc, unit, x, lo, hi, initial="exact")
     base = len(values)
+    docs = _column_docs(sim)
     for i, (name, unit, rng) in enumerate(zip(inputs, sim.input_units, sim.input_ranges)):
         lo, hi = rng or (None, None)
-        add(name, base + i, "input", "continuous", "external input, held over a step", unit, sim.get_input(name),
-            lo, hi)
+        add(name, base + i, "input", "continuous", _joined("external input, held over a step", docs.get(name)),
+            unit, sim.get_input(name), lo, hi)
     base += len(inputs)
     for i, name in enumerate(list(states) + list(signals)):
         if want is not None and name not in want:
@@ -235,7 +255,7 @@ def _variables(case: Case, outputs=None, built=None):
         kind = "state" if i < len(states) else "signal"
         # a signal named as a parameter or an input (a node's volume, a valve's u) gets ".signal" after it
         add(name + ".signal" if name in seen else name, base + i, "output", "continuous",
-            f"recorded {kind} {name}", units[name])
+            _joined(f"recorded {kind} {name}", docs.get(name)), units[name])
         outs.append((len(var), base + i))
     used = sorted({v[2] for v in values if v is not None and v[2]} | {u for u in units.values() if u}
                   | {u for u in sim.input_units if u} | {"s"})

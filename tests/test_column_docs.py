@@ -133,3 +133,21 @@ def test_crane_docs_match_the_run(crane_run):
     assert np.all(g["vessel.hook_D"] > 0)
     np.testing.assert_allclose(g["boom_ctrl.error"], g["boom_ctrl.r_f"] - g["boom_ctrl.y_f"], rtol=0, atol=1e-15)
     np.testing.assert_array_equal(g["boom_cyl.p_a"], g["boom_a.p"])
+
+
+def test_the_fmus_variables_carry_the_column_docs():
+    """The FMU's modelDescription.xml describes each output and input with its doc from the C
+    name tables (what Simulator.describe_columns() and component_types() give), after the
+    kind of variable.  Seen failing: every output's description was "recorded state NAME",
+    every input's "external input, held over a step", with nothing on what they are."""
+    import xml.etree.ElementTree as ET
+    from osom import fmu
+    case = osom.cases.single_cylinder()
+    cols = osom.Simulator(case).describe_columns().set_index("name")["doc"]
+    for version in ("2.0", "3.0"):
+        root = ET.fromstring(fmu.model_description(case, fmu.describe(case), fmi_version=version))
+        desc = {v.get("name"): v.get("description") for v in root.iter() if v.get("valueReference") is not None}
+        assert desc["cylinder.x"] == f"recorded state cylinder.x: {cols['cylinder.x']}"
+        assert desc["cylinder.p_a"] == f"recorded signal cylinder.p_a: {cols['cylinder.p_a']}"
+        u = dict((n, d) for n, _u, _s, d in osom.component_types()["valve43"]["inputs"])["u"]
+        assert desc["valve.u"] == f"external input, held over a step: {u}"
