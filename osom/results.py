@@ -20,6 +20,22 @@ _CSV_README = ("osom results.  After these comments (key: JSON) a row names the 
 _CSV_KEY = re.compile(r"[\w.]+$")
 
 
+def _no_column(name, names) -> KeyError:
+    """The KeyError for a name that is no column: the closest names as a hint."""
+    import difflib
+    close = difflib.get_close_matches(str(name), list(names), n=3, cutoff=0.5)
+    hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+    return KeyError(f"no signal {name!r} in the results{hint}")
+
+
+class _Units(dict):
+    """Results.units: {column: SI unit}; an unknown column names itself and the closest
+    ones, as Results[name] does (a bare KeyError('nosuch') said neither)."""
+
+    def __missing__(self, name):
+        raise _no_column(name, [k for k in self if k != "t"])
+
+
 class Results:
     """Recorded output of a run: ``res.t``, ``res["cylinder.x"]``, ``res.units["cylinder.p_a"]``.
 
@@ -36,7 +52,7 @@ class Results:
         self.data = np.asarray(records)
         self.names = tuple(state_names) + tuple(signal_names)
         self.state_names = tuple(state_names)
-        self.units = dict(zip(self.names, tuple(state_units) + tuple(signal_units)))
+        self.units = _Units(zip(self.names, tuple(state_units) + tuple(signal_units)))
         self.units["t"] = "s"
         self._index = {n: i + 1 for i, n in enumerate(self.names)}
         self.case = case
@@ -75,10 +91,7 @@ class Results:
         try:
             return self.data[:, self._index[name]]
         except (KeyError, TypeError):           # TypeError: a list of names (unhashable)
-            import difflib
-            close = difflib.get_close_matches(str(name), self.names, n=3, cutoff=0.5)
-            hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
-            raise KeyError(f"no signal {name!r} in the results{hint}") from None
+            raise _no_column(name, self.names) from None
 
     def at(self, name: str, t: float) -> float:
         """Value of a signal at time t (linear interpolation between the rows); ValueError for

@@ -610,3 +610,36 @@ def test_splash_studies_refuse_a_switch_mode_or_criterion_that_is_none(monkeypat
     monkeypatch.setattr(osom.simulator, "Simulator", None)
     with pytest.raises(err, match=what):
         call(splash)
+
+
+# -- the lead, from this round's "left" list ----------------------------------------------------
+
+def test_a_sea_of_components_refuses_a_zero_frequency_and_a_table():
+    """Sea.from_components with omega 0 (a constant level, no wave) or with 2-D arrays (a
+    table flattened into components) is refused naming the argument.  Seen failing: both
+    were taken (omega 0 as a component, a (2, 2) table as four components)."""
+    from osom.waves import Sea
+    with pytest.raises(ValueError, match=r"omega\[0\] = 0 is out of range: allowed \(0, inf\) rad/s"):
+        Sea.from_components([0.0, 1.0], [1.0, 1.0], [0.0, 0.0])
+    with pytest.raises(ValueError, match=r"amplitude must be a 1-d sequence .* shape \(2, 2\)"):
+        Sea.from_components([0.5, 0.6, 0.7, 0.8], np.ones((2, 2)), np.zeros(4))
+    assert Sea.from_components([0.5], [1.0], [0.0]).components["omega"].tolist() == [0.5]
+
+
+def test_results_units_of_an_unknown_column_names_it_and_the_closest():
+    """res.units["cylinder.pa"]: a KeyError naming the column and the closest ones, as
+    res["cylinder.pa"] gives.  Seen failing: a bare KeyError('cylinder.pa')."""
+    res = osom.Simulator(osom.cases.single_cylinder(t_end=0.1)).run()
+    with pytest.raises(KeyError, match=r"no signal 'cylinder.pa' in the results; did you mean 'cylinder.p_a'"):
+        res.units["cylinder.pa"]
+    assert res.units["cylinder.p_a"] == "Pa" and res.units["t"] == "s"
+
+
+def test_the_dp_heading_setpoint_is_held_to_one_turn_either_way():
+    """dp.psi_set (rad) within [-2 pi, 2 pi], as a sea's heading and the factories' angles:
+    90 (meant as degrees) is refused naming the range.  Seen failing: its range was
+    [-1000, 1000] rad, so 90 ran as a setpoint 14.3 turns round."""
+    case = osom.cases.crane_operation(hs=0.0, t_end=1.0)
+    with pytest.raises(ValueError, match=r"dp.psi_set = 90 is out of range: allowed \[-6.28319, 6.28319\] rad"):
+        case.with_params({"dp.psi_set": 90.0})
+    assert case.with_params({"dp.psi_set": -np.pi}) is not None

@@ -40,7 +40,7 @@ static const osom_param_spec dp_params[] = {
     {"l_ref", "m", 50.0, 0, 1e4, 1, 1, "moment arm weighing yaw against force when tau cannot be met", 1},
     {"n_set", "m", 0.0, -1e7, 1e7, 0, 1, "setpoint north (the inputs n_ref, e_ref, psi_ref add to it)", 1},
     {"e_set", "m", 0.0, -1e7, 1e7, 0, 1, "setpoint east", 1},
-    {"psi_set", "rad", 0.0, -1e3, 1e3, 0, 1, "setpoint heading", 1},
+    {"psi_set", "rad", 0.0, -2 * M_PI, 2 * M_PI, 0, 1, "setpoint heading (one turn either way: more is probably degrees)", 1},
 };
 /* all slow (reference model, integrals, thrust lags of seconds): the
  * multirate method's slow part, with the vessel */
