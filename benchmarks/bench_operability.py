@@ -206,8 +206,9 @@ def floor(hs_limit, fail_s, pass_s=180.0, shared_s=0.0):
     domain with the fewest levels: a cell below the range (limit 0) its one failing level
     at hs_min, a cell inside it one passing level (``pass_s``: every seed to t_end) and one
     failing level; ``fail_s[i][j]``: the seconds of the failing level that closed cell
-    (i, j)'s bracket (its seeds stopped early or at the model's range), ``shared_s`` the
-    calm-water run and the screening.  Returns (total, below, inside, cells inside)."""
+    (i, j)'s bracket (its seeds stopped early or at the model's range; 0 for a cell that
+    passed up to hs_max: one passing level), ``shared_s`` the calm-water run and the
+    screening.  Returns (total, below, inside, cells inside)."""
     lim, fail = np.asarray(hs_limit, dtype=float), np.asarray(fail_s, dtype=float)
     inside = lim > 0
     below_s = float(fail[~inside].sum())
@@ -242,7 +243,9 @@ def part_floor(args):
             total += float(st.base.t_end if stop is None else stop)
         return total
 
-    fail = [[seconds(float(ds.hs_fail.values[i, j]), t, float(ds.heading.values[j])) for j in range(len(hd))]
+    # a cell that passed up to hs_max has no failing level (hs_fail NaN): its floor is one passing level
+    fail = [[0.0 if not np.isfinite(ds.hs_fail.values[i, j]) else
+             seconds(float(ds.hs_fail.values[i, j]), t, float(ds.heading.values[j])) for j in range(len(hd))]
             for i, t in enumerate(tp)]
     st.screen()                                  # calm water and the screening: what every table simulates first
     shared = st.sim_seconds

@@ -196,19 +196,20 @@ def _joined(head: str, doc: str | None) -> str:
     return f"{head}: {doc}" if doc else head
 
 
-def _column_docs(sim) -> dict:
-    """{state, signal or input name: its one-line doc from the C name tables} (the
-    descriptions of the FMU's inputs and outputs)."""
+def _column_docs(sim) -> tuple:
+    """({state or signal name: its one-line doc}, {input name: its doc}) from the C name
+    tables (the descriptions of the FMU's outputs and inputs; apart, since a signal may be
+    named as an input: a valve's u)."""
     from .model import component_types
     cols = sim.describe_columns()
-    docs = dict(zip(cols["name"], cols["doc"]))
+    docs, inputs = dict(zip(cols["name"], cols["doc"])), {}
     types = component_types()
     kinds = {c.name: c.type for c in sim.case.components}
     for name in sim.input_names:
         head, _, local = name.partition(".")
         table = types.get(kinds.get(head), {}).get("inputs", ())
-        docs.update({name: d for n, _u, _s, d in table if n == local})
-    return docs
+        inputs.update({name: d for n, _u, _s, d in table if n == local})
+    return docs, inputs
 
 
 def _variables(case: Case, outputs=None, built=None):
@@ -243,10 +244,10 @@ def _variables(case: Case, outputs=None, built=None):
         name, x, unit, lo, hi, doc, tunable = v
         add(name, vr, "parameter", "tunable" if tunable else "fixed", doc, unit, x, lo, hi, initial="exact")
     base = len(values)
-    docs = _column_docs(sim)
+    docs, input_docs = _column_docs(sim)
     for i, (name, unit, rng) in enumerate(zip(inputs, sim.input_units, sim.input_ranges)):
         lo, hi = rng or (None, None)
-        add(name, base + i, "input", "continuous", _joined("external input, held over a step", docs.get(name)),
+        add(name, base + i, "input", "continuous", _joined("external input, held over a step", input_docs.get(name)),
             unit, sim.get_input(name), lo, hi)
     base += len(inputs)
     for i, name in enumerate(list(states) + list(signals)):

@@ -316,12 +316,11 @@ class Sea:
                 raise ValueError(f"{k} must be a 1-d sequence (one value per component), not an array of shape "
                                  f"{np.shape(v)}")
         w = np.array(omega, dtype=float).ravel()
-        bad = np.flatnonzero(~(w > 0))
-        if bad.size:                     # a zero frequency is a constant level, no wave (NaN: the C names it)
+        bad = np.flatnonzero(~((w > 0) & np.isfinite(w)))
+        if bad.size:                     # a zero frequency is a constant level, no wave
             i = int(bad[0])
-            if not np.isnan(w[i]):
-                raise ValueError(f"omega[{i}] = {w[i]:g} is out of range: allowed (0, inf) rad/s (a component "
-                                 "of zero frequency is a constant level, not a wave)")
+            raise ValueError(f"omega[{i}] = {w[i]:g} is out of range: allowed (0, inf) rad/s (a wave component "
+                             "has a positive, finite frequency)")
         comps = {"omega": w, "amplitude": np.array(amplitude, dtype=float).ravel(),
                  "phase": np.array(phase, dtype=float).ravel(),
                  "direction": np.broadcast_to(np.asarray(direction, dtype=float), w.shape).copy()

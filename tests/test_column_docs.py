@@ -151,3 +151,5 @@ def test_the_fmus_variables_carry_the_column_docs():
         assert desc["cylinder.p_a"] == f"recorded signal cylinder.p_a: {cols['cylinder.p_a']}"
         u = dict((n, d) for n, _u, _s, d in osom.component_types()["valve43"]["inputs"])["u"]
         assert desc["valve.u"] == f"external input, held over a step: {u}"
+        # the signal named as the input (exported as valve.u.signal) keeps its own doc
+        assert desc["valve.u.signal"] == f"recorded signal valve.u: {cols['valve.u']}" != desc["valve.u"]

@@ -146,3 +146,32 @@ def test_rotary_friction_is_in_rotary_units():
     assert (units["friction_b"], units["friction_vs"]) == ("N s/m", "m/s")
     res = osom.Simulator(osom.cases.crane_operation(hs=0.0, t_end=0.1)).run()
     assert res.units["slew_motor.z"] == "rad" and res.units["boom_cyl.z"] == "m"
+
+
+def test_a_study_brings_the_vessel_plus_wave_heading_within_one_turn():
+    """A ship heading 3.5 rad in head seas (pi): the study's sea heading 3.5 + pi - 2 pi (the
+    same direction within sea.heading's one turn); a sum inside the turn is kept bit for bit
+    (the cache keys of earlier studies).  Seen failing (the review, after sea.heading got its
+    range): the study refused 'sea.heading = 6.64', a value the user never typed."""
+    import math
+    from osom.operability import PayloadSwing, Study
+    case = osom.cases.crane_operation(hs=1.0, tp=8.0, t_end=20.0)
+    st = Study(case, [PayloadSwing(limit=0.5)], tp=[8.0], heading=[math.pi], vessel_heading=3.5)
+    assert st.case_for(1.0, 8.0, math.pi, 0).sea.heading == pytest.approx(3.5 + math.pi - 2 * math.pi, abs=1e-15)
+    st = Study(case, [PayloadSwing(limit=0.5)], tp=[8.0], heading=[math.pi], vessel_heading=1.0)
+    assert st.case_for(1.0, 8.0, math.pi, 0).sea.heading == 1.0 + math.pi
+
+
+def test_headings_in_degrees_and_the_live_pages_dp_heading_are_checked_where_given(tmp_path, capsys):
+    """``osom operability --heading 400`` (degrees there) names --heading and [-360, 360] deg
+    (it said radians); the live page's dp heading is held to dp.psi_set's range, one turn
+    (it took 4 pi, then Live.set_dp refused it)."""
+    from osom.cli import main
+    from osom.live_server.protocol import ProtocolError, parse
+    argv = _argv(tmp_path)
+    argv[argv.index("--heading") + 1] = "400"
+    assert main(argv) == 2
+    assert "--heading = 400 is out of range: allowed [-360, 360] deg" in capsys.readouterr().err
+    with pytest.raises(ProtocolError, match="heading"):
+        parse('{"cmd": "dp", "heading": 7.0}')
+    assert parse('{"cmd": "dp", "heading": 6.0}')["heading"] == 6.0

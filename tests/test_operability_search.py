@@ -283,6 +283,8 @@ def test_the_benchmarks_floor_counts_one_level_below_the_range_and_two_inside():
     spec.loader.exec_module(bench)
     total, below, inside, n = bench.floor([[0.0, 1.2, 2.4]], [[30.0, 100.0, 60.0]], pass_s=180.0, shared_s=120.0)
     assert (total, below, inside, n) == (670.0, 30.0, 520.0, 2)
+    # a cell that passed up to hs_max (no failing level: 0 s) costs its one passing level
+    assert bench.floor([[4.0]], [[0.0]], pass_s=180.0, shared_s=0.0) == (180.0, 0.0, 180.0, 1)
 
 
 def test_the_cells_coordinates_are_refused_with_their_units(capsys):

@@ -615,12 +615,14 @@ def test_splash_studies_refuse_a_switch_mode_or_criterion_that_is_none(monkeypat
 # -- the lead, from this round's "left" list ----------------------------------------------------
 
 def test_a_sea_of_components_refuses_a_zero_frequency_and_a_table():
-    """Sea.from_components with omega 0 (a constant level, no wave) or with 2-D arrays (a
-    table flattened into components) is refused naming the argument.  Seen failing: both
-    were taken (omega 0 as a component, a (2, 2) table as four components)."""
+    """Sea.from_components with omega 0 (a constant level, no wave), negative or NaN, or with
+    2-D arrays (a table flattened into components) is refused naming the argument and (0,
+    inf) rad/s.  Seen failing: omega 0 and a (2, 2) table were taken (as a component, as
+    four), NaN named [0, inf)."""
     from osom.waves import Sea
-    with pytest.raises(ValueError, match=r"omega\[0\] = 0 is out of range: allowed \(0, inf\) rad/s"):
-        Sea.from_components([0.0, 1.0], [1.0, 1.0], [0.0, 0.0])
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError, match=r"omega\[0\] = (0|-1|nan) is out of range: allowed \(0, inf\) rad/s"):
+            Sea.from_components([bad, 1.0], [1.0, 1.0], [0.0, 0.0])
     with pytest.raises(ValueError, match=r"amplitude must be a 1-d sequence .* shape \(2, 2\)"):
         Sea.from_components([0.5, 0.6, 0.7, 0.8], np.ones((2, 2)), np.zeros(4))
     assert Sea.from_components([0.5], [1.0], [0.0]).components["omega"].tolist() == [0.5]

@@ -47,7 +47,7 @@ COMMANDS = {
     "estop": {"on": ("bool", None, None, "")},
     "sea": {k: ("sea", lo, hi, unit) for k, (lo, hi, unit) in SEA_RANGES.items()},
     "dp": {"north": ("num", -1e4, 1e4, "m"), "east": ("num", -1e4, 1e4, "m"),
-           "heading": ("num", -4 * math.pi, 4 * math.pi, "rad")},
+           "heading": ("num", -2 * math.pi, 2 * math.pi, "rad")},     # dp.psi_set's range (Live.set_dp's)
     "pause": {}, "resume": {}, "step": {},
 }
 _REQUIRED = {"lever": ("name", "value"), "estop": (), "sea": (), "dp": ()}

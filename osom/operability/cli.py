@@ -117,6 +117,9 @@ def run(args) -> int:
                 pass
             else:
                 scatter = weather.load_scatter(args.scatter)
+        bad = [h for h in args.heading if not (math.isfinite(h) and -360.0 <= h <= 360.0)]
+        if bad:                          # degrees here: the study's own check speaks of radians
+            raise ValueError(f"--heading = {bad[0]:g} is out of range: allowed [-360, 360] deg")
         if args.workers is not None and args.workers < 1:
             raise ValueError(f"--workers = {args.workers} is out of range: allowed >= 1")
         if args.threads is not None:

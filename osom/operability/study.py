@@ -476,6 +476,13 @@ class Study:
         self.metrics = _Extremes(self.criteria, series=self.predict)
 
     # -- cases -------------------------------------------------------------------------
+    def _sea_heading(self, heading: float) -> float:
+        """The sea's heading (from north) of a wave heading relative to the vessel: the vessel's
+        heading plus it, brought within one turn (sea.heading's range) when the sum leaves it
+        (a ship heading 200 deg in head seas); a sum inside the turn is kept as it is."""
+        h = self.vessel_heading + heading
+        return math.remainder(h, 2 * math.pi) if abs(h) > 2 * math.pi else h
+
     def case_for(self, hs: float, tp: float, heading: float, seed: int):
         """The case of one run (hs = 0: calm water, the same case without its sea)."""
         if hs == 0:
@@ -486,7 +493,7 @@ class Study:
             if "seed" in base.args:
                 args["seed"] = seed
             c = base.with_params(args)
-            sea = {"sea.heading": self.vessel_heading + heading}
+            sea = {"sea.heading": self._sea_heading(heading)}
             if "seed" not in base.args:
                 sea["sea.seed"] = seed
             return c.with_params(sea)
@@ -494,7 +501,7 @@ class Study:
             raise ValueError(f"case {base.name!r} has no sea and no factory arguments hs, tp: the study cannot "
                              "set its sea state")
         return base.with_params({"sea.hs": hs, "sea.tp": tp, "sea.seed": seed,
-                                 "sea.heading": self.vessel_heading + heading})
+                                 "sea.heading": self._sea_heading(heading)})
 
     # -- running -----------------------------------------------------------------------
     def _evaluate(self, jobs, bar=None, metrics=None):
