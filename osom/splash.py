@@ -226,6 +226,10 @@ def regular_wave_hold(period: float = 8.0, amplitude: float = 1.0, ahc: bool = T
     from .params import _check_bool
     period = _number("period", period, 0.0, math.inf, lo_open=True, hi_open=True, unit="s")
     ahc, phc = _check_bool("ahc", ahc), _check_bool("phc", phc)      # "no" would switch it on
+    # below the surface, as the docstring says (a negative depth held the payload in the air);
+    # the wire is 13 m longer than the depth, within crane_vessel's wire_length (<= 3000 m)
+    depth = _number("depth", depth, 0.0, 3000.0 - 13.0, unit="m below the surface")
+    payload_mass = _number("payload_mass", payload_mass, 0.0, math.inf, lo_open=True, hi_open=True, unit="kg")
     sea = Sea.from_components([2 * math.pi / period], [amplitude], [0.0], 0.0)
     p = dict(q1_init=90 * DEG, q2_init=30 * DEG, q3_init=-30 * DEG, payload_mass=payload_mass,
              payload_volume=payload_mass / 7850, wire_length=depth + 13.0, ahc=1 if ahc else 0, current_speed=0.0,

@@ -645,3 +645,17 @@ def test_the_dp_heading_setpoint_is_held_to_one_turn_either_way():
     with pytest.raises(ValueError, match=r"dp.psi_set = 90 is out of range: allowed \[-6.28319, 6.28319\] rad"):
         case.with_params({"dp.psi_set": 90.0})
     assert case.with_params({"dp.psi_set": -np.pi}) is not None
+
+
+def test_regular_wave_hold_holds_the_payload_below_the_surface():
+    """splash.regular_wave_hold(depth=-5) (a payload 'held at -5 m' with an 8 m wire: in the
+    air) and depth NaN are refused naming depth and [0, 2987] m (below the surface, the wire
+    13 m longer within 3000 m); payload_mass as text names itself.  Seen failing: depth -5 and
+    NaN built cases, payload_mass '2e4' a TypeError deep inside."""
+    from osom import splash
+    for bad in (-5.0, float("nan"), 3000.0):
+        with pytest.raises(ValueError, match=r"^depth = .* allowed \[0, 2987\] m below the surface"):
+            splash.regular_wave_hold(depth=bad)
+    with pytest.raises(ValueError, match=r"^payload_mass must be a number"):
+        splash.regular_wave_hold(payload_mass="2e4")
+    assert splash.regular_wave_hold(depth=0.0).components[0].params["wire_length"] == 13.0
