@@ -231,12 +231,13 @@ def part_floor(args):
     tp, hd = [float(x) for x in ds.tp.values], [float(x) for x in np.degrees(ds.heading.values)]
     st = _study(tp, hd, tol=float(ds.attrs["tol"]), hs_min=args.hs_min)
 
+    cache = op.study._Cache(_CACHE)              # the study's own reader (a stopped run under key + STOPPED)
+
     def seconds(h, t, w):
         total = 0.0
         for seed in st.seeds:
             key = op.study.run_key(st.case_for(h, t, w, seed), st.criteria)
-            row = next((json.loads(f.read_text()) for f in (Path(_CACHE) / (key + STOPPED + ".json"),
-                                                           Path(_CACHE) / (key + ".json")) if f.exists()), None)
+            row = cache.get(key + STOPPED) or cache.get(key)
             if row is None:
                 raise SystemExit(f"the cache {_CACHE} has no run of Hs {h} m, Tp {t} s, {w} rad, seed {seed}")
             stop = row.get("stopped") if row.get("stopped") is not None else range_stop(row.get("error"))

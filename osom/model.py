@@ -422,8 +422,7 @@ class Case:
                 raise TypeError
             changes = {} if params is None else dict(params)
         except (TypeError, ValueError):
-            shown = repr(params) if len(repr(params)) <= 60 else repr(params)[:57] + "..."
-            raise ParamTypeError(f"params = {shown} ({type(params).__name__}) has the wrong type: allowed a dict "
+            raise ParamTypeError(f"params = {_shown(params)} has the wrong type: allowed a dict "
                                  "of parameter name -> value, e.g. {'cylinder.load': 3e4}, or keywords") from None
         changes.update(kw)
         changes = {k: _scalar(v) for k, v in changes.items()}      # np.array(2.5): the 2.5 it holds
