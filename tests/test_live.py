@@ -307,3 +307,27 @@ def test_a_stop_within_a_sea_ramps_frame_leaves_the_sea_of_the_last_frame(case):
     eta = live.sea_elevation(*grid)
     assert np.abs(eta0).max() > 0.1                                   # a sea to tell apart
     np.testing.assert_array_equal(eta, eta0)
+
+
+
+def test_a_carpet_being_computed_does_not_hold_up_the_run(case):
+    """Live.sea_elevation (the browser's carpet) computes the grid outside the run's mutex:
+    the paced thread keeps publishing frames while a large grid is being computed.
+    Counted in frames, not timed: the largest grid allowed (1e7 points, each summing the
+    sea's components) takes about a second here, and the run publishes 25 frames a
+    second; while the grid held the run's mutex (seen failing: 0 frames during the call)
+    the thread waited for it at its next frame and published at most one frame."""
+    sim = osom.Simulator(case)
+    live = sim.live(speed=1.0, fps=FPS, signals=["vessel.q1"])
+    try:
+        time.sleep(0.3)
+        f0, w0 = live.stats()["frames"], time.monotonic()
+        eta = live.sea_elevation(live.stats()["t"], -500.0, 0.25, 4000, -300.0, 0.25, 2500)
+        took = time.monotonic() - w0
+        during = live.stats()["frames"] - f0
+    finally:
+        live.stop()
+    assert eta.shape == (2500, 4000) and np.isfinite(eta).all()
+    assert took > 0.3, f"the grid took {took:.2f} s: too little time to show anything"
+    # at 25 fps the run publishes about 25 x took frames meanwhile; a quarter allows for load
+    assert during >= max(3, 0.25 * FPS * took), f"{during} frames in {took:.2f} s while the grid was computed"

@@ -24,6 +24,7 @@ struct osom_live {
     pthread_t thread;
     int started, joined;
     pthread_mutex_t mu;
+    pthread_mutex_t gmu;          /* sea_grid's own: sgrid, ga, gd (taken before mu) */
     pthread_cond_t cv;            /* wakes the thread: pause, resume, step, stop */
     pthread_cond_t fcv;           /* wakes the consumer: a new frame             */
     /* under mu */
@@ -474,6 +475,7 @@ osom_live *osom_live_start(osom_data *d, const osom_live_opts *o, char *err)
         return NULL;
     }
     pthread_mutex_init(&L->mu, NULL);
+    pthread_mutex_init(&L->gmu, NULL);
     pthread_condattr_t ca;
     pthread_condattr_init(&ca);
     pthread_condattr_setclock(&ca, CLOCK_MONOTONIC);
@@ -590,7 +592,11 @@ int osom_live_sea_grid(osom_live *L, double t, double x0, double dx, int nx, dou
 {
     const osom_sea *sea = L->d->m->sea;
     if (!sea) return -1;
-    pthread_mutex_lock(&L->mu);          /* the thread logs the ramps under mu */
+    /* the grid's own buffers under gmu (callers in several threads); the run's mutex mu
+     * only while the sea's log is read (the thread logs the ramps under mu): the grid,
+     * n components at nx ny points, is summed without holding up the run's frames     */
+    pthread_mutex_lock(&L->gmu);
+    pthread_mutex_lock(&L->mu);
     /* the sea of the frame ending at t: the last record begun before t (the start's for
      * t at or before it), blended at t (sgrid, retuned to it: valid values)         */
     size_t w = sea_rec_size(L), n = (size_t)sea->n;
@@ -598,10 +604,11 @@ int osom_live_sea_grid(osom_live *L, double t, double x0, double dx, int nx, dou
     while (r + 1 < L->nslog && L->slog[(size_t)(r + 1) * w] < t) r++;
     const double *rec = L->slog + (size_t)r * w;
     sea_blend(sea->n, rec[0], rec[1], rec + 2, rec + 2 + n, rec + 2 + 2 * n, rec + 2 + 3 * n, t, L->ga, L->gd);
+    pthread_mutex_unlock(&L->mu);
     char e[OSOM_ERRLEN];
     osom_sea_retune(L->sgrid, L->ga, L->gd, e);
     osom_sea_elevation_grid(L->sgrid, t, x0, dx, nx, y0, dy, ny, eta);
-    pthread_mutex_unlock(&L->mu);
+    pthread_mutex_unlock(&L->gmu);
     return 0;
 }
 
@@ -699,6 +706,7 @@ void osom_live_free(osom_live *L)
     if (L->started) {
         osom_live_stop(L, NULL);
         pthread_mutex_destroy(&L->mu);
+        pthread_mutex_destroy(&L->gmu);
         pthread_cond_destroy(&L->cv);
         pthread_cond_destroy(&L->fcv);
     }
