@@ -38,6 +38,19 @@ from .waves import WaveWarning  # noqa: E402  (binds osom.waves, irregular seas,
 from . import vtf  # noqa: E402  (osom.vtf.read: the GLview VTF reader)
 from . import live  # noqa: E402  (osom.live.replay: a recorded live session played back)
 
+#: the subpackages imported on first use (``osom.fmu.export(...)`` after ``import osom``):
+#: each pulls in what it needs (matplotlib, xarray, starlette, ...) only when reached
+_LAZY = ("circuit", "fmu", "hydro", "live_server", "operability", "report", "splash", "studies", "vessel_hydro",
+         "viz", "weather")
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'osom' has no attribute {name!r}")
+
+
 __all__ = ["Case", "Component", "Fluid", "Node", "SolverSettings", "Results", "Simulator",
            "SolverError", "WaveWarning", "cases", "sweep", "component_types", "vtf", "waves", "live",
            "__version__"]

@@ -347,6 +347,7 @@ def _cmd_live(args) -> int:
     try:
         import starlette  # noqa: F401
         import uvicorn  # noqa: F401
+        import websockets  # noqa: F401  (without it uvicorn serves the page and refuses its WebSocket)
 
         from .live_server import serve, serve_replay
     except ImportError as e:

@@ -41,8 +41,9 @@ What the FMU exposes (``modelDescription.xml``, made from the C name table):
   where the name table gives one (``Simulator.input_ranges``: an e-stop's hold in [0, 1])
   and the model's starting value as start;
 * outputs: every state and every recorded signal (a run's Results columns), or ``outputs``;
-  a signal named as a parameter or an input (a node's ``volume``, a valve's ``u``)
-  is ``NAME.signal``.
+  an output whose name is also a parameter's or an input's (a state or a signal: a node's
+  ``volume``, a valve's ``u``, the crane vessel's state ``wire_length`` beside its parameter
+  of the initial paid-out length) is ``NAME.signal``: the Results column NAME.
 
 A step (``fmi2DoStep``, ``fmi3DoStep``) advances the integrator to the master's
 communication point t + h exactly as ``Simulator.run`` advances to an output row (its dense
@@ -254,7 +255,8 @@ def _variables(case: Case, outputs=None, built=None):
         if want is not None and name not in want:
             continue
         kind = "state" if i < len(states) else "signal"
-        # a signal named as a parameter or an input (a node's volume, a valve's u) gets ".signal" after it
+        # a state or signal named as a parameter or an input (a node's volume, a valve's u, the
+        # crane vessel's wire_length) gets ".signal" after it
         add(name + ".signal" if name in seen else name, base + i, "output", "continuous",
             _joined(f"recorded {kind} {name}", docs.get(name)), units[name])
         outs.append((len(var), base + i))
@@ -279,8 +281,10 @@ def model_description(case: Case, text: str, outputs=None, fmi_version: str = "2
     # the 3D scene streamed from inside the FMU (instance.h: the two after the time)
     vtf = _attrs("vtf", time_vr + 1, "parameter", "fixed", "GLview VTF file the 3D scene is streamed to while "
                  "the FMU runs, as Simulator.run(vtf=...) (empty: none)", "", initial="exact")[0]
+    # FMI's min is inclusive and vtf_fps = 0 is refused: the declared range starts at 1e-3
+    # (a frame every 1000 s); the FMU itself takes any rate in (0, 1e4]
     fps = (("vtf_fps", time_vr + 2, "parameter", "fixed", "frames per simulated second of the VTF file",
-            "1/s", 50.0, 0.0, 1e4), {"initial": "exact"})
+            "1/s", 50.0, 1e-3, 1e4), {"initial": "exact"})
     used = sorted(set(used) | {"1/s"})
     ident = model_identifier(case)
     head = (f'modelName={quoteattr(case.name)} description={quoteattr(case.description or case.name)}'

@@ -174,9 +174,11 @@ def test_a_client_that_reconnects_resumes_the_view(srv):
     t0 = time.monotonic()
     with ws_client.connect(_ws_url(srv)) as ws:
         again = _recv(ws)
+        state = _recv(ws)
         first = _recv(ws)
         waited = time.monotonic() - t0
     assert again["type"] == "hello" and again["bodies"] == hello["bodies"]
+    assert state == {"type": "state", "estop": False, "paused": False}
     # the latest frame comes at once (not the next one, not a replay from the start):
     # simulated time has gone on by about the 1 s away
     assert first["type"] == "frame" and first["seq"] > last["seq"]
@@ -681,3 +683,48 @@ def test_a_second_start_serves_the_new_runs_frames():
             assert got == pytest.approx([t0 + 0.04 * k for k in range(1, 11)], abs=1e-9), (run, got)
     finally:
         srv.stop()
+
+
+def test_every_page_sees_the_runs_estop_and_pause(fake):
+    """A page shows the run's e-stop and pause, not its own guess (the newcomer review of
+    this stop: a second browser, or one reloaded, showed the e-stop off while it was on, and
+    its first Space sent "on" again).  After the hello a page gets the run's ``state``; after
+    an estop / pause / resume carried out every page gets it; each frame carries it too.
+    Seen failing: no state message, no estop in the frames."""
+    live = fake.live
+    with ws_client.connect(_ws_url(fake)) as a, ws_client.connect(_ws_url(fake)) as b:
+        for ws in (a, b):
+            assert _recv(ws)["type"] == "hello"
+            assert _recv(ws) == {"type": "state", "estop": False, "paused": False}
+        a.send(json.dumps({"cmd": "estop", "on": True}))
+        assert _until(b, lambda m: m["type"] == "state") == {"type": "state", "estop": True, "paused": False}
+        f = _until(b, lambda m: m["type"] == "frame")
+        assert f["estop"] is True and f["paused"] is False
+        with ws_client.connect(_ws_url(fake)) as c:          # a page opened now
+            assert _recv(c)["type"] == "hello"
+            assert _recv(c) == {"type": "state", "estop": True, "paused": False}
+        a.send(json.dumps({"cmd": "estop", "on": False}))
+        assert _until(b, lambda m: m["type"] == "state")["estop"] is False
+        assert _until(a, lambda m: m["type"] == "frame")["estop"] is False
+    assert live.calls[-2:] == [("estop", (True,), {}), ("estop", (False,), {})]
+
+
+def test_the_page_is_told_when_the_run_has_ended():
+    """At the run's end (exit_at_end) the server sends ``ended`` with the time reached before
+    it closes, so the page says the run is over instead of reconnecting for ever (seen
+    failing: the connection just closed).  Opened paused: the state after the hello says so."""
+    from websockets.exceptions import ConnectionClosed
+    srv = osom.live_server.open_session(osom.cases.crane_operation(hs=2.5), port=0, t_end=0.2, paused=True)
+    srv.start()
+    got = []
+    with ws_client.connect(_ws_url(srv)) as ws:
+        assert _recv(ws)["type"] == "hello"
+        assert _recv(ws) == {"type": "state", "estop": False, "paused": True}
+        srv.live.resume()
+        with pytest.raises(ConnectionClosed):
+            while True:
+                got.append(_recv(ws, timeout=20.0))
+    srv.wait()
+    res = srv.stop()
+    assert got[-1]["type"] == "ended" and got[-1]["t"] == pytest.approx(res.t[-1], abs=1e-9)
+    assert [m["type"] for m in got[:-1]] and all(m["type"] != "ended" for m in got[:-1])

@@ -175,3 +175,33 @@ def test_headings_in_degrees_and_the_live_pages_dp_heading_are_checked_where_giv
     with pytest.raises(ProtocolError, match="heading"):
         parse('{"cmd": "dp", "heading": 7.0}')
     assert parse('{"cmd": "dp", "heading": 6.0}')["heading"] == 6.0
+
+
+def test_the_subpackages_the_readme_calls_are_there_after_import_osom():
+    """``import osom; osom.fmu.export(...)`` and ``osom.live_server.start(...)`` as the README
+    writes them (a review of the FMU and live features: AttributeError, module 'osom' has no
+    attribute 'fmu', seen failing); each subpackage is imported on first use, in a fresh
+    interpreter so that no other test's import hides it; an unknown name is still an
+    AttributeError."""
+    import subprocess
+    import sys
+    code = ("import osom, sys\n"
+            "assert 'osom.fmu' not in sys.modules\n"
+            "print(osom.fmu.export.__name__, osom.live_server.start.__name__, osom.weather.load_scatter.__name__,"
+            " osom.operability.Study.__name__, osom.splash.simplified_method.__name__)\n"
+            "try:\n    osom.nosuch\nexcept AttributeError as e:\n    print(e)\n")
+    out = subprocess.run([sys.executable, "-P", "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split("\n")[:2] == ["export start load_scatter Study simplified_method",
+                                           "module 'osom' has no attribute 'nosuch'"]
+
+
+def test_osom_live_without_websockets_says_to_install_the_live_extra(monkeypatch, capsys):
+    """Without the ``websockets`` package uvicorn serves the page but answers its WebSocket
+    with 404, so the page never connects (seen failing: ``osom live`` started and said
+    nothing); it now stops at once naming the live extra."""
+    import sys
+    from osom.cli import main
+    monkeypatch.setitem(sys.modules, "websockets", None)
+    assert main(["live", "crane_operation", "--t-end", "0.1", "--port", "0"]) == 2
+    assert "pip install 'osom[live]'" in capsys.readouterr().err

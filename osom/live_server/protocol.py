@@ -8,7 +8,7 @@ bytes, at most :data:`RATE` messages a second sustained with bursts of :data:`BU
     jib: the rate of the controller's reference, rad/s or m/s of stroke; winch: its speed,
     m/s, + pays out); ``|x|`` at most the lever's full scale (the hello message's
     ``levers``: the controllers' speed limit ``v_max``, the winch 0.5 m/s);
-``{"cmd": "estop", "on": true|false}``           -> ``Live.estop(on)``
+``{"cmd": "estop", "on": true|false}``           -> ``Live.estop(on)`` (``on`` may be left out: true)
 ``{"cmd": "sea", "hs": .., "tp": .., "heading": .., "ramp": ..}``  (any of them) -> ``Live.set_sea``
     (m, s, rad the waves travel towards from north, s of simulated time)
 ``{"cmd": "dp", "north": .., "east": .., "heading": ..}``          (any of them) -> ``Live.set_dp``
@@ -20,9 +20,38 @@ that client alone (the run goes on), as is a command the run refuses (a Live met
 returns False: a lever while the e-stop is on); a command that was carried out is
 acknowledged with ``{"type": "ack", "cmd": ...}``.
 
-Server -> client: ``{"type": "hello", ...}`` once on connect (the scene's meshes, the
-levers, the panels and their limits), then ``{"type": "frame", ...}`` per frame (body
-poses, the wire, the wave carpet's elevations, the panel signals and criteria values).
+Server -> client, one JSON object per text message:
+
+``{"type": "hello", ...}``, once on connect
+    ``case`` (its name); ``bodies``: per body ``name``, ``colour`` (RGB 0-1), ``nodes`` (x, y,
+    z per node in the body's own frame, NED, m, flat) and ``faces`` (three 0-based node
+    indices each, flat); ``carpet``: the wave carpet's ``nodes`` (north, east, down, m: the
+    still water, flat, north the fastest index) and ``faces``, ``size`` (nodes north, east);
+    ``wire``: the number of the wire's nodes drawn (0: none); ``panels``: per panel ``name``,
+    ``items`` (``signal``: the frame's ``sig`` key, ``label``, ``unit`` shown, ``factor``: the
+    SI value times it is the value shown) and ``criteria`` (indices into ``criteria``);
+    ``criteria``: per criterion ``name``, ``describe``, ``limit``, ``unit``, ``sense`` ("max" /
+    "min"), ``stat``, ``source``; ``fps`` (frames a second sent); ``levers``: per lever its
+    ``full`` scale and ``unit``; ``limits``: ``max_message_bytes``, ``rate``, ``burst`` (above).
+``{"type": "state", "estop": bool, "paused": bool}``
+    the run's e-stop and pause: after the hello, and to every client after an ``estop``,
+    ``pause`` or ``resume`` was carried out (a page shows these, not its own guess).
+``{"type": "frame", ...}``, per frame
+    ``seq`` (this server's frame number), ``t`` (simulated time, s), ``lag`` (simulated minus
+    wall time when published, s), ``poses``: per body of the hello's ``bodies``, in order, 12
+    numbers: its rotation matrix R (body to NED, row-major) then its origin r (NED, m);
+    ``wire`` (x, y, z of each wire node, NED, m, flat); ``eta``: the wave elevation (m, up) at
+    each carpet node, in the carpet's node order; ``sig``: {signal: value} in SI units;
+    ``crit``: each criterion's value at this frame, in the order of the hello's
+    ``criteria``; ``estop``, ``paused`` as the state message.
+``{"type": "ack", "cmd": ...}``, ``{"type": "error", "error": "...", "cmd": ...}``
+    above.
+``{"type": "ended", "t": s}``
+    the run has ended (t_end, a failure or a replay's end) and the server is closing: the
+    page stops reconnecting.
+
+Besides ``/ws``, the server answers ``GET /state`` with its run's statistics as JSON
+(:meth:`osom.live.Live.stats` and the server's own counts) and ``GET /`` with the page.
 """
 from __future__ import annotations
 

@@ -112,7 +112,7 @@ class Scene:
                 for ch in c.channels:
                     for n, _ in ch.terms:
                         if not any(n == i[0] for i in items["Pressures"]):
-                            items["Pressures"].append((n, n, "bar", _BAR))
+                            items["Pressures"].append((n, n, "bar a", _BAR))   # absolute, as the node's p
         self.items = {p: [i for i in v if i[0] in names] for p, v in items.items()}
         for v in self.items.values():
             sig += [i[0] for i in v]
@@ -175,6 +175,11 @@ class Scene:
         msg = {"type": "frame", "seq": seq, "t": clean(f.t, 4), "lag": clean(f.lag, 4), "poses": poses,
                "sig": {k: clean(float(v), 6) for k, v in f.signals.items()},
                "crit": self.criteria_values(f.signals)}
+        try:                                     # the run's e-stop and pause as the frame is sent
+            st = live.stats()
+            msg["estop"], msg["paused"] = bool(st.get("estop", False)), bool(st.get("paused", False))
+        except Exception:                        # a stand-in without stats: the page keeps its own
+            pass
         if self.wire is not None:
             msg["wire"] = [clean(float(f.signals[n]), 4) for n in self.wire]
         if self.sea is not None:

@@ -59,6 +59,8 @@ def lever_scales(case) -> dict:
 
 #: the commands that only move the clock (all a replay takes)
 _CLOCK = ("pause", "resume", "step")
+#: the commands after which every page is sent the run's state (e-stop, pause)
+_STATE_CMDS = ("estop", "pause", "resume")
 
 
 def _tell(loop, fn, *args) -> bool:
@@ -234,7 +236,10 @@ class LiveServer:
             if self.exit_at_end and self._server is not None and not getattr(self.live, "running", True):
                 ended = ended or time.monotonic()
                 sent = self._drained and all(not c.frames and not c.sending for c in self.clients)
-                if sent or time.monotonic() - ended > self._END_WAIT:
+                if (sent or time.monotonic() - ended > self._END_WAIT) and not self._server.should_exit:
+                    for c in tuple(self.clients):     # the page says so rather than reconnecting
+                        c.reply({"type": "ended", "t": self._end_time()})
+                    await asyncio.sleep(self.poll)
                     self._server.should_exit = True
             await asyncio.sleep(self.poll)
 
@@ -247,6 +252,7 @@ class LiveServer:
         await ws.accept()
         client = _Client(ws, self._client_queue, self._rate, self._burst)
         client.replies.append(self._hello)
+        client.replies.append(dumps(self._state()))
         if self.last is not None:
             client.frames.append(self.last)
         client.event.set()
@@ -316,6 +322,26 @@ class LiveServer:
                           "error": f"{cmd['cmd']} refused by the run" + (" (the e-stop is on)" if self._estop() else "")})
             return
         client.reply({"type": "ack", "cmd": cmd["cmd"]})
+        if cmd["cmd"] in _STATE_CMDS:       # every page shows the run's e-stop and pause as they are
+            state = self._state()
+            for c in tuple(self.clients):
+                c.reply(state)
+
+    def _state(self) -> dict:
+        """The run's e-stop and pause as they stand (``state`` message; False for a stand-in
+        without ``stats``)."""
+        try:
+            st = self.live.stats()
+        except Exception:
+            st = {}
+        return {"type": "state", "estop": bool(st.get("estop", False)), "paused": bool(st.get("paused", False))}
+
+    def _end_time(self):
+        """The simulated time (s) the run ended at, None when the stand-in does not say."""
+        try:
+            return float(self.live.stats()["t"])
+        except Exception:
+            return None
 
     def _estop(self) -> bool:
         try:

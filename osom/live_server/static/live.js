@@ -6,7 +6,7 @@
 // frames: received; applied: drawn (only the latest of those received since the last
 // animation frame); renders: WebGL draws (one per animation frame with something new)
 const osom = window.osom = {connected: false, hello: null, hellos: 0, frames: 0, firstAt: null, lastAt: null,
-                            last: null, applied: 0, renders: 0, errors: [], acks: [], estop: false, sent: 0};
+                            last: null, applied: 0, renders: 0, errors: [], acks: [], estop: false, ended: false, sent: 0};
 
 // -- the lever mapping (shown on the page) ------------------------------------------------
 // value: +1 or -1 of the lever's full scale while the key is held; 0 when released
@@ -142,11 +142,12 @@ function applyFrame(f) {
   const st = document.getElementById("status");
   const rate = osom.frames > 1 ? (osom.frames - 1) / ((osom.lastAt - osom.firstAt) / 1000) : 0;
   st.textContent = `${osom.hello.case}  t = ${f.t.toFixed(2)} s  lag ${(1000 * f.lag).toFixed(0)} ms  ` +
-                   `${rate.toFixed(1)} frames/s` + (osom.estop ? "  E-STOP" : "") + (paused ? "  paused" : "");
+                   `${rate.toFixed(1)} frames/s` + (osom.estop ? "  E-STOP" : "") + (paused ? "  paused" : "") +
+                   (osom.ended ? "  ended" : "");
 }
 
 // -- panels ----------------------------------------------------------------------------------
-const SHOW = {"Pa": ["bar", 1e-5], "rad": ["deg", 180 / Math.PI], "N": ["kN", 1e-3], "m": ["m", 1], "m/s": ["m/s", 1]};
+const SHOW = {"Pa": ["bar a", 1e-5], "rad": ["deg", 180 / Math.PI], "N": ["kN", 1e-3], "m": ["m", 1], "m/s": ["m/s", 1]};
 function shown(v, unit) {
   const [u, k] = SHOW[unit] || [unit, 1];
   return [v === null ? "-" : (v * k).toFixed(Math.abs(v * k) >= 100 ? 1 : 3), u];
@@ -164,7 +165,7 @@ function buildPanels(h) {
     for (const i of p.criteria) {
       const c = h.criteria[i];
       const [lim, u] = shown(c.limit, c.unit);
-      html += `<tr class=crit title="${c.describe} (${c.source})"><td>${c.name} (${c.stat})</td>` +
+      html += `<tr class=crit title="${c.describe} (${c.source}); shown: its value at this frame, not over the window"><td>${c.name} (${c.stat})</td>` +
               `<td class=v id="c:${i}">-</td><td>${c.sense === "max" ? "&le;" : "&ge;"} ${lim} ${u}</td></tr>`;
     }
     t.innerHTML = html;
@@ -218,11 +219,18 @@ function keyLevers() {
 }
 
 function action(what) {
-  if (what === "estop") { osom.estop = !osom.estop; send({cmd: "estop", on: osom.estop}); markEstop(); }
-  else if (what === "pause") { paused = !paused; send({cmd: paused ? "pause" : "resume"}); }
+  // the e-stop and pause shown are the run's (the server's state messages and frames), not
+  // this page's guess: another page, a notebook or a replay's refusal may have changed them
+  if (what === "estop") send({cmd: "estop", on: !osom.estop});
+  else if (what === "pause") send({cmd: paused ? "resume" : "pause"});
   else if (what === "step") send({cmd: "step"});
 }
 function markEstop() { document.getElementById("estop").classList.toggle("on", osom.estop); }
+function runState(m) {                 // a state message or a frame: the run's e-stop and pause
+  if (typeof m.estop === "boolean") osom.estop = m.estop;
+  if (typeof m.paused === "boolean") paused = m.paused;
+  markEstop();
+}
 
 window.addEventListener("keydown", e => {
   if (e.target && e.target.tagName === "INPUT") return;        // typing a set-point moves nothing
@@ -261,6 +269,7 @@ function connect() {
   ws.onopen = () => { osom.connected = true; };
   ws.onclose = () => {
     osom.connected = false;
+    if (osom.ended) return;          // the run is over: nothing to reconnect to
     document.getElementById("status").textContent = "disconnected: reconnecting...";
     setTimeout(connect, 1000);
   };
@@ -279,7 +288,14 @@ function connect() {
       osom.lastAt = now;
       osom.frames++;
       osom.last = m;
+      runState(m);
       pending = m;                   // drawn at the next animation frame (the latest only)
+    } else if (m.type === "state") {
+      runState(m);
+    } else if (m.type === "ended") {
+      osom.ended = true;
+      document.getElementById("status").textContent =
+        `${osom.hello ? osom.hello.case : "the run"} ended` + (m.t === null ? "" : ` at t = ${m.t.toFixed(2)} s`);
     } else if (m.type === "error") {
       osom.errors.push(m.error);
       document.getElementById("errors").textContent = m.error;
@@ -304,8 +320,8 @@ document.getElementById("sea_apply").onclick = () => fields("sea", [["sea_hs", "
                                                                   ["sea_heading", "heading", true], ["sea_ramp", "ramp"]]);
 document.getElementById("dp_apply").onclick = () => fields("dp", [["dp_north", "north"], ["dp_east", "east"],
                                                                 ["dp_heading", "heading", true]]);
-document.getElementById("pause").onclick = () => { paused = true; send({cmd: "pause"}); };
-document.getElementById("resume").onclick = () => { paused = false; send({cmd: "resume"}); };
+document.getElementById("pause").onclick = () => send({cmd: "pause"});
+document.getElementById("resume").onclick = () => send({cmd: "resume"});
 document.getElementById("step").onclick = () => send({cmd: "step"});
 document.getElementById("estop").onclick = () => action("estop");
 initView();
