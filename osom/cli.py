@@ -341,8 +341,8 @@ def _cmd_run(args) -> int:
 def _cmd_live(args) -> int:
     if (args.name is None) == (args.replay is None):
         raise _Usage("osom live: give a CASE to run, or --replay PREFIX to play a recording (not both)")
-    if args.replay is not None and (args.set or args.t_end is not None):
-        raise _Usage("osom live --replay: --set and --t-end do not apply to a recording (it replays to its end)")
+    if args.replay is not None and (args.set or args.t_end is not None or args.record is not None):
+        raise _Usage("osom live --replay: --set, --t-end and --record do not apply to a recording (it replays to its end)")
     case = None if args.name is None else _case_with_sets(args.name, args.set)[0]
     try:
         import starlette  # noqa: F401
@@ -356,10 +356,13 @@ def _cmd_live(args) -> int:
         res = serve_replay(args.replay, host=args.host, port=args.port, speed=args.speed, fps=args.fps)
         print(f"osom live: replay of {args.replay} stopped: {len(res.t)} recorded rows to t = {res.t[-1]:.2f} s")
         return 0
-    res = serve(case, host=args.host, port=args.port, speed=args.speed, fps=args.fps, t_end=args.t_end)
+    res = serve(case, host=args.host, port=args.port, speed=args.speed, fps=args.fps, t_end=args.t_end,
+                record=args.record)
     st = res.stats["live"]
     print(f"osom live: stopped at t = {st['t']:.2f} s: {st['frames']} frames, {st['late']} late, "
-          f"{st['dropped']} dropped by the queue")
+          f"{st['dropped']} dropped by the queue"
+          + ("" if args.record is None else f"; recorded to {args.record}.csv / .frames / .vtf (osom live --replay "
+                                            f"{args.record})"))
     return 0
 
 
@@ -443,6 +446,8 @@ def _parser(run_epilog: str) -> argparse.ArgumentParser:
     lv.add_argument("--speed", type=float, default=1.0, help="simulated seconds per wall second, (0, 100] (default 1)")
     lv.add_argument("--fps", type=float, default=25.0, help="frames per simulated second, (0, 1000] (default 25)")
     lv.add_argument("--t-end", type=float, default=None, help="stop at this simulated time (s; default: run until Ctrl-C)")
+    lv.add_argument("--record", default=None, metavar="PREFIX",
+                    help="record the session (PREFIX.csv, .frames, .vtf, and .sea in waves) for --replay PREFIX")
     lv.set_defaults(fn=_cmd_live)
     f = sub.add_parser("fmu", help="export a case as an FMI 2.0 or 3.0 co-simulation FMU (osom.fmu)")
     f.add_argument("name", metavar="CASE")

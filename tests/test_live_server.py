@@ -456,7 +456,7 @@ def test_cli_live_replay(recording, capsys):
     assert main(["live"]) == 2
     assert "give a CASE to run, or --replay PREFIX" in capsys.readouterr().err
     assert main(["live", "--replay", str(prefix), "--set", "hs=3"]) == 2
-    assert "--set and --t-end do not apply" in capsys.readouterr().err
+    assert "--set, --t-end and --record do not apply" in capsys.readouterr().err
     assert main(["live", "--replay", str(prefix) + "_none", "--port", "0"]) == 2
     assert "_none.frames not found" in capsys.readouterr().err
 
@@ -728,3 +728,27 @@ def test_the_page_is_told_when_the_run_has_ended():
     res = srv.stop()
     assert got[-1]["type"] == "ended" and got[-1]["t"] == pytest.approx(res.t[-1], abs=1e-9)
     assert [m["type"] for m in got[:-1]] and all(m["type"] != "ended" for m in got[:-1])
+
+
+def test_osom_live_records_the_session_and_its_replay_shows_the_same_panels(tmp_path, capsys):
+    """``osom live CASE --record PREFIX`` (``open_session(record=)``) records the browser's
+    session with the page's signals in its frames, so ``osom live --replay PREFIX`` shows
+    the same panels (the review: a session served to browsers could not be recorded at
+    all, seen failing; a Simulator.live(record=) recording made without signals replays
+    with empty panels).  And --record does not go with --replay."""
+    from osom.cli import main
+    prefix = tmp_path / "rec" / "op"
+    prefix.parent.mkdir()
+    assert main(["live", "crane_operation", "--t-end", "0.2", "--port", "0", "--record", str(prefix)]) == 0
+    assert f"recorded to {prefix}.csv" in capsys.readouterr().out
+    for ext in (".csv", ".frames", ".vtf", ".sea"):
+        assert (tmp_path / "rec" / ("op" + ext)).is_file()
+    live = osom.live_server.open_session(osom.cases.crane_operation(hs=2.5), port=0, t_end=0.2)
+    rep = osom.live_server.open_replay(prefix, port=0)
+    try:
+        panels = lambda srv: {p["name"]: [i["signal"] for i in p["items"]] for p in json.loads(srv._hello)["panels"]}
+        assert panels(rep) == panels(live) and sum(map(len, panels(rep).values())) > 10
+    finally:
+        live.stop()
+        rep.stop()
+    assert main(["live", "--replay", str(prefix), "--record", str(tmp_path / "x")]) == 2

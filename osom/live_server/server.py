@@ -458,17 +458,19 @@ def _jsonable(d: dict) -> dict:
 
 
 def open_session(case, *, host: str = "127.0.0.1", port: int = 8765, speed: float = 1.0, fps: float = 25.0,
-                 t_end: float | None = None, paused: bool = False, **kw) -> LiveServer:
+                 t_end: float | None = None, paused: bool = False, record=None, **kw) -> LiveServer:
     """A Simulator of ``case``, its scene, its Live run and the server (not yet serving).
     With ``t_end`` the run ends there and the server stops serving once the browsers have
-    been sent the run's last frame (``exit_at_end``);
-    other keywords go to :class:`LiveServer`."""
+    been sent the run's last frame (``exit_at_end``); with ``record`` (a path prefix) the
+    session is recorded as ``Simulator.live(record=PREFIX)`` records, the page's signals
+    in its frames, so that :func:`open_replay` (``osom live --replay PREFIX``) shows the
+    same panels; other keywords go to :class:`LiveServer`."""
 
     from ..simulator import Simulator
     sim = Simulator(case)
     scene = Scene(sim)
     live = sim.live(speed=speed, fps=fps, signals=scene.signals, t_end=math.inf if t_end is None else t_end,
-                    paused=paused)
+                    paused=paused, record=record)
     kw.setdefault("exit_at_end", t_end is not None)
     try:
         return LiveServer(live, scene, host=host, port=port, fps=fps, levers=lever_scales(case), **kw)
