@@ -12,6 +12,12 @@ exported and gains nothing: building the model takes milliseconds of a run.)  Wi
 the binaries folder (Debian's static archives of it are not position-independent); the
 library finds them through its RPATH ``$ORIGIN``.
 
+The model's ``description`` ends with the factory call that made the case
+(:func:`built_with`: ``osom.cases.crane_operation(hs=0.0)``, the arguments that differ from
+the defaults, then the settings made after it), and ``documentation/index.html`` (FMI's
+entry point of an FMU's documentation, :func:`documentation`) lists the factory's arguments
+with their values and units and the inputs with their units, start values and docs.
+
 What the FMU exposes (``modelDescription.xml``, made from the C name table):
 
 * parameters (``causality="parameter"``): every number of the case's description, with the name
@@ -174,6 +180,71 @@ def describe(case: Case, *, _built=None) -> str:
     return text.replace("\n", f"\ntoken {token(text)}\n", 1)
 
 
+def _factory_args(case: Case) -> list:
+    """[(name, value, unit, doc, default?)] of the factory call that built ``case`` (its
+    declared arguments, :func:`osom.cases.arguments`); [] for a case built by hand."""
+    from . import cases
+    try:
+        decl = cases.arguments(case.factory) if case.factory else {}
+    except (KeyError, ValueError, TypeError):
+        decl = {}
+    out = []
+    for k, v in (case.args or {}).items():
+        d = decl.get(k)
+        out.append((k, v, getattr(d, "unit", ""), getattr(d, "doc", ""),
+                    d is not None and getattr(d, "default", object()) == v))
+    return out
+
+
+def built_with(case: Case) -> str:
+    """How ``case`` was made, in one line: ``osom.cases.NAME(k=v, ...)`` with the arguments
+    that differ from the factory's defaults, and the settings made after it
+    (``Case.with_params`` on component parameters), or "" for a case built by hand."""
+    if not case.factory:
+        return ""
+    changed = [f"{k}={v!r}" for k, v, _u, _d, default in _factory_args(case) if not default]
+    out = f"osom.cases.{case.factory}({', '.join(changed)})" + ("" if changed else " (its defaults)")
+    over = getattr(case, "overrides", None) or {}
+    if over:
+        out += " with " + ", ".join(f"{k}={v!r}" for k, v in over.items())
+    return out
+
+
+def documentation(case: Case, *, _built=None) -> str:
+    """The FMU's ``documentation/index.html`` (FMI 2.0 and 3.0: the documentation's entry
+    point): the case, how it was made, its factory's arguments, the inputs to drive, what
+    the outputs and parameters are."""
+    from html import escape
+    sim = (_built or _build(case))[0]
+    _docs, input_docs = _column_docs(sim)
+    e = lambda x: escape(str(x))            # noqa: E731
+    rows = "".join(f"<tr><td>{e(k)}</td><td>{e(v)}</td><td>{e(u)}</td><td>{e(d)}</td></tr>"
+                   for k, v, u, d, _ in _factory_args(case))
+    ins = "".join(f"<tr><td>{e(n)}</td><td>{e(u)}</td><td>{e(sim.get_input(n))}</td><td>{e(input_docs.get(n, ''))}</td></tr>"
+                  for n, u in zip(sim.input_names, sim.input_units))
+    how = built_with(case)
+    return "\n".join([
+        "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+        f"<title>{e(case.name)}: an osom FMU</title></head><body>",
+        f"<h1>{e(case.name)}</h1>", f"<p>{e(case.description or case.name)}</p>",
+        f"<p>Made by osom {e(__version__)}" + (f" from <code>{e(how)}</code>" if how else "") + ".</p>",
+        f"<p>Default experiment: 0 to {e(case.t_end)} s, outputs every {e(case.dt_out)} s. Co-simulation: each "
+        "step integrates the model with osom's own solver (CVODE) over the communication step, the inputs "
+        "held over it.</p>",
+        "<h2>Inputs</h2><p>External inputs, held over a step (name, unit, start value, what it is):</p>",
+        f"<table border=1><tr><th>input</th><th>unit</th><th>start</th><th>doc</th></tr>{ins}</table>",
+        f"<h2>Outputs</h2><p>Every recorded state ({len(sim.state_names)}) and signal ({len(sim.signal_names)}): "
+        "the columns of osom's Results of the same name and unit (an output named as a parameter or an "
+        "input carries <code>.signal</code> after its name); each variable's description says what it "
+        "is.</p>",
+        "<h2>Parameters</h2><p>Every number of the case (resources/case.osom), with its unit, range and "
+        "doc; those the model reads at each evaluation only are tunable between steps, the others fixed "
+        "after initialisation. <code>vtf</code> (a file name) streams the 3D scene as osom's VTF export.</p>",
+        "<h2>The case's arguments</h2>" + (f"<table border=1><tr><th>argument</th><th>value</th><th>unit</th>"
+                                           f"<th>doc</th></tr>{rows}</table>" if rows else "<p>(built by hand)</p>"),
+        "</body></html>", ""])
+
+
 def _attrs(name, vr, causality, variability, desc, unit, start=None, lo=None, hi=None, initial=None):
     """A variable's (name, attributes) for either version's element."""
     attrs = [f"name={quoteattr(name)}", f'valueReference="{vr}"', f'causality="{causality}"',
@@ -287,7 +358,9 @@ def model_description(case: Case, text: str, outputs=None, fmi_version: str = "2
             "1/s", 50.0, 1e-3, 1e4), {"initial": "exact"})
     used = sorted(set(used) | {"1/s"})
     ident = model_identifier(case)
-    head = (f'modelName={quoteattr(case.name)} description={quoteattr(case.description or case.name)}'
+    how = built_with(case)
+    desc = (case.description or case.name) + (f"; made from {how}" if how else "")
+    head = (f'modelName={quoteattr(case.name)} description={quoteattr(desc)}'
             f' generationTool="osom {__version__}" variableNamingConvention="flat"')
     common = (f'modelIdentifier="{ident}" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0"')
     if fmi_version == "2.0":
@@ -364,6 +437,7 @@ def export(case: Case, path, *, outputs=None, fmi_version: str = "2.0") -> Path:
     built = _build(case)                  # once: the description and the model description share it
     text = describe(case, _built=built)
     xml = model_description(case, text, outputs, fmi_version, _built=built)
+    doc = documentation(case, _built=built)
     ident = model_identifier(case)
     bins = f"binaries/{_PLATFORM[fmi_version]}"
 
@@ -371,6 +445,7 @@ def export(case: Case, path, *, outputs=None, fmi_version: str = "2.0") -> Path:
         with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
             z.writestr("modelDescription.xml", xml)
             z.writestr("resources/case.osom", text)
+            z.writestr("documentation/index.html", doc)
             for f in sorted(library_dir().iterdir()):
                 z.write(f, f"{bins}/{ident}.so" if f.name == lib.name else f"{bins}/{f.name}")
             for f in sorted((library_dir().parent / "licenses").glob("*.txt")):

@@ -749,3 +749,56 @@ def test_an_export_builds_its_case_once_and_writes_what_describe_and_model_descr
     assert builds == ["single_cylinder"]
     with zipfile.ZipFile(path) as z:
         assert z.read("resources/case.osom").decode() == text and z.read("modelDescription.xml").decode() == xml
+
+
+def test_an_fmu_says_which_case_it_is_and_documents_its_inputs(tmp_path):
+    """Two FMUs of one factory with different arguments told themselves apart by nothing a
+    host shows (a review: the calm and the Hs 2.5 m crane operations had the same
+    modelName and description; no documentation/index.html; seen failing): the
+    description now names the factory call (the arguments that differ from its defaults,
+    the settings made after it), and documentation/index.html (FMI's entry point of an
+    FMU's documentation) lists every argument with its value and unit and every input
+    with its unit, start value and doc.  Both still validate."""
+    from html.parser import HTMLParser
+    calm = osom.cases.single_cylinder(t_end=T_END, load=5000.0)
+    tuned = osom.cases.single_cylinder(t_end=T_END).with_params(**{"controller.kp": 0.002})
+    cells = {}
+    for name, case in (("calm", calm), ("tuned", tuned)):
+        path = fmu.export(case, tmp_path / f"{name}.fmu")
+        assert validate_fmu(str(path)) == []
+        cells[name] = (read_model_description(str(path)).description,
+                       zipfile.ZipFile(path).read("documentation/index.html").decode())
+    assert cells["calm"][0].endswith(f"; made from osom.cases.single_cylinder(load=5000.0, t_end={T_END!r})")
+    assert cells["tuned"][0].endswith(f"single_cylinder(t_end={T_END!r}) with controller.kp=0.002")
+
+    class Rows(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.rows, self._row, self._cell = [], None, None
+
+        def handle_starttag(self, tag, attrs):
+            if tag == "tr":
+                self._row = []
+            elif tag == "td" and self._row is not None:
+                self._cell = ""
+
+        def handle_data(self, data):
+            if self._cell is not None:
+                self._cell += data
+
+        def handle_endtag(self, tag):
+            if tag == "td" and self._cell is not None:
+                self._row.append(self._cell)
+                self._cell = None
+            elif tag == "tr" and self._row:
+                self.rows.append(self._row)
+                self._row = None
+
+    p = Rows()
+    p.feed(cells["calm"][1])
+    by_name = {r[0]: r for r in p.rows}
+    for k, v in calm.args.items():                   # every argument, its value and unit
+        assert by_name[k][1] == str(v) and by_name[k][2] == osom.cases.arguments(calm.factory)[k].unit
+    sim = osom.Simulator(calm)
+    for n, u in zip(sim.input_names, sim.input_units):
+        assert by_name[n][1] == u and float(by_name[n][2]) == sim.get_input(n) and by_name[n][3]
