@@ -698,14 +698,15 @@ def test_every_page_sees_the_runs_estop_and_pause(fake):
             assert _recv(ws) == {"type": "state", "estop": False, "paused": False}
         a.send(json.dumps({"cmd": "estop", "on": True}))
         assert _until(b, lambda m: m["type"] == "state") == {"type": "state", "estop": True, "paused": False}
-        f = _until(b, lambda m: m["type"] == "frame")
-        assert f["estop"] is True and f["paused"] is False
+        # frames encoded after it carry it (one encoded before may still be queued behind)
+        f = _until(b, lambda m: m["type"] == "frame" and m["estop"] is True)
+        assert f["paused"] is False
         with ws_client.connect(_ws_url(fake)) as c:          # a page opened now
             assert _recv(c)["type"] == "hello"
             assert _recv(c) == {"type": "state", "estop": True, "paused": False}
         a.send(json.dumps({"cmd": "estop", "on": False}))
         assert _until(b, lambda m: m["type"] == "state")["estop"] is False
-        assert _until(a, lambda m: m["type"] == "frame")["estop"] is False
+        _until(a, lambda m: m["type"] == "frame" and m["estop"] is False)
     assert live.calls[-2:] == [("estop", (True,), {}), ("estop", (False,), {})]
 
 
@@ -752,3 +753,24 @@ def test_osom_live_records_the_session_and_its_replay_shows_the_same_panels(tmp_
         live.stop()
         rep.stop()
     assert main(["live", "--replay", str(prefix), "--record", str(tmp_path / "x")]) == 2
+
+
+def test_a_vessel_without_a_crane_gets_its_dp_panel_and_no_crane_levers():
+    """``osom live osom_vessel`` (a vessel on DP, no crane): the page's DP panel shows the
+    vessel's north, east and heading, and the hello offers only the levers whose inputs the
+    case has (none here), so a lever is refused by name at the protocol (the review: empty
+    panels, and the slew lever answered with "unknown input 'slew_ctrl.ref_offset'";
+    seen failing).  The crane operation keeps all four levers."""
+    vessel = osom.live_server.open_session(osom.cases.osom_vessel(), port=0, t_end=0.1)
+    crane = osom.live_server.open_session(osom.cases.crane_operation(hs=2.5), port=0, t_end=0.1)
+    try:
+        hello = json.loads(vessel._hello)
+        dp = next(p for p in hello["panels"] if p["name"] == "DP excursion")
+        assert [i["signal"] for i in dp["items"]] == ["vessel.N", "vessel.E", "vessel.psi"]
+        assert hello["levers"] == {}
+        with pytest.raises(ProtocolError, match="slew"):
+            parse('{"cmd": "lever", "name": "slew", "value": 0.01}', vessel.levers)
+        assert sorted(json.loads(crane._hello)["levers"]) == ["boom", "jib", "slew", "winch"]
+    finally:
+        vessel.stop()
+        crane.stop()

@@ -139,6 +139,9 @@ def parse(text, levers: dict | None = None) -> dict:
     if cmd == "estop":
         out.setdefault("on", True)
     if cmd == "lever" and levers is not None:
+        if out["name"] not in levers:
+            raise ProtocolError(f"lever name = {out['name']!r}: this case has no such lever (its levers: "
+                                f"{', '.join(map(repr, levers)) or 'none'})")
         full = levers[out["name"]]
         if abs(out["value"]) > full:
             raise ProtocolError(f"lever {out['name']} value = {out['value']!r} is out of range: allowed "

@@ -97,6 +97,12 @@ class Scene:
             items["Hook load"].append((f"{crane}.tension", "wire tension", "kN", _KN))
             items["DP excursion"] += [(f"{crane}.N", "north", "m", 1.0), (f"{crane}.E", "east", "m", 1.0),
                                       (f"{crane}.psi", "heading", "deg", _DEG)]
+        else:
+            # a vessel without a crane (its DP): its position and heading
+            vessel = next((c.name for c in case.components if c.type == "vessel"), None)
+            if vessel is not None and all(f"{vessel}.{s}" in names for s in ("N", "E", "psi")):
+                items["DP excursion"] += [(f"{vessel}.N", "north", "m", 1.0), (f"{vessel}.E", "east", "m", 1.0),
+                                          (f"{vessel}.psi", "heading", "deg", _DEG)]
         if criteria is None:
             criteria = []
             if crane:

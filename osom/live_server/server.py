@@ -45,15 +45,21 @@ WS_MAX_SIZE = 64 * 1024
 WINCH_FULL = 0.5
 
 
-def lever_scales(case) -> dict:
+def lever_scales(case, inputs=None) -> dict:
     """lever -> full scale: the slew, boom and jib controllers' speed limit ``v_max`` (the
     lever at full deflection asks the reference for the speed the controller allows) and
-    :data:`WINCH_FULL` for the winch."""
+    :data:`WINCH_FULL` for the winch.  ``inputs`` (the model's input names): only the levers
+    whose input the case has (:data:`osom.live.LEVERS`; a vessel without a crane has none,
+    and the page shows none)."""
+    from ..live import LEVERS
     p = case.params()
     out = {}
     for lever in ("slew", "boom", "jib"):
         out[lever] = float(p.get(f"{lever}_ctrl.v_max", 0.1))
     out["winch"] = WINCH_FULL
+    if inputs is not None:
+        have = set(inputs)
+        out = {k: v for k, v in out.items() if LEVERS[k][0] in have}
     return out
 
 
@@ -112,7 +118,7 @@ class LiveServer:
             raise ValueError(f"host = {host!r}: allowed an address or host name to bind to, e.g. 127.0.0.1")
         self.live, self.scene = live, scene
         self.host, self.port = host, port
-        self.levers = dict(levers or {"slew": 0.1, "boom": 0.1, "jib": 0.1, "winch": WINCH_FULL})
+        self.levers = dict({"slew": 0.1, "boom": 0.1, "jib": 0.1, "winch": WINCH_FULL} if levers is None else levers)
         self.fps = float(fps)
         self.poll = float(poll) if poll is not None else min(0.01, 0.25 / self.fps)
         self.pump_error = None
@@ -473,7 +479,7 @@ def open_session(case, *, host: str = "127.0.0.1", port: int = 8765, speed: floa
                     paused=paused, record=record)
     kw.setdefault("exit_at_end", t_end is not None)
     try:
-        return LiveServer(live, scene, host=host, port=port, fps=fps, levers=lever_scales(case), **kw)
+        return LiveServer(live, scene, host=host, port=port, fps=fps, levers=lever_scales(case, sim.input_names), **kw)
     except BaseException:
         live.stop()
         raise
@@ -545,7 +551,8 @@ def serve_replay(prefix, **kw):
 
 
 def _serve(srv, what: str = ""):
-    print(f"osom live: {what}{srv.scene.case_name} at {srv.url} (Ctrl-C stops)", flush=True)
+    print(f"osom live: {what}{srv.scene.case_name} at {srv.url} (Ctrl-C stops); levers: "
+          f"{', '.join(srv.levers) or 'none (the case has no crane controllers or winch speed input)'}", flush=True)
     try:
         srv.wait()
     except KeyboardInterrupt:
