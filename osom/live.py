@@ -345,6 +345,13 @@ class Live:
         self._sea = new
         self._sea_log.append({"t": self.stats()["t"], "ramp": float(ramp), **new})
 
+    def sea_state(self) -> dict | None:
+        """The sea state as last asked (``hs`` m, ``tp`` s, ``heading`` rad the waves travel
+        towards from north; the case's until a :meth:`set_sea`, whose ramp may still be
+        under way: ``stats()["sea_ramp"]``), None for a calm-water case; ``hs`` and ``tp``
+        None for a sea built from a table or components."""
+        return None if self._sea is None else dict(self._sea)
+
     def sea_elevation(self, t: float, x0: float, dx: float, nx: int, y0: float, dy: float, ny: int):
         """The run's wave elevation (m, up) at time ``t`` on the regular grid x_i = x0 + i dx
         (north, m; i < nx), y_j = y0 + j dy (east, m; j < ny), as an (ny, nx) array: the sea

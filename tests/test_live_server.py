@@ -774,3 +774,27 @@ def test_a_vessel_without_a_crane_gets_its_dp_panel_and_no_crane_levers():
     finally:
         vessel.stop()
         crane.stop()
+
+
+def test_frames_carry_the_sea_state_as_last_asked():
+    """The page shows the sea state (the review: neither the hello nor the frames said Hs,
+    Tp or heading, even after a set_sea; seen failing): each frame's ``sea`` is
+    ``Live.sea_state()``, the case's sea until a sea command, then what it asked (the
+    fields not given as they stood)."""
+    srv = osom.live_server.start(osom.cases.crane_operation(hs=2.5, tp=8.0), port=0)
+    try:
+        with ws_client.connect(_ws_url(srv)) as ws:
+            f = _until(ws, lambda m: m["type"] == "frame")
+            assert f["sea"]["hs"] == 2.5 and f["sea"]["tp"] == 8.0
+            h0 = f["sea"]["heading"]
+            ws.send(json.dumps({"cmd": "sea", "hs": 3.0, "ramp": 0}))
+            f = _until(ws, lambda m: m["type"] == "frame" and m["sea"]["hs"] == 3.0)
+            assert f["sea"] == {"hs": 3.0, "tp": 8.0, "heading": h0}
+        assert srv.live.sea_state() == {"hs": 3.0, "tp": 8.0, "heading": h0}
+    finally:
+        srv.stop()
+    calm = osom.Simulator(osom.cases.crane_operation(hs=0.0)).live(t_end=0.04)
+    try:
+        assert calm.sea_state() is None
+    finally:
+        calm.stop()

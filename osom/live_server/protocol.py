@@ -43,7 +43,9 @@ Server -> client, one JSON object per text message:
     ``wire`` (x, y, z of each wire node, NED, m, flat); ``eta``: the wave elevation (m, up) at
     each carpet node, in the carpet's node order; ``sig``: {signal: value} in SI units;
     ``crit``: each criterion's value at this frame, in the order of the hello's
-    ``criteria``; ``estop``, ``paused`` as the state message.
+    ``criteria``; ``estop``, ``paused`` as the state message; ``sea``: the sea state as
+    last asked (``hs`` m, ``tp`` s, ``heading`` rad: :meth:`osom.live.Live.sea_state`; not in
+    a calm-water run's or a replay's frames).
 ``{"type": "ack", "cmd": ...}``, ``{"type": "error", "error": "...", "cmd": ...}``
     above.
 ``{"type": "ended", "t": s}``

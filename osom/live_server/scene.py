@@ -181,6 +181,10 @@ class Scene:
         msg = {"type": "frame", "seq": seq, "t": clean(f.t, 4), "lag": clean(f.lag, 4), "poses": poses,
                "sig": {k: clean(float(v), 6) for k, v in f.signals.items()},
                "crit": self.criteria_values(f.signals)}
+        state = getattr(live, "sea_state", None)   # the sea as last asked (Live.set_sea), shown by the page
+        sea = state() if callable(state) else None
+        if sea is not None:
+            msg["sea"] = {k: (None if v is None else clean(float(v), 4)) for k, v in sea.items()}
         try:                                     # the run's e-stop and pause as the frame is sent
             st = live.stats()
             msg["estop"], msg["paused"] = bool(st.get("estop", False)), bool(st.get("paused", False))

@@ -143,7 +143,7 @@ function applyFrame(f) {
   const rate = osom.frames > 1 ? (osom.frames - 1) / ((osom.lastAt - osom.firstAt) / 1000) : 0;
   st.textContent = `${osom.hello.case}  t = ${f.t.toFixed(2)} s  lag ${(1000 * f.lag).toFixed(0)} ms  ` +
                    `${rate.toFixed(1)} frames/s` + (osom.estop ? "  E-STOP" : "") + (paused ? "  paused" : "") +
-                   (osom.ended ? "  ended" : "");
+                   (osom.ended ? "  ended" : "") + seaText(f.sea);
 }
 
 // -- panels ----------------------------------------------------------------------------------
@@ -224,6 +224,12 @@ function action(what) {
   if (what === "estop") send({cmd: "estop", on: !osom.estop});
   else if (what === "pause") send({cmd: paused ? "resume" : "pause"});
   else if (what === "step") send({cmd: "step"});
+}
+function seaText(sea) {                // the sea state as last asked (Live.sea_state)
+  if (!sea) return "";
+  const deg = sea.heading === null ? "" : `, towards ${(sea.heading * 180 / Math.PI).toFixed(0)} deg`;
+  if (sea.hs === null) return `  sea${deg}`;
+  return sea.hs === 0 ? "  calm" : `  Hs ${sea.hs.toFixed(2)} m, Tp ${sea.tp.toFixed(1)} s${deg}`;
 }
 function markEstop() { document.getElementById("estop").classList.toggle("on", osom.estop); }
 function runState(m) {                 // a state message or a frame: the run's e-stop and pause
