@@ -77,7 +77,8 @@ from . import __version__
 from ._files import atomic_write
 from .model import FLUID_SETTINGS, NODE_SETTINGS, Case, component_types
 
-__all__ = ["export", "describe", "model_description", "token", "library_dir", "model_identifier"]
+__all__ = ["export", "describe", "model_description", "token", "library_dir", "model_identifier", "built_with",
+           "documentation"]
 
 def library_dir() -> Path:
     """The folder of the FMU's generic library and what it needs (``osom/_fmu/linux64``)."""
