@@ -367,9 +367,19 @@ def _cmd_live(args) -> int:
 
 
 def _cmd_fmu(args) -> int:
+    import xml.etree.ElementTree as ET
+    import zipfile
+
     from .fmu import export
     case, _ = _case_with_sets(args.name, args.set)
-    print(export(case, args.output or f"{case.name}.fmu", fmi_version=args.fmi_version))
+    path = export(case, args.output or f"{case.name}.fmu", outputs=args.outputs, fmi_version=args.fmi_version)
+    with zipfile.ZipFile(path) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+    kinds = [(v.get("causality"), v.get("variability")) for v in root.find("ModelVariables")]
+    n = lambda c, var=None: sum(k == c and (var is None or v == var) for k, v in kinds)   # noqa: E731
+    print(f"{path}: FMI {args.fmi_version} co-simulation of {case.name}: {n('input')} inputs, {n('output')} outputs, "
+          f"{n('parameter')} parameters ({n('parameter', 'tunable')} tunable between steps); "
+          "documentation/index.html inside says what they are")
     return 0
 
 
@@ -455,6 +465,8 @@ def _parser(run_epilog: str) -> argparse.ArgumentParser:
                    help="set a parameter (repeatable); factory arguments are frozen in the FMU")
     f.add_argument("-o", "--output", default=None, metavar="PATH", help="the FMU file (default CASE.fmu)")
     f.add_argument("--fmi-version", choices=("2.0", "3.0"), default="2.0", help="default: 2.0")
+    f.add_argument("--outputs", nargs="+", default=None, metavar="NAME",
+                   help="the states and signals declared as outputs (default: every one; osom params CASE --columns lists them)")
     f.set_defaults(fn=_cmd_fmu)
     return p
 

@@ -298,6 +298,24 @@ def test_cli_writes_the_fmu_with_sets(tmp_path, capsys):
     assert "load" in capsys.readouterr().err
 
 
+def test_cli_fmu_says_what_it_wrote_and_takes_outputs(tmp_path, capsys):
+    """``osom fmu`` printed only the path (a review); it now says the FMI version and the
+    counts of inputs, outputs and parameters (tunable among them), each as the model
+    description declares them, and ``--outputs`` declares only those (export's outputs=,
+    which the CLI lacked; seen failing)."""
+    from osom.cli import main
+    out = tmp_path / "sc.fmu"
+    assert main(["fmu", "single_cylinder", "-o", str(out), "--outputs", "cylinder.x", "cylinder.v"]) == 0
+    said = capsys.readouterr().out
+    md = read_model_description(str(out))
+    count = lambda c, v=None: sum(x.causality == c and (v is None or x.variability == v)   # noqa: E731
+                                  for x in md.modelVariables)
+    assert [x.name for x in md.modelVariables if x.causality == "output"] == ["cylinder.x", "cylinder.v"]
+    assert said.startswith(f"{out}: FMI 2.0 co-simulation of single_cylinder: {count('input')} inputs, 2 outputs, "
+                           f"{count('parameter')} parameters ({count('parameter', 'tunable')} tunable between steps)")
+    assert count("parameter", "tunable") > 0
+
+
 @pytest.mark.parametrize("name, version", [("osom_vessel", "2.0"), ("crane_operation", "2.0"),
                                            ("crane_operation", "3.0")])
 def test_vessel_on_dp_and_crane_operation_in_waves_equal_osom(name, version, tmp_path):

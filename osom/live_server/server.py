@@ -406,7 +406,8 @@ class LiveServer:
         while not self._server.started:
             if not self._thread.is_alive():
                 self._thread.join()
-                raise OSError(f"the live server could not listen on {self.host}:{self.port} (see the log above)")
+                raise OSError(f"the live server could not listen on {self.host}:{self.port} (see the log above; a port "
+                              "in use? port 0, osom live --port 0, takes a free one)")
             if time.monotonic() > deadline:
                 raise TimeoutError(f"the live server did not start within {timeout:g} s")
             time.sleep(0.02)
