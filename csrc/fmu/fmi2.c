@@ -198,7 +198,7 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *st)
 {
-    return c && st ? RC(osom_fmu_state_get(F(c), st)) : fmi2Error;
+    return c ? RC(osom_fmu_state_get(F(c), st)) : fmi2Error;
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate st)
@@ -206,18 +206,18 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate st)
     return c ? RC(osom_fmu_state_set(F(c), st)) : fmi2Error;
 }
 
+/* a freed or foreign state is an error (logged when c is given), not a double free */
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *st)
 {
-    (void)c;
-    if (st) { osom_fmu_state_free(*st); *st = NULL; }
+    if (!st || !*st) return fmi2OK;
+    if (osom_fmu_state_free(c ? F(c) : NULL, *st)) return fmi2Error;
+    *st = NULL;
     return fmi2OK;
 }
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate st, size_t *size)
 {
-    if (!c || !st || !size) return fmi2Error;
-    *size = osom_fmu_state_size(st);
-    return fmi2OK;
+    return c ? RC(osom_fmu_state_size(F(c), st, size)) : fmi2Error;
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate st, fmi2Byte out[], size_t size)
@@ -227,5 +227,5 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate st, fmi2Byte out[
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte in[], size_t size, fmi2FMUstate *st)
 {
-    return c && st ? RC(osom_fmu_state_deserialize(F(c), in, size, st)) : fmi2Error;
+    return c ? RC(osom_fmu_state_deserialize(F(c), in, size, st)) : fmi2Error;
 }

@@ -158,21 +158,22 @@ fmi3Status fmi3GetVariableDependencies(fmi3Instance c, fmi3ValueReference dep, s
 /* ---- FMU state --------------------------------------------------------- */
 
 fmi3Status fmi3GetFMUState(fmi3Instance c, fmi3FMUState *st)
-{ return c && st ? RC(osom_fmu_state_get(F(c), st)) : fmi3Error; }
+{ return c ? RC(osom_fmu_state_get(F(c), st)) : fmi3Error; }
 fmi3Status fmi3SetFMUState(fmi3Instance c, fmi3FMUState st)
 { return c ? RC(osom_fmu_state_set(F(c), st)) : fmi3Error; }
-fmi3Status fmi3FreeFMUState(fmi3Instance c, fmi3FMUState *st)
-{ (void)c; if (st) { osom_fmu_state_free(*st); *st = NULL; } return fmi3OK; }
-fmi3Status fmi3SerializedFMUStateSize(fmi3Instance c, fmi3FMUState st, size_t *size)
+fmi3Status fmi3FreeFMUState(fmi3Instance c, fmi3FMUState *st)      /* as fmi2FreeFMUstate */
 {
-    if (!c || !st || !size) return fmi3Error;
-    *size = osom_fmu_state_size(st);
+    if (!st || !*st) return fmi3OK;
+    if (osom_fmu_state_free(c ? F(c) : NULL, *st)) return fmi3Error;
+    *st = NULL;
     return fmi3OK;
 }
+fmi3Status fmi3SerializedFMUStateSize(fmi3Instance c, fmi3FMUState st, size_t *size)
+{ return c ? RC(osom_fmu_state_size(F(c), st, size)) : fmi3Error; }
 fmi3Status fmi3SerializeFMUState(fmi3Instance c, fmi3FMUState st, fmi3Byte out[], size_t size)
 { return c ? RC(osom_fmu_state_serialize(F(c), st, out, size)) : fmi3Error; }
 fmi3Status fmi3DeserializeFMUState(fmi3Instance c, const fmi3Byte in[], size_t size, fmi3FMUState *st)
-{ return c && st ? RC(osom_fmu_state_deserialize(F(c), in, size, st)) : fmi3Error; }
+{ return c ? RC(osom_fmu_state_deserialize(F(c), in, size, st)) : fmi3Error; }
 
 /* ---- derivatives, configuration, clocks, discrete states: not provided -- */
 

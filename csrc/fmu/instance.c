@@ -3,6 +3,7 @@
  * held over a step, states and signals; a step is osom_run to the
  * communication point; the VTF scene; the FMU state.  Errors are logged.    */
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -37,11 +38,53 @@ struct osom_fmu {
     long         frame;            /* the next frame's index: at t_start + frame/fps */
 };
 
-typedef struct {
+typedef struct fmu_state {
+    struct fmu_state *next;        /* the registry of live states (below)                          */
+    const osom_fmu *owner;         /* the instance that made it: freed with it                     */
     double t;
     int    nstate, ninput, nvalue;
     double v[];                    /* y (nstate), u (ninput), the parameters (nvalue: tunable ones may differ) */
 } fmu_state;
+
+/* Every live FMU state of every instance of this library: a state pointer the
+ * host gives is looked up here before it is read, so a freed one, one freed
+ * twice, one of another FMU or an uninitialised pointer is an error status,
+ * never a read of memory that is not a state (instances may live in several
+ * threads: the list has a lock).                                            */
+static pthread_mutex_t states_mu = PTHREAD_MUTEX_INITIALIZER;
+static fmu_state *states;
+
+static int state_live(const void *st)
+{
+    int found = 0;
+    pthread_mutex_lock(&states_mu);
+    for (const fmu_state *s = states; s && !found; s = s->next) found = s == st;
+    pthread_mutex_unlock(&states_mu);
+    return found;
+}
+
+/* unlink and free st (every state of owner when st is NULL); 0, or -1 when st is not live */
+static int state_drop(const void *st, const osom_fmu *owner)
+{
+    int found = 0;
+    pthread_mutex_lock(&states_mu);
+    for (fmu_state **p = &states; *p;) {
+        fmu_state *s = *p;
+        if (st ? s == st : s->owner == owner) {
+            *p = s->next;
+            free(s);
+            found = 1;
+            if (st) break;
+        } else {
+            p = &s->next;
+        }
+    }
+    pthread_mutex_unlock(&states_mu);
+    return found ? 0 : -1;
+}
+
+static const char NOT_LIVE[] = "the FMU state given is not one this FMU made and has not freed (freed already, "
+                               "freed with its instance, or a pointer not initialised to NULL)";
 
 #define SERIAL_MAGIC "osom-fmu-state-2"
 
@@ -151,6 +194,7 @@ static char *read_file(const char *path)
 void osom_fmu_free(osom_fmu *f)
 {
     if (!f) return;
+    state_drop(NULL, f);                 /* its FMU states go with it */
     drop_model(f);
     osom_desc_free(f->desc);
     free(f->values0); free(f->values_before); free(f->u); free(f->sig); free(f->name); free(f->vtf);
@@ -214,7 +258,12 @@ int osom_fmu_setup(osom_fmu *f, int tol_defined, double tol, double t0)
     if (f->phase != PH_INSTANTIATED && f->phase != PH_INIT)
         return osom_fmu_error(f, "%s", "the experiment (start time, tolerance) is set before initialisation ends");
     if (!isfinite(t0)) return osom_fmu_error(f, "%s", "startTime must be finite");
-    if (tol_defined && !(tol > 0 && tol < 1)) return osom_fmu_error(f, "%s", "tolerance is out of range: allowed (0, 1)");
+    if (tol_defined && !(tol >= 1e-14 && tol < 1)) {     /* solver.rtol's range (osom.model.SOLVER_SETTINGS) */
+        char b[32];
+        snprintf(b, sizeof b, "%g", tol);
+        return osom_fmu_error(f, "the tolerance = %s is out of range: allowed [1e-14, 1) (solver.rtol's range; "
+                              "below about 100 machine epsilons no step can meet it)", b);
+    }
     f->t_start = t0;
     f->rtol = tol_defined ? tol : 0.0;
     f->dirty = 1;
@@ -267,6 +316,16 @@ int osom_fmu_reset(osom_fmu *f)
 
 /* ---- values ------------------------------------------------------------- */
 
+/* n > 0 values asked or given through a NULL array: an error, not a crash */
+static int null_arrays(osom_fmu *f, size_t n, const void *vr, const void *v)
+{
+    if (!n || (vr && v)) return 0;
+    char b[64];
+    snprintf(b, sizeof b, "%zu", n);
+    return osom_fmu_error(f, !vr ? "the array of value references is NULL for %s variables"
+                                 : "the array of values is NULL for %s variables", b);
+}
+
 static int no_such(osom_fmu *f, unsigned vr, const char *what)
 {
     char b[96];
@@ -278,6 +337,7 @@ int osom_fmu_get(osom_fmu *f, const unsigned *vr, size_t nvr, double *value)
 {
     const double *vals = osom_desc_values(f->desc);
     size_t nout = (size_t)f->nstate + (size_t)f->nsignal;
+    if (null_arrays(f, nvr, vr, value)) return -1;
     for (size_t i = 0; i < nvr; i++) {
         size_t r = vr[i];
         if (r < (size_t)f->nvalue) { value[i] = vals[r]; continue; }
@@ -319,6 +379,7 @@ static int tune(osom_fmu *f, int r, double v)
 int osom_fmu_set(osom_fmu *f, const unsigned *vr, size_t nvr, const double *value)
 {
     double *vals = osom_desc_values(f->desc);
+    if (null_arrays(f, nvr, vr, value)) return -1;
     for (size_t i = 0; i < nvr; i++) {
         size_t r = vr[i];
         if (r < (size_t)f->nvalue) {
@@ -336,7 +397,13 @@ int osom_fmu_set(osom_fmu *f, const unsigned *vr, size_t nvr, const double *valu
         }
         r -= (size_t)f->nvalue;
         if (r < (size_t)f->ninput) {
-            if (!isfinite(value[i])) return osom_fmu_error(f, "%s", "an input must be finite");
+            if (f->phase == PH_TERMINATED)
+                return osom_fmu_error(f, "%s", "no input is set after terminate (reset first)");
+            if (!isfinite(value[i]) && !f->m) {
+                char b[80];
+                snprintf(b, sizeof b, "(value reference %u) = %g", vr[i], value[i]);
+                return osom_fmu_error(f, "input %s is not finite", b);
+            }
             if (f->m) {                               /* its allowed range, as Simulator.set_input checks */
                 char err[OSOM_ERRLEN];
                 if (osom_model_input_check(f->m, (int)r, value[i], err)) return osom_fmu_error(f, "%s", err);
@@ -371,6 +438,7 @@ static int is_vtf(const osom_fmu *f, unsigned vr)
 
 int osom_fmu_get_string(osom_fmu *f, const unsigned *vr, size_t n, const char **v)
 {
+    if (null_arrays(f, n, vr, v)) return -1;
     for (size_t i = 0; i < n; i++) {
         if (!is_vtf(f, vr[i])) return no_such(f, vr[i], "a String variable of this FMU");
         v[i] = f->vtf;
@@ -380,6 +448,7 @@ int osom_fmu_get_string(osom_fmu *f, const unsigned *vr, size_t n, const char **
 
 int osom_fmu_set_string(osom_fmu *f, const unsigned *vr, size_t n, const char *const *v)
 {
+    if (null_arrays(f, n, vr, v)) return -1;
     for (size_t i = 0; i < n; i++) {
         if (!is_vtf(f, vr[i])) return no_such(f, vr[i], "a String variable of this FMU");
         if (f->phase != PH_INSTANTIATED && f->phase != PH_INIT)
@@ -451,17 +520,31 @@ solver_failed:
 
 /* ---- FMU state: (t, y, u, parameters); restoring restarts the integrator there */
 
-static fmu_state *new_state(int nstate, int ninput, int nvalue)
+static fmu_state *new_state(const osom_fmu *f)
 {
-    fmu_state *s = malloc(sizeof *s + ((size_t)nstate + (size_t)ninput + (size_t)nvalue) * sizeof(double));
-    if (s) { s->nstate = nstate; s->ninput = ninput; s->nvalue = nvalue; }
+    fmu_state *s = malloc(sizeof *s + ((size_t)f->nstate + (size_t)f->ninput + (size_t)f->nvalue) * sizeof(double));
+    if (!s) return NULL;
+    s->nstate = f->nstate; s->ninput = f->ninput; s->nvalue = f->nvalue;
+    s->owner = f;
+    pthread_mutex_lock(&states_mu);
+    s->next = states;
+    states = s;
+    pthread_mutex_unlock(&states_mu);
     return s;
+}
+
+static int of_this_model(const osom_fmu *f, const fmu_state *s)
+{
+    return s->nstate == f->nstate && s->ninput == f->ninput && s->nvalue == f->nvalue;
 }
 
 int osom_fmu_state_get(osom_fmu *f, void **out)
 {
+    if (!out) return osom_fmu_error(f, "%s", "no place for the FMU state given (FMUstate is NULL)");
     if (!f->d || f->dirty) return osom_fmu_error(f, "%s", "no FMU state before initialisation ends");
-    fmu_state *s = *out ? *out : new_state(f->nstate, f->ninput, f->nvalue);
+    if (*out && !state_live(*out)) return osom_fmu_error(f, "%s: pass a NULL one for a new state", NOT_LIVE);
+    if (*out && !of_this_model(f, *out)) return osom_fmu_error(f, "%s", "the FMU state to update is of another model");
+    fmu_state *s = *out ? *out : new_state(f);
     if (!s) return osom_fmu_error(f, "%s", "out of memory");
     s->t = osom_data_time(f->d);
     memcpy(s->v, osom_data_state(f->d), (size_t)f->nstate * sizeof(double));
@@ -471,15 +554,37 @@ int osom_fmu_state_get(osom_fmu *f, void **out)
     return 0;
 }
 
+/* the time, the states and the inputs of s can be restored (a deserialised state may be damaged) */
+static int check_state(osom_fmu *f, const fmu_state *s)
+{
+    char err[OSOM_ERRLEN], b[OSOM_ERRLEN + 64];
+    if (!isfinite(s->t)) {
+        snprintf(b, sizeof b, "%g s", s->t);
+        return osom_fmu_error(f, "the FMU state's time = %s is not finite", b);
+    }
+    for (int i = 0; i < s->nstate; i++) {
+        if (isfinite(s->v[i])) continue;
+        snprintf(b, sizeof b, "entry %d (%s) = %g", i, osom_model_state_name(f->m, i), s->v[i]);
+        return osom_fmu_error(f, "the FMU state's %s is not finite", b);
+    }
+    for (int i = 0; i < s->ninput; i++)
+        if (osom_model_input_check(f->m, i, s->v[s->nstate + i], err)) {
+            snprintf(b, sizeof b, "the FMU state's %s", err);
+            return osom_fmu_error(f, "%s", b);
+        }
+    return 0;
+}
+
 int osom_fmu_state_set(osom_fmu *f, const void *st)
 {
     const fmu_state *s = st;
     if (!s) return osom_fmu_error(f, "%s", "no FMU state given");
+    if (!state_live(s)) return osom_fmu_error(f, "%s", NOT_LIVE);
     if (!f->d || f->dirty) return osom_fmu_error(f, "%s", "an FMU state is restored after initialisation ends");
-    if (s->nstate != f->nstate || s->ninput != f->ninput || s->nvalue != f->nvalue)
-        return osom_fmu_error(f, "%s", "a state of another model");
+    if (!of_this_model(f, s)) return osom_fmu_error(f, "%s", "a state of another model");
     if (f->scene) return osom_fmu_error(f, "%s", "no FMU state is restored while the VTF file is streamed (its "
                                                  "frames would go back in time)");
+    if (check_state(f, s)) return -1;
     /* the tunable parameters as they were (a fixed one that differs: a state of another instance) */
     const double *pv = s->v + s->nstate + s->ninput;
     double *vals = osom_desc_values(f->desc);
@@ -497,7 +602,11 @@ int osom_fmu_state_set(osom_fmu *f, const void *st)
     return 0;
 }
 
-void osom_fmu_state_free(void *st) { free(st); }
+int osom_fmu_state_free(osom_fmu *f, void *st)
+{
+    if (!st || !state_drop(st, NULL)) return 0;
+    return osom_fmu_error(f, "%s", NOT_LIVE);
+}
 
 static size_t serial_size(int nstate, int ninput, int nvalue)
 {
@@ -507,16 +616,21 @@ static size_t serial_size(int nstate, int ninput, int nvalue)
 
 static size_t state_count(const fmu_state *s) { return (size_t)s->nstate + (size_t)s->ninput + (size_t)s->nvalue; }
 
-size_t osom_fmu_state_size(const void *st)
+int osom_fmu_state_size(osom_fmu *f, const void *st, size_t *size)
 {
     const fmu_state *s = st;
-    return serial_size(s->nstate, s->ninput, s->nvalue);
+    if (!s || !size) return osom_fmu_error(f, "%s", !s ? "no FMU state given" : "no place for the size given (NULL)");
+    if (!state_live(s)) return osom_fmu_error(f, "%s", NOT_LIVE);
+    *size = serial_size(s->nstate, s->ninput, s->nvalue);
+    return 0;
 }
 
 int osom_fmu_state_serialize(osom_fmu *f, const void *st, void *out, size_t size)
 {
     const fmu_state *s = st;
     if (!s) return osom_fmu_error(f, "%s", "no FMU state given");
+    if (!state_live(s)) return osom_fmu_error(f, "%s", NOT_LIVE);
+    if (!out) return osom_fmu_error(f, "%s", "the buffer for the state is NULL");
     if (size < serial_size(s->nstate, s->ninput, s->nvalue))
         return osom_fmu_error(f, "%s", "the buffer for the state is too small");
     char *p = out;
@@ -529,10 +643,13 @@ int osom_fmu_state_serialize(osom_fmu *f, const void *st, void *out, size_t size
     return 0;
 }
 
+/* a new state in *st; or the one *st points to, overwritten, when it is a live state of this
+ * model (as GetFMUstate updates one); any other pointer in *st is not read (an output only) */
 int osom_fmu_state_deserialize(osom_fmu *f, const void *in, size_t size, void **st)
 {
     int ns, ni, nv;
     const char *p = in;
+    if (!st) return osom_fmu_error(f, "%s", "no place for the FMU state given (FMUstate is NULL)");
     if (!p || size < serial_size(0, 0, 0) || memcmp(p, SERIAL_MAGIC, sizeof SERIAL_MAGIC))
         return osom_fmu_error(f, "%s", "not a serialised state of an osom FMU");
     p += sizeof SERIAL_MAGIC;
@@ -541,11 +658,10 @@ int osom_fmu_state_deserialize(osom_fmu *f, const void *in, size_t size, void **
     memcpy(&nv, p, sizeof(int)); p += sizeof(int);
     if (ns != f->nstate || ni != f->ninput || nv != f->nvalue || size != serial_size(ns, ni, nv))
         return osom_fmu_error(f, "%s", "a serialised state of another model");
-    fmu_state *s = new_state(ns, ni, nv);
+    fmu_state *s = *st && state_live(*st) && of_this_model(f, *st) ? *st : new_state(f);
     if (!s) return osom_fmu_error(f, "%s", "out of memory");
     memcpy(&s->t, p, sizeof(double)); p += sizeof(double);
     memcpy(s->v, p, state_count(s) * sizeof(double));
-    free(*st);
     *st = s;
     return 0;
 }

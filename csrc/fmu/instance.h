@@ -51,8 +51,10 @@ int osom_fmu_time(const osom_fmu *f, double *t);
  * get fills *st (allocating it when NULL).                                  */
 int osom_fmu_state_get(osom_fmu *f, void **st);
 int osom_fmu_state_set(osom_fmu *f, const void *st);
-void osom_fmu_state_free(void *st);
-size_t osom_fmu_state_size(const void *st);
+/* a state pointer the host gives that is not live (freed, of another FMU, not
+ * initialised) is an error, never read; an instance's states go with it     */
+int osom_fmu_state_free(osom_fmu *f, void *st);
+int osom_fmu_state_size(osom_fmu *f, const void *st, size_t *size);
 int osom_fmu_state_serialize(osom_fmu *f, const void *st, void *out, size_t size);
 int osom_fmu_state_deserialize(osom_fmu *f, const void *in, size_t size, void **st);
 

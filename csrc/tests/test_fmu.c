@@ -233,6 +233,17 @@ static void test_fmi2(void)
     fmi2Integer iv;
     CHECK(fmi2GetInteger(c, &bad, 1, &iv) == fmi2Error && fmi2GetInteger(c, &bad, 0, &iv) == fmi2OK,
           "no Integer variables (none asked is fine)");
+    CHECK(fmi2GetReal(c, NULL, 1, &v) == fmi2Error && fmi2SetReal(c, &area, 1, NULL) == fmi2Error &&
+          fmi2GetReal(c, NULL, 0, NULL) == fmi2OK, "NULL arrays with values asked are refused (%s)", last_msg);
+    /* FMU state pointers that are not live are looked up, never read (ASan sees any read) */
+    fmi2FMUstate s1 = NULL, dead, stale = (fmi2FMUstate)&iv;
+    CHECK(fmi2GetFMUstate(c, &s1) == fmi2OK && s1, "a state");
+    dead = s1;
+    CHECK(fmi2FreeFMUstate(c, &s1) == fmi2OK && !s1, "freed");
+    CHECK(fmi2FreeFMUstate(c, &dead) == fmi2Error && fmi2SetFMUstate(c, dead) == fmi2Error &&
+          fmi2SerializedFMUstateSize(c, dead, &size) == fmi2Error && fmi2GetFMUstate(c, &stale) == fmi2Error &&
+          strstr(last_msg, "pass a NULL one"), "a freed state and an uninitialised pointer are refused (%s)", last_msg);
+    CHECK(fmi2GetFMUstate(c, &s1) == fmi2OK, "a state left to its instance (freed with it: no leak)");
     CHECK(fmi2Reset(c) == fmi2OK && fmi2GetReal(c, &area, 1, &v) == fmi2OK && v == 1e-6,
           "reset brings back the exported values");
     fmi2Terminate(c);
