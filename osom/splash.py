@@ -23,6 +23,7 @@ import math
 
 import numpy as np
 
+from .params import _real
 from .waves import _number
 
 DEG = math.pi / 180
@@ -368,11 +369,13 @@ def simplified_method(*, hs: float, tz: float, mass: float, volume: float, a33: 
                 drag_area=drag_area, waterplane_area=waterplane_area, depth=depth, v_crane_tip=v_crane_tip,
                 a_crane_tip=a_crane_tip, eta_crane_tip=eta_crane_tip, v_lowering=v_lowering, rho=rho, g=g)
     positive = ("tz", "mass", "rho", "g")
-    for k, x in args.items():
-        ok = isinstance(x, (int, float)) and math.isfinite(x) and (x > 0 if k in positive else x >= 0)
-        if not ok:
+    for k, x in args.items():        # a NumPy scalar or a 0-d array is a number; a bool, a text or an array no
+        x = args[k] = _real(f"simplified_method: {k}", x)
+        if not (math.isfinite(x) and (x > 0 if k in positive else x >= 0)):
             raise ValueError(f"simplified_method: {k} = {x!r}, allowed a finite number "
                              f"{'> 0' if k in positive else '>= 0'}")
+    (hs, tz, mass, volume, a33, cs, cd, slam_area, drag_area, waterplane_area, depth, v_crane_tip, a_crane_tip,
+     eta_crane_tip, v_lowering, rho, g) = args.values()
     f_static = (mass - rho * volume) * g
     if f_static <= 0:
         raise ValueError(f"simplified_method: mass = {mass} kg floats with volume = {volume} m^3 "

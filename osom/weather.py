@@ -106,7 +106,9 @@ def tz_over_tp(gamma: float = 3.3) -> float:
 
 
 def tz_to_tp(tz, gamma: float = 3.3):
-    """Peak period Tp (s) of a JONSWAP sea with zero up-crossing period ``tz`` (s, > 0)."""
+    """Peak period Tp (s) of a JONSWAP sea with zero up-crossing period ``tz`` (s, > 0):
+    a float for a number, else elementwise an array of ``tz``'s shape (an empty ``tz`` gives
+    an empty array, as NumPy's functions do)."""
     if isinstance(tz, (str, bytes, bool, np.bool_)) or np.asarray(tz).dtype.kind in "USb":
         raise ValueError(f"tz = {tz!r} must be a number or an array of numbers (s), not {type(tz).__name__}")
     tz_a = np.asarray(tz, dtype=float)
