@@ -61,11 +61,23 @@ SEA_RANGES = {"hs": (0.0, 25.0, "m"), "tp": (1.0, 40.0, "s"), "heading": (-4 * m
               "ramp": (0.0, 1e6, "s of simulated time")}
 
 
+def _as_float(v):
+    """``v`` (an int or a float, not a bool) as a float, an int beyond the floats as -inf or
+    inf (a JSON message may hold 400 digits); anything else as it is, for the caller's
+    message."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return v
+    try:
+        return float(v)
+    except OverflowError:
+        return math.inf if v > 0 else -math.inf
+
+
 def check_sea(name: str, v) -> float:
     """``v`` as the float :meth:`Live.set_sea` takes for ``name`` (:data:`SEA_RANGES`), or
     ValueError naming it and its allowed range (the one message of that check)."""
     lo, hi, unit = SEA_RANGES[name]
-    x = float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else v
+    x = _as_float(v)
     if not isinstance(x, float) or not lo <= x <= hi:       # NaN fails the comparison
         def g(b):
             return f"{b:g}".replace("e+0", "e").replace("e+", "e")

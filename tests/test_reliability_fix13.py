@@ -52,3 +52,34 @@ def test_tz_to_tp_of_an_empty_array_is_an_empty_array_of_its_shape():
         out = weather.tz_to_tp(tz)
         assert isinstance(out, np.ndarray) and out.shape == shape and out.dtype == float
     assert "empty" in weather.tz_to_tp.__doc__
+
+
+# -- the live server's messages: a huge integer, Infinity ----------------------------------
+
+@pytest.mark.parametrize("text, match", [
+    ('{"cmd":"lever","name":"slew","value":1' + "0" * 400 + "}", r"^lever\.value = inf is out of range"),
+    ('{"cmd":"dp","north":-1' + "0" * 400 + "}", r"^dp\.north = -inf is out of range: allowed a number in "
+                                                 r"\[-10000, 10000\] m$"),
+    ('{"cmd":"sea","hs":1' + "0" * 400 + "}", r"^hs = inf is out of range: allowed \[0, 25\] m$"),
+    ('{"cmd":"dp","north":Infinity}', r"^dp\.north = inf is out of range"),
+    ('{"cmd":"dp","east":-Infinity}', r"^dp\.east = -inf is out of range"),
+    ('{"cmd":"dp","east":NaN}', r"^dp\.east = nan is out of range"),
+], ids=["lever-10**400", "dp-north--10**400", "sea-hs-10**400", "Infinity", "-Infinity", "NaN"])
+def test_live_message_with_a_huge_integer_or_infinity_is_a_protocol_error(text, match):
+    """A message of 1 KB at most may hold an integer of 400 digits, which no float holds:
+    parse refuses it as ProtocolError (the server's error reply to that client) naming the
+    field, as inf.  Seen failing: OverflowError ('int too large to convert to float'),
+    which the server's reader takes for a broken connection: the client was dropped with no
+    reply.  JSON's Infinity was named 'nan' in the message (now inf, -inf, nan as sent)."""
+    from osom.live_server.protocol import ProtocolError, parse
+    with pytest.raises(ProtocolError, match=match):
+        parse(text, {"slew": 0.1, "boom": 0.1, "jib": 0.1, "winch": 0.5})
+
+
+def test_live_check_sea_names_an_integer_beyond_the_floats():
+    """osom.live.check_sea (Live.set_sea's check) given 10**400: ValueError naming hs and its
+    range.  Seen failing: OverflowError."""
+    from osom.live import check_sea
+    with pytest.raises(ValueError, match=r"^hs = inf is out of range: allowed \[0, 25\] m$"):
+        check_sea("hs", 10 ** 400)
+    assert check_sea("hs", 3) == 3.0

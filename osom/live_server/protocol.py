@@ -30,7 +30,7 @@ import json
 import math
 import time
 
-from ..live import LEVERS, SEA_RANGES, check_sea
+from ..live import LEVERS, SEA_RANGES, _as_float, check_sea
 
 __all__ = ["ProtocolError", "parse", "RateLimit", "dumps", "clean", "MAX_MESSAGE_BYTES", "RATE", "BURST", "COMMANDS",
            "LEVER_UNITS"]
@@ -67,7 +67,7 @@ def parse(text, levers: dict | None = None) -> dict:
     if n > MAX_MESSAGE_BYTES:
         raise ProtocolError(f"message of {n} bytes refused: allowed at most {MAX_MESSAGE_BYTES} bytes")
     try:
-        msg = json.loads(text, parse_constant=lambda c: math.nan)
+        msg = json.loads(text, parse_constant=float)        # NaN, Infinity: refused below, named as sent
     except ValueError as e:
         raise ProtocolError(f"not JSON: {e}") from None
     if not isinstance(msg, dict):
@@ -97,10 +97,10 @@ def parse(text, levers: dict | None = None) -> dict:
             except ValueError as e:
                 raise ProtocolError(str(e)) from None
         else:
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not lo <= v <= hi:
+            v = _as_float(v)
+            if not isinstance(v, float) or not math.isfinite(v) or not lo <= v <= hi:
                 raise ProtocolError(f"{cmd}.{name} = {v!r} is out of range: allowed a number in "
                                     f"[{lo:g}, {hi:g}] {unit}".rstrip())
-            v = float(v)
         out[name] = v
     missing = [f for f in _REQUIRED.get(cmd, ()) if f not in out]
     if missing:
