@@ -512,21 +512,49 @@ def _read_series(series):
         if "time" in (c.lower() for c in map(str, df.columns)):
             tcol = next(c for c in df.columns if str(c).lower() == "time")
             df = df.set_index(tcol)
+        if df.index.dtype.kind in "iuf":        # to_datetime takes them as nanoseconds since 1970
+            first = ", ".join(f"{v:g}" for v in df.index[:3])
+            raise ValueError(f"series times are numbers ({first}, ...), not dates: give dates (ISO 8601 in a CSV, "
+                             f"a time with CF units in a netCDF, a DatetimeIndex or a 'time' column of dates)")
         try:
-            df = df.set_axis(pd.to_datetime(df.index), axis=0)
-        except (ValueError, TypeError) as e:
+            try:
+                times = pd.to_datetime(df.index)
+            except ValueError:      # the format of the first time for all: ISO 8601 dates of mixed precision
+                times = pd.to_datetime(df.index, format="ISO8601")         # ('2000-01-01', '2000-01-01 03:00')
+            df = df.set_axis(times, axis=0)
+        except (ValueError, TypeError, OverflowError) as e:       # OverflowError: beyond 1677-2262
             raise ValueError(f"series times could not be read as dates: {e}") from None
-    cols = {str(c).lower(): c for c in df.columns}
+    cols = {}
+    for c in df.columns:
+        k = str(c).lower()
+        if k in ("hs", "tp", "heading") and k in cols:
+            raise ValueError(f"series has two columns for {k}: {str(cols[k])!r} and {str(c)!r} (the names are "
+                             f"read without case)")
+        cols[k] = c
     if "hs" not in cols:
         raise ValueError(f"series needs an 'hs' column or variable (m); it has {list(df.columns)}")
     idx = df.index
     if idx.tz is not None:
         idx = idx.tz_convert("UTC").tz_localize(None)
-    t = idx.to_numpy(dtype="datetime64[ns]").astype(np.int64)
-    hs = pd.to_numeric(df[cols["hs"]], errors="coerce").to_numpy(dtype=float)
-    tp = pd.to_numeric(df[cols["tp"]], errors="coerce").to_numpy(dtype=float) if "tp" in cols else None
-    hd = (pd.to_numeric(df[cols["heading"]], errors="coerce").to_numpy(dtype=float)
-          if "heading" in cols else None)
+    try:                # to_numpy(datetime64[ns]) wraps a time beyond 1677-2262 around without a word
+        t = idx.as_unit("ns").asi8.copy()
+    except (ValueError, OverflowError) as e:                       # OutOfBoundsDatetime
+        raise ValueError(f"series times could not be read as dates: {e} (allowed {pd.Timestamp.min} to "
+                         f"{pd.Timestamp.max}, nanosecond times)") from None
+
+    def numbers(k):
+        """column k as floats: empty cells and NaN unknown, a text an error naming its cell"""
+        raw = df[cols[k]]
+        v = pd.to_numeric(raw, errors="coerce")
+        bad = np.flatnonzero(v.isna().to_numpy() & raw.notna().to_numpy())
+        if bad.size:
+            raise ValueError(f"series {k} at {idx[bad[0]]}: {raw.iloc[bad[0]]!r} is not a number (leave the cell "
+                             f"empty or NaN where unknown)")
+        return v.to_numpy(dtype=float)
+
+    hs = numbers("hs")
+    tp = numbers("tp") if "tp" in cols else None
+    hd = numbers("heading") if "heading" in cols else None
     if t.size < 2:
         raise ValueError(f"series has {t.size} samples: at least 2 are needed")
     if np.any(idx.isna()):

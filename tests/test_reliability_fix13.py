@@ -83,3 +83,90 @@ def test_live_check_sea_names_an_integer_beyond_the_floats():
     with pytest.raises(ValueError, match=r"^hs = inf is out of range: allowed \[0, 25\] m$"):
         check_sea("hs", 10 ** 400)
     assert check_sea("hs", 3) == 3.0
+
+
+# -- weather.weather_windows: a hindcast series edited by hand ------------------------------
+
+def _series_csv(tmp_path, rows, header="time,hs,tp"):
+    p = tmp_path / "s.csv"
+    p.write_text(header + "\n" + "\n".join(rows) + "\n")
+    return p
+
+
+def _times(n=40):
+    import pandas as pd
+    return [str(x) for x in pd.date_range("2000-01-01", periods=n, freq="3h")]
+
+
+@pytest.mark.parametrize("edit, match", [
+    (lambda r: r[:5] + [r[5].replace(",1.0,", ",1,5,")] + r[6:], None),      # a decimal comma: one cell too many
+    (lambda r: r[:5] + [r[5].replace(",1.0,", ",1.0m,")] + r[6:], r"series hs at 2000-01-01 15:00:00: '1.0m' is not "
+                                                                   r"a number \(leave the cell empty or NaN where "
+                                                                   r"unknown\)"),
+    (lambda r: r[:7] + [r[7].replace(",8.0", ",x")] + r[8:], r"series tp at 2000-01-01 21:00:00: 'x' is not a number"),
+], ids=["decimal-comma", "hs-unit", "tp-text"])
+def test_windows_refuse_a_text_in_a_number_column_naming_the_cell(tmp_path, edit, match):
+    """A hindcast CSV with a text where a number belongs ('1.0m', 'x'): ValueError naming
+    the column, the sample's time and the text; an empty cell stays NaN (unknown).  Seen
+    failing: the text was taken as NaN without a word (a column of '1,5' decimal commas in
+    quotes would have been all unknown)."""
+    from osom import weather
+    rows = [f"{t},1.0,8.0" for t in _times()]
+    rows_e = edit(rows)
+    p = _series_csv(tmp_path, rows_e)
+    if match is None:            # pandas refuses the ragged line itself
+        with pytest.raises(ValueError, match="not a CSV table"):
+            weather.weather_windows(p, 2.0, 6 * 3600.0, 0.0)
+        return
+    with pytest.raises(ValueError, match=match):
+        weather.weather_windows(p, 2.0, 6 * 3600.0, 0.0)
+    rows[5] = rows[5].replace(",1.0,", ",,")              # empty: unknown, taken
+    weather.weather_windows(_series_csv(tmp_path, rows), 2.0, 6 * 3600.0, 0.0)
+
+
+def test_windows_refuse_times_that_are_numbers(tmp_path):
+    """A series whose times are numbers (0, 1, 2 in a CSV's first column; a DataFrame with no
+    time column and its default RangeIndex; a netCDF time without CF units): ValueError
+    saying dates are wanted.  Seen failing: the numbers were read as nanoseconds since
+    1970 (40 samples 1 ns apart) and the windows computed over them."""
+    import pandas as pd
+    from osom import weather
+    p = _series_csv(tmp_path, [f"{i},1.0,8.0" for i in range(40)])
+    for series in (p, pd.DataFrame({"hs": np.ones(40), "tp": 8.0})):
+        with pytest.raises(ValueError, match=r"series times are numbers \(0, 1, 2, \.\.\.\), not dates"):
+            weather.weather_windows(series, 2.0, 6 * 3600.0, 0.0)
+
+
+def test_windows_refuse_times_beyond_the_calendar_naming_them(tmp_path):
+    """Dates outside 1677-2262 (pandas' nanosecond times): ValueError naming the series'
+    times and the range.  Seen failing: 1000-01-01 and 3000-01-01 wrapped around to 2169
+    and 1830 (pandas 3 reads them in microseconds, to_numpy(datetime64[ns]) wraps), then an
+    OverflowError ('Python int too large to convert to C long'); dates a few centuries
+    out ran on the wrapped times."""
+    from osom import weather
+    for rows in (["1000-01-01,1,8", "3000-01-01,1,8"], ["1600-01-01 00:00,1,8", "1600-01-01 03:00,1,8"]):
+        with pytest.raises(ValueError, match=r"series times could not be read as dates: .*\(allowed 1677-09-21"):
+            weather.weather_windows(_series_csv(tmp_path, rows), 2.0, 6 * 3600.0, 0.0)
+
+
+def test_windows_refuse_two_columns_of_one_name(tmp_path):
+    """Columns 'hs' and 'Hs' (the names are read without case): ValueError naming both.
+    Seen failing: the last one was used without a word."""
+    from osom import weather
+    p = _series_csv(tmp_path, [f"{t},1.0,3.0" for t in _times()], header="time,hs,Hs")
+    with pytest.raises(ValueError, match=r"series has two columns for hs: 'hs' and 'Hs'"):
+        weather.weather_windows(p, 2.0, 6 * 3600.0, 0.0)
+
+
+def test_windows_read_iso_dates_of_mixed_precision(tmp_path):
+    """A CSV whose first time is a date and the others dates and times ('2000-01-01',
+    '2000-01-01 03:00', ISO 8601 both): read as such.  Seen failing: 'series times could not
+    be read as dates: unconverted data remains ... passing format=...' (pandas takes the
+    first one's format for all; weather_windows has no format to pass)."""
+    from osom import weather
+    rows = [f"{t},1.0,8.0" for t in _times()]
+    ref = weather.weather_windows(_series_csv(tmp_path, rows), 2.0, 6 * 3600.0, 0.0)
+    rows[0] = rows[0].replace(" 00:00:00", "")
+    assert rows[0].startswith("2000-01-01,")
+    got = weather.weather_windows(_series_csv(tmp_path, rows), 2.0, 6 * 3600.0, 0.0)
+    assert got.windows.equals(ref.windows) and len(ref.windows) == 1
