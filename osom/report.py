@@ -28,9 +28,24 @@ _SOLVERS = {"bdf": "CVODE BDF", "adams": "CVODE Adams", "euler": "explicit Euler
 _VESSELS = ("vessel", "crane_vessel")
 
 
+def _check_run(case, res) -> None:
+    """case an osom.Case and res an osom.Results of it (ParamTypeError for another type,
+    ValueError for the results of another case: its summary and figures would be the
+    other case's numbers under this one's name)."""
+    from .model import Case
+    from .params import ParamTypeError, _shown
+    from .results import Results
+    for name, v, cls in (("case", case, Case), ("res", res, Results)):
+        if not isinstance(v, cls):
+            raise ParamTypeError(f"{name} = {_shown(v)} has the wrong type: allowed an osom.{cls.__name__}")
+    if res.case and res.case != case.name:          # results read back without a case name: not checked
+        raise ValueError(f"res = the results of case {res.case!r}, not of case {case.name!r} (the case given)")
+
+
 def setup(case, res) -> dict:
     """The run's setup by name: the sea (Hs, Tp, gamma, heading, seed) for a case with a
     vessel, the solver (method, rtol, Newton matrix), the duration and the output interval."""
+    _check_run(case, res)
     s: dict = {}
     if any(c.type in _VESSELS for c in case.components):
         sea = case.sea
@@ -94,6 +109,7 @@ def _hydraulics(case, res) -> dict:
 def summary(case, res) -> dict:
     """The run's setup (:func:`setup`) and key figures by name (units in the names): what
     ``osom run`` prints and writes as ``CASE_summary.json`` (with ``provenance``)."""
+    _check_run(case, res)
     s = {"case": case.name}
     s.update(setup(case, res))
     # the run as it went: the time it reached (below duration when it stopped early), its
@@ -191,6 +207,7 @@ class Plotter:
         """Send the case and the records to the worker, which draws :func:`plots` of them."""
         from .viz import _check_dpi
         dpi = _check_dpi(dpi)                        # here, not in the worker: the error is the caller's
+        _check_run(case, res)
         self._folder = Path(folder)
         self._args = (case, res, self._folder.resolve(), dpi)      # the worker runs elsewhere
         if self._proc is not None:
@@ -360,6 +377,7 @@ def plots(case, res, folder: Path, dpi: int = 100, processes: int = 1) -> list:
     A second process that fails raises RuntimeError (this one's figures are written)."""
     from .viz import _check_dpi
     dpi = _check_dpi(dpi)
+    _check_run(case, res)
     if isinstance(processes, bool) or not isinstance(processes, (int, np.integer)) or processes < 1:
         raise ValueError(f"processes = {processes!r}: allowed 1 or 2 (a whole number >= 1)")
     import matplotlib

@@ -170,3 +170,41 @@ def test_windows_read_iso_dates_of_mixed_precision(tmp_path):
     assert rows[0].startswith("2000-01-01,")
     got = weather.weather_windows(_series_csv(tmp_path, rows), 2.0, 6 * 3600.0, 0.0)
     assert got.windows.equals(ref.windows) and len(ref.windows) == 1
+
+
+# -- osom.report: the case and the run it is given -----------------------------------------
+
+@pytest.fixture(scope="module")
+def cylinder_run():
+    import osom
+    case = osom.cases.single_cylinder()
+    return case, osom.Simulator(case).run(0.05, 0.01)
+
+
+@pytest.mark.parametrize("fn", ["summary", "setup", "plots", "start"])
+def test_report_refuses_a_run_of_another_case_and_what_is_no_case_or_run(cylinder_run, tmp_path, fn):
+    """report.summary / setup / plots / Plotter.start given the results of another case: a
+    ValueError naming both cases, no figure written; given None or a case's name for the
+    case or the results: ParamTypeError naming the argument.  Seen failing: a vessel's
+    summary and figures ('osom_vessel_cylinder.png') were made of the cylinder's run without
+    a word; None and 'single_cylinder' raised AttributeError ('... has no attribute')."""
+    import osom
+    from osom import report
+    case, res = cylinder_run
+    other = osom.cases.get("osom_vessel")
+    if fn == "start":
+        p = report.Plotter()
+        call = lambda c, r: p.start(c, r, tmp_path)           # noqa: E731
+    elif fn == "plots":
+        call = lambda c, r: report.plots(c, r, tmp_path)      # noqa: E731
+    else:
+        call = getattr(report, fn)
+    with pytest.raises(ValueError, match=r"^res = the results of case 'single_cylinder', not of case "
+                                         r"'osom_vessel' \(the case given\)$"):
+        call(other, res)
+    with pytest.raises(ParamTypeError, match=r"^case = None \(NoneType\) has the wrong type: allowed an osom\.Case"):
+        call(None, res)
+    with pytest.raises(ParamTypeError, match=r"^res = 'single_cylinder' \(str\) has the wrong type: allowed an "
+                                             r"osom\.Results"):
+        call(case, "single_cylinder")
+    assert list(tmp_path.iterdir()) == []
