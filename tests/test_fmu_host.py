@@ -290,3 +290,41 @@ out(rc_nan, rc_nan_after, rc_term, reset(c), set(c, f, 1, reals(1.0)))
     assert got[:5] == [ERROR, ERROR, ERROR, 0, 0]
     assert re.fullmatch(r"input \(value reference \d+\) = nan is not finite", got[5][0]), got[5]
     assert got[5][1:] == ["input cylinder.f_ext = nan is not finite", "no input is set after terminate (reset first)"]
+
+
+def test_a_model_that_cannot_be_built_when_read_in_initialisation_can_be_mended(unzipped):
+    """In initialisation mode (where FMI 2.0 and 3.0 allow GetReal), a parameter set out of
+    range makes the model unbuildable: a GetReal of a state then is an error naming the
+    parameter, and the host may set it again and initialise.  Seen failing: the failed read
+    put the instance in its error state: the corrected value was refused as 'parameter
+    cylinder.d_piston is fixed: set it before initialisation ends' (initialisation had not
+    ended) and ExitInitializationMode as 'not in initialisation mode'."""
+    got = probe(unzipped, r'''
+c = inst()
+assert not enter(c)
+d = vrs("cylinder.d_piston")
+rc_set = set(c, d, 1, reals(-1.0))
+v = reals(0.0)
+rc_get = get(c, vrs("cylinder.x"), 1, v)
+out(rc_set, rc_get, set(c, d, 1, reals(0.4)), exit_init(c), step(c, 0.0, 0.1))
+''')
+    assert got[:5] == [0, ERROR, 0, 0, 0]
+    assert got[5] == ["cylinder.d_piston = -1 is out of range: allowed (0, 10] m"]
+
+
+def test_a_step_lost_in_the_rounding_of_the_time_says_so(unzipped):
+    """A step h > 0 that t + h rounds away (h = 1 s at t = 1e300 s, the experiment's start):
+    an error saying so.  Seen failing: 'the communication step size = 1 s is out of range:
+    allowed (0, inf) s' (1 s is inside that range)."""
+    got = probe(unzipped, r'''
+c = inst()
+if V3:
+    rc = _enter(c, 0, 0.0, 1e300, 0, 0.0)
+else:
+    rc = _setup(c, 0, 0.0, 1e300, 0, 0.0) or _enter(c)
+assert rc == 0 and exit_init(c) == 0, MSGS
+out(step(c, 1e300, 1.0))
+''')
+    assert got[0] == ERROR
+    assert got[1] == ["the communication step size = 1 s is lost in the rounding of the time 1e+300 s "
+                      "(t + h == t): allowed a step that advances the time"]

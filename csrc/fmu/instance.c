@@ -347,7 +347,10 @@ int osom_fmu_get(osom_fmu *f, const unsigned *vr, size_t nvr, double *value)
         if (r == nout + 2) { value[i] = f->fps; continue; }
         if (r > nout) return no_such(f, vr[i], "a Real variable of this FMU");
         if (f->phase == PH_ERROR && !f->d) return osom_fmu_error(f, "%s", "the model could not be built");
-        if (ensure_built(f)) { f->phase = PH_ERROR; return -1; }
+        if (ensure_built(f)) {            /* before initialisation ends the parameters may still be mended */
+            if (f->phase != PH_INSTANTIATED && f->phase != PH_INIT) f->phase = PH_ERROR;
+            return -1;
+        }
         if (r == nout) { value[i] = osom_data_time(f->d); continue; }
         if (r < (size_t)f->nstate) { value[i] = osom_data_state(f->d)[r]; continue; }
         if (!f->sig_ok) {
@@ -488,9 +491,14 @@ int osom_fmu_step(osom_fmu *f, double t, double h)
         snprintf(b, sizeof b, "the communication point %.17g s is not the FMU's time %.17g s", t, now);
         return osom_fmu_error(f, "%s", b);
     }
-    if (!(h > 0) || !isfinite(h) || !(t + h > now)) {
+    if (!(h > 0) || !isfinite(h)) {
         snprintf(b, sizeof b, "%g s", h);
         return osom_fmu_error(f, "the communication step size = %s is out of range: allowed (0, inf) s", b);
+    }
+    if (!(t + h > now)) {
+        snprintf(b, sizeof b, "%g s is lost in the rounding of the time %g s", h, now);
+        return osom_fmu_error(f, "the communication step size = %s (t + h == t): allowed a step that advances the "
+                              "time", b);
     }
     /* to the master's point t + h (its own rounding of time: libcosim's nanoseconds), so an
      * input it changes there restarts the solver where the master says            */
