@@ -328,3 +328,29 @@ out(step(c, 1e300, 1.0))
     assert got[0] == ERROR
     assert got[1] == ["the communication step size = 1 s is lost in the rounding of the time 1e+300 s "
                       "(t + h == t): allowed a step that advances the time"]
+
+
+def test_instantiate_without_a_resource_location_says_so(unzipped):
+    """Instantiate with a NULL or empty resource location (FMI 2.0's fmuResourceLocation
+    URI, FMI 3.0's resourcePath), or in FMI 2.0 a URI that is not a file: NULL, the reason
+    logged.  Seen failing: NULL and '' were read as '/case.osom' (a file of that name in
+    the root folder would have been taken for the case), an http URI as a relative path
+    ('cannot read the case description http://...')."""
+    got = probe(unzipped, r'''
+rcs = []
+for res in (None, b"") + (() if V3 else (b"http://example.com/resources",)):
+    if V3:
+        c = _inst(b"a", TOKEN, res, 0, 0, 0, 0, None, 0, None, log3, None)
+    else:
+        c = _inst(b"a", 1, TOKEN, res, C.byref(cb), 0, 0)
+    rcs.append(c is None)
+out(rcs)
+''')
+    assert got[0] == [True] * (2 if unzipped[1] == "3.0" else 3)
+    msgs = got[1]
+    what = "resourcePath" if unzipped[1] == "3.0" else "fmuResourceLocation"
+    assert msgs[:2] == [f"no resource location given ({what} is NULL or empty): the FMU reads its case from its "
+                        f"resources folder"] * 2
+    if unzipped[1] == "2.0":
+        assert msgs[2] == ("fmuResourceLocation = http://example.com/resources is not a file URI: the FMU reads its "
+                           "case from its resources folder (file:///...)")

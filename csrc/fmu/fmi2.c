@@ -80,6 +80,20 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, f
         free(c);
         return NULL;
     }
+    const char *why = !resources || !*resources
+        ? "no resource location given (fmuResourceLocation is NULL or empty): the FMU reads its case from its "
+          "resources folder" : NULL;
+    char msg[1300];
+    if (!why && strncmp(resources, "file:", 5) && strstr(resources, "://")) {     /* http://, ... */
+        snprintf(msg, sizeof msg, "fmuResourceLocation = %.1000s is not a file URI: the FMU reads its case from its "
+                 "resources folder (file:///...)", resources);
+        why = msg;
+    }
+    if (why) {
+        log_fmi2(&c->cb, name ? name : "osom", 1, "logStatusError", why);
+        free(c);
+        return NULL;
+    }
     char *dir = uri_path(resources);
     c->f = osom_fmu_new(name, dir ? dir : "", guid, log_fmi2, &c->cb, logging);
     free(dir);

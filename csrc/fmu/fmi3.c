@@ -54,7 +54,13 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String name, fmi3String token, fmi3
         free(c);
         return NULL;
     }
-    c->f = osom_fmu_new(name, resources ? resources : "", token, log_fmi3, c, logging);
+    if (!resources || !*resources) {
+        log_fmi3(c, name, 1, "logStatusError", "no resource location given (resourcePath is NULL or empty): the FMU "
+                 "reads its case from its resources folder");
+        free(c);
+        return NULL;
+    }
+    c->f = osom_fmu_new(name, resources, token, log_fmi3, c, logging);
     if (!c->f) { free(c); return NULL; }
     return c;
 }
