@@ -52,7 +52,9 @@ solver there, as ``Simulator.set_input`` does.  Errors (a bad parameter, a solve
 are the messages the Python layer raises, through the FMU's logger, with an error status
 (``fmi2Error``, ``fmi3Error``).  The FMU state is (t, states, inputs, parameters); restoring one
 restarts the integrator there, as ``Simulator.set_state`` does; it holds the parameters
-too, so a tunable one set since comes back.
+too, so a tunable one set since comes back.  A state pointer that is not live (freed, or
+never made by this FMU) is an error status, not a crash; an instance's states are freed
+with it (``tests/test_fmu_host.py``).
 """
 from __future__ import annotations
 
