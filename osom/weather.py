@@ -62,6 +62,7 @@ import numpy as np
 import pandas as pd
 
 from ._files import read_netcdf
+from .params import ParamTypeError, _check_bool, _shown
 from .waves import _distinct_directions, _number
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -316,11 +317,24 @@ def _interp_nan(x, xp, fp):
     return out
 
 
+def _numbers(name: str, v, what: str) -> np.ndarray:
+    """``v`` as an at least 1-d float array, or ParamTypeError naming ``name`` when it holds
+    no numbers (a text, None, bools)."""
+    a = np.atleast_1d(np.asarray(v))
+    if a.dtype.kind not in "iuf":
+        raise ParamTypeError(f"{name} = {_shown(v)} has the wrong type: allowed numbers, {what}")
+    return a.astype(float)
+
+
 def _heading_weights(hd_all, headings, heading_weights):
     if headings is None:
         idx = np.arange(hd_all.size)
     else:
-        hs = np.atleast_1d(np.asarray(headings, dtype=float))
+        hs = _numbers("headings", headings, "headings (rad) of the hs_limit table")
+        if hs.size == 0:
+            raise ValueError(f"headings = {list(headings)!r}: give at least one heading of the hs_limit table "
+                             f"({np.round(hd_all, 6).tolist()})")
+        _distinct_directions("headings", hs)
         idx = []
         for h in hs:
             d = np.abs(np.angle(np.exp(1j * (hd_all - h))))
@@ -333,7 +347,7 @@ def _heading_weights(hd_all, headings, heading_weights):
     if heading_weights is None:
         w = np.ones(idx.size)
     else:
-        w = np.atleast_1d(np.asarray(heading_weights, dtype=float))
+        w = _numbers("heading_weights", heading_weights, "one per heading")
         if w.shape != idx.shape:
             raise ValueError(f"heading_weights has {w.size} values for {idx.size} headings")
         if not np.all(np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
@@ -366,6 +380,7 @@ def operability(hs_limit, scatter, gamma: float = 3.3, headings: Sequence[float]
     ``not_covered`` (heading, %: the share of sea states whose limit is unknown).
     """
     xr = _xr()
+    partial = _check_bool("partial", partial)
     constant = _is_number(hs_limit)
     if constant:
         # one limit for every Tp and heading (e.g. an operation's design limit OP_LIM)

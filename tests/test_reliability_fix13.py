@@ -208,3 +208,29 @@ def test_report_refuses_a_run_of_another_case_and_what_is_no_case_or_run(cylinde
                                              r"osom\.Results"):
         call(case, "single_cylinder")
     assert list(tmp_path.iterdir()) == []
+
+
+# -- weather.operability: headings, weights and partial ------------------------------------
+
+def _two_heading_limit():
+    import xarray as xr
+    return xr.DataArray(np.full((3, 2), 2.0), dims=("tp", "heading"),
+                        coords={"tp": [6.0, 8.0, 10.0], "heading": [0.0, 1.0]})
+
+
+@pytest.mark.parametrize("kw, err, match", [
+    (dict(headings=[]), ValueError, r"^headings = \[\]: give at least one heading of the hs_limit table \(\[0\.0, 1\.0\]\)"),
+    (dict(headings=[0.0, 2 * np.pi]), ValueError, r"^headings .*one direction"),
+    (dict(heading_weights="ab"), ParamTypeError, r"^heading_weights = 'ab' \(str\) has the wrong type: allowed "
+                                                 r"numbers, one per heading"),
+    (dict(partial="no"), ParamTypeError, r"^partial = 'no' \(str\) has the wrong type: allowed True or False"),
+], ids=["headings-empty", "heading-twice", "weights-text", "partial-text"])
+def test_operability_refuses_headings_weights_and_partial_that_mean_nothing(kw, err, match):
+    """weather.operability(headings=[]) (one heading twice, heading_weights='ab',
+    partial='no'): an error naming the argument.  Seen failing: IndexError ('arrays used
+    as indices must be of integer type'); 0 and 2 pi counted as two headings (their weight
+    twice); "could not convert string to float: 'ab'" naming nothing; partial='no' ran as
+    partial=True (a non-empty text is true)."""
+    from osom import weather
+    with pytest.raises(err, match=match):
+        weather.operability(_two_heading_limit(), "north_atlantic", **kw)
