@@ -731,6 +731,9 @@ def weather_windows(series, hs_limit, t_pop, t_c, forecast_level: str = "C", *, 
     tpop_s = _seconds("t_pop", t_pop, 0.0, T_POP_MAX, lo_open=True)
     tc_s = _seconds("t_c", t_c, 0.0, _SPAN_MAX, lo_open=False)
     tr_ns = int(round((tpop_s + tc_s) * _NS))
+    if isinstance(percentiles, (str, bytes)) or not np.iterable(percentiles):
+        raise ParamTypeError(f"percentiles = {_shown(percentiles)} has the wrong type: allowed a sequence of numbers "
+                             f"in [0, 100] (e.g. (10, 50, 90))")
     qs = [float(_number("percentiles", q, 0, 100)) for q in percentiles]
 
     # OP_LIM per sample

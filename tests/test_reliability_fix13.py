@@ -234,3 +234,17 @@ def test_operability_refuses_headings_weights_and_partial_that_mean_nothing(kw, 
     from osom import weather
     with pytest.raises(err, match=match):
         weather.operability(_two_heading_limit(), "north_atlantic", **kw)
+
+
+@pytest.mark.parametrize("bad", [50, "50", None], ids=["number", "text", "None"])
+def test_windows_percentiles_not_a_sequence_of_numbers_is_refused_naming_it(bad):
+    """weather_windows(percentiles=50 | '50' | None): ParamTypeError naming percentiles and
+    asking for a sequence.  Seen failing: 50 a TypeError ('int' object is not iterable), '50'
+    'percentiles must be a number, not str ('5')' (its first character), None a TypeError."""
+    import pandas as pd
+    from osom import weather
+    t = pd.date_range("2000-01-01", periods=40, freq="3h")
+    df = pd.DataFrame({"hs": np.ones(40), "tp": 8.0}, index=t)
+    with pytest.raises(ParamTypeError, match=r"^percentiles = .* has the wrong type: allowed a sequence of numbers "
+                                             r"in \[0, 100\] \(e\.g\. \(10, 50, 90\)\)$"):
+        weather.weather_windows(df, 2.0, 6 * 3600.0, 0.0, percentiles=bad)
