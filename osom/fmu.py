@@ -298,7 +298,7 @@ def model_description(case: Case, text: str, outputs=None, fmi_version: str = "2
         elems.append(f'    <ScalarVariable {vtf}>\n      <String start=""/>\n    </ScalarVariable>')
         structure = ["    <Outputs>", *[f'      <Unknown index="{k}"/>' for k, _ in outs], "    </Outputs>",
                      "    <InitialUnknowns>", *[f'      <Unknown index="{k}"/>' for k, _ in outs],
-                     "    </InitialUnknowns>"]
+                     "    </InitialUnknowns>"] if outs else []      # the schema refuses them empty
     elif fmi_version == "3.0":
         root = f'<fmiModelDescription fmiVersion="3.0" {head} instantiationToken="{token_}">'
         cosim = (f'  <CoSimulation {common} canGetAndSetFMUState="true" canSerializeFMUState="true"'

@@ -248,3 +248,19 @@ def test_windows_percentiles_not_a_sequence_of_numbers_is_refused_naming_it(bad)
     with pytest.raises(ParamTypeError, match=r"^percentiles = .* has the wrong type: allowed a sequence of numbers "
                                              r"in \[0, 100\] \(e\.g\. \(10, 50, 90\)\)$"):
         weather.weather_windows(df, 2.0, 6 * 3600.0, 0.0, percentiles=bad)
+
+
+# -- osom.fmu.export(outputs=[]) -------------------------------------------------------------
+
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+def test_fmu_with_no_outputs_validates(tmp_path, version):
+    """fmu.export(case, outputs=[]) (an FMU for its inputs and its VTF stream only): its
+    modelDescription.xml validates against the standard's schema.  Seen failing (2.0): empty
+    <Outputs/> and <InitialUnknowns/> elements, which the schema refuses ('Missing child
+    element(s)'): an FMU FMPy's validation and strict importers reject."""
+    pytest.importorskip("fmpy")
+    from fmpy.validation import validate_fmu
+    import osom
+    from osom import fmu
+    p = fmu.export(osom.cases.single_cylinder(t_end=1.0), tmp_path / "a.fmu", outputs=[], fmi_version=version)
+    assert validate_fmu(str(p)) == []
