@@ -59,7 +59,9 @@ solver there, as ``Simulator.set_input`` does.  Errors (a bad parameter, a solve
 are the messages the Python layer raises, through the FMU's logger, with an error status
 (``fmi2Error``, ``fmi3Error``).  The FMU state is (t, states, inputs, parameters); restoring one
 restarts the integrator there, as ``Simulator.set_state`` does; it holds the parameters
-too, so a tunable one set since comes back.
+too, so a tunable one set since comes back.  A state pointer that is not live (freed, or
+never made by this FMU) is an error status, not a crash; an instance's states are freed
+with it (``tests/test_fmu_host.py``).
 """
 from __future__ import annotations
 
@@ -374,7 +376,7 @@ def model_description(case: Case, text: str, outputs=None, fmi_version: str = "2
         elems.append(f'    <ScalarVariable {vtf}>\n      <String start=""/>\n    </ScalarVariable>')
         structure = ["    <Outputs>", *[f'      <Unknown index="{k}"/>' for k, _ in outs], "    </Outputs>",
                      "    <InitialUnknowns>", *[f'      <Unknown index="{k}"/>' for k, _ in outs],
-                     "    </InitialUnknowns>"]
+                     "    </InitialUnknowns>"] if outs else []      # the schema refuses them empty
     elif fmi_version == "3.0":
         root = f'<fmiModelDescription fmiVersion="3.0" {head} instantiationToken="{token_}">'
         cosim = (f'  <CoSimulation {common} canGetAndSetFMUState="true" canSerializeFMUState="true"'

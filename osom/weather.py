@@ -62,6 +62,7 @@ import numpy as np
 import pandas as pd
 
 from ._files import read_netcdf
+from .params import ParamTypeError, _check_bool, _shown
 from .waves import _distinct_directions, _number
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -106,7 +107,9 @@ def tz_over_tp(gamma: float = 3.3) -> float:
 
 
 def tz_to_tp(tz, gamma: float = 3.3):
-    """Peak period Tp (s) of a JONSWAP sea with zero up-crossing period ``tz`` (s, > 0)."""
+    """Peak period Tp (s) of a JONSWAP sea with zero up-crossing period ``tz`` (s, > 0):
+    a float for a number, else elementwise an array of ``tz``'s shape (an empty ``tz`` gives
+    an empty array, as NumPy's functions do)."""
     if isinstance(tz, (str, bytes, bool, np.bool_)) or np.asarray(tz).dtype.kind in "USb":
         raise ValueError(f"tz = {tz!r} must be a number or an array of numbers (s), not {type(tz).__name__}")
     tz_a = np.asarray(tz, dtype=float)
@@ -314,11 +317,24 @@ def _interp_nan(x, xp, fp):
     return out
 
 
+def _numbers(name: str, v, what: str) -> np.ndarray:
+    """``v`` as an at least 1-d float array, or ParamTypeError naming ``name`` when it holds
+    no numbers (a text, None, bools)."""
+    a = np.atleast_1d(np.asarray(v))
+    if a.dtype.kind not in "iuf":
+        raise ParamTypeError(f"{name} = {_shown(v)} has the wrong type: allowed numbers, {what}")
+    return a.astype(float)
+
+
 def _heading_weights(hd_all, headings, heading_weights):
     if headings is None:
         idx = np.arange(hd_all.size)
     else:
-        hs = np.atleast_1d(np.asarray(headings, dtype=float))
+        hs = _numbers("headings", headings, "headings (rad) of the hs_limit table")
+        if hs.size == 0:
+            raise ValueError(f"headings = {list(headings)!r}: give at least one heading of the hs_limit table "
+                             f"({np.round(hd_all, 6).tolist()})")
+        _distinct_directions("headings", hs)
         idx = []
         for h in hs:
             d = np.abs(np.angle(np.exp(1j * (hd_all - h))))
@@ -331,7 +347,7 @@ def _heading_weights(hd_all, headings, heading_weights):
     if heading_weights is None:
         w = np.ones(idx.size)
     else:
-        w = np.atleast_1d(np.asarray(heading_weights, dtype=float))
+        w = _numbers("heading_weights", heading_weights, "one per heading")
         if w.shape != idx.shape:
             raise ValueError(f"heading_weights has {w.size} values for {idx.size} headings")
         if not np.all(np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
@@ -364,6 +380,7 @@ def operability(hs_limit, scatter, gamma: float = 3.3, headings: Sequence[float]
     ``not_covered`` (heading, %: the share of sea states whose limit is unknown).
     """
     xr = _xr()
+    partial = _check_bool("partial", partial)
     constant = _is_number(hs_limit)
     if constant:
         # one limit for every Tp and heading (e.g. an operation's design limit OP_LIM)
@@ -510,21 +527,49 @@ def _read_series(series):
         if "time" in (c.lower() for c in map(str, df.columns)):
             tcol = next(c for c in df.columns if str(c).lower() == "time")
             df = df.set_index(tcol)
+        if df.index.dtype.kind in "iuf":        # to_datetime takes them as nanoseconds since 1970
+            first = ", ".join(f"{v:g}" for v in df.index[:3])
+            raise ValueError(f"series times are numbers ({first}, ...), not dates: give dates (ISO 8601 in a CSV, "
+                             f"a time with CF units in a netCDF, a DatetimeIndex or a 'time' column of dates)")
         try:
-            df = df.set_axis(pd.to_datetime(df.index), axis=0)
-        except (ValueError, TypeError) as e:
+            try:
+                times = pd.to_datetime(df.index)
+            except ValueError:      # the format of the first time for all: ISO 8601 dates of mixed precision
+                times = pd.to_datetime(df.index, format="ISO8601")         # ('2000-01-01', '2000-01-01 03:00')
+            df = df.set_axis(times, axis=0)
+        except (ValueError, TypeError, OverflowError) as e:       # OverflowError: beyond 1677-2262
             raise ValueError(f"series times could not be read as dates: {e}") from None
-    cols = {str(c).lower(): c for c in df.columns}
+    cols = {}
+    for c in df.columns:
+        k = str(c).lower()
+        if k in ("hs", "tp", "heading") and k in cols:
+            raise ValueError(f"series has two columns for {k}: {str(cols[k])!r} and {str(c)!r} (the names are "
+                             f"read without case)")
+        cols[k] = c
     if "hs" not in cols:
         raise ValueError(f"series needs an 'hs' column or variable (m); it has {list(df.columns)}")
     idx = df.index
     if idx.tz is not None:
         idx = idx.tz_convert("UTC").tz_localize(None)
-    t = idx.to_numpy(dtype="datetime64[ns]").astype(np.int64)
-    hs = pd.to_numeric(df[cols["hs"]], errors="coerce").to_numpy(dtype=float)
-    tp = pd.to_numeric(df[cols["tp"]], errors="coerce").to_numpy(dtype=float) if "tp" in cols else None
-    hd = (pd.to_numeric(df[cols["heading"]], errors="coerce").to_numpy(dtype=float)
-          if "heading" in cols else None)
+    try:                # to_numpy(datetime64[ns]) wraps a time beyond 1677-2262 around without a word
+        t = idx.as_unit("ns").asi8.copy()
+    except (ValueError, OverflowError) as e:                       # OutOfBoundsDatetime
+        raise ValueError(f"series times could not be read as dates: {e} (allowed {pd.Timestamp.min} to "
+                         f"{pd.Timestamp.max}, nanosecond times)") from None
+
+    def numbers(k):
+        """column k as floats: empty cells and NaN unknown, a text an error naming its cell"""
+        raw = df[cols[k]]
+        v = pd.to_numeric(raw, errors="coerce")
+        bad = np.flatnonzero(v.isna().to_numpy() & raw.notna().to_numpy())
+        if bad.size:
+            raise ValueError(f"series {k} at {idx[bad[0]]}: {raw.iloc[bad[0]]!r} is not a number (leave the cell "
+                             f"empty or NaN where unknown)")
+        return v.to_numpy(dtype=float)
+
+    hs = numbers("hs")
+    tp = numbers("tp") if "tp" in cols else None
+    hd = numbers("heading") if "heading" in cols else None
     if t.size < 2:
         raise ValueError(f"series has {t.size} samples: at least 2 are needed")
     if np.any(idx.isna()):
@@ -686,6 +731,9 @@ def weather_windows(series, hs_limit, t_pop, t_c, forecast_level: str = "C", *, 
     tpop_s = _seconds("t_pop", t_pop, 0.0, T_POP_MAX, lo_open=True)
     tc_s = _seconds("t_c", t_c, 0.0, _SPAN_MAX, lo_open=False)
     tr_ns = int(round((tpop_s + tc_s) * _NS))
+    if isinstance(percentiles, (str, bytes)) or not np.iterable(percentiles):
+        raise ParamTypeError(f"percentiles = {_shown(percentiles)} has the wrong type: allowed a sequence of numbers "
+                             f"in [0, 100] (e.g. (10, 50, 90))")
     qs = [float(_number("percentiles", q, 0, 100)) for q in percentiles]
 
     # OP_LIM per sample

@@ -80,6 +80,20 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, f
         free(c);
         return NULL;
     }
+    const char *why = !resources || !*resources
+        ? "no resource location given (fmuResourceLocation is NULL or empty): the FMU reads its case from its "
+          "resources folder" : NULL;
+    char msg[1300];
+    if (!why && strncmp(resources, "file:", 5) && strstr(resources, "://")) {     /* http://, ... */
+        snprintf(msg, sizeof msg, "fmuResourceLocation = %.1000s is not a file URI: the FMU reads its case from its "
+                 "resources folder (file:///...)", resources);
+        why = msg;
+    }
+    if (why) {
+        log_fmi2(&c->cb, name ? name : "osom", 1, "logStatusError", why);
+        free(c);
+        return NULL;
+    }
     char *dir = uri_path(resources);
     c->f = osom_fmu_new(name, dir ? dir : "", guid, log_fmi2, &c->cb, logging);
     free(dir);
@@ -198,7 +212,7 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *st)
 {
-    return c && st ? RC(osom_fmu_state_get(F(c), st)) : fmi2Error;
+    return c ? RC(osom_fmu_state_get(F(c), st)) : fmi2Error;
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate st)
@@ -206,18 +220,18 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate st)
     return c ? RC(osom_fmu_state_set(F(c), st)) : fmi2Error;
 }
 
+/* a freed or foreign state is an error (logged when c is given), not a double free */
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *st)
 {
-    (void)c;
-    if (st) { osom_fmu_state_free(*st); *st = NULL; }
+    if (!st || !*st) return fmi2OK;
+    if (osom_fmu_state_free(c ? F(c) : NULL, *st)) return fmi2Error;
+    *st = NULL;
     return fmi2OK;
 }
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate st, size_t *size)
 {
-    if (!c || !st || !size) return fmi2Error;
-    *size = osom_fmu_state_size(st);
-    return fmi2OK;
+    return c ? RC(osom_fmu_state_size(F(c), st, size)) : fmi2Error;
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate st, fmi2Byte out[], size_t size)
@@ -227,5 +241,5 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate st, fmi2Byte out[
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte in[], size_t size, fmi2FMUstate *st)
 {
-    return c && st ? RC(osom_fmu_state_deserialize(F(c), in, size, st)) : fmi2Error;
+    return c ? RC(osom_fmu_state_deserialize(F(c), in, size, st)) : fmi2Error;
 }
