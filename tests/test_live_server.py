@@ -69,7 +69,8 @@ def test_parse_accepts_the_contract_and_refuses_the_rest():
     bad = {'{"cmd":"lever","name":"slew","value":0.2}': "out of range",       # beyond full scale
            '{"cmd":"lever","name":"luff","value":0}': "unknown",
            '{"cmd":"lever","name":"slew"}': "missing",
-           '{"cmd":"lever","name":"slew","value":"1"}': "out of range",
+           '{"cmd":"lever","name":"slew","value":"1"}': "out of range: allowed a finite number .within the lever",
+           '{"cmd":"lever","name":"slew","value":true}': "out of range: allowed a finite number",
            '{"cmd":"lever","name":"slew","value":NaN}': "out of range",
            '{"cmd":"estop","on":1}': "true or false",
            '{"cmd":"sea"}': "at least one",

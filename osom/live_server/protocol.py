@@ -130,8 +130,10 @@ def parse(text, levers: dict | None = None) -> dict:
         else:
             v = _as_float(v)
             if not isinstance(v, float) or not math.isfinite(v) or not lo <= v <= hi:
-                raise ProtocolError(f"{cmd}.{name} = {v!r} is out of range: allowed a number in "
-                                    f"[{lo:g}, {hi:g}] {unit}".rstrip())
+                span = (f"a number in [{lo:g}, {hi:g}] {unit}".rstrip() if math.isfinite(lo) and math.isfinite(hi)
+                        else "a finite number" + (" (within the lever's full scale: the hello's levers)"
+                                                  if cmd == "lever" else ""))
+                raise ProtocolError(f"{cmd}.{name} = {v!r} is out of range: allowed {span}")
         out[name] = v
     missing = [f for f in _REQUIRED.get(cmd, ()) if f not in out]
     if missing:
