@@ -42,7 +42,10 @@ class SolverError(RuntimeError):
       pitch passes ``vessel.angle_limit`` (default 30 deg, the small-angle model's range).
       The run stops at the end of the (slow) step that passes it, and a run that would
       start outside it does not start;
-    * with ``solver.h_min`` set, the step must fall below it: the message names it.
+    * with ``solver.h_min`` set, the step must fall below it: the message names it;
+    * a recorded row holds a value that is not finite (a state or signal the model cannot
+      compute there, NaN or inf): the message names the first such column and its time;
+      the row is kept, so that NaN or inf never comes back as if it were a result.
 
     The Simulator is left at the last completed step (time and state together), so a
     following ``run`` continues from there.

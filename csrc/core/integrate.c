@@ -192,12 +192,28 @@ long osom_run_rows(const osom_data *d, double t_end, double dt_out)
     return n + 1;
 }
 
-static void write_row(osom_data *d, double *row)
+/* the row at d->t: time, states, signals; 0, or -1 with err naming the first
+ * value that is not finite (a state or signal the model cannot give there: the
+ * run stops, so that NaN or inf is never returned as if it were a result) */
+static int write_row(osom_data *d, double *row, char *err)
 {
-    int ns = d->m->nstate;
+    const osom_model *m = d->m;
+    int ns = m->nstate, w = 1 + m->nstate + m->nsignal;
     row[0] = d->t;
     memcpy(row + 1, d->y, (size_t)ns * sizeof(double));
     osom_rhs(d, d->t, d->y, NULL, row + 1 + ns);
+    for (int i = 1; i < w; i++) {
+        if (isfinite(row[i])) continue;
+        if (err) {
+            const char *name = i <= ns ? m->state_name[i - 1] : m->signal_name[i - 1 - ns];
+            snprintf(err, OSOM_ERRLEN, "%s = %g at t = %.9g s is not a finite number: a parameter or state of its "
+                     "component outside the range its model can compute (a value so small or so large that the "
+                     "arithmetic overflows); the run stops there, with the rows computed so far (this one "
+                     "included) and the Simulator at that time and state", name, isnan(row[i]) ? NAN : row[i], d->t);
+        }
+        return -1;
+    }
+    return 0;
 }
 
 int osom_run(osom_data *d, double t_end, double dt_out, double *rec, long max_rows,
@@ -244,8 +260,8 @@ int osom_run_frames(osom_data *d, double t_end, double dt_out, double *rec, long
     long w = 1 + d->m->nstate + d->m->nsignal;
     double t0 = d->t;
     osom_watch_reset(d);
-    if (rec) write_row(d, rec);
     *nrows = 1;
+    if (rec && write_row(d, rec, err)) return -1;
     int lk = osom_limit_find(d->m, d->y);
     if (lk >= 0) {                       /* a run may not start outside a state's range */
         osom_limit_explain(d->m, lk, d->t, d->y[d->m->lim_state[lk]], err);
@@ -270,8 +286,8 @@ int osom_run_frames(osom_data *d, double t_end, double dt_out, double *rec, long
             FRAME_AT(tf);
         }
         if (advance_to(d, tout, t_fail, err)) return -1;
-        if (rec) write_row(d, rec + k * w);
         *nrows = k + 1;
+        if (rec && write_row(d, rec + k * w, err)) { *t_fail = d->t; return -1; }
         if (frame && fabs(t0 + j * dt_frame - tout) <= feps) FRAME_AT(tout);
     }
 #undef FRAME_AT

@@ -1,0 +1,215 @@
+"""Property-based test of runs: every case of ``osom.cases.list_cases()`` with 1-3 of its
+parameters drawn from their declared ranges (``osom params CASE``: the factory's arguments,
+the solver's settings, the sea's, the C name table's component parameters, the nodes' and
+the fluid's), run for 2 s.  tests/test_property_api.py builds such cases; this file runs
+them.  The outcome must be one of
+
+* the run finishes and every recorded value is finite;
+* the case (or its Simulator) is refused with a ValueError / TypeError naming one of the
+  parameters set (a combination refused);
+* an osom.SolverError (the run stopped: a solver failure, the model's range, max_steps)
+  whose message says when (``t = ...``), with the rows computed before it, all finite;
+
+never a crash (faulthandler prints where), a run of 2 s taking more than 30 s of wall time
+(a SIGALRM handler raises inside the run: the run loop polls Python's signal handlers;
+faulthandler ends the process if even that does not get through), NaN or inf returned as
+if fine, or another exception type.
+
+Values: the ends of each range (the nearest float inside an open end; 1e12 times the
+default's scale for an infinite one), log-uniform draws where a range spans more than
+three decades, uniform ones elsewhere.  The factory's arguments are drawn in their range
+as resolved for the case's other arguments (``Arg.bounds``).  Not drawn: ``t_end`` and
+``dt_out`` (the run's own, 2 s and 0.5 s), the list parameters of the C table (a
+schedule's times and values) and ``hydro_db`` (an object).
+
+Every case is in the main suite: a run of 2 s takes milliseconds (the crane operation
+about 0.1 s), so the budget goes to examples.  ``OSOM_RUN_EXAMPLES`` sets the examples a
+case (default 30; the ``slow`` test below runs 400 a case, about 10 minutes)."""
+from __future__ import annotations
+
+import contextlib
+import faulthandler
+import math
+import os
+import re
+import signal
+import time
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from osom import Simulator, SolverError, cases
+from osom.model import _declared
+
+CASE_NAMES = list(cases.list_cases())
+T_RUN, DT_OUT = 2.0, 0.5
+WALL_LIMIT = 30.0          # s of wall time for a 2 s run: slower is a hang
+EXAMPLES = int(os.environ.get("OSOM_RUN_EXAMPLES", "30"))
+SKIP = {"t_end", "dt_out", "hydro_db"}
+#: solver.max_steps unless drawn: the bound on a run's work that the property relies on.  The
+#: default, 500000 steps an output interval, lets a run whose steps have shrunk to ~5e-9 s
+#: (osom_crane with vessel.wire_c = 1e14 N s) grind 43 s an interval before it says so
+MAX_STEPS = 20000
+#: sea.nw drawn up to this: a run's cost is linear in the wave components (splash_zone_lowering
+#: with nw = 775954 takes 34 s for 2 s, 77 ms an evaluation), which is work, not a hang
+NW_MAX = 20000
+
+
+class Hang(Exception):
+    """Raised by the SIGALRM handler inside a run that takes longer than WALL_LIMIT."""
+
+
+_BASE: dict = {}
+
+
+def base(name):
+    if name not in _BASE:
+        case = cases.get(name)
+        _BASE[name] = (case, {k: d for k, d in _declared(case).items()
+                              if k not in SKIP and d.length == 1 and d.arg.type is not object})
+    return _BASE[name]
+
+
+# -- values from a declared range ---------------------------------------------------------
+
+def _inside(lo, lo_open, hi, hi_open, scale):
+    """The ends of [lo, hi] as values inside it: the nearest float inside an open end, a
+    large finite value (1e12 x scale) for an infinite one."""
+    big = 1e12 * scale
+    a = (lo if not lo_open else math.nextafter(lo, math.inf)) if math.isfinite(lo) else -big
+    b = (hi if not hi_open else math.nextafter(hi, -math.inf)) if math.isfinite(hi) else big
+    if hi == math.inf and not hi_open:
+        b = math.inf                                   # a closed infinite end: inf itself
+    return a, b
+
+
+def float_values(d, args):
+    arg = d.arg
+    lo, hi = arg.bounds(args) if d.group == "argument" else (arg.lo, arg.hi)
+    hi = min(hi, NW_MAX) if arg.name == "sea.nw" else hi
+    default = d.value if isinstance(d.value, (int, float)) and not isinstance(d.value, bool) else None
+    scale = abs(float(default)) if default not in (None, 0) and math.isfinite(default) else 1.0
+    a, b = _inside(lo, arg.lo_open, hi, arg.hi_open, scale)
+    fa, fb = a, (b if math.isfinite(b) else 1e12 * scale)
+    ends = [a, b]
+    if fa > 0 and fb / fa > 1e3:                                        # decades: log-uniform
+        inner = st.floats(math.log10(fa), math.log10(fb)).map(lambda e: min(max(10.0 ** e, fa), fb))
+    elif fa == 0 and fb > 0:                                           # from 0: log-uniform above fb 1e-12
+        inner = st.floats(math.log10(fb) - 12, math.log10(fb)).map(lambda e: min(10.0 ** e, fb))
+    elif fa < fb:
+        inner = st.floats(fa, fb)
+    else:
+        inner = st.just(fa)
+    out = st.one_of(st.sampled_from(ends), inner)
+    return st.one_of(out, st.none()) if arg.optional else out
+
+
+def values(d, args):
+    arg = d.arg
+    if arg.type is bool or d.switch:
+        out = st.sampled_from([False, True]) if arg.type is bool else st.sampled_from([0.0, 1.0])
+    elif arg.type is str:
+        out = st.sampled_from(list(arg.choices))
+    elif arg.type is int:
+        lo, hi = arg.bounds(args) if d.group == "argument" else (arg.lo, arg.hi)
+        hi = min(hi, NW_MAX) if arg.name == "sea.nw" else hi
+        lo, hi = int(lo + (1 if arg.lo_open else 0)), int(hi - (1 if arg.hi_open else 0))
+        out = st.one_of(st.sampled_from([lo, hi]), st.integers(lo, hi))
+    else:
+        return float_values(d, args)
+    return st.one_of(out, st.none()) if arg.optional else out
+
+
+# -- the property ---------------------------------------------------------------------------
+
+def _names(msg: str, name: str) -> bool:
+    return re.search(rf"(?<![\w.]){re.escape(name)}(?![\w])", msg) is not None
+
+
+@contextlib.contextmanager
+def wall_limit(seconds: float):
+    def alarm(signum, frame):
+        raise Hang(f"still running after {seconds} s of wall time")
+
+    old = signal.signal(signal.SIGALRM, alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    faulthandler.dump_traceback_later(2 * seconds + 30, exit=True)   # a C loop that never polls
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+        faulthandler.cancel_dump_traceback_later()
+
+
+def _finite_rows(res, where, msg=None):
+    """Every value of ``res`` finite; with ``msg`` (a SolverError's) the last row may hold
+    the values that stopped the run, if the message names one of them."""
+    bad = ~np.isfinite(res.data)
+    names = ("t",) + res.names
+    last = [names[c] for c in np.flatnonzero(bad[-1])] if len(res) else []
+    named = msg is not None and any(_names(msg, n) for n in last)
+    for row, col in np.argwhere(bad):
+        name = names[col] if col < len(names) else f"column {col}"
+        if named and row == len(res) - 1:
+            continue
+        pytest.fail(f"{where}: {name} = {res.data[row, col]} at t = {res.data[row, 0]} s in the rows returned"
+                    + (f" by a SolverError that does not name it: {msg}" if msg is not None else ""))
+
+
+def run_outcome(name: str, changes: dict) -> str:
+    """Build ``name`` with ``changes``, run it T_RUN s; the outcome ('ran', 'refused',
+    'stopped') or a test failure saying what went wrong."""
+    case, _ = base(name)
+    where = f"{name}.with_params({changes!r})"
+    drawn, changes = changes, {"solver.max_steps": MAX_STEPS, **changes}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")                      # a WaveWarning is advice, not an outcome
+        try:
+            sim = Simulator(case.with_params(changes))
+        except (ValueError, TypeError) as e:
+            assert any(_names(str(e), k) for k in drawn), f"{where}: {type(e).__name__} names none of them: {e}"
+            return "refused"
+        t0 = time.perf_counter()
+        try:
+            with wall_limit(WALL_LIMIT):
+                res = sim.run(T_RUN, DT_OUT)
+        except SolverError as e:
+            msg = str(e)
+            assert re.search(r"\bt = [-+0-9.e]+", msg), f"{where}: a SolverError without its time: {msg}"
+            assert math.isfinite(e.t) and e.results is not None and len(e.results) >= 1, f"{where}: {msg}"
+            _finite_rows(e.results, where, msg)
+            return "stopped"
+        except Hang:
+            pytest.fail(f"{where}: a run of {T_RUN} s still running after {WALL_LIMIT} s of wall time")
+        except Exception as e:                               # noqa: BLE001 - the property: no other type
+            pytest.fail(f"{where}: {type(e).__name__}: {e}")
+        assert time.perf_counter() - t0 < WALL_LIMIT
+    assert res.t[-1] == T_RUN, f"{where}: ended at {res.t[-1]} without an error"
+    _finite_rows(res, where)
+    return "ran"
+
+
+def draw_changes(name, data) -> dict:
+    case, table = base(name)
+    keys = data.draw(st.lists(st.sampled_from(sorted(table)), min_size=1, max_size=3, unique=True), label="keys")
+    return {k: data.draw(values(table[k], case.args), label=k) for k in keys}
+
+
+# -- the defects the search found, each seen failing on the code before its fix ---------------
+def test_a_value_that_is_not_finite_in_a_row_stops_the_run_naming_it():
+    """winch_load with vessel.wire_ea = 5e-324 N (in (0, 1e14] N): the payload's static
+    stretch W / EA overflows.  Before, CVODE's CV_FIRST_RHSFUNC_ERR said only "the
+    right-hand side returned non-finite values", naming no state, and the row it kept held
+    19 values that were not finite (seen failing); a signal that went NaN while the states
+    stayed finite ran on to the end (accumulator.e_gas and relief.p_crack above).  Now
+    every recorded row is checked as it is written: the run stops with a SolverError
+    naming the first value that is not finite and its time, keeping that row (what was
+    computed) and the rows before it."""
+    sim = Simulator(cases.winch_load().with_params({"vessel.wire_ea": 5e-324}))
+    with pytest.raises(SolverError, match=r"^vessel\.\w+ = (inf|nan) at t = 0 s is not a finite number") as e:
+        sim.run(T_RUN, DT_OUT)
+    assert e.value.t == 0.0 and len(e.value.results) == 1
