@@ -200,12 +200,24 @@ def draw_changes(name, data) -> dict:
 
 
 # -- the defects the search found, each seen failing on the code before its fix ---------------
+
+def test_a_pre_charge_at_the_end_of_its_range_gives_a_finite_gas_energy():
+    """accumulator.p_pre = 5e-324 Pa (the range (0, 1e10] Pa's nearest float to 0): the gas
+    energy p_pre V0 ln(p / p_pre) was 0 x inf, and the run returned accumulator.e_gas = NaN
+    in its rows as if fine (seen failing).  Now the closed form is taken in logs where
+    p / p_pre overflows: the gas holds (almost) no energy, as p_pre -> 0 says."""
+    assert run_outcome("single_cylinder", {"accumulator.p_pre": 5e-324}) == "ran"
+    res = Simulator(cases.single_cylinder().with_params({"accumulator.p_pre": 5e-324})).run(T_RUN, DT_OUT)
+    assert np.all(np.isfinite(res.data)) and np.all(np.abs(res["accumulator.e_gas"]) < 1e-200)
+
+
 def test_a_value_that_is_not_finite_in_a_row_stops_the_run_naming_it():
     """winch_load with vessel.wire_ea = 5e-324 N (in (0, 1e14] N): the payload's static
     stretch W / EA overflows.  Before, CVODE's CV_FIRST_RHSFUNC_ERR said only "the
     right-hand side returned non-finite values", naming no state, and the row it kept held
     19 values that were not finite (seen failing); a signal that went NaN while the states
-    stayed finite ran on to the end (accumulator.e_gas and relief.p_crack above).  Now
+    stayed finite ran on to the end (accumulator.e_gas with accumulator.p_pre = 5e-324 Pa,
+    relief.p_crack with relief.r_disc = 1e-160 m: the tests beside this one).  Now
     every recorded row is checked as it is written: the run stops with a SolverError
     naming the first value that is not finite and its time, keeping that row (what was
     computed) and the rows before it."""

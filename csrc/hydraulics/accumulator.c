@@ -39,6 +39,13 @@ static double gas_energy(double v0, double p_pre, double kappa, double p)
 {
     if (p <= p_pre) return 0.0;
     double lr = log(p / p_pre);
+    if (!isfinite(lr)) {
+        /* p / p_pre overflows (a pre-charge of a few subnormal Pa): the same in logs,
+         * p_pre^(1/kappa) p^((kappa-1)/kappa), where p_pre x lr above is 0 x inf */
+        lr = log(p) - log(p_pre);
+        if (kappa == 1.0) return p_pre * v0 * lr;
+        return v0 * (exp((kappa - 1.0) / kappa * lr + log(p_pre)) - p_pre) / (kappa - 1.0);
+    }
     if (kappa == 1.0) return p_pre * v0 * lr;
     /* (p V_g - p_pre V0)/(kappa - 1) = p_pre V0 ((p/p_pre)^((kappa-1)/kappa) - 1)/(kappa - 1) */
     return p_pre * v0 * expm1((kappa - 1.0) / kappa * lr) / (kappa - 1.0);
