@@ -226,7 +226,9 @@ _CASE_KEYS = tuple(CASE_SETTINGS)
 #: the fluid's fields: csrc/sim.c's fluid table (fluid_keys) gives the ranges, which the C core
 #: checks; the units and docs are Fluid's.  tests/test_cli.py checks every bound against the C.
 FLUID_SETTINGS = {a.name.partition(".")[2]: a for a in (
-    Arg("fluid.rho", float, "kg/m^3", 0.0, 1e5, lo_open=True, doc="oil density"),
+    Arg("fluid.rho", float, "kg/m^3", 1.0, 1e5, doc="oil density",
+        why="from 1 kg/m^3 (air at sea level), below every liquid the laws are written for (mineral oil "
+            "870, water 1000); below 1.1e-308 the orifice law's 2 / rho overflows"),
     Arg("fluid.nu", float, "m^2/s", 0.0, 1.0, lo_open=True, doc="kinematic viscosity (ISO VG 46 at 40 C: 4.6e-5)"),
     Arg("fluid.p_tank", float, "Pa", 0.0, 1e9, doc="tank pressure (absolute)"),
     Arg("fluid.variable_beta", bool, doc="bulk modulus of eq. 6.4 (oil, air, pipe wall) instead of beta"),
@@ -238,7 +240,10 @@ FLUID_SETTINGS = {a.name.partition(".")[2]: a for a in (
         doc="width of the zero-pressure barrier in the compliance laws"),
     Arg("fluid.p_cav", float, "Pa", 0.0, 1e9, lo_open=True,
         doc="below it the constant modulus collapses (cavitation)"),
-    Arg("fluid.dp_lam", float, "Pa", 0.0, 1e8, lo_open=True, doc="laminar transition of the orifice law"),
+    Arg("fluid.dp_lam", float, "Pa", 1e-9, 1e8, doc="laminar transition of the orifice law",
+        why="from 1e-9 Pa: below any orifice's laminar transition (rho/2 (Re nu / (cd D))^2 is 1.4e-7 Pa for "
+            "water through a 1 m orifice at Re 10), and the law's (dp^2 + dp_lam^2)^(1/4) is 0 at dp = 0 "
+            "once dp_lam^2 underflows (below 1.5e-154 Pa): 0/0"),
 )}
 
 #: a node's fields: the ranges osom_model_add_node (csrc/sim.c) checks

@@ -90,7 +90,7 @@ def test_set_name_1_2_runs_case_1_2(tmp_path, capsys):
     ("crane_operation", "boom_ctrl.schedule_x=[0, a]", ["boom_ctrl.schedule_x[1] = ' a'", "not a number"]),
     ("crane_operation", "boom_ctrl.schedule_x=[" + ",".join(["1"] * 17) + "]",
      ["boom_ctrl.schedule_x takes at most 16 numbers, got 17"]),
-    ("crane_operation", "fluid.rho=0", ["fluid.rho = 0", "(0, 100000] kg/m^3"]),
+    ("crane_operation", "fluid.rho=0", ["fluid.rho = 0", "[1, 100000] kg/m^3"]),
     ("crane_operation", "hp_supply.volume=0", ["hp_supply.volume = 0", "(0, 1e+06] m^3"]),
     ("crane_operation", "hss=1", ["unknown parameter 'hss'", "did you mean 'hs'"]),
     ("visualization_case", "name=3.3", ["name = '3.3' is unknown", "'1.1', '1.2', '2.1', '2.2'"]),
@@ -127,7 +127,7 @@ def test_describe_lists_every_parameter_once():
     assert row.loc["solver.method", "range"] == "'bdf', 'adams', 'euler', 'rk4', 'mri'"
     assert row.loc["boom_ctrl.schedule_x", "type"] == "list of up to 16 float"
     assert row.loc["boom_ctrl.schedule_x", "value"] == case.component("boom_ctrl").params["schedule_x"]
-    assert row.loc["fluid.rho", "range"] == "(0, 100000]" and row.loc["fluid.rho", "unit"] == "kg/m^3"
+    assert row.loc["fluid.rho", "range"] == "[1, 100000]" and row.loc["fluid.rho", "unit"] == "kg/m^3"
     assert row.loc["t_end", "group"] == "argument"                      # the factory's t_end, once
     with_states = case.describe(states=True)
     assert "boom_ctrl.init.ie" in set(with_states["name"]) and len(with_states) > len(df)

@@ -211,6 +211,28 @@ def test_a_pre_charge_at_the_end_of_its_range_gives_a_finite_gas_energy():
     assert np.all(np.isfinite(res.data)) and np.all(np.abs(res["accumulator.e_gas"]) < 1e-200)
 
 
+@pytest.mark.parametrize("name,key,value,allowed", [
+    # pi r^2 underflowed: relief.p_crack = p_out + k x0 / (pi r^2) = inf in every row, the run "fine"
+    ("relief_valve", "relief.r_disc", 1e-160, r"\[0.0001, 10\] m"),
+    # the orifice law's (dp^2 + dp_lam^2)^(1/4) = 0 at dp = 0: 0/0; CVODE's CV_FIRST_RHSFUNC_ERR at t = 0
+    # named nothing, its row holding valve.q_bt = NaN
+    ("single_cylinder", "fluid.dp_lam", 1e-200, r"\[1e-09, 1e\+08\]"),
+    # 2 / rho overflowed: the same CVODE failure at t = 0, 18 values of its row not finite (hp_check.q = inf)
+    ("crane_operation", "fluid.rho", 5e-324, r"\[1, 100000\]"),
+    # 1 / td = 1e100 in the Newton matrix: a Newton failure and a Jacobian a step, still running after 30 s
+    ("crane_operation", "boom_ctrl.td", 1e-100, r"\[1e-09, 1000\] s"),
+])
+def test_a_value_the_model_cannot_run_is_now_outside_its_range(name, key, value, allowed):
+    """Each value was inside its declared range and gave rows that are not finite, or a run
+    that did not end (the comment above it; seen failing: none was refused).  The ranges
+    now start where the physics does (the why of each beside the C table's row or in
+    FLUID_SETTINGS); the new end itself runs to the end with finite rows."""
+    with pytest.raises(ValueError, match=re.escape(f"{key} = {value:g} is out of range: allowed") + " " + allowed):
+        cases.get(name).with_params({key: value})
+    low = {"relief.r_disc": 1e-4, "fluid.dp_lam": 1e-9, "fluid.rho": 1.0, "boom_ctrl.td": 1e-9}[key]
+    assert run_outcome(name, {key: low}) == "ran"
+
+
 def test_a_value_that_is_not_finite_in_a_row_stops_the_run_naming_it():
     """winch_load with vessel.wire_ea = 5e-324 N (in (0, 1e14] N): the payload's static
     stretch W / EA overflows.  Before, CVODE's CV_FIRST_RHSFUNC_ERR said only "the

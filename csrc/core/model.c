@@ -78,7 +78,7 @@ void osom_model_free(osom_model *m)
 }
 
 static const struct { const char *key; size_t off; int is_int; double lo, hi; int lo_open; } fluid_keys[] = {
-    {"rho", offsetof(osom_fluid, rho), 0, 0, 1e5, 1},
+    {"rho", offsetof(osom_fluid, rho), 0, 1, 1e5, 0},   /* osom/model.py FLUID_SETTINGS says why */
     {"nu", offsetof(osom_fluid, nu), 0, 0, 1, 1},
     {"p_tank", offsetof(osom_fluid, p_tank), 0, 0, 1e9, 0},
     {"variable_beta", offsetof(osom_fluid, variable_beta), 1, 0, 1, 0},
@@ -88,7 +88,7 @@ static const struct { const char *key; size_t off; int is_int; double lo, hi; in
     {"air_ratio", offsetof(osom_fluid, air_ratio), 0, 0, 1, 0},
     {"p_min", offsetof(osom_fluid, p_min), 0, 0, 1e9, 1},
     {"p_cav", offsetof(osom_fluid, p_cav), 0, 0, 1e9, 1},
-    {"dp_lam", offsetof(osom_fluid, dp_lam), 0, 0, 1e8, 1},
+    {"dp_lam", offsetof(osom_fluid, dp_lam), 0, 1e-9, 1e8, 0},   /* osom/model.py FLUID_SETTINGS says why */
 };
 
 static int range_msg(char *err, const char *what, double v, double lo, double hi, int lo_open, const char *unit)

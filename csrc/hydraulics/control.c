@@ -22,14 +22,20 @@
 enum { C_KP, C_KI, C_KD, C_TD, C_TAU_REF, C_VMAX, C_TAU_MEAS, C_UMAX,
        C_MODE, C_X0, C_SCALE, C_T, C_X = C_T + 1 + OSOM_MAX_ARRAY };
 
+/* The filters' time constants (td, tau_ref, tau_meas) from 1e-9 s, osom's smallest step
+ * (OSOM_H_MIN, CVODE's first step and solver.h's floor): a filter faster than any step
+ * a run takes filters nothing.  Below it the filter's 1/tau reaches the Newton matrix:
+ * the crane operation ran with td = 1e-20 s, failed in CVODE after 1.8 s of wall time
+ * at 1e-50 and at 1e-100 took 20 s of wall time for its first 0.014 s (a Newton
+ * failure and a new Jacobian at nearly every step; tau_meas = 1e-50: 13 s) */
 static const osom_param_spec ctrl_params[] = {
     {"kp", "m^2/[link]", 0.01, 0, 1e12, 0, 1, "proportional gain (valve opening per unit error)", 1},
     {"ki", "m^2/([link] s)", 0.0, 0, 1e12, 0, 1, "integral gain (1/s times kp units)", 1},
     {"kd", "m^2 s/[link]", 0.0, 0, 1e12, 0, 1, "derivative gain (s times kp units)", 1},
-    {"td", "s", 0.01, 0, 1e3, 1, 1, "time constant of the derivative filter", 1},
-    {"tau_ref", "s", 1.0, 0, 1e4, 1, 1, "reference filter time constant (eq. 5.15)", 1},
+    {"td", "s", 0.01, 1e-9, 1e3, 0, 1, "time constant of the derivative filter", 1},
+    {"tau_ref", "s", 1.0, 1e-9, 1e4, 0, 1, "reference filter time constant (eq. 5.15)", 1},
     {"v_max", "[link]/s", INFINITY, 0, INFINITY, 1, 1, "velocity limit on the filtered reference (eq. 5.17)", 1},
-    {"tau_meas", "s", 0.01, 0, 1e4, 1, 1, "measurement filter time constant", 1},
+    {"tau_meas", "s", 0.01, 1e-9, 1e4, 0, 1, "measurement filter time constant", 1},
     {"u_max", "m^2", 5e-3, 0, 1e3, 1, 1, "saturation of the output command", 1},
     {"mode", "-", 0, 0, 1, 0, 1, "schedule: 0 steps, 1 linear ramps"},
     {"x_init", "[link]", 0.0, -1e9, 1e9, 0, 1, "initial reference and measurement"},

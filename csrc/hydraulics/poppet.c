@@ -21,8 +21,12 @@
 
 enum { R_RDISC, R_K, R_X0, R_MASS, R_DAMP, R_CD, R_KFLOW, R_XMAX, R_KSTOP, R_CSTOP, R_NP };
 
+/* r_disc from 0.1 mm: a tenth of the relief_valve factory's own lower bound (1 mm)
+ * and far below any poppet seat made; below ~1e-154 m pi r^2 underflows to 0 and
+ * the cracking pressure p_out + k x0 / (pi r^2) of eq. 6.2 is inf (it was reached
+ * from r = 1e-160 m, which the range (0, 10] took) */
 #define POPPET_COMMON(r_def, k_def, x0_def, c_def) \
-    {"r_disc", "m", r_def, 0, 10, 1, 1, "disc (seat) radius"}, \
+    {"r_disc", "m", r_def, 1e-4, 10, 0, 1, "disc (seat) radius"}, \
     {"k_spring", "N/m", k_def, 0, 1e12, 1, 1, "spring stiffness"}, \
     {"x0", "m", x0_def, 0, 100, 1, 1, "spring pre-compression"}, \
     {"mass", "kg", 0.5, 0, 1e4, 1, 1, "moving mass of disc and spring"}, \
