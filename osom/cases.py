@@ -1011,7 +1011,15 @@ def _static_payload_depth(params: dict, wire_length: float) -> float:
     vessel's own static start (0.5 ms)."""
     p = {k: v for k, v in params.items() if k not in ("q1_t", "q1_x", "winch_t", "winch_v")}
     p.update(q1_init=90 * DEG, wire_length=wire_length, ahc=0)
-    sim = _static_sim(p)
+    try:
+        sim = _static_sim(p)
+    except ValueError as e:             # the vessel names its pose: say which argument heeled it there
+        if "lifts a corner of the bottom" not in str(e):
+            raise
+        raise ValueError(f"payload_mass = {p['payload_mass']:g} kg hung over the side (the slew's end, 90 deg) on "
+                         f"{wire_length:.4g} m of wire heels the hull out of the small-angle hydrostatics' range: "
+                         f"{e}; allowed a lighter payload (in air over the side the bottom stays wet up to about 35 t, "
+                         "in the water more: the heel limit binds before PAYLOAD_MAX's 10 deg)") from None
     return float(sim.initial_state()[list(sim.state_names).index("vessel.payload_D")])
 
 

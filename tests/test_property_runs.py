@@ -6,9 +6,10 @@ them.  The outcome must be one of
 
 * the run finishes and every recorded value is finite;
 * the case (or its Simulator) is refused with a ValueError / TypeError naming one of the
-  parameters set (a combination refused);
-* an osom.SolverError (the run stopped: a solver failure, the model's range, max_steps)
-  whose message says when (``t = ...``), with the rows computed before it, all finite;
+  parameters drawn (a combination refused);
+* an osom.SolverError (the run stopped: a solver failure, the model's range, max_steps, a
+  value that is not finite) whose message says when (``t = ...``), with the rows computed
+  before it: finite, but for the last one if the message names its value that is not;
 
 never a crash (faulthandler prints where), a run of 2 s taking more than 30 s of wall time
 (a SIGALRM handler raises inside the run: the run loop polls Python's signal handlers;
@@ -16,15 +17,18 @@ faulthandler ends the process if even that does not get through), NaN or inf ret
 if fine, or another exception type.
 
 Values: the ends of each range (the nearest float inside an open end; 1e12 times the
-default's scale for an infinite one), log-uniform draws where a range spans more than
-three decades, uniform ones elsewhere.  The factory's arguments are drawn in their range
+default's scale for an infinite one, inf itself where the range takes it), log-uniform
+draws where a range spans more than three decades (from 12 decades below the top for a
+range from 0), uniform ones elsewhere.  The factory's arguments are drawn in their range
 as resolved for the case's other arguments (``Arg.bounds``).  Not drawn: ``t_end`` and
 ``dt_out`` (the run's own, 2 s and 0.5 s), the list parameters of the C table (a
-schedule's times and values) and ``hydro_db`` (an object).
+schedule's times and values) and ``hydro_db`` (an object); ``sea.nw`` only up to NW_MAX.
+``solver.max_steps`` is MAX_STEPS unless drawn (why: beside them).
 
 Every case is in the main suite: a run of 2 s takes milliseconds (the crane operation
-about 0.1 s), so the budget goes to examples.  ``OSOM_RUN_EXAMPLES`` sets the examples a
-case (default 30; the ``slow`` test below runs 400 a case, about 10 minutes)."""
+about 0.1 s), so the budget goes to examples (30 a case, about 15 s in all;
+``OSOM_RUN_EXAMPLES`` sets them).  The ``slow`` test runs 200 a case, under a minute each.
+Derandomized: CI draws the same examples every time."""
 from __future__ import annotations
 
 import contextlib
@@ -231,6 +235,21 @@ def test_a_value_the_model_cannot_run_is_now_outside_its_range(name, key, value,
         cases.get(name).with_params({key: value})
     low = {"relief.r_disc": 1e-4, "fluid.dp_lam": 1e-9, "fluid.rho": 1.0, "boom_ctrl.td": 1e-9}[key]
     assert run_outcome(name, {key: low}) == "ran"
+
+
+def test_a_payload_too_heavy_for_the_hull_over_the_side_is_refused_naming_it():
+    """splash_zone_lowering's payload_mass is declared up to 55.6 t (PAYLOAD_MAX: 10 deg of
+    heel at full outreach), but hung over the side (where the slew takes it) from about 35 t
+    in air the heel lifts the bottom out of the water.  The factory's static state there
+    refused it with the vessel's message alone, naming init.D and init.phi, which no user
+    set (seen failing: the property's refusal must name a parameter drawn).  Now it names
+    payload_mass and the pose; with_params, the factory and 35 t still build."""
+    for make in (lambda: cases.splash_zone_lowering(payload_mass=40e3),
+                 lambda: cases.splash_zone_lowering().with_params({"payload_mass": 40e3})):
+        with pytest.raises(ValueError, match=r"^payload_mass = 40000 kg hung over the side .* heels the hull .*"
+                                             r"lifts a corner of the bottom.*allowed a lighter payload"):
+            make()
+    assert run_outcome("splash_zone_lowering", {"payload_mass": 35e3}) == "ran"
 
 
 def test_a_value_that_is_not_finite_in_a_row_stops_the_run_naming_it():
