@@ -253,16 +253,30 @@ def test_a_payload_too_heavy_for_the_hull_over_the_side_is_refused_naming_it():
 
 
 def test_a_value_that_is_not_finite_in_a_row_stops_the_run_naming_it():
-    """winch_load with vessel.wire_ea = 5e-324 N (in (0, 1e14] N): the payload's static
-    stretch W / EA overflows.  Before, CVODE's CV_FIRST_RHSFUNC_ERR said only "the
-    right-hand side returned non-finite values", naming no state, and the row it kept held
-    19 values that were not finite (seen failing); a signal that went NaN while the states
-    stayed finite ran on to the end (accumulator.e_gas with accumulator.p_pre = 5e-324 Pa,
-    relief.p_crack with relief.r_disc = 1e-160 m: the tests beside this one).  Now
-    every recorded row is checked as it is written: the run stops with a SolverError
+    """crane_slewing with vessel.tau_ref = 5e-324 s (in the C table's (0, 1e4] s): the
+    reference filter's 1 / tau_ref overflows.  Before, CVODE's CV_FIRST_RHSFUNC_ERR said
+    only "the right-hand side returned non-finite values", naming no state, and the row it
+    kept held 9 values that were not finite (seen failing); a signal that went NaN while
+    the states stayed finite ran on to the end (accumulator.e_gas with accumulator.p_pre =
+    5e-324 Pa, relief.p_crack with relief.r_disc = 1e-160 m: the tests beside this one).
+    Now every recorded row is checked as it is written: the run stops with a SolverError
     naming the first value that is not finite and its time, keeping that row (what was
     computed) and the rows before it."""
-    sim = Simulator(cases.winch_load().with_params({"vessel.wire_ea": 5e-324}))
+    sim = Simulator(cases.crane_slewing().with_params({"vessel.tau_ref": 5e-324}))
     with pytest.raises(SolverError, match=r"^vessel\.\w+ = (inf|nan) at t = 0 s is not a finite number") as e:
         sim.run(T_RUN, DT_OUT)
     assert e.value.t == 0.0 and len(e.value.results) == 1
+
+
+def test_a_wire_whose_damping_outweighs_its_stiffness_is_refused():
+    """osom_crane with vessel.wire_c = 1e14 N s (in [0, 1e14] N s) on the default EA = 5e8 N:
+    a retardation time c / EA of 2e5 s, a dashpot rather than a rope, whose tension
+    max(0, EA eps + c deps/dt) goes slack and taut on every small motion.  CVODE took steps
+    of 2e-8 s with a Newton failure every third step: 43 s of wall time an output interval
+    before solver.max_steps (500000) stopped it, 42 s for its first 0.3 s at 20000 with
+    side_loads (seen failing: past the 30 s limit).  Now wire_c / wire_ea is held to 1 s
+    (steel rope about 0.01 s, the default's); at 1 s it runs."""
+    with pytest.raises(ValueError, match=r"wire_c = 1e\+14 N s is out of range for wire_ea = 5e\+08 N: allowed "
+                                         r"\[0, 5e\+08\] N s, the wire's retardation time .* at most 1 s"):
+        cases.osom_crane().with_params({"vessel.wire_c": 1e14})
+    assert run_outcome("osom_crane", {"vessel.wire_c": 5e8, "vessel.side_loads": 1.0, "vessel.kd2": 0.0}) == "ran"

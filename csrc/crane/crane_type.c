@@ -374,6 +374,18 @@ static int cv_check(const double *p, char *err, size_t n)
         snprintf(err, n, "winch_t/winch_v schedule given but payload = 0 (no winch): set payload = 1 or drop the schedule");
         return -1;
     }
+    /* the wire's retardation time c / EA: steel rope's is of the order 0.01 s (the
+     * default's); beyond a second the dashpot, not the rope, sets the tension
+     * T = max(0, EA eps + c deps/dt), which then goes slack and taut again on every
+     * small motion: osom_crane with wire_c = 1e14 N s on EA = 5e8 N (2e5 s) needed
+     * steps of 2e-8 s and a Newton failure every third step (42 s of wall time for
+     * 0.3 s), where 1e13 N s and EA = c = 1e14 ran at once */
+    if (p[CV_PAYLOAD] != 0.0 && p[CV_WC] > p[CV_WEA] * 1.0) {
+        snprintf(err, n, "wire_c = %g N s is out of range for wire_ea = %g N: allowed [0, %g] N s, the wire's "
+                 "retardation time wire_c / wire_ea at most 1 s (steel rope about 0.01 s; beyond, the tension is "
+                 "a dashpot's, switching slack and taut on every small motion)", p[CV_WC], p[CV_WEA], p[CV_WEA]);
+        return -1;
+    }
     if (p[CV_PAYLOAD] != 0.0 && p[CV_WL] < p[CV_WLMIN]) {
         snprintf(err, n, "wire_length = %g m is below wire_min_length = %g m: allowed wire_length >= wire_min_length",
                  p[CV_WL], p[CV_WLMIN]);
