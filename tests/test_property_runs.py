@@ -225,6 +225,8 @@ def test_a_pre_charge_at_the_end_of_its_range_gives_a_finite_gas_energy():
     ("crane_operation", "fluid.rho", 5e-324, r"\[1, 100000\]"),
     # 1 / td = 1e100 in the Newton matrix: a Newton failure and a Jacobian a step, still running after 30 s
     ("crane_operation", "boom_ctrl.td", 1e-100, r"\[1e-09, 1000\] s"),
+    # the same in the DP's thrust lag: still running after 30 s (1e-30 s ran)
+    ("crane_operation", "dp.tau_tunnel", 1e-39, r"\[1e-09, 1000\] s"),
 ])
 def test_a_value_the_model_cannot_run_is_now_outside_its_range(name, key, value, allowed):
     """Each value was inside its declared range and gave rows that are not finite, or a run
@@ -233,7 +235,8 @@ def test_a_value_the_model_cannot_run_is_now_outside_its_range(name, key, value,
     FLUID_SETTINGS); the new end itself runs to the end with finite rows."""
     with pytest.raises(ValueError, match=re.escape(f"{key} = {value:g} is out of range: allowed") + " " + allowed):
         cases.get(name).with_params({key: value})
-    low = {"relief.r_disc": 1e-4, "fluid.dp_lam": 1e-9, "fluid.rho": 1.0, "boom_ctrl.td": 1e-9}[key]
+    low = {"relief.r_disc": 1e-4, "fluid.dp_lam": 1e-9, "fluid.rho": 1.0, "boom_ctrl.td": 1e-9,
+           "dp.tau_tunnel": 1e-9}[key]
     assert run_outcome(name, {key: low}) == "ran"
 
 

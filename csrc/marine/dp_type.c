@@ -34,8 +34,12 @@ static const osom_param_spec dp_params[] = {
     {"ra_max", "rad/s^2", 0.005, 0, INFINITY, 1, 1, "yaw-acceleration limit of the reference", 1},
     {"thrust_azimuth", "N", 250e3, 0, 1e9, 0, 1, "largest thrust of each azimuth thruster", 1},
     {"thrust_tunnel", "N", 80e3, 0, 1e9, 0, 1, "largest thrust of the bow tunnel thruster", 1},
-    {"tau_azimuth", "s", 2.0, 0, 1e3, 1, 1, "thrust time constant of the azimuths", 1},
-    {"tau_tunnel", "s", 1.5, 0, 1e3, 1, 1, "thrust time constant of the tunnel thruster", 1},
+    /* the thrust lags from 1e-9 s, osom's smallest step (OSOM_H_MIN), as the controller's
+     * filters (control.c); thrusters answer in seconds.  Below it 1/tau reaches the
+     * Newton matrix: the crane operation ran at 1e-30 s, and at 1e-39 s tau_tunnel was
+     * still running after 30 s of wall time (tau_azimuth: 7 s, then a CVODE failure) */
+    {"tau_azimuth", "s", 2.0, 1e-9, 1e3, 0, 1, "thrust time constant of the azimuths", 1},
+    {"tau_tunnel", "s", 1.5, 1e-9, 1e3, 0, 1, "thrust time constant of the tunnel thruster", 1},
     {"power_max", "W", 3.5e6, 0, 1e10, 1, 1, "total thruster power (Table 3.1: 3.5 MW)", 1},
     {"l_ref", "m", 50.0, 0, 1e4, 1, 1, "moment arm weighing yaw against force when tau cannot be met", 1},
     {"n_set", "m", 0.0, -1e7, 1e7, 0, 1, "setpoint north (the inputs n_ref, e_ref, psi_ref add to it)", 1},
