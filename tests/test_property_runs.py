@@ -54,8 +54,9 @@ WALL_LIMIT = 30.0          # s of wall time for a 2 s run: slower is a hang
 EXAMPLES = int(os.environ.get("OSOM_RUN_EXAMPLES", "30"))
 SKIP = {"t_end", "dt_out", "hydro_db"}
 #: solver.max_steps unless drawn: the bound on a run's work that the property relies on.  The
-#: default, 500000 steps an output interval, lets a run whose steps have shrunk to ~5e-9 s
-#: (osom_crane with vessel.wire_c = 1e14 N s) grind 43 s an interval before it says so
+#: default, 500000 steps an output interval, let a run whose steps had shrunk to ~5e-9 s
+#: (osom_crane with vessel.wire_c = 1e14 N s, refused since) grind 43 s an interval before it
+#: said so; a model that needs such steps is slow, not wrong, and the message says what to do
 MAX_STEPS = 20000
 #: sea.nw drawn up to this: a run's cost is linear in the wave components (splash_zone_lowering
 #: with nw = 775954 takes 34 s for 2 s, 77 ms an evaluation), which is work, not a hang
@@ -101,7 +102,7 @@ def float_values(d, args):
     ends = [a, b]
     if fa > 0 and fb / fa > 1e3:                                        # decades: log-uniform
         inner = st.floats(math.log10(fa), math.log10(fb)).map(lambda e: min(max(10.0 ** e, fa), fb))
-    elif fa == 0 and fb > 0:                                           # from 0: log-uniform above fb 1e-12
+    elif fa == 0 and fb > 0:                                           # from 0: the 12 decades below fb
         inner = st.floats(math.log10(fb) - 12, math.log10(fb)).map(lambda e: min(10.0 ** e, fb))
     elif fa < fb:
         inner = st.floats(fa, fb)
@@ -170,16 +171,17 @@ def run_outcome(name: str, changes: dict) -> str:
     case, _ = base(name)
     where = f"{name}.with_params({changes!r})"
     drawn, changes = changes, {"solver.max_steps": MAX_STEPS, **changes}
+    t0 = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")                      # a WaveWarning is advice, not an outcome
         try:
-            sim = Simulator(case.with_params(changes))
-        except (ValueError, TypeError) as e:
-            assert any(_names(str(e), k) for k in drawn), f"{where}: {type(e).__name__} names none of them: {e}"
-            return "refused"
-        t0 = time.perf_counter()
-        try:
-            with wall_limit(WALL_LIMIT):
+            with wall_limit(WALL_LIMIT):                     # the build too: a sea's components are made there
+                try:
+                    sim = Simulator(case.with_params(changes))
+                except (ValueError, TypeError) as e:
+                    assert any(_names(str(e), k) for k in drawn), \
+                        f"{where}: {type(e).__name__} names none of them: {e}"
+                    return "refused"
                 res = sim.run(T_RUN, DT_OUT)
         except SolverError as e:
             msg = str(e)
@@ -188,7 +190,7 @@ def run_outcome(name: str, changes: dict) -> str:
             _finite_rows(e.results, where, msg)
             return "stopped"
         except Hang:
-            pytest.fail(f"{where}: a run of {T_RUN} s still running after {WALL_LIMIT} s of wall time")
+            pytest.fail(f"{where}: a run of {T_RUN} s (and its build) still running after {WALL_LIMIT} s of wall time")
         except Exception as e:                               # noqa: BLE001 - the property: no other type
             pytest.fail(f"{where}: {type(e).__name__}: {e}")
         assert time.perf_counter() - t0 < WALL_LIMIT
@@ -201,6 +203,23 @@ def draw_changes(name, data) -> dict:
     case, table = base(name)
     keys = data.draw(st.lists(st.sampled_from(sorted(table)), min_size=1, max_size=3, unique=True), label="keys")
     return {k: data.draw(values(table[k], case.args), label=k) for k in keys}
+
+
+@pytest.mark.parametrize("name", CASE_NAMES)
+@settings(max_examples=EXAMPLES, deadline=None, database=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(data=st.data())
+def test_a_run_with_parameters_in_range_ends_well(name, data):
+    run_outcome(name, draw_changes(name, data))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", CASE_NAMES)
+@settings(max_examples=200, deadline=None, database=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(data=st.data())
+def test_a_wider_search_of_runs_in_range(name, data):
+    run_outcome(name, draw_changes(name, data))
 
 
 # -- the defects the search found, each seen failing on the code before its fix ---------------
