@@ -23,7 +23,7 @@ range from 0), uniform ones elsewhere.  The factory's arguments are drawn in the
 as resolved for the case's other arguments (``Arg.bounds``).  Not drawn: ``t_end`` and
 ``dt_out`` (the run's own, 2 s and 0.5 s), the list parameters of the C table (a
 schedule's times and values) and ``hydro_db`` (an object); ``sea.nw`` only up to NW_MAX.
-``solver.max_steps`` is MAX_STEPS unless drawn (why: beside them).
+``solver.max_steps`` is MAX_STEPS unless drawn, and drawn only up to it (why: beside them).
 
 Every case is in the main suite: a run of 2 s takes milliseconds (the crane operation
 about 0.1 s), so the budget goes to examples (30 a case, about 15 s in all;
@@ -56,7 +56,10 @@ SKIP = {"t_end", "dt_out", "hydro_db"}
 #: solver.max_steps unless drawn: the bound on a run's work that the property relies on.  The
 #: default, 500000 steps an output interval, let a run whose steps had shrunk to ~5e-9 s
 #: (osom_crane with vessel.wire_c = 1e14 N s, refused since) grind 43 s an interval before it
-#: said so; a model that needs such steps is slow, not wrong, and the message says what to do
+#: said so; a model that needs such steps is slow, not wrong, and the message says what to do.
+#: Drawn, it stays at or below this: a larger bound is the caller's request to grind on
+#: (single_cylinder with cylinder.d_piston = 10 m at max_steps 2**31 - 1 is still running after
+#: 30 s; at 20000 it stops in 0.1 s)
 MAX_STEPS = 20000
 #: sea.nw drawn up to this: a run's cost is linear in the wave components (splash_zone_lowering
 #: with nw = 775954 takes 34 s for 2 s, 77 ms an evaluation), which is work, not a hang
@@ -120,7 +123,7 @@ def values(d, args):
         out = st.sampled_from(list(arg.choices))
     elif arg.type is int:
         lo, hi = arg.bounds(args) if d.group == "argument" else (arg.lo, arg.hi)
-        hi = min(hi, NW_MAX) if arg.name == "sea.nw" else hi
+        hi = min(hi, {"sea.nw": NW_MAX, "solver.max_steps": MAX_STEPS}.get(arg.name, hi))
         lo, hi = int(lo + (1 if arg.lo_open else 0)), int(hi - (1 if arg.hi_open else 0))
         out = st.one_of(st.sampled_from([lo, hi]), st.integers(lo, hi))
     else:
@@ -302,3 +305,17 @@ def test_a_wire_whose_damping_outweighs_its_stiffness_is_refused():
                                          r"\[0, 5e\+08\] N s, the wire's retardation time .* at most 1 s"):
         cases.osom_crane().with_params({"vessel.wire_c": 1e14})
     assert run_outcome("osom_crane", {"vessel.wire_c": 5e8, "vessel.side_loads": 1.0, "vessel.kd2": 0.0}) == "ran"
+
+
+def test_solver_max_steps_bounds_a_run_whose_iterates_keep_passing_the_angle_limit():
+    """visualization_case with solver.atol_scale = 1e-44 (in (0, 1e10]): absolute tolerances
+    of ~1e-50 leave steps of 7e-10 s, and Newton iterates pass vessel.angle_limit every few
+    steps.  Each such false alarm ends a CVode call and the next goes on with the same
+    steps, and CVODE counts max_steps per call: the run never stopped (457000 steps in 10 s
+    at max_steps 20000; seen failing, past the 30 s limit).  Now max_steps counts the
+    stretch's steps: it stops at 20000, saying so, with the time and state where it did."""
+    sim = Simulator(cases.visualization_case().with_params({"solver.atol_scale": 1e-44, "solver.max_steps": 20000}))
+    with wall_limit(WALL_LIMIT), pytest.raises(SolverError, match=r"^CVODE took solver.max_steps = 20000 steps from "
+                                                                  r"t = 0 s and stopped at t = ") as e:
+        sim.run(T_RUN, DT_OUT)
+    assert sim.stats()["steps"] == 20000 and e.value.t == sim.t > 0.0 and np.all(np.isfinite(sim.state))

@@ -487,6 +487,14 @@ static void cv_explain(osom_data *d, cvode_block *b, int flag, double tret, doub
 /* integrate from d->t to tout with CVODE, restarting at breakpoints */
 int osom_cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
 {
+    /* a range check's false alarm (a Newton iterate past a limit) ends a CVode call
+     * and the next goes on with the same steps: solver.max_steps counts the steps of
+     * the whole stretch from t_from, not those of each call (else a run whose
+     * iterates keep passing a limit never stops: visualization_case at
+     * solver.atol_scale = 1e-44 took 457000 steps in 10 s at max_steps 20000) */
+    int resumed = 0;
+    long nst_start = 0;
+    double t_from = d->t;
     while (d->t < tout) {
         if (d->need_init && cvode_start(d, err)) { *t_fail = d->t; return -1; }
         cvode_block *b = d->solver;
@@ -499,10 +507,24 @@ int osom_cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
             return -1;
         }
         sunrealtype tret = d->t;
-        double t_from = d->t;
+        long left = d->opts.max_steps;
+        if (!resumed) {
+            t_from = d->t;
+            CVodeGetNumSteps(b->mem, &nst_start);
+        } else {
+            long nst = 0;
+            CVodeGetNumSteps(b->mem, &nst);
+            left -= nst - nst_start;
+        }
         b->rhs_fail = 0;
         d->jac_level_comp = -1;              /* set only by this call's Jacobians */
-        int flag = CVode(b->mem, target, b->y, &tret, CV_NORMAL);
+        int flag = CV_TOO_MUCH_WORK;         /* the stretch's steps spent: stop here */
+        if (left > 0) {
+            if (resumed) CVodeSetMaxNumSteps(b->mem, left);
+            flag = CVode(b->mem, target, b->y, &tret, CV_NORMAL);
+            if (resumed) CVodeSetMaxNumSteps(b->mem, d->opts.max_steps);
+        }
+        resumed = 0;
         if (flag >= 0 && b->yq) {
             sunrealtype tq;
             if (CVodeGetQuad(b->mem, &tq, b->yq) < 0) flag = CV_ILL_INPUT;
@@ -521,7 +543,10 @@ int osom_cvode_advance(osom_data *d, double tout, double *t_fail, char *err)
                     d->need_init = 1;
                     return -1;
                 }
-                if (flag == CV_TOO_MUCH_WORK) continue;   /* no (a Newton iterate): on, the same steps */
+                if (flag == CV_TOO_MUCH_WORK) {   /* no (a Newton iterate): on, the same steps */
+                    resumed = 1;
+                    continue;
+                }
             }
         }
         if (d->stop) {                       /* the watch ended the run (stall or poll) */
