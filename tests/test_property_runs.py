@@ -26,9 +26,9 @@ schedule's times and values) and ``hydro_db`` (an object); ``sea.nw`` only up to
 ``solver.max_steps`` is MAX_STEPS unless drawn, and drawn only up to it (why: beside them).
 
 Every case is in the main suite: a run of 2 s takes milliseconds (the crane operation
-about 0.1 s), so the budget goes to examples (30 a case, about 15 s in all;
-``OSOM_RUN_EXAMPLES`` sets them).  The ``slow`` test runs 200 a case, under a minute each.
-Derandomized: CI draws the same examples every time."""
+about 0.1 s), so the budget goes to examples (30 a case, about 20 s in all;
+``OSOM_RUN_EXAMPLES`` sets them).  The ``slow`` test runs 200 a case (about 2 minutes, each
+under a minute).  Derandomized: CI draws the same examples every time."""
 from __future__ import annotations
 
 import contextlib
@@ -61,9 +61,11 @@ SKIP = {"t_end", "dt_out", "hydro_db"}
 #: (single_cylinder with cylinder.d_piston = 10 m at max_steps 2**31 - 1 is still running after
 #: 30 s; at 20000 it stops in 0.1 s)
 MAX_STEPS = 20000
-#: sea.nw drawn up to this: a run's cost is linear in the wave components (splash_zone_lowering
-#: with nw = 775954 takes 34 s for 2 s, 77 ms an evaluation), which is work, not a hang
-NW_MAX = 20000
+#: sea.nw drawn up to this (40 x the cases' 50): a run's cost is linear in the wave components
+#: (splash_zone_lowering with nw = 775954 takes 34 s for 2 s, 77 ms an evaluation; crane_slewing
+#: with nw = 20000 and solver.h = 2.9e-6 s over 30 s, its 20000 steps ~1.5 ms each), which is
+#: work, not a hang
+NW_MAX = 2000
 
 
 class Hang(Exception):
