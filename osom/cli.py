@@ -338,6 +338,14 @@ def _cmd_run(args) -> int:
     return 0
 
 
+def _importable(module: str) -> bool:
+    try:
+        importlib.import_module(module)
+    except ImportError:
+        return False
+    return True
+
+
 def _cmd_live(args) -> int:
     if (args.name is None) == (args.replay is None):
         raise _Usage("osom live: give a CASE to run, or --replay PREFIX to play a recording (not both)")
@@ -347,7 +355,9 @@ def _cmd_live(args) -> int:
     try:
         import starlette  # noqa: F401
         import uvicorn  # noqa: F401
-        import websockets  # noqa: F401  (without it uvicorn serves the page and refuses its WebSocket)
+        if not any(_importable(m) for m in ("websockets", "wsproto")):
+            # without one uvicorn serves the page and refuses its WebSocket (404)
+            raise ImportError("no WebSocket library for uvicorn: websockets (or wsproto)")
 
         from .live_server import serve, serve_replay
     except ImportError as e:
@@ -361,7 +371,7 @@ def _cmd_live(args) -> int:
     st = res.stats["live"]
     print(f"osom live: stopped at t = {st['t']:.2f} s: {st['frames']} frames, {st['late']} late, "
           f"{st['dropped']} dropped by the queue"
-          + ("" if args.record is None else f"; recorded to {args.record}.csv / .frames / .vtf (osom live --replay "
+          + ("" if args.record is None else f"; recorded to {args.record}.csv / .frames / .vtf (.sea in waves; osom live --replay "
                                             f"{args.record})"))
     return 0
 

@@ -199,26 +199,42 @@ def _factory_args(case: Case) -> list:
     return out
 
 
+def _shown_arg(v) -> str:
+    """An argument as the call would give it; an object (a hydrodynamic database) by its type."""
+    if v is None or isinstance(v, (bool, int, float, str)):
+        return repr(v)
+    return f"<{type(v).__name__}>"
+
+
 def built_with(case: Case) -> str:
     """How ``case`` was made, in one line: ``osom.cases.NAME(k=v, ...)`` with the arguments
     that differ from the factory's defaults, and the settings made after it
     (``Case.with_params`` on component parameters), or "" for a case built by hand."""
     if not case.factory:
         return ""
-    changed = [f"{k}={v!r}" for k, v, _u, _d, default in _factory_args(case) if not default]
+    changed = [f"{k}={_shown_arg(v)}" for k, v, _u, _d, default in _factory_args(case) if not default]
     out = f"osom.cases.{case.factory}({', '.join(changed)})" + ("" if changed else " (its defaults)")
     over = getattr(case, "overrides", None) or {}
     if over:
-        out += " with " + ", ".join(f"{k}={v!r}" for k, v in over.items())
+        out += " with " + ", ".join(f"{k}={_shown_arg(v)}" for k, v in over.items())
     return out
 
 
-def documentation(case: Case, *, _built=None) -> str:
+#: how each solver.method integrates a communication step
+_METHODS = {"bdf": "CVODE's BDF (variable order and step)", "adams": "CVODE's Adams-Moulton (variable order and step)",
+            "euler": "explicit Euler at the fixed step solver.h", "rk4": "classical Runge-Kutta at the fixed step solver.h",
+            "mri": "ARKODE's MRIStep multirate (the vessel's pose and the DP at the fixed slow step solver.h_slow, the rest adaptive)"}
+
+
+def documentation(case: Case, outputs=None, *, _built=None) -> str:
     """The FMU's ``documentation/index.html`` (FMI 2.0 and 3.0: the documentation's entry
     point): the case, how it was made, its factory's arguments, the inputs to drive, what
-    the outputs and parameters are."""
+    the outputs (``outputs``: as :func:`export` declares them) and parameters are."""
     from html import escape
-    sim = (_built or _build(case))[0]
+    built = _built or _build(case)
+    sim = built[0]
+    n_out = len(_variables(case, outputs, built)[1])
+    method = case.solver.method
     _docs, input_docs = _column_docs(sim)
     e = lambda x: escape(str(x))            # noqa: E731
     rows = "".join(f"<tr><td>{e(k)}</td><td>{e(v)}</td><td>{e(u)}</td><td>{e(d)}</td></tr>"
@@ -232,12 +248,14 @@ def documentation(case: Case, *, _built=None) -> str:
         f"<h1>{e(case.name)}</h1>", f"<p>{e(case.description or case.name)}</p>",
         f"<p>Made by osom {e(__version__)}" + (f" from <code>{e(how)}</code>" if how else "") + ".</p>",
         f"<p>Default experiment: 0 to {e(case.t_end)} s, outputs every {e(case.dt_out)} s. Co-simulation: each "
-        "step integrates the model with osom's own solver (CVODE) over the communication step, the inputs "
-        "held over it.</p>",
+        f"step integrates the model over the communication step with osom's own solver, "
+        f"{e(_METHODS.get(method, method))} (solver.method = {e(method)}), the inputs held over it.</p>",
         "<h2>Inputs</h2><p>External inputs, held over a step (name, unit, start value, what it is):</p>",
         f"<table border=1><tr><th>input</th><th>unit</th><th>start</th><th>doc</th></tr>{ins}</table>",
-        f"<h2>Outputs</h2><p>Every recorded state ({len(sim.state_names)}) and signal ({len(sim.signal_names)}): "
-        "the columns of osom's Results of the same name and unit (an output named as a parameter or an "
+        (f"<h2>Outputs</h2><p>Every recorded state ({len(sim.state_names)}) and signal ({len(sim.signal_names)}): "
+         if outputs is None else f"<h2>Outputs</h2><p>{n_out} of the {len(sim.state_names)} recorded states and "
+         f"{len(sim.signal_names)} signals (chosen at export): ")
+        + "the columns of osom's Results of the same name and unit (an output named as a parameter or an "
         "input carries <code>.signal</code> after its name); each variable's description says what it "
         "is.</p>",
         "<h2>Parameters</h2><p>Every number of the case (resources/case.osom), with its unit, range and "
@@ -440,7 +458,7 @@ def export(case: Case, path, *, outputs=None, fmi_version: str = "2.0") -> Path:
     built = _build(case)                  # once: the description and the model description share it
     text = describe(case, _built=built)
     xml = model_description(case, text, outputs, fmi_version, _built=built)
-    doc = documentation(case, _built=built)
+    doc = documentation(case, outputs, _built=built)
     ident = model_identifier(case)
     bins = f"binaries/{_PLATFORM[fmi_version]}"
 

@@ -148,7 +148,8 @@ class SolverSettings:
 
     ``max_steps``: the most steps the solver takes between two stops of a run (an output row,
     a VTF frame, an input breakpoint) before it gives up with :class:`osom.SolverError`:
-    CVODE's steps per call, the steps of 'euler' and 'rk4', the slow steps of 'mri', and the
+    CVODE's steps over every call between the two stops (a range check's false alarm ends a
+    call and the next goes on; the count runs across them), the steps of 'euler' and 'rk4', the slow steps of 'mri', and the
     inner steps of 'mri' in one slow stage.  A solver that makes no progress stops earlier
     (see :class:`osom.SolverError`).
 
@@ -196,7 +197,7 @@ SOLVER_SETTINGS = {a.name.partition(".")[2]: a for a in (
     Arg("solver.h", float, "s", 0.0, 1e6, doc="fixed step of euler/rk4; largest (inner) step of bdf, adams, mri if > 0",
         lo_limit=Limit(lambda a: 0.0 if a.get("method") in _FIXED_STEP else None,
                        "solver.method = {method!r} is a fixed-step method: it needs solver.h > 0", open=True)),
-    Arg("solver.max_steps", int, "-", 1, 2**31 - 1, doc="most internal steps per output interval (CVODE's mxstep)",
+    Arg("solver.max_steps", int, "-", 1, 2**31 - 1, doc="most internal steps between two stops of a run (an output row, a VTF frame, an input breakpoint)",
         why="a C long on every platform, 32 bits on Windows"),
     Arg("solver.jacobian", str, choices=("auto", "dense", "sparse", "analytic"),
         doc="CVODE's Newton matrix: auto, dense LU, sparse LU, or analytic partial derivatives"),

@@ -28,7 +28,7 @@ class SolverError(RuntimeError):
     stops when
 
     * it takes ``solver.max_steps`` steps between two stops of the run (an output row, a
-      VTF frame, an input breakpoint) without reaching the next (CVODE's steps per call;
+      VTF frame, an input breakpoint) without reaching the next (CVODE's steps over every call between them;
       the same for 'euler', 'rk4' and the slow steps of 'mri'; the inner steps of 'mri' per
       slow stage): the message names ``solver.max_steps``;
     * it makes no progress: 1000 consecutive steps advance the time by less than

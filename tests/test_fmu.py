@@ -820,3 +820,13 @@ def test_an_fmu_says_which_case_it_is_and_documents_its_inputs(tmp_path):
     sim = osom.Simulator(calm)
     for n, u in zip(sim.input_names, sim.input_units):
         assert by_name[n][1] == u and float(by_name[n][2]) == sim.get_input(n) and by_name[n][3]
+    # what the page says of the outputs and the solver is what the FMU does (a review: it
+    # said every state and signal after --outputs, and CVODE for any method)
+    doc = fmu.documentation(calm, ["cylinder.x", "cylinder.v"])
+    assert "2 of the " in doc and "Every recorded state" not in doc and "solver.method = bdf" in doc
+    rk4 = calm.with_params(**{"solver.method": "rk4", "solver.h": 1e-3})
+    assert "Runge-Kutta at the fixed step" in fmu.documentation(rk4) and "CVODE" not in fmu.documentation(rk4)
+    # an object argument (a hydrodynamic database) is named by its type, not dumped
+    bem = osom.cases.vessel_in_waves(hydro="bem", hydro_db=osom.hydro.shipped())
+    how = fmu.built_with(bem)
+    assert "hydro_db=<VesselHydro>" in how and "\n" not in how and len(how) < 300

@@ -38,6 +38,12 @@ def _recv(ws, timeout=5.0):
     return json.loads(ws.recv(timeout=timeout))
 
 
+def _state(m):
+    """a state message without its seq (the frame count when it was read)"""
+    assert m["type"] == "state" and isinstance(m["seq"], int), m
+    return {k: v for k, v in m.items() if k != "seq"}
+
+
 def _until(ws, pred, timeout=10.0):
     """messages until one satisfies pred (returned), within timeout s"""
     deadline = time.monotonic() + timeout
@@ -179,7 +185,8 @@ def test_a_client_that_reconnects_resumes_the_view(srv):
         first = _recv(ws)
         waited = time.monotonic() - t0
     assert again["type"] == "hello" and again["bodies"] == hello["bodies"]
-    assert state == {"type": "state", "estop": False, "paused": False}
+    assert {k: v for k, v in state.items() if k != "seq"} == {"type": "state", "estop": False, "paused": False}
+    assert state["seq"] >= last["seq"]          # the frames encoded before it
     # the latest frame comes at once (not the next one, not a replay from the start):
     # simulated time has gone on by about the 1 s away
     assert first["type"] == "frame" and first["seq"] > last["seq"]
@@ -696,15 +703,17 @@ def test_every_page_sees_the_runs_estop_and_pause(fake):
     with ws_client.connect(_ws_url(fake)) as a, ws_client.connect(_ws_url(fake)) as b:
         for ws in (a, b):
             assert _recv(ws)["type"] == "hello"
-            assert _recv(ws) == {"type": "state", "estop": False, "paused": False}
+            assert _state(_recv(ws)) == {"type": "state", "estop": False, "paused": False}
         a.send(json.dumps({"cmd": "estop", "on": True}))
-        assert _until(b, lambda m: m["type"] == "state") == {"type": "state", "estop": True, "paused": False}
-        # frames encoded after it carry it (one encoded before may still be queued behind)
-        f = _until(b, lambda m: m["type"] == "frame" and m["estop"] is True)
-        assert f["paused"] is False
+        st = _until(b, lambda m: m["type"] == "state")
+        assert _state(st) == {"type": "state", "estop": True, "paused": False}
+        # every frame numbered above the state's seq was encoded after it and carries it; one
+        # at or below it (encoded before, still queued behind it) is older: the page skips it
+        f = _until(b, lambda m: m["type"] == "frame" and m["seq"] > st["seq"])
+        assert f["estop"] is True and f["paused"] is False
         with ws_client.connect(_ws_url(fake)) as c:          # a page opened now
             assert _recv(c)["type"] == "hello"
-            assert _recv(c) == {"type": "state", "estop": True, "paused": False}
+            assert _state(_recv(c)) == {"type": "state", "estop": True, "paused": False}
         a.send(json.dumps({"cmd": "estop", "on": False}))
         assert _until(b, lambda m: m["type"] == "state")["estop"] is False
         _until(a, lambda m: m["type"] == "frame" and m["estop"] is False)
@@ -721,7 +730,7 @@ def test_the_page_is_told_when_the_run_has_ended():
     got = []
     with ws_client.connect(_ws_url(srv)) as ws:
         assert _recv(ws)["type"] == "hello"
-        assert _recv(ws) == {"type": "state", "estop": False, "paused": True}
+        assert _state(_recv(ws)) == {"type": "state", "estop": False, "paused": True}
         srv.live.resume()
         with pytest.raises(ConnectionClosed):
             while True:
@@ -754,6 +763,13 @@ def test_osom_live_records_the_session_and_its_replay_shows_the_same_panels(tmp_
         live.stop()
         rep.stop()
     assert main(["live", "--replay", str(prefix), "--record", str(tmp_path / "x")]) == 2
+    # a replay offers the levers its case has (none for a vessel without a crane: the review)
+    main(["live", "osom_vessel", "--t-end", "0.1", "--port", "0", "--record", str(tmp_path / "v")])
+    rep = osom.live_server.open_replay(tmp_path / "v", port=0)
+    try:
+        assert rep.levers == {}
+    finally:
+        rep.stop()
 
 
 def test_a_vessel_without_a_crane_gets_its_dp_panel_and_no_crane_levers():

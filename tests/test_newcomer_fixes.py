@@ -197,11 +197,12 @@ def test_the_subpackages_the_readme_calls_are_there_after_import_osom():
 
 
 def test_osom_live_without_websockets_says_to_install_the_live_extra(monkeypatch, capsys):
-    """Without the ``websockets`` package uvicorn serves the page but answers its WebSocket
+    """Without ``websockets`` (or ``wsproto``) uvicorn serves the page but answers its WebSocket
     with 404, so the page never connects (seen failing: ``osom live`` started and said
     nothing); it now stops at once naming the live extra."""
     import sys
     from osom.cli import main
     monkeypatch.setitem(sys.modules, "websockets", None)
+    monkeypatch.setitem(sys.modules, "wsproto", None)         # uvicorn takes either
     assert main(["live", "crane_operation", "--t-end", "0.1", "--port", "0"]) == 2
     assert "pip install 'osom[live]'" in capsys.readouterr().err

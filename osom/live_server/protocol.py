@@ -33,9 +33,11 @@ Server -> client, one JSON object per text message:
     ``criteria``: per criterion ``name``, ``describe``, ``limit``, ``unit``, ``sense`` ("max" /
     "min"), ``stat``, ``source``; ``fps`` (frames a second sent); ``levers``: per lever its
     ``full`` scale and ``unit``; ``limits``: ``max_message_bytes``, ``rate``, ``burst`` (above).
-``{"type": "state", "estop": bool, "paused": bool}``
+``{"type": "state", "estop": bool, "paused": bool, "seq": n}``
     the run's e-stop and pause: after the hello, and to every client after an ``estop``,
-    ``pause`` or ``resume`` was carried out (a page shows these, not its own guess).
+    ``pause`` or ``resume`` was carried out (a page shows these, not its own guess); ``seq``
+    the last frame encoded when it was read: a frame of that number or lower still on its
+    way carries an older state.
 ``{"type": "frame", ...}``, per frame
     ``seq`` (this server's frame number), ``t`` (simulated time, s), ``lag`` (simulated minus
     wall time when published, s), ``poses``: per body of the hello's ``bodies``, in order, 12

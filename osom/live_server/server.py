@@ -340,7 +340,10 @@ class LiveServer:
             st = self.live.stats()
         except Exception:
             st = {}
-        return {"type": "state", "estop": bool(st.get("estop", False)), "paused": bool(st.get("paused", False))}
+        # seq: the last frame encoded when this was read; a frame of that number or lower,
+        # still queued behind this message, carries an older state and is not to override it
+        return {"type": "state", "estop": bool(st.get("estop", False)), "paused": bool(st.get("paused", False)),
+                "seq": self.seq}
 
     def _end_time(self):
         """The simulated time (s) the run ended at, None when the stand-in does not say."""
@@ -512,12 +515,13 @@ def open_replay(prefix, *, host: str = "127.0.0.1", port: int = 8765, speed: flo
     case = Case.from_provenance({**prov, "run": run})
     rep = replay(prefix, speed=speed, fps=fps)
     try:
-        scene = Scene(Simulator(case), available=rep.signals)
+        sim = Simulator(case)
+        scene = Scene(sim, available=rep.signals)
         if tuple(scene.bodies) != rep.bodies:
             raise ValueError(f"replay: {prefix}.frames has the bodies {list(rep.bodies)}, the case its provenance "
                              f"names has {list(scene.bodies)}")
         kw.setdefault("exit_at_end", True)
-        return LiveServer(rep, scene, host=host, port=port, fps=fps, levers=lever_scales(case),
+        return LiveServer(rep, scene, host=host, port=port, fps=fps, levers=lever_scales(case, sim.input_names),
                           refuse=f"this is a replay of the recording {prefix}, which cannot be steered "
                                  "(pause, resume and step work)", **kw)
     except BaseException:

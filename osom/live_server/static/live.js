@@ -233,6 +233,10 @@ function seaText(sea) {                // the sea state as last asked (Live.sea_
 }
 function markEstop() { document.getElementById("estop").classList.toggle("on", osom.estop); }
 function runState(m) {                 // a state message or a frame: the run's e-stop and pause
+  // a frame encoded before the latest state message (seq not above the state's) may arrive
+  // after it: its older state is not to override the newer one
+  if (m.type === "state") osom.stateSeq = m.seq || 0;
+  else if (m.seq <= (osom.stateSeq || 0)) return;
   if (typeof m.estop === "boolean") osom.estop = m.estop;
   if (typeof m.paused === "boolean") paused = m.paused;
   markEstop();
