@@ -204,16 +204,24 @@ def _cmd_info(args) -> int:
 
 # -- osom run -------------------------------------------------------------------------------
 
+def _importable(module: str) -> bool:
+    """``module`` can be imported (importlib's find_spec; False for one blocked in sys.modules)."""
+    try:
+        return importlib.util.find_spec(module) is not None
+    except ValueError:                       # sys.modules[module] is None (or has no spec)
+        return False
+
+
 def _check_table_format(fmt: str) -> None:
     """Refuse, before the run, a table format whose library is missing (naming the extra)."""
     if fmt == "netcdf":
-        if importlib.util.find_spec("xarray") is None:
+        if not _importable("xarray"):
             raise _Usage("--format netcdf needs xarray: pip install 'osom[netcdf]' (xarray and scipy)")
-        if not any(importlib.util.find_spec(m) for m in ("scipy", "netCDF4", "h5netcdf")):
+        if not any(map(_importable, ("scipy", "netCDF4", "h5netcdf"))):
             raise _Usage("--format netcdf needs a netCDF writer for xarray: pip install 'osom[netcdf]' "
                          "(scipy), or netCDF4 or h5netcdf")
     elif fmt == "parquet":
-        if not any(importlib.util.find_spec(m) for m in ("pyarrow", "fastparquet")):
+        if not any(map(_importable, ("pyarrow", "fastparquet"))):
             raise _Usage("--format parquet needs pyarrow or fastparquet: pip install 'osom[parquet]'")
 
 
@@ -338,14 +346,6 @@ def _cmd_run(args) -> int:
     return 0
 
 
-def _importable(module: str) -> bool:
-    try:
-        importlib.import_module(module)
-    except ImportError:
-        return False
-    return True
-
-
 def _cmd_live(args) -> int:
     if (args.name is None) == (args.replay is None):
         raise _Usage("osom live: give a CASE to run, or --replay PREFIX to play a recording (not both)")
@@ -355,7 +355,7 @@ def _cmd_live(args) -> int:
     try:
         import starlette  # noqa: F401
         import uvicorn  # noqa: F401
-        if not any(_importable(m) for m in ("websockets", "wsproto")):
+        if not any(map(_importable, ("websockets", "wsproto"))):
             # without one uvicorn serves the page and refuses its WebSocket (404)
             raise ImportError("no WebSocket library for uvicorn: websockets (or wsproto)")
 

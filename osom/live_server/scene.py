@@ -95,14 +95,12 @@ class Scene:
             for j, joint in ((1, "slew"), (2, "boom"), (3, "jib")):
                 items["Joint angles"].append((f"{crane}.q{j}", f"{joint} q{j}", "deg", _DEG))
             items["Hook load"].append((f"{crane}.tension", "wire tension", "kN", _KN))
-            items["DP excursion"] += [(f"{crane}.N", "north", "m", 1.0), (f"{crane}.E", "east", "m", 1.0),
-                                      (f"{crane}.psi", "heading", "deg", _DEG)]
-        else:
-            # a vessel without a crane (its DP): its position and heading
-            vessel = next((c.name for c in case.components if c.type == "vessel"), None)
-            if vessel is not None and all(f"{vessel}.{s}" in names for s in ("N", "E", "psi")):
-                items["DP excursion"] += [(f"{vessel}.N", "north", "m", 1.0), (f"{vessel}.E", "east", "m", 1.0),
-                                          (f"{vessel}.psi", "heading", "deg", _DEG)]
+        # the DP panel: the hull's position and heading (the crane vessel's, or a vessel's
+        # without a crane); items the run does not record are dropped below
+        hull = crane or next((c.name for c in case.components if c.type == "vessel"), None)
+        if hull:
+            items["DP excursion"] += [(f"{hull}.N", "north", "m", 1.0), (f"{hull}.E", "east", "m", 1.0),
+                                      (f"{hull}.psi", "heading", "deg", _DEG)]
         if criteria is None:
             criteria = []
             if crane:

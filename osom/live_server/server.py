@@ -333,13 +333,17 @@ class LiveServer:
             for c in tuple(self.clients):
                 c.reply(state)
 
+    def _stats(self) -> dict:
+        """The run's ``stats()``, {} for a stand-in without them."""
+        try:
+            return self.live.stats()
+        except Exception:
+            return {}
+
     def _state(self) -> dict:
         """The run's e-stop and pause as they stand (``state`` message; False for a stand-in
         without ``stats``)."""
-        try:
-            st = self.live.stats()
-        except Exception:
-            st = {}
+        st = self._stats()
         # seq: the last frame encoded when this was read; a frame of that number or lower,
         # still queued behind this message, carries an older state and is not to override it
         return {"type": "state", "estop": bool(st.get("estop", False)), "paused": bool(st.get("paused", False)),
@@ -347,16 +351,11 @@ class LiveServer:
 
     def _end_time(self):
         """The simulated time (s) the run ended at, None when the stand-in does not say."""
-        try:
-            return float(self.live.stats()["t"])
-        except Exception:
-            return None
+        t = self._stats().get("t")
+        return None if t is None else float(t)
 
     def _estop(self) -> bool:
-        try:
-            return bool(self.live.stats().get("estop", False))
-        except Exception:
-            return False
+        return bool(self._stats().get("estop", False))
 
     def apply(self, cmd: dict, client=None):
         """Carry out a checked command on the Live run (the contract's methods); what the
